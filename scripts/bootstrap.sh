@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# odori's one entry point on a Debian 12 machine: installs what is missing, builds, and runs.
+#
+#   scripts/bootstrap.sh run    install, build (release), run the main job
+#   scripts/bootstrap.sh test   install, build (dev and asan-ubsan), run the whole test suite
+#   scripts/bootstrap.sh bench  install, build (release), run the benchmarks
+#   scripts/bootstrap.sh deps   install only
+#
+# Run as root or with sudo. On a machine that has everything, it only rebuilds what changed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# Every dependency is a Debian 12 package.
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
+  nlohmann-json3-dev libsqlite3-dev sqlite3 libcli11-dev libspdlog-dev
+  libboost1.81-dev libbullet-dev libopencv-dev libosmesa6-dev
+  libgtest-dev libgmock-dev libbenchmark-dev python3
+)
+
+install_missing() {
+  local missing=()
+  local status
+  for p in "${PACKAGES[@]}"; do
+    status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+    [[ "$status" == "install ok installed" ]] || missing+=("$p")
+  done
+  ((${#missing[@]} == 0)) && return 0
+  echo "odori: installing ${missing[*]}"
+  local sudo=()
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "odori: run as root (or install sudo) to install packages" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {  # build <preset>
+  local preset=$1
+  if [[ ! -f "build/$preset/build.ninja" ]]; then
+    cmake --preset "$preset" >/dev/null
+  fi
+  cmake --build --preset "$preset"
+}
+
+run_tests() {  # run_tests <preset>
+  echo "odori: tests ($1)"
+  ctest --preset "$1" -j "$(nproc)"
+}
+
+mode=${1:-}
+case "$mode" in
+  deps)
+    install_missing
+    ;;
+  run)
+    install_missing
+    build release
+    mkdir -p var
+    ./build/release/server/app/odori space demo --db var/odori.sqlite
+    ;;
+  test)
+    install_missing
+    build dev
+    run_tests dev
+    build asan-ubsan
+    run_tests asan-ubsan
+    ;;
+  bench)
+    install_missing
+    build release
+    for b in build/release/bench/*_bench; do "$b"; done
+    ;;
+  *)
+    echo "usage: $0 run|test|bench|deps" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,12 @@
+# server/app: the `odori` executable. Subcommands only wire the libraries together.
+odori_library(odori_app_commands
+  SOURCES space_commands.cc robot_commands.cc progress.cc data_paths.cc
+  PUBLIC_DEPS odori_common CLI11::CLI11
+  PRIVATE_DEPS odori_space odori_robot)
+target_compile_definitions(odori_app_commands PRIVATE ODORI_SOURCE_DATA_DIR="${ODORI_SOURCE_DATA_DIR}")
+
+add_executable(odori main.cc)
+target_link_libraries(odori PRIVATE odori_app_commands)
+odori_target_defaults(odori)
+install(TARGETS odori RUNTIME DESTINATION bin)
+install(DIRECTORY ${ODORI_SOURCE_DATA_DIR}/ DESTINATION share/odori)

@@ -1,0 +1,22 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "common/result.h"
+
+namespace odori::app {
+
+/// What a subcommand does once CLI11 has checked its arguments; returns the exit code.
+using Action = std::function<int()>;
+
+/// `odori space ...`: the memory dance space.
+void AddSpaceCommands(CLI::App& app, Action* action);
+/// `odori robot ...`: robot models.
+void AddRobotCommands(CLI::App& app, Action* action);
+
+/// Prints "odori: error: <error>" on stderr and returns the exit code for a failed command.
+int ReportError(const Error& error);
+
+}  // namespace odori::app

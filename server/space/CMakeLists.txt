@@ -1,0 +1,7 @@
+# server/space: the memory dance space HRDES, imagination, demonstrations in, routines out, store.
+odori_library(odori_space
+  SOURCES
+    units.cc element_table.cc dance_space.cc near_duplicate_index.cc imagination.cc
+    demonstration.cc learning.cc routine_export.cc space_config.cc space_json.cc sqlite_store.cc
+  PUBLIC_DEPS odori_common odori_robot
+  PRIVATE_DEPS nlohmann_json::nlohmann_json SQLite::SQLite3)

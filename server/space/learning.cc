@@ -1,0 +1,178 @@
+#include "server/space/learning.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace odori::space {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
+                          const Demonstration& demo) {
+  LearnReport report;
+  report.demonstration = demo.name;
+  const std::size_t num_limbs = space->limbs().size();
+  report.new_elements.assign(num_limbs, 0);
+  report.known_elements.assign(num_limbs, 0);
+  if (space->FindDemonstrationByHash(demo.content_hash)) {
+    report.already_learned = true;
+    return report;
+  }
+
+  // Column of each space joint in the demonstration (-1: not recorded).
+  const SpaceDefinition& def = space->definition();
+  std::vector<int> column(def.joints.size(), -1);
+  for (std::size_t c = 0; c < demo.joints.size(); ++c)
+    if (auto k = def.FindJoint(demo.joints[c])) column[*k] = static_cast<int>(c);
+
+  // Mimic joints follow their masters, as on the robot.
+  std::vector<DemoPose> poses = demo.poses;
+  for (const robot::Joint& j : robot.joints()) {
+    if (!j.mimic) continue;
+    const std::string& master = robot.joints()[j.mimic->master].name;
+    int jc = -1, mc = -1;
+    for (std::size_t c = 0; c < demo.joints.size(); ++c) {
+      if (demo.joints[c] == j.name) jc = static_cast<int>(c);
+      if (demo.joints[c] == master) mc = static_cast<int>(c);
+    }
+    if (jc < 0 || mc < 0) continue;
+    int disagreements = 0;
+    for (DemoPose& pose : poses) {
+      if (!pose.defined[mc]) continue;
+      const double follow = j.mimic->multiplier * pose.values[mc] + j.mimic->offset;
+      if (pose.defined[jc] && std::abs(pose.values[jc] - follow) > 1e-6) ++disagreements;
+      pose.values[jc] = follow;
+      pose.defined[jc] = true;
+    }
+    if (disagreements > 0)
+      report.warnings.push_back(demo.source + ": " + j.name + " differs from " + master + " in " +
+                                std::to_string(disagreements) + " pose(s); the robot moves " +
+                                j.name + " with " + master + ", so its values were used");
+  }
+
+  // Plan every addition first, so that an error leaves the space untouched.
+  struct PlannedElement {
+    int limb;
+    std::vector<double> values;
+    int pose;
+  };
+  std::vector<PlannedElement> planned;
+  std::vector<std::vector<std::int64_t>> pose_elements(
+      poses.size());  // >0 stored id, <0 -(planned+1)
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    const DemoPose& pose = poses[p];
+    pose_elements[p].assign(num_limbs, 0);
+    for (std::size_t l = 0; l < num_limbs; ++l) {
+      const Limb& limb = space->limbs()[l];
+      std::vector<double> values;
+      bool complete = true;
+      for (int k : limb.joints) {
+        if (column[k] < 0 || !pose.defined[column[k]]) {
+          complete = false;
+          break;
+        }
+        const JointDomain& domain = def.joints[k];
+        const double v = FromRobot(domain.unit, pose.values[column[k]]);
+        if (!domain.Contains(v, 1e-6))
+          return Fail(demo.source + ": pose '" + pose.name + "', " + domain.name,
+                      Num(v) + " " + std::string(UnitName(domain.unit)) +
+                          " is outside the space's domain [" + Num(domain.lower) + ", " +
+                          Num(domain.upper) + "]");
+        values.push_back(std::min(std::max(v, domain.lower), domain.upper));
+      }
+      if (!complete) continue;
+      // Same as a stored element or one planned from an earlier pose: reuse it.
+      const ElementTable& table = space->elements(static_cast<int>(l));
+      std::int64_t found = 0;
+      for (std::size_t r = 0; r < table.size() && !found; ++r)
+        if (table.origin(r) == Origin::kLearned && Same(table.values(r), values, limb.neighborhood))
+          found = table.id(r);
+      for (std::size_t e = 0; e < planned.size() && !found; ++e)
+        if (planned[e].limb == static_cast<int>(l) &&
+            Same(planned[e].values, values, limb.neighborhood))
+          found = -static_cast<std::int64_t>(e + 1);
+      if (found > 0) ++report.known_elements[l];
+      if (!found) {
+        planned.push_back({static_cast<int>(l), std::move(values), static_cast<int>(p)});
+        found = -static_cast<std::int64_t>(planned.size());
+        ++report.new_elements[l];
+      }
+      pose_elements[p][l] = found;
+    }
+  }
+
+  // Commit: demonstration, elements, postures, routine.
+  DemonstrationRecord record;
+  record.id = space->NextId();
+  record.name = demo.name;
+  record.format = demo.format;
+  record.source = demo.source;
+  record.content_hash = demo.content_hash;
+  for (const DemoPose& pose : poses) record.pose_names.push_back(pose.name);
+  space->AddDemonstration(record);
+
+  std::vector<ElementId> planned_ids;
+  for (const PlannedElement& e : planned) {
+    planned_ids.push_back(space->NextId());
+    space->mutable_elements(e.limb).AppendLearned(planned_ids.back(), e.values, record.id, e.pose);
+  }
+  Routine routine;
+  routine.name = demo.name;
+  routine.demonstration = record.id;
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    Posture posture;
+    bool complete = true;
+    for (std::int64_t ref : pose_elements[p]) {
+      if (ref == 0) {  // the pose did not drive every joint of this limb
+        complete = false;
+        break;
+      }
+      posture.elements.push_back(ref > 0 ? ref : planned_ids[static_cast<std::size_t>(-ref - 1)]);
+    }
+    if (!complete) continue;
+    posture.id = space->NextId();
+    posture.name = demo.name + "/" + poses[p].name;
+    posture.demonstration = record.id;
+    routine.steps.push_back({posture.id, poses[p].time});
+    space->AddPosture(std::move(posture));
+    ++report.postures;
+  }
+  if (!routine.steps.empty() && !space->FindRoutine(routine.name)) {
+    routine.id = space->NextId();
+    space->AddRoutine(std::move(routine));
+    report.routine = true;
+  } else if (!routine.steps.empty()) {
+    report.warnings.push_back("a routine named '" + routine.name +
+                              "' exists already; the postures were learned without a new routine");
+  }
+  return report;
+}
+
+Result<std::vector<LearnedFile>> LearnFiles(DanceSpace* space, const robot::RobotModel& robot,
+                                            const std::vector<std::filesystem::path>& files) {
+  std::vector<LearnedFile> out;
+  for (const auto& f : files) {
+    auto demo = LoadDemonstration(f, robot, space->definition());
+    if (!demo.ok()) return demo.error();
+    out.push_back({std::move(*demo), {}});
+  }
+  const SpaceMark mark = space->Mark();
+  for (LearnedFile& file : out) {
+    auto report = Learn(space, robot, file.demonstration);
+    if (!report.ok()) {
+      space->TruncateTo(mark);
+      return report.error();
+    }
+    file.report = std::move(*report);
+  }
+  return out;
+}
+
+}  // namespace odori::space

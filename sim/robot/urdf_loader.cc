@@ -1,0 +1,286 @@
+// The only file that sees urdfdom (and its console_bridge logger): everything leaves as odori
+// types.
+#include "sim/robot/urdf_loader.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace odori::robot {
+namespace {
+
+// urdfdom reports parse problems through console_bridge's process-wide logger; capture them for
+// the duration of one parse so they become part of our Error instead of stray stderr lines.
+class CapturedLog : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
+           int /*line*/) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) lines_.push_back(text);
+  }
+  [[nodiscard]] std::string Joined() const {
+    std::string out;
+    for (const std::string& l : lines_) out += (out.empty() ? "" : "; ") + l;
+    return out;
+  }
+
+ private:
+  std::vector<std::string> lines_;
+};
+
+std::mutex& ParseMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  double x, y, z, w;
+  pose.rotation.getQuaternion(x, y, z, w);
+  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+std::filesystem::path ResolveMesh(const std::string& filename, const std::filesystem::path& base) {
+  std::string_view name = filename;
+  if (name.starts_with("file://")) {
+    name.remove_prefix(7);
+  } else if (name.starts_with("package://")) {
+    // package://<pkg>/<rest>: without ROS, look for <rest> next to the URDF.
+    name.remove_prefix(10);
+    auto slash = name.find('/');
+    name = slash == std::string_view::npos ? std::string_view{} : name.substr(slash + 1);
+  }
+  std::filesystem::path p{std::string(name)};
+  return p.is_absolute() ? p : base / p;
+}
+
+// Converts one urdf visual/collision; returns false when the shape is dropped (with a warning).
+template <class UrdfShape>
+bool ConvertShape(const UrdfShape& in, const std::string& link, const std::filesystem::path& base,
+                  Shape* out, std::vector<std::string>* warnings) {
+  if (!in.geometry) return false;
+  out->X_LS = ToIsometry(in.origin);
+  switch (in.geometry->type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(*in.geometry);
+      out->kind = Shape::Kind::kBox;
+      out->size = {b.dim.x, b.dim.y, b.dim.z};
+      break;
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(*in.geometry);
+      out->kind = Shape::Kind::kCylinder;
+      out->size = {c.radius, c.length, 0.0};
+      break;
+    }
+    case urdf::Geometry::SPHERE: {
+      const auto& s = static_cast<const urdf::Sphere&>(*in.geometry);
+      out->kind = Shape::Kind::kSphere;
+      out->size = {s.radius, 0.0, 0.0};
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(*in.geometry);
+      auto path = ResolveMesh(m.filename, base);
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(path, ec)) {
+        warnings->push_back("link '" + link + "': mesh '" + m.filename + "' not found (looked at " +
+                            path.string() + "); shape dropped");
+        return false;
+      }
+      out->kind = Shape::Kind::kMesh;
+      out->mesh_path = path.string();
+      out->size = {m.scale.x, m.scale.y, m.scale.z};
+      break;
+    }
+    default:
+      return false;
+  }
+  return true;
+}
+
+struct Builder {
+  std::string source;
+  std::filesystem::path base_dir;
+  std::vector<Link> links;
+  std::vector<Joint> joints;
+  std::vector<std::string> warnings;
+  std::map<std::string, std::string, std::less<>> mimic_master_names;  // joint -> master name
+
+  Result<void> AddLink(const urdf::Link& in, int parent_joint) {
+    Link link;
+    link.name = in.name;
+    link.parent_joint = parent_joint;
+    if (in.inertial) {
+      const urdf::Inertial& inert = *in.inertial;
+      if (!(inert.mass >= 0.0) || !std::isfinite(inert.mass))
+        return Fail(source, "link '" + in.name + "': mass must be a finite value >= 0");
+      Eigen::Isometry3d X_LI = ToIsometry(inert.origin);
+      Eigen::Matrix3d I_I;
+      I_I << inert.ixx, inert.ixy, inert.ixz, inert.ixy, inert.iyy, inert.iyz, inert.ixz, inert.iyz,
+          inert.izz;
+      if (!I_I.allFinite()) return Fail(source, "link '" + in.name + "': inertia is not finite");
+      link.inertial.mass = inert.mass;
+      link.inertial.p_LCom = X_LI.translation();
+      // The URDF tensor is given in the inertial frame; re-express it in the link frame.
+      link.inertial.I_Com = X_LI.linear() * I_I * X_LI.linear().transpose();
+    }
+    for (const auto& v : in.visual_array) {
+      if (!v) continue;
+      Shape shape;
+      if (!ConvertShape(*v, in.name, base_dir, &shape, &warnings)) continue;
+      shape.material = v->material_name;
+      if (v->material)
+        shape.rgba = {v->material->color.r, v->material->color.g, v->material->color.b,
+                      v->material->color.a};
+      link.visuals.push_back(std::move(shape));
+    }
+    for (const auto& c : in.collision_array) {
+      if (!c) continue;
+      Shape shape;
+      if (ConvertShape(*c, in.name, base_dir, &shape, &warnings))
+        link.collisions.push_back(std::move(shape));
+    }
+    links.push_back(std::move(link));
+    return {};
+  }
+
+  Result<void> AddJoint(const urdf::Joint& in, int parent_link) {
+    Joint joint;
+    joint.name = in.name;
+    joint.parent_link = parent_link;
+    joint.child_link = static_cast<int>(links.size());
+    joint.X_PJ = ToIsometry(in.parent_to_joint_origin_transform);
+    const std::string where = source + ": joint '" + in.name + "'";
+    switch (in.type) {
+      case urdf::Joint::FIXED:
+        joint.type = JointType::kFixed;
+        break;
+      case urdf::Joint::REVOLUTE:
+        joint.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        joint.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint.type = JointType::kPrismatic;
+        break;
+      default:
+        return Fail(where, "unsupported joint type (only fixed, revolute, continuous, prismatic)");
+    }
+    if (joint.movable()) {
+      Eigen::Vector3d axis(in.axis.x, in.axis.y, in.axis.z);
+      if (!(axis.norm() > 1e-9)) return Fail(where, "axis must be a non-zero vector");
+      joint.axis = axis.normalized();
+      if (joint.type == JointType::kContinuous) {
+        joint.lower = -INFINITY;
+        joint.upper = INFINITY;
+      }
+      if (in.limits) {
+        if (joint.type != JointType::kContinuous) {
+          joint.lower = in.limits->lower;
+          joint.upper = in.limits->upper;
+          if (!(joint.lower <= joint.upper))
+            return Fail(where, "limit lower " + std::to_string(joint.lower) + " > upper " +
+                                   std::to_string(joint.upper));
+        }
+        joint.velocity = in.limits->velocity;
+        joint.effort = in.limits->effort;
+      }
+      if (in.mimic) {
+        joint.mimic = Mimic{-1, in.mimic->multiplier, in.mimic->offset};
+        mimic_master_names[in.name] = in.mimic->joint_name;
+      }
+    }
+    joints.push_back(std::move(joint));
+    return {};
+  }
+
+  // Depth-first from the root, children in joint-name order, so the layout never depends on the
+  // order of urdfdom's internal maps.
+  Result<void> Walk(const urdf::Link& link, int parent_joint) {
+    ODORI_TRY(AddLink(link, parent_joint));
+    const int self = static_cast<int>(links.size()) - 1;
+    std::vector<const urdf::Joint*> children;
+    for (const auto& j : link.child_joints)
+      if (j) children.push_back(j.get());
+    std::sort(children.begin(), children.end(),
+              [](const urdf::Joint* a, const urdf::Joint* b) { return a->name < b->name; });
+    for (const urdf::Joint* j : children) {
+      urdf::LinkConstSharedPtr child;
+      for (const auto& l : link.child_links)
+        if (l && l->name == j->child_link_name) child = l;
+      if (!child) return Fail(source, "joint '" + j->name + "' has no child link");
+      const int joint_index = static_cast<int>(joints.size());
+      ODORI_TRY(AddJoint(*j, self));
+      links[self].child_joints.push_back(joint_index);
+      ODORI_TRY(Walk(*child, joint_index));
+    }
+    return {};
+  }
+
+  Result<void> ResolveMimics() {
+    for (Joint& j : joints) {
+      if (!j.mimic) continue;
+      const std::string& master = mimic_master_names.at(j.name);
+      for (std::size_t m = 0; m < joints.size(); ++m)
+        if (joints[m].name == master) j.mimic->master = static_cast<int>(m);
+      if (j.mimic->master < 0)
+        return Fail(source + ": joint '" + j.name + "'", "mimics unknown joint '" + master + "'");
+      if (!joints[j.mimic->master].movable() || joints[j.mimic->master].mimic)
+        return Fail(source + ": joint '" + j.name + "'",
+                    "mimic master '" + master + "' must be a movable joint that mimics nothing");
+    }
+    return {};
+  }
+};
+
+}  // namespace
+
+Result<LoadedRobot> LoadUrdfString(std::string_view xml, std::string_view source_name,
+                                   const std::filesystem::path& base_dir) {
+  const std::string source(source_name);
+  urdf::ModelInterfaceSharedPtr parsed;
+  std::string log;
+  {
+    std::lock_guard<std::mutex> lock(ParseMutex());
+    CapturedLog capture;
+    console_bridge::useOutputHandler(&capture);
+    try {
+      parsed = urdf::parseURDF(std::string(xml));
+    } catch (const std::exception& e) {
+      parsed.reset();
+      log = e.what();
+    }
+    console_bridge::restorePreviousOutputHandler();
+    if (log.empty()) log = capture.Joined();
+  }
+  if (!parsed) return Fail(source, "malformed URDF: " + (log.empty() ? "parse failed" : log));
+  if (!parsed->getRoot()) return Fail(source, "URDF has no root link");
+
+  Builder b{source, base_dir, {}, {}, {}, {}};
+  ODORI_TRY(b.Walk(*parsed->getRoot(), -1));
+  ODORI_TRY(b.ResolveMimics());
+  for (const Link& link : b.links)
+    if (link.inertial.mass == 0.0 && !link.visuals.empty())
+      b.warnings.push_back("link '" + link.name + "' has shapes but no mass");
+  return LoadedRobot{RobotModel(parsed->getName(), std::move(b.links), std::move(b.joints)),
+                     std::move(b.warnings)};
+}
+
+Result<LoadedRobot> LoadUrdfFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Fail(path.string(), "cannot open URDF file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return LoadUrdfString(text.str(), path.string(), path.parent_path());
+}
+
+}  // namespace odori::robot

@@ -1,0 +1,28 @@
+# One test binary per library keeps link time low on small machines; each *_test.cc is one unit.
+include(GoogleTest)
+
+function(odori_test_binary name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE ODORI_TEST_DATA_DIR="${ODORI_SOURCE_DATA_DIR}")
+  odori_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+odori_test_binary(robot_tests
+  SOURCES sim/robot/urdf_loader_test.cc sim/robot/kinematics_test.cc sim/robot/coupling_limits_test.cc
+  DEPS odori_robot)
+
+odori_test_binary(space_tests
+  SOURCES
+    server/space/dance_space_test.cc server/space/near_duplicate_index_test.cc
+    server/space/imagination_test.cc server/space/demonstration_test.cc
+    server/space/learning_test.cc server/space/routine_export_test.cc
+    server/space/space_json_test.cc server/space/sqlite_store_test.cc
+  DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
+
+# The command line as a user meets it: the real binary, real files.
+add_test(NAME cli_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR})

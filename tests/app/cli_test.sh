@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# The odori command line as a user meets it: real binary, real database files, exit codes and
+# messages. Usage: cli_test.sh <odori binary> <data dir>
+set -u
+odori=$1
+data=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check <label> <command...>: the command must succeed
+  local label=$1; shift
+  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: $label"; cat "$work/out" "$work/err"; fi
+}
+fails() {  # fails <label> <expected stderr text> <command...>: must fail and say so
+  local label=$1 expected=$2; shift 2
+  if "$@" >"$work/out" 2>"$work/err"; then
+    failed=$((failed + 1)); echo "FAIL: $label (exit 0)"; return; fi
+  if grep -qF -- "$expected" "$work/err"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: $label: stderr lacks '$expected'"; cat "$work/err"; fi
+}
+says() {  # says <label> <text>: the last command's stdout holds the text
+  if grep -qF -- "$2" "$work/out"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: $1: stdout lacks '$2'"; cat "$work/out"; fi
+}
+
+db=$work/odori.sqlite
+check "help" "$odori" --help
+says "help lists space" "space"
+check "space help" "$odori" space imagine --help
+says "imagine help" "--joints"
+fails "unknown subcommand" "bogus" "$odori" bogus
+
+check "demo" "$odori" space demo --db "$db" --data "$data"
+says "demo learned" "L1 +3 L2 +4 L3 +4"
+says "demo imagined L1" "new 535"
+says "demo paper figure" "paper 986"
+check "demo again" "$odori" space demo --db "$db" --data "$data"
+says "demo idempotent" "+0 elements"
+
+bad=$work/bad.motion
+printf '#WEBOTS_MOTION,V1.0,HeadYaw,HeadPitch\n00:00:000,Pose1,0.1,0.1\n00:00:500,Pose2,0.1,2.5\n' >"$bad"
+cp "$db" "$work/before.sqlite"
+fails "bad demonstration" "bad.motion:3 (Pose2), HeadPitch: 2.5 is outside the joint limits" \
+  "$odori" space learn --db "$db" "$data/demos/tibetan_tap/tap_phrase_a.json" "$bad"
+check "show after bad input" "$odori" space show --db "$db"
+says "nothing written" "learned 5      imagined 535"
+fails "missing file" "cannot open demonstration file" "$odori" space learn --db "$db" "$work/none.json"
+
+check "export motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
+check "motion header" grep -q '^#WEBOTS_MOTION,V1.0,HeadYaw' "$work/r.motion"
+check "export naoqi" "$odori" space export-routine --db "$db" tap-phrase-a --format naoqi -o "$work/play.py"
+check "naoqi script compiles" /usr/bin/python3 -m py_compile "$work/play.py"
+fails "unknown routine" "no routine 'nope'" "$odori" space export-routine --db "$db" nope -o "$work/x.motion"
+
+check "export space" "$odori" space export --db "$db" -o "$work/space.json"
+check "import space" "$odori" space import --db "$work/copy.sqlite" "$work/space.json"
+says "import counts" "7214 elements"
+fails "import twice" "exists already" "$odori" space import --db "$work/copy.sqlite" "$work/space.json"
+
+check "two-joint dry run" "$odori" space imagine --db "$db" --joints 2 --limb L1 --dry-run
+says "two-joint L1" "L1"
+
+printf 'garbage that is not sqlite, long enough to hold a header page...' >"$work/junk.sqlite"
+fails "corrupt database" "left untouched" "$odori" space show --db "$work/junk.sqlite"
+
+check "robot info" "$odori" robot info "$data/robots/nao/nao.urdf" --coupling-limits "$data/robots/nao/coupling_limits.json"
+says "robot mass" "mass 5.30535 kg"
+fails "malformed urdf" "malformed URDF" "$odori" robot info "$bad"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
