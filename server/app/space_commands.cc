@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "common/text.h"
 #include "server/app/commands.h"
 #include "server/app/data_paths.h"
 #include "server/app/progress.h"
@@ -73,14 +74,6 @@ Result<OpenedSpace> OpenSpace(const SpaceTarget& t) {
   if (!robot.ok()) return robot.error();
   out.robot = std::make_unique<space::RobotContext>(std::move(*robot));
   return out;
-}
-
-Result<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path, "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Writes through a temporary file and a rename, so a failed write never leaves half a file.
@@ -328,7 +321,7 @@ struct ImportArgs {
 };
 
 int RunImport(const ImportArgs& a) {
-  auto text = ReadFile(a.file);
+  auto text = ReadTextFile(a.file, "space file");
   if (!text.ok()) return ReportError(text.error());
   auto s = space::ReadSpaceJson(*text, a.file);
   if (!s.ok()) return ReportError(s.error());

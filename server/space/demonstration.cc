@@ -3,19 +3,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
+
+#include "common/text.h"
 
 namespace odori::space {
 namespace {
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -56,8 +50,8 @@ Result<void> ValidatePoses(const Demonstration& d, const robot::RobotModel& robo
     if (!std::isfinite(pose.time) || pose.time < 0.0)
       return Fail(where(p) + ", time", "must be a finite number >= 0 seconds");
     if (p > 0 && !(pose.time > d.poses[p - 1].time))
-      return Fail(where(p) + ", time", "times must increase strictly (" + Num(pose.time) +
-                                           " s after " + Num(d.poses[p - 1].time) + " s)");
+      return Fail(where(p) + ", time", "times must increase strictly (" + FormatNumber(pose.time) +
+                                           " s after " + FormatNumber(d.poses[p - 1].time) + " s)");
     for (std::size_t c = 0; c < d.joints.size(); ++c) {
       if (!pose.defined[c]) continue;
       const double v = pose.values[c];
@@ -65,8 +59,9 @@ Result<void> ValidatePoses(const Demonstration& d, const robot::RobotModel& robo
       if (!std::isfinite(v)) return Fail(where(p) + ", " + j.name, "value is not a finite number");
       constexpr double kTolerance = 1e-6;  // files round to a few decimals
       if (v < j.lower - kTolerance || v > j.upper + kTolerance)
-        return Fail(where(p) + ", " + j.name, Num(v) + " is outside the joint limits [" +
-                                                  Num(j.lower) + ", " + Num(j.upper) + "]");
+        return Fail(where(p) + ", " + j.name, FormatNumber(v) + " is outside the joint limits [" +
+                                                  FormatNumber(j.lower) + ", " +
+                                                  FormatNumber(j.upper) + "]");
     }
   }
   return {};
@@ -273,13 +268,11 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
 Result<Demonstration> LoadDemonstration(const std::filesystem::path& path,
                                         const robot::RobotModel& robot,
                                         const SpaceDefinition& space) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path.string(), "cannot open demonstration file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  auto text = ReadTextFile(path, "demonstration file");
+  if (!text.ok()) return text.error();
   const std::string ext = path.extension().string();
-  if (ext == ".motion") return ParseWebotsMotion(text.str(), path.string(), robot);
-  if (ext == ".json") return ParseDemonstrationJson(text.str(), path.string(), robot, space);
+  if (ext == ".motion") return ParseWebotsMotion(*text, path.string(), robot);
+  if (ext == ".json") return ParseDemonstrationJson(*text, path.string(), robot, space);
   return Fail(path.string(), "unknown demonstration format '" + ext + "' (use .json or .motion)");
 }
 

@@ -1,19 +1,10 @@
 #include "server/space/learning.h"
 
 #include <cmath>
-#include <cstdio>
+
+#include "common/text.h"
 
 namespace odori::space {
-namespace {
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-}  // namespace
-
 Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
                           const Demonstration& demo) {
   LearnReport report;
@@ -82,9 +73,9 @@ Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
         const double v = FromRobot(domain.unit, pose.values[column[k]]);
         if (!domain.Contains(v, 1e-6))
           return Fail(demo.source + ": pose '" + pose.name + "', " + domain.name,
-                      Num(v) + " " + std::string(UnitName(domain.unit)) +
-                          " is outside the space's domain [" + Num(domain.lower) + ", " +
-                          Num(domain.upper) + "]");
+                      FormatNumber(v) + " " + std::string(UnitName(domain.unit)) +
+                          " is outside the space's domain [" + FormatNumber(domain.lower) + ", " +
+                          FormatNumber(domain.upper) + "]");
         values.push_back(std::min(std::max(v, domain.lower), domain.upper));
       }
       if (!complete) continue;

@@ -99,7 +99,9 @@ std::uint32_t KdForestIndex::BuildNode(Tree* tree, std::uint32_t begin, std::uin
   return self;
 }
 
-bool KdForestIndex::TreeAnyWithin(const Tree& tree, std::span<const double> q) const {
+template <class Leaf>
+bool KdForestIndex::VisitNear(const Tree& tree, std::span<const double> q, bool skip_free,
+                              Leaf&& leaf) const {
   const double radius = std::sqrt(radius_sq_);
   std::uint32_t stack[128];
   int top = 0;
@@ -108,16 +110,29 @@ bool KdForestIndex::TreeAnyWithin(const Tree& tree, std::span<const double> q) c
     const Node& node = tree.nodes[stack[--top]];
     if (node.dim < 0) {
       for (std::uint32_t i = node.begin; i < node.end; ++i)
-        if (Within(row(tree.rows[i]), q)) return true;
+        if (leaf(tree.rows[i])) return true;
       continue;
     }
-    const double diff = q[node.dim] - node.split;
     const auto self = static_cast<std::uint32_t>(&node - tree.nodes.data());
-    // A left row p has p <= split, so |q - p| >= q - split; a right row the mirror.
+    // A left row p has p <= split, so |q - p| >= q - split; a right row the mirror. A free
+    // dimension does not constrain: both sides may hold rows of interest.
+    const double diff = skip_free && is_free_[node.dim] ? 0.0 : q[node.dim] - node.split;
     if (diff < radius) stack[top++] = self + 1;
     if (-diff < radius) stack[top++] = node.right;
   }
   return false;
+}
+
+bool KdForestIndex::TreeAnyWithin(const Tree& tree, std::span<const double> q) const {
+  return VisitNear(tree, q, false, [&](std::uint32_t r) { return Within(row(r), q); });
+}
+
+void KdForestIndex::TreeCollect(const Tree& tree, std::span<const double> q,
+                                std::vector<std::uint32_t>* out) const {
+  VisitNear(tree, q, true, [&](std::uint32_t r) {
+    if (OutsideFreeWithin(row(r), q)) out->push_back(r);
+    return false;
+  });
 }
 
 bool KdForestIndex::OutsideFreeWithin(const double* p, std::span<const double> q) const {
@@ -129,27 +144,6 @@ bool KdForestIndex::OutsideFreeWithin(const double* p, std::span<const double> q
     if (sum >= radius_sq_) return false;
   }
   return true;
-}
-
-void KdForestIndex::TreeCollect(const Tree& tree, std::span<const double> q,
-                                std::vector<std::uint32_t>* out) const {
-  const double radius = std::sqrt(radius_sq_);
-  std::uint32_t stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = tree.nodes[stack[--top]];
-    if (node.dim < 0) {
-      for (std::uint32_t i = node.begin; i < node.end; ++i)
-        if (OutsideFreeWithin(row(tree.rows[i]), q)) out->push_back(tree.rows[i]);
-      continue;
-    }
-    const auto self = static_cast<std::uint32_t>(&node - tree.nodes.data());
-    // Free dimensions do not constrain: both sides may hold rows of interest.
-    const double diff = is_free_[node.dim] ? 0.0 : q[node.dim] - node.split;
-    if (diff < radius) stack[top++] = self + 1;
-    if (-diff < radius) stack[top++] = node.right;
-  }
 }
 
 std::uint64_t KdForestIndex::CellKey(const double* p, const std::int64_t* offset) const {

@@ -95,6 +95,10 @@ class KdForestIndex final : public NearDuplicateFinder {
   void Build(Tree* tree);
   std::uint32_t BuildNode(Tree* tree, std::uint32_t begin, std::uint32_t end,
                           std::vector<double>* lo, std::vector<double>* hi);
+  // Visits the rows of every leaf the radius ball around q may reach (ignoring free dimensions
+  // if skip_free); stops early when leaf(row) returns true, and returns whether it did.
+  template <class Leaf>
+  bool VisitNear(const Tree& tree, std::span<const double> q, bool skip_free, Leaf&& leaf) const;
   [[nodiscard]] bool TreeAnyWithin(const Tree& tree, std::span<const double> q) const;
   // Rows whose squared distance to q over the non-free dimensions is below radius^2.
   void TreeCollect(const Tree& tree, std::span<const double> q,

@@ -1,25 +1,13 @@
 #include "server/space/space_config.h"
 
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
+#include "common/text.h"
 #include "sim/robot/urdf_loader.h"
 
 namespace odori::space {
-namespace {
-
-Result<std::string> ReadText(const std::filesystem::path& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path.string(), "cannot open " + what);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
 
 Result<RobotContext> LoadRobotContext(const RobotSource& source) {
   auto loaded = robot::LoadUrdfString(source.urdf, "robot '" + source.name + "'", ".");
@@ -37,7 +25,7 @@ Result<RobotContext> LoadRobotContext(const RobotSource& source) {
 
 Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path) {
   const std::string file = path.string();
-  auto text = ReadText(path, "space config");
+  auto text = ReadTextFile(path, "space config");
   if (!text.ok()) return text.error();
   nlohmann::json doc;
   try {
@@ -66,12 +54,14 @@ Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path) {
   out.warnings = urdf->warnings;
   const robot::RobotModel& model = urdf->model;
   def.robot.name = model.name();
-  def.robot.urdf = *ReadText(urdf_path, "URDF");
+  auto urdf_text = ReadTextFile(urdf_path, "URDF");
+  if (!urdf_text.ok()) return urdf_text.error();
+  def.robot.urdf = *urdf_text;
   if (doc["robot"].contains("coupling_limits")) {
     if (!doc["robot"]["coupling_limits"].is_string())
       return Fail(file + ": robot.coupling_limits", "must be a file name");
     const auto cpath = base / doc["robot"]["coupling_limits"].get<std::string>();
-    auto ctext = ReadText(cpath, "coupling limits");
+    auto ctext = ReadTextFile(cpath, "coupling limits");
     if (!ctext.ok()) return ctext.error();
     auto parsed = robot::CouplingLimits::Parse(*ctext, cpath.string());
     if (!parsed.ok()) return parsed.error();

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "common/text.h"
 
 namespace odori::robot {
 
@@ -27,11 +28,9 @@ std::string CouplingViolation::ToString() const {
 }
 
 Result<CouplingLimits> CouplingLimits::LoadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path.string(), "cannot open coupling limits file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return Parse(text.str(), path.string());
+  auto text = ReadTextFile(path, "coupling limits file");
+  if (!text.ok()) return text.error();
+  return Parse(*text, path.string());
 }
 
 Result<CouplingLimits> CouplingLimits::Parse(std::string_view text, const std::string& file) {

@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <mutex>
-#include <sstream>
+
+#include "common/text.h"
 
 namespace odori::robot {
 namespace {
@@ -276,11 +276,9 @@ Result<LoadedRobot> LoadUrdfString(std::string_view xml, std::string_view source
 }
 
 Result<LoadedRobot> LoadUrdfFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Fail(path.string(), "cannot open URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return LoadUrdfString(text.str(), path.string(), path.parent_path());
+  auto text = ReadTextFile(path, "URDF file");
+  if (!text.ok()) return text.error();
+  return LoadUrdfString(*text, path.string(), path.parent_path());
 }
 
 }  // namespace odori::robot
