@@ -97,3 +97,12 @@ inline Error Fail(std::string where, std::string message) {
     if (auto odori_try_result_ = (expr); !odori_try_result_.ok()) \
       return odori_try_result_.error();                           \
   } while (false)
+
+/// Declares `lhs` as the value of a Result<...> expression, or returns its Error from the
+/// enclosing function: `ODORI_ASSIGN_OR_RETURN(name, reader.String(doc, "name"));`.
+// NOLINTBEGIN(bugprone-macro-parentheses): lhs is a name, pasted and declared.
+#define ODORI_ASSIGN_OR_RETURN(lhs, expr)              \
+  auto lhs##_result = (expr);                          \
+  if (!lhs##_result.ok()) return lhs##_result.error(); \
+  auto lhs = std::move(*lhs##_result)
+// NOLINTEND(bugprone-macro-parentheses)

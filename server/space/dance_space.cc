@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "common/check.h"
@@ -21,7 +22,7 @@ std::optional<int> SpaceDefinition::FindLimb(std::string_view limb) const {
 }
 
 double MaxNeighborhood(const SpaceDefinition& def, const Limb& limb) {
-  double narrowest = INFINITY;
+  double narrowest = std::numeric_limits<double>::infinity();
   for (int j : limb.joints)
     narrowest = std::min(narrowest, def.joints[j].upper - def.joints[j].lower);
   return std::floor((narrowest + 1.0) / 2.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace odori::space {
 namespace {
@@ -58,8 +59,8 @@ std::uint32_t KdForestIndex::BuildNode(Tree* tree, std::uint32_t begin, std::uin
 
   // Split on the dimension of largest spread, estimated on an even sample of the rows (building
   // dominates insertion cost); identical points stay in one leaf.
-  std::fill(lo->begin(), lo->end(), INFINITY);
-  std::fill(hi->begin(), hi->end(), -INFINITY);
+  std::fill(lo->begin(), lo->end(), std::numeric_limits<double>::infinity());
+  std::fill(hi->begin(), hi->end(), -std::numeric_limits<double>::infinity());
   const std::uint32_t stride = std::max<std::uint32_t>(1, (end - begin) / kSpreadSample);
   for (std::uint32_t i = begin; i < end; i += stride) {
     const double* p = row(tree->rows[i]);

@@ -107,11 +107,6 @@ struct Reader {
   }
 };
 
-#define ODORI_ASSIGN(lhs, expr)                        \
-  auto lhs##_result = (expr);                          \
-  if (!lhs##_result.ok()) return lhs##_result.error(); \
-  auto lhs = std::move(*lhs##_result)
-
 }  // namespace
 
 Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_name) {
@@ -128,44 +123,44 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
   if (doc.value("version", 0) != 1) return Fail(src + ": version", "only version 1 is supported");
 
   SpaceDefinition def;
-  ODORI_ASSIGN(name, rd.String(doc, "name", ""));
+  ODORI_ASSIGN_OR_RETURN(name, rd.String(doc, "name", ""));
   def.name = name;
   if (!doc.contains("robot") || !doc["robot"].is_object())
     return Fail(src + ": robot", "must be an object");
-  ODORI_ASSIGN(robot_name, rd.String(doc["robot"], "name", "robot"));
-  ODORI_ASSIGN(urdf, rd.String(doc["robot"], "urdf", "robot"));
-  ODORI_ASSIGN(couplings, rd.String(doc["robot"], "coupling_limits", "robot"));
+  ODORI_ASSIGN_OR_RETURN(robot_name, rd.String(doc["robot"], "name", "robot"));
+  ODORI_ASSIGN_OR_RETURN(urdf, rd.String(doc["robot"], "urdf", "robot"));
+  ODORI_ASSIGN_OR_RETURN(couplings, rd.String(doc["robot"], "coupling_limits", "robot"));
   def.robot = {robot_name, urdf, couplings};
 
-  ODORI_ASSIGN(joints, rd.Array(doc, "joints", ""));
+  ODORI_ASSIGN_OR_RETURN(joints, rd.Array(doc, "joints", ""));
   for (std::size_t i = 0; i < joints->size(); ++i) {
     const std::string at = "joints[" + std::to_string(i) + "]";
     const json& j = (*joints)[i];
-    ODORI_ASSIGN(jname, rd.String(j, "name", at));
-    ODORI_ASSIGN(lower, rd.Number(j, "lower", at));
-    ODORI_ASSIGN(upper, rd.Number(j, "upper", at));
-    ODORI_ASSIGN(unit_name, rd.String(j, "unit", at));
+    ODORI_ASSIGN_OR_RETURN(jname, rd.String(j, "name", at));
+    ODORI_ASSIGN_OR_RETURN(lower, rd.Number(j, "lower", at));
+    ODORI_ASSIGN_OR_RETURN(upper, rd.Number(j, "upper", at));
+    ODORI_ASSIGN_OR_RETURN(unit_name, rd.String(j, "unit", at));
     auto unit = ParseUnit(unit_name);
     if (!unit) return Fail(src + ": " + at + ".unit", "must be \"deg\" or \"percent\"");
     def.joints.push_back({jname, lower, upper, *unit});
   }
-  ODORI_ASSIGN(limbs, rd.Array(doc, "limbs", ""));
+  ODORI_ASSIGN_OR_RETURN(limbs, rd.Array(doc, "limbs", ""));
   for (std::size_t i = 0; i < limbs->size(); ++i) {
     const std::string at = "limbs[" + std::to_string(i) + "]";
     const json& l = (*limbs)[i];
     Limb limb;
-    ODORI_ASSIGN(lname, rd.String(l, "name", at));
+    ODORI_ASSIGN_OR_RETURN(lname, rd.String(l, "name", at));
     limb.name = lname;
     limb.title = l.value("title", "");
-    ODORI_ASSIGN(constraint, rd.Integer(l, "constraint", at));
+    ODORI_ASSIGN_OR_RETURN(constraint, rd.Integer(l, "constraint", at));
     if (constraint != 0 && constraint != 1)
       return Fail(src + ": " + at + ".constraint", "must be 0 or 1");
     limb.constraint = constraint ? Constraint::kConstrained : Constraint::kFree;
-    ODORI_ASSIGN(d, rd.Number(l, "neighborhood", at));
+    ODORI_ASSIGN_OR_RETURN(d, rd.Number(l, "neighborhood", at));
     limb.neighborhood = d;
-    ODORI_ASSIGN(capacity, rd.Integer(l, "capacity", at));
+    ODORI_ASSIGN_OR_RETURN(capacity, rd.Integer(l, "capacity", at));
     limb.capacity = capacity;
-    ODORI_ASSIGN(ljoints, rd.Array(l, "joints", at));
+    ODORI_ASSIGN_OR_RETURN(ljoints, rd.Array(l, "joints", at));
     for (std::size_t j = 0; j < ljoints->size(); ++j) {
       const json& jn = (*ljoints)[j];
       auto k = jn.is_string() ? def.FindJoint(jn.get<std::string>()) : std::nullopt;
@@ -188,24 +183,24 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     return {};
   };
 
-  ODORI_ASSIGN(demos, rd.Array(doc, "demonstrations", ""));
+  ODORI_ASSIGN_OR_RETURN(demos, rd.Array(doc, "demonstrations", ""));
   std::set<std::int64_t> demo_ids;
   for (std::size_t i = 0; i < demos->size(); ++i) {
     const std::string at = "demonstrations[" + std::to_string(i) + "]";
     const json& j = (*demos)[i];
     DemonstrationRecord r;
-    ODORI_ASSIGN(id, rd.Integer(j, "id", at));
+    ODORI_ASSIGN_OR_RETURN(id, rd.Integer(j, "id", at));
     ODORI_TRY(claim(id, at));
     r.id = id;
-    ODORI_ASSIGN(dname, rd.String(j, "name", at));
-    ODORI_ASSIGN(format, rd.String(j, "format", at));
-    ODORI_ASSIGN(dsource, rd.String(j, "source", at));
-    ODORI_ASSIGN(hash, rd.String(j, "content_hash", at));
+    ODORI_ASSIGN_OR_RETURN(dname, rd.String(j, "name", at));
+    ODORI_ASSIGN_OR_RETURN(format, rd.String(j, "format", at));
+    ODORI_ASSIGN_OR_RETURN(dsource, rd.String(j, "source", at));
+    ODORI_ASSIGN_OR_RETURN(hash, rd.String(j, "content_hash", at));
     r.name = dname;
     r.format = format;
     r.source = dsource;
     r.content_hash = hash;
-    ODORI_ASSIGN(poses, rd.Array(j, "poses", at));
+    ODORI_ASSIGN_OR_RETURN(poses, rd.Array(j, "poses", at));
     for (const json& p : *poses) {
       if (!p.is_string()) return Fail(src + ": " + at + ".poses", "must hold pose names");
       r.pose_names.push_back(p.get<std::string>());
@@ -214,23 +209,23 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     space.AddDemonstration(std::move(r));
   }
 
-  ODORI_ASSIGN(elements, rd.Array(doc, "elements", ""));
+  ODORI_ASSIGN_OR_RETURN(elements, rd.Array(doc, "elements", ""));
   std::vector<ElementId> last_in_limb(d.limbs.size(), 0);
   for (std::size_t i = 0; i < elements->size(); ++i) {
     const std::string at = "elements[" + std::to_string(i) + "]";
     const json& j = (*elements)[i];
     DanceElement e;
-    ODORI_ASSIGN(id, rd.Integer(j, "id", at));
+    ODORI_ASSIGN_OR_RETURN(id, rd.Integer(j, "id", at));
     ODORI_TRY(claim(id, at));
     e.id = id;
-    ODORI_ASSIGN(limb_name, rd.String(j, "limb", at));
+    ODORI_ASSIGN_OR_RETURN(limb_name, rd.String(j, "limb", at));
     auto limb = d.FindLimb(limb_name);
     if (!limb) return Fail(src + ": " + at + ".limb", "names no limb of the space");
     if (id <= last_in_limb[*limb])
       return Fail(src + ": " + at + ".id", "ids must increase within a limb");
     last_in_limb[*limb] = id;
     const Limb& l = d.limbs[*limb];
-    ODORI_ASSIGN(values, rd.Array(j, "values", at));
+    ODORI_ASSIGN_OR_RETURN(values, rd.Array(j, "values", at));
     if (values->size() != l.joints.size())
       return Fail(src + ": " + at + ".values", std::to_string(values->size()) + " values for " +
                                                    std::to_string(l.joints.size()) + " joints");
@@ -242,21 +237,21 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
                     "must be a number inside the domain");
       e.values.push_back(x.get<double>());
     }
-    ODORI_ASSIGN(origin, rd.String(j, "origin", at));
+    ODORI_ASSIGN_OR_RETURN(origin, rd.String(j, "origin", at));
     if (origin == "learned") {
       e.origin = Origin::kLearned;
-      ODORI_ASSIGN(demo, rd.Integer(j, "demonstration", at));
+      ODORI_ASSIGN_OR_RETURN(demo, rd.Integer(j, "demonstration", at));
       if (!demo_ids.count(demo))
         return Fail(src + ": " + at + ".demonstration", "names no demonstration");
       e.demonstration = demo;
       e.pose = static_cast<std::int32_t>(j.value("pose", -1));
     } else if (origin == "imagined") {
       e.origin = Origin::kImagined;
-      ODORI_ASSIGN(parent, rd.Integer(j, "parent", at));
+      ODORI_ASSIGN_OR_RETURN(parent, rd.Integer(j, "parent", at));
       if (space.elements(*limb).FindRow(parent) < 0)
         return Fail(src + ": " + at + ".parent", "names no earlier element of the same limb");
       e.parent = parent;
-      ODORI_ASSIGN(changes, rd.Array(j, "changes", at));
+      ODORI_ASSIGN_OR_RETURN(changes, rd.Array(j, "changes", at));
       for (const json& c : *changes) {
         if (!c.is_array() || c.size() != 2 || !c[0].is_number_integer() || !c[1].is_number() ||
             c[0].get<int>() < 0 || c[0].get<int>() >= static_cast<int>(l.joints.size()))
@@ -270,18 +265,18 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     space.ReserveIdsThrough(id);
   }
 
-  ODORI_ASSIGN(postures, rd.Array(doc, "postures", ""));
+  ODORI_ASSIGN_OR_RETURN(postures, rd.Array(doc, "postures", ""));
   PostureId last_posture = 0;
   for (std::size_t i = 0; i < postures->size(); ++i) {
     const std::string at = "postures[" + std::to_string(i) + "]";
     const json& j = (*postures)[i];
     Posture p;
-    ODORI_ASSIGN(id, rd.Integer(j, "id", at));
+    ODORI_ASSIGN_OR_RETURN(id, rd.Integer(j, "id", at));
     ODORI_TRY(claim(id, at));
     if (id <= last_posture) return Fail(src + ": " + at + ".id", "posture ids must increase");
     last_posture = p.id = id;
     p.name = j.value("name", "");
-    ODORI_ASSIGN(members, rd.Array(j, "elements", at));
+    ODORI_ASSIGN_OR_RETURN(members, rd.Array(j, "elements", at));
     if (members->size() != d.limbs.size())
       return Fail(src + ": " + at + ".elements", "needs one element per limb");
     for (std::size_t l = 0; l < members->size(); ++l) {
@@ -293,7 +288,7 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
       p.elements.push_back(m.get<std::int64_t>());
     }
     if (j.contains("aesthetic") && !j["aesthetic"].is_null()) {
-      ODORI_ASSIGN(b, rd.Number(j, "aesthetic", at));
+      ODORI_ASSIGN_OR_RETURN(b, rd.Number(j, "aesthetic", at));
       p.aesthetic = b;
     }
     p.demonstration = j.value("demonstration", std::int64_t{0});
@@ -302,24 +297,24 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     space.AddPosture(std::move(p));
   }
 
-  ODORI_ASSIGN(routines, rd.Array(doc, "routines", ""));
+  ODORI_ASSIGN_OR_RETURN(routines, rd.Array(doc, "routines", ""));
   std::set<std::string> routine_names;
   for (std::size_t i = 0; i < routines->size(); ++i) {
     const std::string at = "routines[" + std::to_string(i) + "]";
     const json& j = (*routines)[i];
     Routine r;
-    ODORI_ASSIGN(id, rd.Integer(j, "id", at));
+    ODORI_ASSIGN_OR_RETURN(id, rd.Integer(j, "id", at));
     ODORI_TRY(claim(id, at));
     r.id = id;
-    ODORI_ASSIGN(rname, rd.String(j, "name", at));
+    ODORI_ASSIGN_OR_RETURN(rname, rd.String(j, "name", at));
     if (!routine_names.insert(rname).second)
       return Fail(src + ": " + at + ".name", "routine names must be unique");
     r.name = rname;
-    ODORI_ASSIGN(steps, rd.Array(j, "steps", at));
+    ODORI_ASSIGN_OR_RETURN(steps, rd.Array(j, "steps", at));
     for (std::size_t s = 0; s < steps->size(); ++s) {
       const std::string sat = at + ".steps[" + std::to_string(s) + "]";
-      ODORI_ASSIGN(posture, rd.Integer((*steps)[s], "posture", sat));
-      ODORI_ASSIGN(time, rd.Number((*steps)[s], "time", sat));
+      ODORI_ASSIGN_OR_RETURN(posture, rd.Integer((*steps)[s], "posture", sat));
+      ODORI_ASSIGN_OR_RETURN(time, rd.Number((*steps)[s], "time", sat));
       if (!space.FindPosture(posture))
         return Fail(src + ": " + sat + ".posture", "names no posture");
       if (time < 0 || (!r.steps.empty() && time <= r.steps.back().time))

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -39,12 +40,12 @@ std::mutex& ParseMutex() {
 }
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_AB = Eigen::Isometry3d::Identity();
   double x, y, z, w;
   pose.rotation.getQuaternion(x, y, z, w);
-  X.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
-  return X;
+  X_AB.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  X_AB.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X_AB;
 }
 
 std::filesystem::path ResolveMesh(const std::string& filename, const std::filesystem::path& base) {
@@ -180,8 +181,8 @@ struct Builder {
       if (!(axis.norm() > 1e-9)) return Fail(where, "axis must be a non-zero vector");
       joint.axis = axis.normalized();
       if (joint.type == JointType::kContinuous) {
-        joint.lower = -INFINITY;
-        joint.upper = INFINITY;
+        joint.lower = -std::numeric_limits<double>::infinity();
+        joint.upper = std::numeric_limits<double>::infinity();
       }
       if (in.limits) {
         if (joint.type != JointType::kContinuous) {
