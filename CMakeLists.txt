@@ -29,6 +29,7 @@ set(ODORI_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_subdirectory(common)
 add_subdirectory(sim/robot)
 add_subdirectory(server/space)
+add_subdirectory(renders)
 add_subdirectory(server/app)
 
 if(ODORI_BUILD_TESTS)

@@ -23,6 +23,10 @@ odori_test_binary(space_tests
     server/space/space_json_test.cc server/space/sqlite_store_test.cc
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
+odori_test_binary(renders_tests
+  SOURCES renders/renderer_test.cc
+  DEPS odori_renders)
+
 # The command line as a user meets it: the real binary, real files.
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR})

@@ -13,6 +13,8 @@ using Action = std::function<int()>;
 
 /// `odori space ...`: the memory dance space.
 void AddSpaceCommands(CLI::App& app, Action* action);
+/// `odori render ...`: off-screen pictures.
+void AddRenderCommands(CLI::App& app, Action* action);
 /// `odori robot ...`: robot models.
 void AddRobotCommands(CLI::App& app, Action* action);
 

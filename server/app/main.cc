@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "odori 0.1.0");
   odori::app::Action action;
   odori::app::AddSpaceCommands(app, &action);
+  odori::app::AddRenderCommands(app, &action);
   odori::app::AddRobotCommands(app, &action);
   // CLI11 would only say "a subcommand is required" for a misspelt command; name it instead.
   auto is_command = [&](const char* name) {
@@ -18,9 +19,9 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
-    std::fprintf(stderr,
-                 "odori: error: unknown command '%s' (commands: space, robot; see --help)\n",
-                 argv[1]);
+    std::fprintf(
+        stderr, "odori: error: unknown command '%s' (commands: space, render, robot; see --help)\n",
+        argv[1]);
     return 2;
   }
   try {

@@ -5,10 +5,11 @@
 #include <memory>
 #include <sstream>
 
-#include "common/text.h"
+#include "common/file_io.h"
 #include "server/app/commands.h"
 #include "server/app/data_paths.h"
 #include "server/app/progress.h"
+#include "server/app/space_access.h"
 #include "server/space/dance_space.h"
 #include "server/space/demonstration.h"
 #include "server/space/imagination.h"
@@ -23,80 +24,6 @@ namespace {
 
 using space::DanceSpace;
 using space::SpaceStore;
-
-// Options most space commands share.
-struct SpaceTarget {
-  std::string db = "odori.sqlite";
-  std::string space;
-};
-
-void AddTargetOptions(CLI::App* cmd, SpaceTarget* t) {
-  cmd->add_option("--db", t->db, "SQLite database file")
-      ->envname("ODORI_DB")
-      ->capture_default_str();
-  cmd->add_option("--space", t->space, "space name (default: the only space in the database)");
-}
-
-// A store with one space loaded and its robot rebuilt.
-struct OpenedSpace {
-  std::unique_ptr<SpaceStore> store;
-  std::unique_ptr<DanceSpace> space;
-  std::unique_ptr<space::RobotContext> robot;
-};
-
-Result<std::unique_ptr<SpaceStore>> OpenStore(const std::string& db) {
-  const std::filesystem::path path(db);
-  std::error_code ec;
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  return space::OpenSqliteStore(path);
-}
-
-Result<std::string> ResolveSpaceName(SpaceStore& store, const SpaceTarget& t) {
-  if (!t.space.empty()) return t.space;
-  auto names = store.ListSpaces();
-  if (!names.ok()) return names.error();
-  if (names->size() == 1) return names->front();
-  if (names->empty()) return Fail(t.db, "holds no space yet: run 'odori space init' first");
-  return Fail(t.db, "holds several spaces: choose one with --space");
-}
-
-Result<OpenedSpace> OpenSpace(const SpaceTarget& t) {
-  OpenedSpace out;
-  auto store = OpenStore(t.db);
-  if (!store.ok()) return store.error();
-  out.store = std::move(*store);
-  auto name = ResolveSpaceName(*out.store, t);
-  if (!name.ok()) return name.error();
-  auto loaded = out.store->LoadSpace(*name);
-  if (!loaded.ok()) return loaded.error();
-  out.space = std::make_unique<DanceSpace>(std::move(*loaded));
-  auto robot = space::LoadRobotContext(out.space->definition().robot);
-  if (!robot.ok()) return robot.error();
-  out.robot = std::make_unique<space::RobotContext>(std::move(*robot));
-  return out;
-}
-
-// Writes through a temporary file and a rename, so a failed write never leaves half a file.
-Result<void> WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Fail(path, "cannot write file");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      return Fail(path, "write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    return Fail(path, "cannot replace file: " + ec.message());
-  }
-  return {};
-}
 
 void PrintLearnReport(const DanceSpace& s, const space::LearnReport& r,
                       const space::Demonstration& demo) {
@@ -284,7 +211,13 @@ int RunShow(const SpaceTarget& t) {
   }
   std::printf("demonstrations: %zu", s.demonstrations().size());
   for (const auto& d : s.demonstrations()) std::printf(" %s", d.name.c_str());
-  std::printf("\npostures: %zu\nroutines: %zu\n", s.postures().size(), s.routines().size());
+  std::printf("\npostures: %zu\n", s.postures().size());
+  constexpr std::size_t kListed = 20;
+  for (std::size_t i = 0; i < s.postures().size() && i < kListed; ++i)
+    std::printf("  %lld %s\n", static_cast<long long>(s.postures()[i].id),
+                s.postures()[i].name.c_str());
+  if (s.postures().size() > kListed) std::printf("  ... %zu more\n", s.postures().size() - kListed);
+  std::printf("routines: %zu\n", s.routines().size());
   for (const space::Routine& r : s.routines())
     std::printf("  %s: %zu steps over %.2f s\n", r.name.c_str(), r.steps.size(),
                 r.steps.empty() ? 0.0 : r.steps.back().time);

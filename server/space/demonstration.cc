@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "common/file_io.h"
 #include "common/text.h"
 
 namespace odori::space {

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "common/text.h"
+#include "common/file_io.h"
 #include "sim/robot/urdf_loader.h"
 
 namespace odori::space {

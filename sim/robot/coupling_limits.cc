@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "common/text.h"
+#include "common/file_io.h"
 
 namespace odori::robot {
 

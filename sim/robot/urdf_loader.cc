@@ -11,7 +11,7 @@
 #include <map>
 #include <mutex>
 
-#include "common/text.h"
+#include "common/file_io.h"
 
 namespace odori::robot {
 namespace {

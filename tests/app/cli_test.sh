@@ -63,6 +63,20 @@ fails "import twice" "exists already" "$odori" space import --db "$work/copy.sql
 check "two-joint dry run" "$odori" space imagine --db "$db" --joints 2 --limb L1 --dry-run
 says "two-joint L1" "L1"
 
+check "render posture" "$odori" render posture --db "$db" 13 -o "$work/p.png" --view three-quarter
+check "png written" test -s "$work/p.png"
+check "png signature" bash -c "head -c 8 '$work/p.png' | od -An -tx1 | grep -q '89 50 4e 47'"
+check "render sheet webp" "$odori" render posture --db "$db" 14 -o "$work/s.webp" --sheet --size 960x400
+check "render element" "$odori" render element --db "$db" 600 -o "$work/e.jpg"
+says "element caption" "wrote"
+fails "unknown format" "unknown image format" "$odori" render posture --db "$db" 13 -o "$work/p.bmp"
+fails "unwritable path" "cannot write" "$odori" render posture --db "$db" 13 -o "$work/nowhere/p.png"
+check "no partial file" test ! -e "$work/nowhere"
+fails "size too small" "256x256 to 1920x1080" "$odori" render posture --db "$db" 13 -o "$work/p.png" --size 100x100
+fails "unknown posture" "not in space" "$odori" render posture --db "$db" 999999 -o "$work/p.png"
+check "render pose" "$odori" render pose "$data/robots/nao/nao.urdf" --set LShoulderPitch=-90 -o "$work/pose.png"
+fails "pose out of limits" "LElbowRoll" "$odori" render pose "$data/robots/nao/nao.urdf" --set LElbowRoll=10 -o "$work/pose.png"
+
 printf 'garbage that is not sqlite, long enough to hold a header page...' >"$work/junk.sqlite"
 fails "corrupt database" "left untouched" "$odori" space show --db "$work/junk.sqlite"
 

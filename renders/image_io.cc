@@ -1,0 +1,115 @@
+// The only file that sees OpenCV: encoding, decoding and 2-D drawing on rendered images.
+#include "renders/image_io.h"
+
+#include <cstdio>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace odori::renders {
+namespace {
+
+// A view of our RGB pixels as an OpenCV matrix (no copy).
+cv::Mat AsMat(Image* image) {
+  return cv::Mat(image->height, image->width, CV_8UC3, image->rgb.data());
+}
+
+}  // namespace
+
+std::optional<ImageFormat> ParseImageFormat(std::string_view name) {
+  if (name == "png") return ImageFormat::kPng;
+  if (name == "jpeg" || name == "jpg") return ImageFormat::kJpeg;
+  if (name == "webp") return ImageFormat::kWebp;
+  return std::nullopt;
+}
+
+std::optional<ImageFormat> FormatFromPath(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ParseImageFormat(ext);
+}
+
+Result<std::vector<std::uint8_t>> EncodeImage(const Image& image, ImageFormat format, int quality) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+    return Fail("image", "has no pixels to encode");
+  cv::Mat bgr;
+  Image copy = image;  // cvtColor needs a Mat; the copy keeps `image` const
+  cv::cvtColor(AsMat(&copy), bgr, cv::COLOR_RGB2BGR);
+  std::vector<int> params;
+  const char* ext = ".png";
+  switch (format) {
+    case ImageFormat::kPng:
+      params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+      break;
+    case ImageFormat::kJpeg:
+      ext = ".jpg";
+      params = {cv::IMWRITE_JPEG_QUALITY, quality};
+      break;
+    case ImageFormat::kWebp:
+      ext = ".webp";
+      params = {cv::IMWRITE_WEBP_QUALITY, quality};
+      break;
+  }
+  std::vector<std::uint8_t> bytes;
+  try {
+    if (!cv::imencode(ext, bgr, bytes, params))
+      return Fail("image", std::string("cannot encode as ") + ext);
+  } catch (const cv::Exception& e) {
+    return Fail("image", std::string("cannot encode as ") + ext + ": " + e.what());
+  }
+  return bytes;
+}
+
+Result<Image> DecodeImage(const std::vector<std::uint8_t>& bytes) {
+  cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  if (bgr.empty()) return Fail("image", "cannot decode");
+  Image image;
+  image.width = bgr.cols;
+  image.height = bgr.rows;
+  image.rgb.resize(static_cast<std::size_t>(bgr.cols) * bgr.rows * 3);
+  cv::Mat rgb = AsMat(&image);
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return image;
+}
+
+void DrawCaption(Image* image, const std::string& text) {
+  if (text.empty()) return;
+  cv::Mat m = AsMat(image);
+  const double scale = std::max(0.4, image->height / 900.0);
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  const int band = size.height + baseline + 12;
+  cv::Mat strip = m(cv::Rect(0, image->height - band, image->width, band));
+  strip = strip * 0.35 + cv::Scalar(255, 255, 255) * 0.65;
+  cv::putText(m, text, cv::Point(8, image->height - baseline - 6), cv::FONT_HERSHEY_SIMPLEX, scale,
+              cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+}
+
+void DrawLabel(Image* image, const std::string& text) {
+  cv::Mat m = AsMat(image);
+  const double scale = std::max(0.4, image->height / 900.0);
+  int baseline = 0;
+  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  cv::putText(m, text, cv::Point(8, size.height + 8), cv::FONT_HERSHEY_SIMPLEX, scale,
+              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+}
+
+Image HorizontalConcat(const std::vector<Image>& images) {
+  Image out;
+  if (images.empty()) return out;
+  out.height = images[0].height;
+  for (const Image& i : images) out.width += i.width;
+  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
+  int x0 = 0;
+  for (const Image& i : images) {
+    for (int y = 0; y < out.height && y < i.height; ++y)
+      std::copy_n(i.rgb.data() + static_cast<std::size_t>(y) * i.width * 3, i.width * 3,
+                  out.rgb.data() + (static_cast<std::size_t>(y) * out.width + x0) * 3);
+    x0 += i.width;
+  }
+  return out;
+}
+
+}  // namespace odori::renders

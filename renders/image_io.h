@@ -1,0 +1,37 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/result.h"
+#include "renders/image.h"
+
+namespace odori::renders {
+
+enum class ImageFormat { kPng, kJpeg, kWebp };
+
+/// "png", "jpeg"/"jpg", "webp".
+std::optional<ImageFormat> ParseImageFormat(std::string_view name);
+/// The format a file name's extension asks for, if any.
+std::optional<ImageFormat> FormatFromPath(const std::filesystem::path& path);
+
+/// Encodes an image. PNG uses fast compression (level 1: encoding costs as much as drawing);
+/// JPEG and WebP use `quality` (1..100).
+Result<std::vector<std::uint8_t>> EncodeImage(const Image& image, ImageFormat format,
+                                              int quality = 90);
+/// Decodes PNG/JPEG/WebP bytes (for tests and for reading renders back).
+Result<Image> DecodeImage(const std::vector<std::uint8_t>& bytes);
+
+/// Writes a band of text across the bottom of the image (element id, scores...).
+void DrawCaption(Image* image, const std::string& text);
+/// Writes a short label in the top-left corner (a view's name on a sheet).
+void DrawLabel(Image* image, const std::string& text);
+
+/// Places images of equal height side by side.
+Image HorizontalConcat(const std::vector<Image>& images);
+
+}  // namespace odori::renders
