@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "renders/png_encoder.h"
+
 namespace odori::renders {
 namespace {
 
@@ -34,17 +36,18 @@ Result<std::vector<std::uint8_t>> EncodeImage(const Image& image, ImageFormat fo
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3)
     return Fail("image", "has no pixels to encode");
+  if (format == ImageFormat::kPng) return EncodePngFast(image);
   cv::Mat bgr;
-  Image copy = image;  // cvtColor needs a Mat; the copy keeps `image` const
-  cv::cvtColor(AsMat(&copy), bgr, cv::COLOR_RGB2BGR);
+  // cvtColor reads through a Mat header; the pixels are not modified.
+  const cv::Mat rgb(image.height, image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(image.rgb.data()));
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<int> params;
-  const char* ext = ".png";
+  const char* ext = ".jpg";
   switch (format) {
     case ImageFormat::kPng:
-      params = {cv::IMWRITE_PNG_COMPRESSION, 1};
       break;
     case ImageFormat::kJpeg:
-      ext = ".jpg";
       params = {cv::IMWRITE_JPEG_QUALITY, quality};
       break;
     case ImageFormat::kWebp:

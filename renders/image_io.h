@@ -19,8 +19,8 @@ std::optional<ImageFormat> ParseImageFormat(std::string_view name);
 /// The format a file name's extension asks for, if any.
 std::optional<ImageFormat> FormatFromPath(const std::filesystem::path& path);
 
-/// Encodes an image. PNG uses fast compression (level 1: encoding costs as much as drawing);
-/// JPEG and WebP use `quality` (1..100).
+/// Encodes an image: PNG with odori's fast encoder (png_encoder.h), JPEG and WebP through
+/// OpenCV at `quality` (1..100).
 Result<std::vector<std::uint8_t>> EncodeImage(const Image& image, ImageFormat format,
                                               int quality = 90);
 /// Decodes PNG/JPEG/WebP bytes (for tests and for reading renders back).

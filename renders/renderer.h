@@ -8,18 +8,23 @@
 
 namespace odori::renders {
 
+/// How the robot's edges are smoothed: 4x multisampling inside the robot's screen rectangle
+/// only, or not at all. The floor's grid is antialiased by its shader either way.
+enum class Antialiasing { kNone, kMsaa4 };
+
 /// Picture settings. Sizes from 16 to 4096 pixels a side (the CLI allows 256x256 to 1920x1080).
 struct RenderSettings {
   int width = 640;
   int height = 480;
-  int samples = 4;     ///< multisample antialiasing: 1 (off), 2 or 4
-  bool shadow = true;  ///< contact shadow of the key light on the floor
-  bool floor = true;   ///< the floor with its grid
+  Antialiasing antialiasing = Antialiasing::kMsaa4;
+  bool shadow = true;   ///< contact shadow of the key light on the floor
+  bool floor = true;    ///< the floor with its grid
+  bool shading = true;  ///< lighting; off draws flat colours (the benchmarks' bare baseline)
 };
 
 /// Draws scenes off-screen: Blinn-Phong shading under a key and a fill light, a floor with a
 /// 10 cm grid fading into a neutral background, the key light's shadow projected on the floor,
-/// multisample antialiasing. Owns its GL context, so it belongs to the thread that created it.
+/// antialiased edges. Owns its GL context, so it belongs to the thread that created it.
 class Renderer {
  public:
   /// Creates the context and GL resources on the calling thread.
@@ -28,8 +33,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Renders a scene from a camera. Error for a size outside 16..4096 or an unsupported sample
-  /// count. The same inputs give the same pixels.
+  /// Renders a scene from a camera. Error for a size outside 16..4096. The same inputs give the
+  /// same pixels.
   Result<Image> Render(const Scene& scene, const Camera& camera, const RenderSettings& settings);
 
  private:

@@ -24,7 +24,7 @@ odori_test_binary(space_tests
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 odori_test_binary(renders_tests
-  SOURCES renders/renderer_test.cc
+  SOURCES renders/renderer_test.cc renders/render_service_test.cc
   DEPS odori_renders)
 
 # The command line as a user meets it: the real binary, real files.

@@ -26,7 +26,7 @@ struct PictureArgs {
   std::string caption;
   bool no_caption = false;
   bool sheet = false;
-  int samples = 4;
+  std::string aa = "msaa";
 };
 
 void AddPictureOptions(CLI::App* cmd, PictureArgs* a) {
@@ -41,8 +41,8 @@ void AddPictureOptions(CLI::App* cmd, PictureArgs* a) {
   cmd->add_option("--caption", a->caption, "text under the picture (default: what it shows)");
   cmd->add_flag("--no-caption", a->no_caption, "no caption");
   cmd->add_flag("--sheet", a->sheet, "front, side and three-quarter views side by side");
-  cmd->add_option("--samples", a->samples, "antialiasing samples: 1, 2 or 4")
-      ->check(CLI::IsMember({1, 2, 4}))
+  cmd->add_option("--aa", a->aa, "antialiasing of the robot's edges: msaa (4x) or none")
+      ->check(CLI::IsMember({"msaa", "none"}))
       ->capture_default_str();
 }
 
@@ -57,7 +57,8 @@ Result<renders::PostureView> ToView(const PictureArgs& a, const std::string& def
     return Fail("--size " + a.size, "must be from 256x256 to 1920x1080");
   v.settings.width = w;
   v.settings.height = h;
-  v.settings.samples = a.samples;
+  v.settings.antialiasing =
+      a.aa == "none" ? renders::Antialiasing::kNone : renders::Antialiasing::kMsaa4;
   v.view = *renders::ParseView(a.view);
   if (!a.camera.empty()) {
     std::vector<double> n;

@@ -225,6 +225,29 @@ TEST(RendererTest, FloorGridAndShadowAreDrawn) {
   EXPECT_GT(dark, 50);
 }
 
+TEST(RendererTest, AntialiasingSoftensEdgesOnly) {
+  auto scene = BuildScene(Nao(), Standing());
+  ASSERT_TRUE(scene.ok());
+  const Camera camera = PresetCamera(View::kThreeQuarter, scene->bounds, 1.0);
+  RenderSettings smooth, hard;
+  smooth.width = hard.width = kW;
+  smooth.height = hard.height = kH;
+  hard.antialiasing = Antialiasing::kNone;
+  auto a = SharedRenderer().Render(*scene, camera, smooth);
+  auto b = SharedRenderer().Render(*scene, camera, hard);
+  ASSERT_TRUE(a.ok() && b.ok());
+  // Pixels that changed lie on edges: many of them, but few next to the robot's whole area.
+  int changed = 0, robot = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const std::uint8_t *p = a->pixel(x, y), *q = b->pixel(x, y);
+      changed += std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) > 24 ? 1 : 0;
+      robot += IsRobot(*b, x, y) ? 1 : 0;
+    }
+  EXPECT_GT(changed, 150);
+  EXPECT_LT(changed, robot / 3);
+}
+
 TEST(RendererTest, BadSettingsAreErrors) {
   auto scene = BuildScene(Nao(), Standing());
   ASSERT_TRUE(scene.ok());
@@ -233,9 +256,9 @@ TEST(RendererTest, BadSettingsAreErrors) {
   auto r = SharedRenderer().Render(*scene, Camera{}, zero);
   ASSERT_FALSE(r.ok());
   EXPECT_THAT(r.error().ToString(), HasSubstr("size"));
-  RenderSettings samples;
-  samples.samples = 3;
-  EXPECT_FALSE(SharedRenderer().Render(*scene, Camera{}, samples).ok());
+  RenderSettings huge;
+  huge.width = 5000;
+  EXPECT_FALSE(SharedRenderer().Render(*scene, Camera{}, huge).ok());
 }
 
 TEST(ImageIoTest, FormatsEncodeAndDecodeAtTheirSize) {

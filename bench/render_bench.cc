@@ -1,0 +1,160 @@
+// Off-screen rendering throughput: postures per second through the render service (1 and 2
+// workers), the three-view sheet, the time to the first image, and a bare loop drawing the same
+// primitives without shading, floor, shadow or antialiasing, all at 640x480 PNG.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <numbers>
+#include <thread>
+
+#include "renders/image_io.h"
+#include "renders/render_service.h"
+#include "renders/renderer.h"
+#include "sim/robot/urdf_loader.h"
+
+namespace odori::bench {
+namespace {
+
+const robot::RobotModel& Nao() {
+  static const robot::RobotModel model = [] {
+    auto loaded = robot::LoadUrdfFile(std::string(ODORI_BENCH_DATA_DIR) + "/robots/nao/nao.urdf");
+    if (!loaded.ok()) std::abort();
+    return std::move(loaded->model);
+  }();
+  return model;
+}
+
+// A different posture for every n, so that nothing comes from the cache.
+Eigen::VectorXd Posture(int n) {
+  const robot::RobotModel& nao = Nao();
+  Eigen::VectorXd q(nao.num_positions());
+  for (int i = 0; i < nao.num_positions(); ++i) {
+    const robot::Joint& j = nao.joints()[nao.position_joints()[i]];
+    const double t = 0.5 + 0.4 * std::sin(0.37 * n + 1.3 * i);
+    q[i] = j.lower + t * (j.upper - j.lower);
+  }
+  nao.ApplyMimic(&q);
+  return q;
+}
+
+renders::RenderJob Job(int n, bool sheet, renders::Antialiasing aa) {
+  renders::RenderJob job;
+  job.robot_key = "nao";
+  job.model = &Nao();
+  job.q = Posture(n);
+  job.view.settings.width = sheet ? 1920 : 640;
+  job.view.settings.height = 480;
+  job.view.sheet = sheet;
+  job.view.settings.antialiasing = aa;
+  job.view.view = renders::View::kThreeQuarter;
+  return job;
+}
+
+int next_posture = 0;
+
+void ServiceThroughput(benchmark::State& state, bool sheet, const char* target,
+                       renders::Antialiasing aa = renders::Antialiasing::kMsaa4) {
+  auto service = renders::RenderService::Start({static_cast<int>(state.range(0)), 64u << 20});
+  if (!service.ok()) {
+    state.SkipWithError(service.error().ToString().c_str());
+    return;
+  }
+  constexpr int kBatch = 40;
+  for (auto _ : state) {
+    std::vector<std::future<Result<renders::RenderedImage>>> futures;
+    for (int i = 0; i < kBatch; ++i)
+      futures.push_back((*service)->Submit(Job(next_posture++, sheet, aa)));
+    for (auto& f : futures)
+      if (!f.get().ok()) state.SkipWithError("render failed");
+  }
+  state.SetItemsProcessed(state.iterations() * kBatch);
+  state.SetLabel(target);
+}
+
+void BM_Posture640x480Png(benchmark::State& state) {
+  ServiceThroughput(state, false, "target >= 200/s with 2 workers, >= 60% of the bare loop");
+}
+BENCHMARK(BM_Posture640x480Png)
+    ->ArgName("workers")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The same without antialiasing, to show what smoothing the robot's edges costs.
+void BM_Posture640x480PngNoAntialiasing(benchmark::State& state) {
+  ServiceThroughput(state, false, "no antialiasing (for comparison)", renders::Antialiasing::kNone);
+}
+BENCHMARK(BM_Posture640x480PngNoAntialiasing)
+    ->ArgName("workers")
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Sheet3x640x480Png(benchmark::State& state) {
+  ServiceThroughput(state, true, "three views a picture");
+}
+BENCHMARK(BM_Sheet3x640x480Png)
+    ->ArgName("workers")
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The baseline: per thread its own renderer, flat colours, no floor/shadow/antialiasing, PNG.
+void BM_BareLoop640x480Png(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  constexpr int kPerThread = 120;  // amortises the context each thread makes
+  std::vector<renders::Scene> scenes;
+  for (int n = 0; n < kPerThread; ++n) scenes.push_back(*renders::BuildScene(Nao(), Posture(n)));
+  for (auto _ : state) {
+    std::vector<std::thread> pool;
+    state.PauseTiming();
+    std::vector<std::unique_ptr<renders::Renderer>> renderers;
+    for (int t = 0; t < threads; ++t) renderers.push_back(nullptr);
+    state.ResumeTiming();
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        auto r = renders::Renderer::Create();
+        renders::RenderSettings bare;
+        bare.antialiasing = renders::Antialiasing::kNone;
+        bare.floor = false;
+        bare.shadow = false;
+        bare.shading = false;
+        for (const renders::Scene& s : scenes) {
+          auto image = (*r)->Render(
+              s, renders::PresetCamera(renders::View::kThreeQuarter, s.bounds, 4.0 / 3.0), bare);
+          benchmark::DoNotOptimize(renders::EncodeImage(*image, renders::ImageFormat::kPng));
+        }
+      });
+    for (std::thread& t : pool) t.join();
+  }
+  state.SetItemsProcessed(state.iterations() * threads * kPerThread);
+  state.SetLabel("bare: same primitives, no shading/floor/shadow/AA (includes context creation)");
+}
+BENCHMARK(BM_BareLoop640x480Png)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Context creation, shader compilation and the first 640x480 picture, on a fresh thread.
+void BM_FirstImage(benchmark::State& state) {
+  for (auto _ : state) {
+    std::thread t([] {
+      auto r = renders::Renderer::Create();
+      auto s = renders::BuildScene(Nao(), Posture(1));
+      auto image =
+          (*r)->Render(*s, renders::PresetCamera(renders::View::kFront, s->bounds, 4.0 / 3.0), {});
+      benchmark::DoNotOptimize(renders::EncodeImage(*image, renders::ImageFormat::kPng));
+    });
+    t.join();
+  }
+  state.SetLabel("target < 500 ms");
+}
+BENCHMARK(BM_FirstImage)->Iterations(5)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace odori::bench
+
+BENCHMARK_MAIN();
