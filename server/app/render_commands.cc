@@ -1,14 +1,13 @@
 // `odori render ...`: pictures of postures and elements, off-screen.
-#include <algorithm>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 #include <sstream>
 
 #include "common/file_io.h"
 #include "renders/image_io.h"
 #include "renders/posture_render.h"
 #include "server/app/commands.h"
+#include "server/app/joint_settings.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
 #include "sim/robot/urdf_loader.h"
@@ -119,29 +118,11 @@ int RunPose(const PoseArgs& a) {
   for (const std::string& w : loaded->warnings)
     std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
   const robot::RobotModel& model = loaded->model;
-  // The zero pose held inside the limits (NAO's elbow rolls exclude 0).
-  Eigen::VectorXd q = model.ZeroConfiguration();
-  for (int i = 0; i < model.num_positions(); ++i) {
-    const robot::Joint& j = model.joints()[model.position_joints()[i]];
-    q[i] = std::clamp(0.0, j.lower, j.upper);
-  }
-  for (const std::string& item : a.set) {
-    const auto eq = item.find('=');
-    auto index = eq == std::string::npos ? std::nullopt : model.FindPosition(item.substr(0, eq));
-    if (!index)
-      return ReportError(Fail("--set " + item, "expected JOINT=DEGREES with a movable joint"));
-    double v = 0;
-    try {
-      v = std::stod(item.substr(eq + 1));
-    } catch (const std::exception&) {
-      return ReportError(Fail("--set " + item, "value is not a number"));
-    }
-    q[*index] = item.substr(0, eq).ends_with("Hand") ? v : v * std::numbers::pi / 180.0;
-  }
-  model.ApplyMimic(&q);
+  auto q = ConfigurationFromSettings(model, a.set, /*inside_limits=*/true);
+  if (!q.ok()) return ReportError(q.error());
   auto view = ToView(a.picture, model.name());
   if (!view.ok()) return ReportError(view.error());
-  return Picture(model, q, a.picture, *view);
+  return Picture(model, *q, a.picture, *view);
 }
 
 struct StoredArgs {

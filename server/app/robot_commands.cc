@@ -2,9 +2,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <numbers>
 
 #include "server/app/commands.h"
+#include "server/app/joint_settings.h"
 #include "sim/robot/coupling_limits.h"
 #include "sim/robot/kinematics.h"
 #include "sim/robot/urdf_loader.h"
@@ -25,24 +25,10 @@ int RunInfo(const RobotArgs& a) {
     std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
   const robot::RobotModel& model = loaded->model;
 
-  // Configuration: zero pose, with NAME=DEGREES overrides (hands: NAME=FRACTION).
-  Eigen::VectorXd q = model.ZeroConfiguration();
-  for (const std::string& item : a.set) {
-    const auto eq = item.find('=');
-    const std::string name = item.substr(0, eq);
-    auto index = model.FindPosition(name);
-    if (eq == std::string::npos || !index)
-      return ReportError(Fail("--set " + item, "expected JOINT=DEGREES with a movable joint"));
-    double v = 0.0;
-    try {
-      v = std::stod(item.substr(eq + 1));
-    } catch (const std::exception&) {
-      return ReportError(Fail("--set " + item, "value is not a number"));
-    }
-    const bool fraction = name.ends_with("Hand");
-    q[*index] = fraction ? v : v * std::numbers::pi / 180.0;
-  }
-  model.ApplyMimic(&q);
+  // Configuration: the zero pose, with JOINT=DEGREES overrides (hands: JOINT=FRACTION).
+  auto configured = ConfigurationFromSettings(model, a.set, /*inside_limits=*/false);
+  if (!configured.ok()) return ReportError(configured.error());
+  const Eigen::VectorXd& q = *configured;
 
   std::printf("robot %s: %zu links, %zu joints, %d positions, mass %.5f kg\n", model.name().c_str(),
               model.links().size(), model.joints().size(), model.num_positions(),
