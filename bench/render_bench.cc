@@ -2,14 +2,18 @@
 // workers), the three-view sheet, the time to the first image, and a bare loop drawing the same
 // primitives without shading, floor, shadow or antialiasing, all at 640x480 PNG.
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <numbers>
 #include <thread>
 
 #include "renders/image_io.h"
 #include "renders/render_service.h"
 #include "renders/renderer.h"
+#include "renders/routine_render.h"
+#include "renders/video_writer.h"
 #include "sim/robot/urdf_loader.h"
 
 namespace odori::bench {
@@ -137,6 +141,32 @@ BENCHMARK(BM_BareLoop640x480Png)
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// A routine to MP4 at 640x480: frames drawn by the service (2 workers), encoded in order.
+void BM_RoutineVideo640x480Mp4(benchmark::State& state) {
+  auto service = renders::RenderService::Start({2, 16u << 20});
+  if (!service.ok()) {
+    state.SkipWithError(service.error().ToString().c_str());
+    return;
+  }
+  std::vector<renders::Keypose> keyposes;
+  for (int k = 0; k < 5; ++k) keyposes.push_back({0.5 * k, Posture(1000 + k)});
+  renders::RoutineVideo video;
+  video.fps = 25;
+  const auto path =
+      std::filesystem::temp_directory_path() / ("odori-bench-" + std::to_string(getpid()) + ".mp4");
+  int frames = 0;
+  for (auto _ : state) {
+    auto writer = renders::VideoWriter::Open(path, renders::VideoFormat::kMp4, 640, 480, video.fps);
+    auto n = renders::RenderRoutineVideo(**service, "nao", Nao(), keyposes, video, writer->get());
+    if (!n.ok()) state.SkipWithError(n.error().ToString().c_str());
+    frames += n.ok() ? *n : 0;
+  }
+  std::filesystem::remove(path);
+  state.SetItemsProcessed(frames);
+  state.SetLabel("video frames per second (items/s), 2 workers");
+}
+BENCHMARK(BM_RoutineVideo640x480Mp4)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Context creation, shader compilation and the first 640x480 picture, on a fresh thread.
 void BM_FirstImage(benchmark::State& state) {

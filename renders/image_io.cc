@@ -80,9 +80,14 @@ Result<Image> DecodeImage(const std::vector<std::uint8_t>& bytes) {
 void DrawCaption(Image* image, const std::string& text) {
   if (text.empty()) return;
   cv::Mat m = AsMat(image);
-  const double scale = std::max(0.4, image->height / 900.0);
+  double scale = std::max(0.4, image->height / 900.0);
   int baseline = 0;
-  const cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  cv::Size size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  // Long captions shrink to fit the width.
+  if (size.width > image->width - 16) {
+    scale *= static_cast<double>(image->width - 16) / size.width;
+    size = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  }
   const int band = size.height + baseline + 12;
   cv::Mat strip = m(cv::Rect(0, image->height - band, image->width, band));
   strip = strip * 0.35 + cv::Scalar(255, 255, 255) * 0.65;
@@ -111,6 +116,26 @@ Image HorizontalConcat(const std::vector<Image>& images) {
       std::copy_n(i.rgb.data() + static_cast<std::size_t>(y) * i.width * 3, i.width * 3,
                   out.rgb.data() + (static_cast<std::size_t>(y) * out.width + x0) * 3);
     x0 += i.width;
+  }
+  return out;
+}
+
+Image Grid(const std::vector<Image>& cells, int columns, int gap) {
+  Image out;
+  if (cells.empty() || columns < 1) return out;
+  const int cw = cells[0].width, ch = cells[0].height;
+  const int rows = (static_cast<int>(cells.size()) + columns - 1) / columns;
+  const int cols = std::min(columns, static_cast<int>(cells.size()));
+  out.width = cols * cw + (cols + 1) * gap;
+  out.height = rows * ch + (rows + 1) * gap;
+  out.rgb.assign(static_cast<std::size_t>(out.width) * out.height * 3, 230);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const int x0 = gap + static_cast<int>(i % cols) * (cw + gap);
+    const int y0 = gap + static_cast<int>(i / cols) * (ch + gap);
+    for (int y = 0; y < ch && y < cells[i].height; ++y)
+      std::copy_n(cells[i].rgb.data() + static_cast<std::size_t>(y) * cells[i].width * 3,
+                  std::min(cw, cells[i].width) * 3,
+                  out.rgb.data() + (static_cast<std::size_t>(y0 + y) * out.width + x0) * 3);
   }
   return out;
 }

@@ -34,4 +34,8 @@ void DrawLabel(Image* image, const std::string& text);
 /// Places images of equal height side by side.
 Image HorizontalConcat(const std::vector<Image>& images);
 
+/// A contact sheet: cells of equal size in rows of `columns`, left to right, top to bottom, on the
+/// background colour, with `gap` pixels between cells.
+Image Grid(const std::vector<Image>& cells, int columns, int gap = 4);
+
 }  // namespace odori::renders

@@ -49,7 +49,7 @@ std::string RenderService::CacheKey(const RenderJob& job) {
         << v.camera->up.transpose() << ' ' << v.camera->fov_y_deg;
   key << '|';
   for (const std::string& j : v.scene.highlight_joints) key << j << ',';
-  key << '|' << v.caption << '|' << static_cast<int>(job.format);
+  key << '|' << v.caption << '|' << (job.raw ? -1 : static_cast<int>(job.format));
   return key.str();
 }
 
@@ -119,13 +119,17 @@ void RenderService::WorkerLoop(std::promise<Result<void>> ready) {
       if (!job.model) return Fail("render job", "has no robot model");
       auto image = RenderPosture(**renderer, *job.model, job.q, job.view);
       if (!image.ok()) return image.error();
-      auto bytes = EncodeImage(*image, job.format);
-      if (!bytes.ok()) return bytes.error();
       RenderedImage out;
-      out.bytes = std::make_shared<const std::vector<std::uint8_t>>(std::move(*bytes));
       out.format = job.format;
       out.width = image->width;
       out.height = image->height;
+      if (job.raw) {
+        out.pixels = std::make_shared<const Image>(std::move(*image));
+        return out;
+      }
+      auto bytes = EncodeImage(*image, job.format);
+      if (!bytes.ok()) return bytes.error();
+      out.bytes = std::make_shared<const std::vector<std::uint8_t>>(std::move(*bytes));
       return out;
     }();
     if (result.ok())
@@ -154,8 +158,16 @@ void RenderService::Finish(const std::string& key, Result<RenderedImage> result)
   for (Callback& w : waiters) w(result);
 }
 
+namespace {
+
+std::size_t SizeOf(const RenderedImage& image) {
+  return image.bytes ? image.bytes->size() : image.pixels->rgb.size();
+}
+
+}  // namespace
+
 void RenderService::Insert(const std::string& key, const RenderedImage& image) {
-  const std::size_t size = image.bytes->size();
+  const std::size_t size = SizeOf(image);
   if (size > options_.cache_bytes) return;
   lru_.push_front(key);
   cache_[key] = CacheEntry{image, lru_.begin()};
@@ -163,7 +175,7 @@ void RenderService::Insert(const std::string& key, const RenderedImage& image) {
   // Drop the least recently used pictures beyond the budget.
   while (metrics_.cache_bytes > options_.cache_bytes && !lru_.empty()) {
     auto victim = cache_.find(lru_.back());
-    metrics_.cache_bytes -= victim->second.image.bytes->size();
+    metrics_.cache_bytes -= SizeOf(victim->second.image);
     cache_.erase(victim);
     lru_.pop_back();
   }

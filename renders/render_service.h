@@ -30,11 +30,14 @@ struct RenderJob {
   Eigen::VectorXd q;
   PostureView view;
   ImageFormat format = ImageFormat::kPng;
+  /// Hand back the pixels instead of encoded bytes (video frames are encoded by the video).
+  bool raw = false;
 };
 
 /// An encoded picture, shared between everyone who asked for it.
 struct RenderedImage {
-  std::shared_ptr<const std::vector<std::uint8_t>> bytes;
+  std::shared_ptr<const std::vector<std::uint8_t>> bytes;  ///< null for raw jobs
+  std::shared_ptr<const Image> pixels;                     ///< raw jobs only
   ImageFormat format = ImageFormat::kPng;
   int width = 0;
   int height = 0;

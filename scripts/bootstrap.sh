@@ -15,7 +15,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   nlohmann-json3-dev libsqlite3-dev sqlite3 libcli11-dev libspdlog-dev
-  libboost1.81-dev libbullet-dev libopencv-dev libosmesa6-dev libdeflate-dev
+  libboost1.81-dev libbullet-dev libopencv-dev libosmesa6-dev libdeflate-dev libwebp-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3
 )
 

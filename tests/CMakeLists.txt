@@ -23,9 +23,12 @@ odori_test_binary(space_tests
     server/space/space_json_test.cc server/space/sqlite_store_test.cc
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
+# The video test reads MP4 files back with OpenCV's player.
+find_package(OpenCV 4 REQUIRED COMPONENTS core videoio)
 odori_test_binary(renders_tests
-  SOURCES renders/renderer_test.cc renders/render_service_test.cc
-  DEPS odori_renders)
+  SOURCES renders/renderer_test.cc renders/render_service_test.cc renders/routine_render_test.cc
+  DEPS odori_renders ${OpenCV_LIBS})
+target_include_directories(renders_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # The command line as a user meets it: the real binary, real files.
 add_test(NAME cli_test

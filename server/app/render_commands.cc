@@ -1,13 +1,19 @@
 // `odori render ...`: pictures of postures and elements, off-screen.
 #include <cstdio>
 #include <memory>
+#include <set>
 #include <sstream>
+#include <thread>
 
 #include "common/file_io.h"
 #include "renders/image_io.h"
 #include "renders/posture_render.h"
+#include "renders/render_service.h"
+#include "renders/routine_render.h"
+#include "renders/video_writer.h"
 #include "server/app/commands.h"
 #include "server/app/joint_settings.h"
+#include "server/app/progress.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
 #include "sim/robot/urdf_loader.h"
@@ -148,43 +154,204 @@ int RunPosture(const StoredArgs& a) {
   return Picture(o->robot->model, *q, a.picture, *view);
 }
 
-int RunElement(const StoredArgs& a) {
-  auto o = OpenSpace(a.target);
-  if (!o.ok()) return ReportError(o.error());
-  const space::DanceSpace& s = *o->space;
-  auto ref = s.FindElement(a.id);
-  if (!ref)
-    return ReportError(Fail("element " + std::to_string(a.id), "not in space '" + s.name() + "'"));
+// What a picture of one element shows: the element's limb in a base posture, its changes
+// highlighted and named in the caption.
+struct ElementShot {
+  Eigen::VectorXd q;
+  std::string caption;
+  std::set<std::string, std::less<>> highlight;
+};
+
+Result<ElementShot> ShootElement(const OpenedSpace& o, space::ElementId id,
+                                 space::PostureId base_id) {
+  const space::DanceSpace& s = *o.space;
+  auto ref = s.FindElement(id);
+  if (!ref) return Fail("element " + std::to_string(id), "not in space '" + s.name() + "'");
   // The other limbs come from a base posture: the one asked for, or the first learned.
   const space::Posture* base =
-      a.base ? s.FindPosture(a.base) : (s.postures().empty() ? nullptr : &s.postures()[0]);
-  if (!base) return ReportError(Fail("--base", "no posture to show the element in"));
-  auto q = space::ToConfiguration(s, o->robot->model, space::ElementInPosture(s, *ref, *base));
-  if (!q.ok()) return ReportError(q.error());
-
-  // Caption and highlight: what imagination changed.
+      base_id ? s.FindPosture(base_id) : (s.postures().empty() ? nullptr : &s.postures()[0]);
+  if (!base) return Fail("--base", "no posture to show the element in");
+  auto q = space::ToConfiguration(s, o.robot->model, space::ElementInPosture(s, *ref, *base));
+  if (!q.ok()) return q.error();
+  ElementShot shot;
+  shot.q = std::move(*q);
   const space::DanceElement e = s.elements(ref->limb).Get(ref->row);
   const space::Limb& limb = s.limbs()[ref->limb];
-  std::string caption =
-      "element " + std::to_string(e.id) + " (" + limb.name + " " + limb.title + ")";
-  auto view = ToView(a.picture, "");
-  if (!view.ok()) return ReportError(view.error());
+  shot.caption = "element " + std::to_string(e.id) + " (" + limb.name + ")";
   if (e.origin == space::Origin::kImagined) {
-    caption += " from " + std::to_string(e.parent) + ":";
+    shot.caption += " from " + std::to_string(e.parent) + ":";
     for (const space::JointChange& c : e.changes) {
       const space::JointDomain& k = s.joints()[limb.joints[c.joint]];
       char buf[64];
-      std::snprintf(buf, sizeof buf, " %s %+.1f %s", k.name.c_str(), c.delta,
+      std::snprintf(buf, sizeof buf, " %s %+.0f%s", k.name.c_str(), c.delta,
                     k.unit == space::Unit::kDegree ? "deg" : "%");
-      caption += buf;
-      view->scene.highlight_joints.insert(k.name);
+      shot.caption += buf;
+      shot.highlight.insert(k.name);
     }
   } else {
-    caption += " learned";
+    shot.caption += " learned";
   }
-  if (!a.picture.no_caption)
-    view->caption = a.picture.caption.empty() ? caption : a.picture.caption;
-  return Picture(o->robot->model, *q, a.picture, *view);
+  return shot;
+}
+
+int RunElement(const StoredArgs& a) {
+  auto o = OpenSpace(a.target);
+  if (!o.ok()) return ReportError(o.error());
+  auto shot = ShootElement(*o, a.id, a.base);
+  if (!shot.ok()) return ReportError(shot.error());
+  auto view = ToView(a.picture, shot->caption);
+  if (!view.ok()) return ReportError(view.error());
+  view->scene.highlight_joints = shot->highlight;
+  return Picture(o->robot->model, shot->q, a.picture, *view);
+}
+
+Result<std::unique_ptr<renders::RenderService>> StartService(int workers) {
+  const int n =
+      workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return renders::RenderService::Start({n, 64u << 20});
+}
+
+struct RoutineArgs {
+  SpaceTarget target;
+  std::string routine;
+  double fps = 25.0;
+  int workers = 0;
+  PictureArgs picture;
+};
+
+int RunRoutine(const RoutineArgs& a) {
+  auto format = renders::VideoFormatFromPath(a.picture.out);
+  if (!format)
+    return ReportError(
+        Fail("--out " + a.picture.out, "a routine renders to .mp4 or .webp (animated)"));
+  auto o = OpenSpace(a.target);
+  if (!o.ok()) return ReportError(o.error());
+  const space::Routine* r = o->space->FindRoutine(a.routine);
+  if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
+  std::vector<renders::Keypose> keyposes;
+  for (const space::RoutineStep& step : r->steps) {
+    const space::Posture* p = o->space->FindPosture(step.posture);
+    if (!p)
+      return ReportError(Fail("routine '" + r->name + "'",
+                              "names missing posture " + std::to_string(step.posture)));
+    auto q = space::ToConfiguration(*o->space, o->robot->model, o->space->PostureRobotValues(*p));
+    if (!q.ok()) return ReportError(q.error());
+    keyposes.push_back({step.time, std::move(*q)});
+  }
+  auto view = ToView(a.picture, "routine " + r->name);
+  if (!view.ok()) return ReportError(view.error());
+  renders::RoutineVideo video;
+  video.view = view->view;
+  video.settings = view->settings;
+  video.fps = a.fps;
+  video.caption = view->caption;
+  auto writer = renders::VideoWriter::Open(a.picture.out, *format, video.settings.width,
+                                           video.settings.height, a.fps);
+  if (!writer.ok()) return ReportError(writer.error());
+  auto service = StartService(a.workers);
+  if (!service.ok()) return ReportError(service.error());
+  ProgressBar bar("rendering frames");
+  auto frames = renders::RenderRoutineVideo(**service, o->space->name(), o->robot->model, keyposes,
+                                            video, writer->get(),
+                                            [&](int done, int total) { bar.Update(done, total); });
+  bar.Finish();
+  if (!frames.ok()) return ReportError(frames.error());
+  std::printf("wrote %s: %d frames at %g fps (%dx%d)\n", a.picture.out.c_str(), *frames, a.fps,
+              video.settings.width, video.settings.height);
+  return 0;
+}
+
+struct SheetArgs {
+  SpaceTarget target;
+  std::vector<std::int64_t> postures;
+  std::vector<std::int64_t> elements;
+  std::string limb;
+  std::string origin = "any";
+  int limit = 24;
+  int columns = 6;
+  std::string cell = "320x320";
+  int workers = 0;
+  PictureArgs picture;
+};
+
+int RunSheet(const SheetArgs& a) {
+  auto format = a.picture.format.empty() ? renders::FormatFromPath(a.picture.out)
+                                         : renders::ParseImageFormat(a.picture.format);
+  if (!format)
+    return ReportError(
+        Fail("--out " + a.picture.out, "unknown image format (use png, jpeg or webp)"));
+  auto o = OpenSpace(a.target);
+  if (!o.ok()) return ReportError(o.error());
+  const space::DanceSpace& s = *o->space;
+  PictureArgs cell = a.picture;
+  cell.size = a.cell;
+  cell.caption.clear();
+  auto base_view = ToView(cell, "");
+  if (!base_view.ok()) return ReportError(base_view.error());
+
+  // What goes on the sheet: postures by id, elements by id, or a limb's elements.
+  std::vector<renders::RenderJob> jobs;
+  auto add = [&](Eigen::VectorXd q, std::string caption,
+                 std::set<std::string, std::less<>> highlight) {
+    renders::RenderJob job;
+    job.robot_key = s.name();
+    job.model = &o->robot->model;
+    job.q = std::move(q);
+    job.view = *base_view;
+    job.view.caption = std::move(caption);
+    job.view.scene.highlight_joints = std::move(highlight);
+    job.raw = true;
+    jobs.push_back(std::move(job));
+  };
+  for (std::int64_t id : a.postures) {
+    const space::Posture* p = s.FindPosture(id);
+    if (!p)
+      return ReportError(
+          Fail("--postures", "posture " + std::to_string(id) + " is not in the space"));
+    auto q = space::ToConfiguration(s, o->robot->model, s.PostureRobotValues(*p));
+    if (!q.ok()) return ReportError(q.error());
+    add(std::move(*q), "posture " + std::to_string(id) + " " + p->name, {});
+  }
+  std::vector<std::int64_t> elements = a.elements;
+  if (!a.limb.empty()) {
+    auto l = s.definition().FindLimb(a.limb);
+    if (!l) return ReportError(Fail("--limb", "the space has no limb '" + a.limb + "'"));
+    const space::ElementTable& t = s.elements(*l);
+    for (std::size_t r = 0; r < t.size() && static_cast<int>(elements.size()) < a.limit; ++r) {
+      const bool learned = t.origin(r) == space::Origin::kLearned;
+      if ((a.origin == "learned" && !learned) || (a.origin == "imagined" && learned)) continue;
+      elements.push_back(t.id(r));
+    }
+  }
+  for (std::int64_t id : elements) {
+    auto shot = ShootElement(*o, id, 0);
+    if (!shot.ok()) return ReportError(shot.error());
+    add(std::move(shot->q), std::move(shot->caption), std::move(shot->highlight));
+  }
+  if (jobs.empty())
+    return ReportError(Fail("sheet", "nothing to show: give --postures, --elements or --limb"));
+
+  auto service = StartService(a.workers);
+  if (!service.ok()) return ReportError(service.error());
+  std::vector<std::future<Result<renders::RenderedImage>>> futures;
+  for (renders::RenderJob& job : jobs) futures.push_back((*service)->Submit(std::move(job)));
+  std::vector<renders::Image> cells;
+  ProgressBar bar("rendering sheet");
+  for (auto& f : futures) {
+    auto r = f.get();
+    if (!r.ok()) return ReportError(r.error());
+    cells.push_back(*r->pixels);
+    bar.Update(static_cast<std::int64_t>(cells.size()), static_cast<std::int64_t>(futures.size()));
+  }
+  bar.Finish();
+  renders::Image sheet = renders::Grid(cells, a.columns);
+  auto bytes = renders::EncodeImage(sheet, *format);
+  if (!bytes.ok()) return ReportError(bytes.error());
+  const std::string_view data(reinterpret_cast<const char*>(bytes->data()), bytes->size());
+  if (auto w = WriteFileAtomically(a.picture.out, data); !w.ok()) return ReportError(w.error());
+  std::printf("wrote %s: %zu pictures, %dx%d\n", a.picture.out.c_str(), cells.size(), sheet.width,
+              sheet.height);
+  return 0;
 }
 
 }  // namespace
@@ -217,6 +384,42 @@ void AddRenderCommands(CLI::App& app, Action* action) {
     cmd->add_option("--set", args->set, "JOINT=DEGREES (hands: JOINT=FRACTION), repeatable");
     AddPictureOptions(cmd, &args->picture);
     cmd->callback([=] { *action = [=] { return RunPose(*args); }; });
+  }
+  {
+    auto args = std::make_shared<RoutineArgs>();
+    auto* cmd = render->add_subcommand("routine",
+                                       "a stored routine as a video (.mp4) or an animated .webp");
+    AddTargetOptions(cmd, &args->target);
+    cmd->add_option("routine", args->routine, "routine name")->required();
+    cmd->add_option("--fps", args->fps, "frames per second")
+        ->check(CLI::Range(1.0, 120.0))
+        ->capture_default_str();
+    cmd->add_option("--workers", args->workers, "render threads (default: one per core)");
+    AddPictureOptions(cmd, &args->picture);
+    cmd->callback([=] { *action = [=] { return RunRoutine(*args); }; });
+  }
+  {
+    auto args = std::make_shared<SheetArgs>();
+    auto* cmd = render->add_subcommand(
+        "sheet", "a contact sheet: many postures or elements in a grid, captioned");
+    AddTargetOptions(cmd, &args->target);
+    cmd->add_option("--postures", args->postures, "posture ids")->delimiter(',');
+    cmd->add_option("--elements", args->elements, "element ids")->delimiter(',');
+    cmd->add_option("--limb", args->limb, "every element of this limb (up to --limit)");
+    cmd->add_option("--origin", args->origin, "with --limb: learned, imagined or any")
+        ->check(CLI::IsMember({"learned", "imagined", "any"}))
+        ->capture_default_str();
+    cmd->add_option("--limit", args->limit, "most elements from --limb")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cmd->add_option("--cols", args->columns, "pictures a row")
+        ->check(CLI::Range(1, 50))
+        ->capture_default_str();
+    cmd->add_option("--cell", args->cell, "size of each picture, WIDTHxHEIGHT")
+        ->capture_default_str();
+    cmd->add_option("--workers", args->workers, "render threads (default: one per core)");
+    AddPictureOptions(cmd, &args->picture);
+    cmd->callback([=] { *action = [=] { return RunSheet(*args); }; });
   }
 }
 

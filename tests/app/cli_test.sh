@@ -74,6 +74,14 @@ fails "unwritable path" "cannot write" "$odori" render posture --db "$db" 13 -o 
 check "no partial file" test ! -e "$work/nowhere"
 fails "size too small" "256x256 to 1920x1080" "$odori" render posture --db "$db" 13 -o "$work/p.png" --size 100x100
 fails "unknown posture" "not in space" "$odori" render posture --db "$db" 999999 -o "$work/p.png"
+check "render routine mp4" "$odori" render routine --db "$db" tap-phrase-a -o "$work/tap.mp4" --fps 10
+check "mp4 written" test -s "$work/tap.mp4"
+check "render routine webp" "$odori" render routine --db "$db" tap_phrase_b -o "$work/tap.webp" --fps 5 --size 320x256
+fails "routine to png" "renders to .mp4 or .webp" "$odori" render routine --db "$db" tap-phrase-a -o "$work/tap.png"
+check "contact sheet" "$odori" render sheet --db "$db" --limb L1 --origin imagined --limit 6 --cols 3 -o "$work/sheet.png"
+says "sheet count" "6 pictures"
+check "sheet of postures" "$odori" render sheet --db "$db" --postures 13,14,15 -o "$work/postures.jpg"
+fails "empty sheet" "nothing to show" "$odori" render sheet --db "$db" -o "$work/none.png"
 check "render pose" "$odori" render pose "$data/robots/nao/nao.urdf" --set LShoulderPitch=-90 -o "$work/pose.png"
 fails "pose out of limits" "LElbowRoll" "$odori" render pose "$data/robots/nao/nao.urdf" --set LElbowRoll=10 -o "$work/pose.png"
 
