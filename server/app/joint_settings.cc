@@ -14,11 +14,11 @@ Result<Eigen::VectorXd> ConfigurationFromSettings(const robot::RobotModel& model
       const robot::Joint& j = model.joints()[model.position_joints()[i]];
       q[i] = std::clamp(0.0, j.lower, j.upper);
     }
+  std::vector<std::pair<std::string, double>> values;
   for (const std::string& item : items) {
     const auto eq = item.find('=');
+    if (eq == std::string::npos) return Fail("--set " + item, "expected JOINT=DEGREES");
     const std::string name = item.substr(0, eq);
-    auto index = eq == std::string::npos ? std::nullopt : model.FindPosition(name);
-    if (!index) return Fail("--set " + item, "expected JOINT=DEGREES with a movable joint");
     double v = 0.0;
     try {
       std::size_t used = 0;
@@ -27,10 +27,11 @@ Result<Eigen::VectorXd> ConfigurationFromSettings(const robot::RobotModel& model
     } catch (const std::exception&) {
       return Fail("--set " + item, "value is not a number");
     }
-    q[*index] = name.ends_with("Hand") ? v : v * std::numbers::pi / 180.0;
+    values.emplace_back(name, name.ends_with("Hand") ? v : v * std::numbers::pi / 180.0);
   }
-  model.ApplyMimic(&q);
-  return q;
+  auto configured = model.ConfigurationFrom(values, q);
+  if (!configured.ok()) return Fail("--set", configured.error().ToString());
+  return configured;
 }
 
 }  // namespace odori::app

@@ -1,5 +1,6 @@
 #include "sim/robot/robot_model.h"
 
+#include <cmath>
 #include <utility>
 
 #include "common/check.h"
@@ -54,6 +55,25 @@ double RobotModel::EffectivePosition(int joint, const Eigen::VectorXd& q) const 
     return jt.mimic->multiplier * q[master.q_index] + jt.mimic->offset;
   }
   return q[jt.q_index];
+}
+
+Result<Eigen::VectorXd> RobotModel::ConfigurationFrom(
+    const std::vector<std::pair<std::string, double>>& values, const Eigen::VectorXd& base) const {
+  Eigen::VectorXd q = base.size() == 0 ? ZeroConfiguration() : base;
+  ODORI_CHECK(q.size() == num_positions());
+  std::vector<bool> given(static_cast<std::size_t>(num_positions()), false);
+  for (const auto& [name, value] : values) {
+    auto index = FindPosition(name);
+    if (!index)
+      return Fail("joint '" + name + "'",
+                  "robot '" + name_ + "' has no movable joint by that name");
+    if (given[*index]) return Fail("joint '" + name + "'", "given twice");
+    if (!std::isfinite(value)) return Fail("joint '" + name + "'", "value is not a finite number");
+    given[*index] = true;
+    q[*index] = value;
+  }
+  ApplyMimic(&q);
+  return q;
 }
 
 void RobotModel::ApplyMimic(Eigen::VectorXd* q) const {

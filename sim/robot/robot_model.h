@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/result.h"
+
 namespace odori::robot {
 
 /// How a joint moves its child link relative to its parent.
@@ -103,6 +105,13 @@ class RobotModel {
   [[nodiscard]] double EffectivePosition(int joint, const Eigen::VectorXd& q) const;
   /// Copies masters' values into mimic entries, so that q reads as the robot would move.
   void ApplyMimic(Eigen::VectorXd* q) const;
+
+  /// A configuration from (joint name, value) pairs in robot units over `base` (the zero
+  /// configuration if empty); mimic joints then follow their masters. Error naming the joint
+  /// for an unknown or fixed joint, a joint given twice, or a value that is not finite.
+  [[nodiscard]] Result<Eigen::VectorXd> ConfigurationFrom(
+      const std::vector<std::pair<std::string, double>>& values,
+      const Eigen::VectorXd& base = Eigen::VectorXd()) const;
 
  private:
   std::string name_;

@@ -110,6 +110,29 @@ TEST(KinematicsTest, RightHipYawPitchFollowsTheLeftMirrored) {
   EXPECT_EQ(q[*nao.FindPosition("RHipYawPitch")], -0.5);
 }
 
+TEST(RobotModelTest, ConfigurationFromNamesRejectsBadJoints) {
+  const RobotModel& nao = Nao();
+  auto q = nao.ConfigurationFrom({{"HeadYaw", 0.5}, {"LHipYawPitch", -0.2}});
+  ASSERT_TRUE(q.ok());
+  EXPECT_EQ((*q)[*nao.FindPosition("HeadYaw")], 0.5);
+  EXPECT_EQ((*q)[*nao.FindPosition("RHipYawPitch")], -0.2);  // follows its master
+  struct Case {
+    std::vector<std::pair<std::string, double>> values;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {{{"Tail", 0.1}}, "joint 'Tail': robot 'NaoH25V50' has no movable joint"},
+      {{{"l_sole_fixed", 0.1}}, "no movable joint"},
+      {{{"HeadYaw", 0.1}, {"HeadYaw", 0.2}}, "given twice"},
+      {{{"HeadPitch", std::nan("")}}, "joint 'HeadPitch': value is not a finite number"},
+  };
+  for (const Case& c : cases) {
+    auto r = nao.ConfigurationFrom(c.values);
+    ASSERT_FALSE(r.ok()) << c.expected;
+    EXPECT_NE(r.error().ToString().find(c.expected), std::string::npos) << r.error().ToString();
+  }
+}
+
 TEST(KinematicsTest, UnknownLinkNameThrows) {
   const RobotModel& nao = Nao();
   KinematicsData data(nao);
