@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -21,6 +22,14 @@ inline Result<std::string> ReadTextFile(const std::filesystem::path& path,
   text << in.rdbuf();
   if (in.bad()) return Fail(path.string(), "cannot read " + what);
   return text.str();
+}
+
+/// A file name's extension without the dot, in lower case ("PNG" and "png" alike): "png".
+inline std::string LowercaseExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  if (!ext.empty()) ext.erase(0, 1);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
 }
 
 /// Writes bytes through a temporary file in the same folder and a rename, so that a failure

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/file_io.h"
 #include "renders/png_encoder.h"
 
 namespace odori::renders {
@@ -26,10 +27,7 @@ std::optional<ImageFormat> ParseImageFormat(std::string_view name) {
 }
 
 std::optional<ImageFormat> FormatFromPath(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  if (!ext.empty()) ext.erase(0, 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ParseImageFormat(ext);
+  return ParseImageFormat(LowercaseExtension(path));
 }
 
 Result<std::vector<std::uint8_t>> EncodeImage(const Image& image, ImageFormat format, int quality) {

@@ -10,6 +10,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "common/check.h"
+#include "common/file_io.h"
 
 namespace odori::renders {
 
@@ -20,10 +21,7 @@ std::optional<VideoFormat> ParseVideoFormat(std::string_view name) {
 }
 
 std::optional<VideoFormat> VideoFormatFromPath(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  if (!ext.empty()) ext.erase(0, 1);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ParseVideoFormat(ext);
+  return ParseVideoFormat(LowercaseExtension(path));
 }
 
 struct VideoWriter::Impl {
