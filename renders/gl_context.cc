@@ -24,8 +24,6 @@ Result<std::unique_ptr<GlContext>> GlContext::Create() {
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,
                             24,
-                            OSMESA_STENCIL_BITS,
-                            8,
                             OSMESA_PROFILE,
                             OSMESA_CORE_PROFILE,
                             OSMESA_CONTEXT_MAJOR_VERSION,
