@@ -112,10 +112,6 @@ void BM_BareLoop640x480Png(benchmark::State& state) {
   for (int n = 0; n < kPerThread; ++n) scenes.push_back(*renders::BuildScene(Nao(), Posture(n)));
   for (auto _ : state) {
     std::vector<std::thread> pool;
-    state.PauseTiming();
-    std::vector<std::unique_ptr<renders::Renderer>> renderers;
-    for (int t = 0; t < threads; ++t) renderers.push_back(nullptr);
-    state.ResumeTiming();
     for (int t = 0; t < threads; ++t)
       pool.emplace_back([&, t] {
         auto r = renders::Renderer::Create();

@@ -102,22 +102,6 @@ void DrawLabel(Image* image, const std::string& text) {
               cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
 }
 
-Image HorizontalConcat(const std::vector<Image>& images) {
-  Image out;
-  if (images.empty()) return out;
-  out.height = images[0].height;
-  for (const Image& i : images) out.width += i.width;
-  out.rgb.resize(static_cast<std::size_t>(out.width) * out.height * 3);
-  int x0 = 0;
-  for (const Image& i : images) {
-    for (int y = 0; y < out.height && y < i.height; ++y)
-      std::copy_n(i.rgb.data() + static_cast<std::size_t>(y) * i.width * 3, i.width * 3,
-                  out.rgb.data() + (static_cast<std::size_t>(y) * out.width + x0) * 3);
-    x0 += i.width;
-  }
-  return out;
-}
-
 Image Grid(const std::vector<Image>& cells, int columns, int gap) {
   Image out;
   if (cells.empty() || columns < 1) return out;

@@ -31,9 +31,6 @@ void DrawCaption(Image* image, const std::string& text);
 /// Writes a short label in the top-left corner (a view's name on a sheet).
 void DrawLabel(Image* image, const std::string& text);
 
-/// Places images of equal height side by side.
-Image HorizontalConcat(const std::vector<Image>& images);
-
 /// A contact sheet: cells of equal size in rows of `columns`, left to right, top to bottom, on the
 /// background colour, with `gap` pixels between cells.
 Image Grid(const std::vector<Image>& cells, int columns, int gap = 4);

@@ -25,7 +25,7 @@ Result<Image> RenderPosture(Renderer& renderer, const robot::RobotModel& model,
       DrawLabel(&*one, std::string(ViewName(v)));
       panels.push_back(std::move(*one));
     }
-    image = HorizontalConcat(panels);
+    image = Grid(panels, static_cast<int>(panels.size()), /*gap=*/0);
   } else {
     image = render(view.view, view.settings);
     if (!image.ok()) return image.error();

@@ -92,22 +92,35 @@ Result<renders::PostureView> ToView(const PictureArgs& a, const std::string& def
   return v;
 }
 
-// Renders and writes the picture; the file appears whole or not at all.
-int Picture(const robot::RobotModel& model, const Eigen::VectorXd& q, const PictureArgs& a,
-            renders::PostureView view) {
+// The image format --format names, or --out's extension.
+Result<renders::ImageFormat> ImageFormatOf(const PictureArgs& a) {
   auto format =
       a.format.empty() ? renders::FormatFromPath(a.out) : renders::ParseImageFormat(a.format);
   if (!format)
-    return ReportError(Fail(a.format.empty() ? "--out " + a.out : "--format " + a.format,
-                            "unknown image format (use png, jpeg or webp)"));
+    return Fail(a.format.empty() ? "--out " + a.out : "--format " + a.format,
+                "unknown image format (use png, jpeg or webp)");
+  return *format;
+}
+
+// Encodes and writes the picture; the file appears whole or not at all.
+Result<void> WriteImage(const renders::Image& image, renders::ImageFormat format,
+                        const std::string& path) {
+  auto bytes = renders::EncodeImage(image, format);
+  if (!bytes.ok()) return bytes.error();
+  return WriteFileAtomically(
+      path, std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()));
+}
+
+// Renders and writes one posture's picture.
+int Picture(const robot::RobotModel& model, const Eigen::VectorXd& q, const PictureArgs& a,
+            renders::PostureView view) {
+  auto format = ImageFormatOf(a);
+  if (!format.ok()) return ReportError(format.error());
   auto renderer = renders::Renderer::Create();
   if (!renderer.ok()) return ReportError(renderer.error());
   auto image = renders::RenderPosture(**renderer, model, q, view);
   if (!image.ok()) return ReportError(image.error());
-  auto bytes = renders::EncodeImage(*image, *format);
-  if (!bytes.ok()) return ReportError(bytes.error());
-  const std::string_view data(reinterpret_cast<const char*>(bytes->data()), bytes->size());
-  if (auto w = WriteFileAtomically(a.out, data); !w.ok()) return ReportError(w.error());
+  if (auto w = WriteImage(*image, *format, a.out); !w.ok()) return ReportError(w.error());
   std::printf("wrote %s (%dx%d)\n", a.out.c_str(), image->width, image->height);
   return 0;
 }
@@ -275,11 +288,8 @@ struct SheetArgs {
 };
 
 int RunSheet(const SheetArgs& a) {
-  auto format = a.picture.format.empty() ? renders::FormatFromPath(a.picture.out)
-                                         : renders::ParseImageFormat(a.picture.format);
-  if (!format)
-    return ReportError(
-        Fail("--out " + a.picture.out, "unknown image format (use png, jpeg or webp)"));
+  auto format = ImageFormatOf(a.picture);
+  if (!format.ok()) return ReportError(format.error());
   auto o = OpenSpace(a.target);
   if (!o.ok()) return ReportError(o.error());
   const space::DanceSpace& s = *o->space;
@@ -345,10 +355,7 @@ int RunSheet(const SheetArgs& a) {
   }
   bar.Finish();
   renders::Image sheet = renders::Grid(cells, a.columns);
-  auto bytes = renders::EncodeImage(sheet, *format);
-  if (!bytes.ok()) return ReportError(bytes.error());
-  const std::string_view data(reinterpret_cast<const char*>(bytes->data()), bytes->size());
-  if (auto w = WriteFileAtomically(a.picture.out, data); !w.ok()) return ReportError(w.error());
+  if (auto w = WriteImage(sheet, *format, a.picture.out); !w.ok()) return ReportError(w.error());
   std::printf("wrote %s: %zu pictures, %dx%d\n", a.picture.out.c_str(), cells.size(), sheet.width,
               sheet.height);
   return 0;
