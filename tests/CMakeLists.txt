@@ -15,6 +15,10 @@ odori_test_binary(robot_tests
   SOURCES sim/robot/urdf_loader_test.cc sim/robot/kinematics_test.cc sim/robot/coupling_limits_test.cc
   DEPS odori_robot)
 
+odori_test_binary(sim_tests
+  SOURCES sim/physics/physics_world_test.cc sim/motion/trajectory_planner_test.cc
+  DEPS odori_physics odori_balance odori_motion)
+
 odori_test_binary(space_tests
   SOURCES
     server/space/dance_space_test.cc server/space/near_duplicate_index_test.cc
