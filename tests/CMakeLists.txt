@@ -17,7 +17,8 @@ odori_test_binary(robot_tests
 
 odori_test_binary(sim_tests
   SOURCES sim/physics/physics_world_test.cc sim/motion/trajectory_planner_test.cc
-  DEPS odori_physics odori_balance odori_motion)
+    sim/balance/balance_test.cc sim/playback/playback_test.cc
+  DEPS odori_physics odori_balance odori_motion odori_playback)
 
 odori_test_binary(space_tests
   SOURCES

@@ -1,0 +1,5 @@
+# sim/playback: a routine from keyposes to a balanced trajectory (motion + balance) and its
+# playback in physics with balance detection, reported.
+odori_library(odori_playback
+  SOURCES routine_plan.cc playback.cc
+  PUBLIC_DEPS odori_common odori_robot odori_motion odori_balance odori_physics Eigen3::Eigen)

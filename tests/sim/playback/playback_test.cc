@@ -1,0 +1,152 @@
+#include "sim/playback/playback.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/balance/compensation.h"
+#include "sim/playback/routine_plan.h"
+#include "tests/sim/robot/test_robot.h"
+
+namespace odori::playback {
+namespace {
+
+using robot::testing::Nao;
+
+Eigen::VectorXd Standing() {
+  const robot::RobotModel& nao = Nao();
+  Eigen::VectorXd q = nao.ZeroConfiguration();
+  for (int i = 0; i < nao.num_positions(); ++i) {
+    const robot::Joint& j = nao.joints()[nao.position_joints()[i]];
+    q[i] = std::clamp(q[i], j.lower, j.upper);
+  }
+  return q;
+}
+
+void Set(Eigen::VectorXd* q, const char* joint, double value) {
+  (*q)[*Nao().FindPosition(joint)] = value;
+}
+
+const std::vector<balance::Foot>& Feet() {
+  static const std::vector<balance::Foot> feet = *balance::FindFeet(Nao());
+  return feet;
+}
+
+motion::JointTrajectory Hold(const Eigen::VectorXd& q, double seconds) {
+  motion::JointTrajectory t;
+  t.dt = 0.01;
+  t.q = q.replicate(1, static_cast<Eigen::Index>(seconds / t.dt) + 1);
+  return t;
+}
+
+// Both shins leaning back 0.55 rad over flat feet: the COM is well behind the heels.
+Eigen::VectorXd Leaning() {
+  Eigen::VectorXd q = Standing();
+  Set(&q, "LAnklePitch", 0.55);
+  Set(&q, "RAnklePitch", 0.55);
+  return q;
+}
+
+TEST(PlaybackTest, StandingPoseStaysUpForTenSeconds) {
+  PlaybackOptions options;
+  options.tail = 0;
+  auto r = Play(Nao(), Feet(), Hold(Standing(), 10.0), options);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  EXPECT_FALSE(r->fell) << r->fall_reason << " at " << r->fall_time;
+  EXPECT_FALSE(r->exploded);
+  EXPECT_NEAR(r->simulated, 10.0, 1e-9);
+  EXPECT_GT(r->min_com_margin, 0.02);
+  EXPECT_GT(r->min_zmp_margin, 0.01);
+  EXPECT_LT(r->max_tracking_error, 0.01);
+  EXPECT_EQ(r->series.size(), 1000u);
+}
+
+TEST(PlaybackTest, ZmpOfAStillRobotIsItsComProjection) {
+  Eigen::VectorXd q = Standing();
+  Set(&q, "LShoulderPitch", -1.2);  // arms up and to one side shift the COM off centre
+  Set(&q, "LShoulderRoll", 0.8);
+  auto r = Play(Nao(), Feet(), Hold(q, 2.0));
+  ASSERT_TRUE(r.ok());
+  ASSERT_FALSE(r->fell);
+  for (const BalanceSample& s : r->series)
+    if (s.time > 1.0) {
+      EXPECT_LT((s.zmp - s.com).norm(), 0.003) << "at " << s.time;
+    }
+}
+
+TEST(PlaybackTest, PostureFarOutsideTheFeetFallsWhenItGetsThere) {
+  // Stand for 1 s, then lean back over 0.3 s and hold.
+  const robot::RobotModel& nao = Nao();
+  std::vector<motion::Keypose> keyposes = {
+      {0.0, Standing()}, {1.0, Standing()}, {1.3, Leaning()}, {4.0, Leaning()}};
+  auto planned = motion::PlanTrajectory(nao, keyposes);
+  ASSERT_TRUE(planned.ok());
+  auto r = Play(nao, Feet(), planned->trajectory);
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE(r->fell);
+  EXPECT_GT(r->fall_time, 1.1);
+  EXPECT_LT(r->fall_time, 2.5);
+  EXPECT_FALSE(r->fall_reason.empty());
+  EXPECT_LT(r->min_com_margin, 0.0);
+  // It stops soon after the fall.
+  EXPECT_LT(r->simulated, r->fall_time + 0.6);
+}
+
+TEST(PlaybackTest, StaticCompensationTurnsAFallIntoAStand) {
+  const robot::RobotModel& nao = Nao();
+  auto fallen = Play(nao, Feet(), Hold(Leaning(), 3.0));
+  ASSERT_TRUE(fallen.ok());
+  EXPECT_TRUE(fallen->fell);
+  balance::LegIk ik(nao, Feet());
+  const balance::StaticResult fixed = balance::CompensateStatic(ik, Leaning(), 0.01);
+  ASSERT_TRUE(fixed.balanced);
+  auto stood = Play(nao, Feet(), Hold(fixed.q, 3.0));
+  ASSERT_TRUE(stood.ok());
+  EXPECT_FALSE(stood->fell) << stood->fall_reason << " at " << stood->fall_time;
+  EXPECT_GT(stood->min_com_margin, 0.005);
+}
+
+TEST(PlaybackTest, SameRoutineTwiceGivesIdenticalReports) {
+  const robot::RobotModel& nao = Nao();
+  Eigen::VectorXd arms = Standing();
+  Set(&arms, "LShoulderPitch", -0.8);
+  Set(&arms, "RShoulderRoll", -0.9);
+  Set(&arms, "LKneePitch", 0.5);
+  Set(&arms, "LHipPitch", -0.25);
+  Set(&arms, "LAnklePitch", -0.25);
+  balance::LegIk ik(nao, Feet());
+  auto plan = PlanRoutine(ik, {{0.0, Standing()}, {0.8, arms}, {1.6, Standing()}});
+  ASSERT_TRUE(plan.ok()) << plan.error().ToString();
+  auto a = Play(nao, Feet(), plan->trajectory);
+  auto b = Play(nao, Feet(), plan->trajectory);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_FALSE(a->fell) << a->fall_reason << " at " << a->fall_time;
+  EXPECT_EQ(a->fell, b->fell);
+  EXPECT_EQ(a->min_com_margin, b->min_com_margin);
+  EXPECT_EQ(a->min_zmp_margin, b->min_zmp_margin);
+  EXPECT_EQ(a->max_tracking_error, b->max_tracking_error);
+  ASSERT_EQ(a->series.size(), b->series.size());
+  for (std::size_t k = 0; k < a->series.size(); ++k) {
+    EXPECT_EQ(a->series[k].zmp, b->series[k].zmp);
+    EXPECT_EQ(a->series[k].com, b->series[k].com);
+  }
+  for (std::size_t j = 0; j < a->peak_torques.size(); ++j)
+    EXPECT_EQ(a->peak_torques[j].torque, b->peak_torques[j].torque);
+}
+
+TEST(PlaybackTest, InputsThatCannotBeSimulatedAreRefused) {
+  motion::JointTrajectory bad = Hold(Standing(), 0.5);
+  bad.q(3, 10) = std::nan("");
+  auto r = Play(Nao(), Feet(), bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("not finite"), std::string::npos);
+  bad = Hold(Standing(), 0.5);
+  bad.q.conservativeResize(5, Eigen::NoChange);
+  EXPECT_FALSE(Play(Nao(), Feet(), bad).ok());
+  PlaybackOptions options;
+  options.physics.time_step = 0;
+  r = Play(Nao(), Feet(), Hold(Standing(), 0.5), options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().where, "physics.time_step");
+}
+
+}  // namespace
+}  // namespace odori::playback
