@@ -90,11 +90,12 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
   // into it. Keep the base while it can, and switch to the one that can for longest: switching
   // needlessly (say to a foot about to lift) would make the body jump between samples.
   const auto num_feet = static_cast<Eigen::Index>(feet.size());
+  const StanceTolerance tolerance;
   Eigen::MatrixXi run = Eigen::MatrixXi::Zero(num_feet, samples + 1);
   for (Eigen::Index k = samples; k-- > 0;) {
-    const Eigen::VectorXd q = trajectory.q.col(k);
+    robot::ForwardKinematics(model, trajectory.q.col(k), &data);
     for (Eigen::Index f = 0; f < num_feet; ++f)
-      if (PlaceOnGround(model, feet, q, &data, {static_cast<int>(f)}).base_foot == f)
+      if (Penetration(feet, data, static_cast<int>(f)) <= tolerance.height)
         run(f, k) = run(f, k + 1) + 1;
   }
   std::vector<Eigen::Isometry3d> soles(feet.size());
@@ -106,8 +107,9 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
       run.col(k).maxCoeff(&longest);
       base = static_cast<int>(longest);
     }
-    Stance stance = k == 0 ? PlaceOnGround(model, feet, q, &data, {base})
-                           : PlaceOnGround(model, feet, q, &data, {base}, soles[base]);
+    robot::ForwardKinematics(model, q, &data);
+    Stance stance = k == 0 ? PlaceComputed(feet, &data, {base})
+                           : PlaceComputed(feet, &data, {base}, soles[base]);
     base = stance.base_foot;
     for (std::size_t f = 0; f < feet.size(); ++f) soles[f] = data.X_WL[feet[f].sole_link];
     for (Eigen::Index l = 0; l < num_links; ++l)
@@ -183,6 +185,7 @@ ZmpResult CompensateZmp(const LegIk& ik, motion::JointTrajectory* trajectory,
     out.min_margin_after = planned.min_zmp_margin();
   }
   out.converged = out.min_margin_after >= options.margin - options.tolerance;
+  out.min_com_margin_after = planned.min_com_margin();
   out.changes = Changes(model, ik.leg_positions(), original, trajectory->q);
   return out;
 }

@@ -62,6 +62,7 @@ struct ZmpResult {
   bool converged = false;
   double min_margin_before = 0.0;  ///< planned ZMP margin before and after (m)
   double min_margin_after = 0.0;
+  double min_com_margin_after = 0.0;  ///< the COM projection's, after
   std::vector<JointChange> changes;
 };
 

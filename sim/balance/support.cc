@@ -170,32 +170,30 @@ std::vector<Eigen::Vector2d> FootprintCorners(const Foot& foot, const robot::Kin
   return out;
 }
 
-Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& feet,
-                     const Eigen::VectorXd& q, robot::KinematicsData* data,
+double Penetration(const std::vector<Foot>& feet, const robot::KinematicsData& root_frame,
+                   int base) {
+  // Only heights matter, and they do not depend on where on the ground the base foot is.
+  const Eigen::Isometry3d X_BR = root_frame.X_WL[feet[base].sole_link].inverse();
+  double penetration = 0.0;
+  for (int f = 0; f < static_cast<int>(feet.size()); ++f) {
+    if (f == base) continue;
+    const Eigen::Isometry3d X_BS = X_BR * root_frame.X_WL[feet[f].sole_link];
+    for (const Eigen::Vector3d& c : SoleCorners(feet[f]))
+      penetration = std::max(penetration, -(X_BS * c).z());
+  }
+  return penetration;
+}
+
+Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
                      const std::vector<int>& preferred, const Eigen::Isometry3d& X_WBase,
                      const StanceTolerance& tolerance) {
   std::vector<int> order = preferred;
   for (int f = 0; f < static_cast<int>(feet.size()); ++f)
     if (std::find(order.begin(), order.end(), f) == order.end()) order.push_back(f);
-
-  robot::ForwardKinematics(model, q, data);
-  const std::vector<Eigen::Isometry3d> X_RL = data->X_WL;
-  const Eigen::Isometry3d X_WBaseFlat = Flatten(X_WBase);
-
-  // Lowest corner of every foot when `base` is flat at X_WBaseFlat.
-  auto lowest = [&](int base, int f) {
-    const Eigen::Isometry3d X_WR = X_WBaseFlat * X_RL[feet[base].sole_link].inverse();
-    double z = std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3d& c : SoleCorners(feet[f]))
-      z = std::min(z, (X_WR * X_RL[feet[f].sole_link] * c).z());
-    return z;
-  };
   int base = order[0];
   double least_penetration = std::numeric_limits<double>::infinity();
   for (int candidate : order) {
-    double penetration = 0.0;
-    for (int f = 0; f < static_cast<int>(feet.size()); ++f)
-      if (f != candidate) penetration = std::max(penetration, -lowest(candidate, f));
+    const double penetration = Penetration(feet, *data, candidate);
     if (penetration <= tolerance.height) {
       base = candidate;
       break;
@@ -208,8 +206,16 @@ Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& fe
 
   Stance stance;
   stance.base_foot = base;
-  stance.X_WR = X_WBaseFlat * X_RL[feet[base].sole_link].inverse();
-  for (std::size_t l = 0; l < X_RL.size(); ++l) data->X_WL[l] = stance.X_WR * X_RL[l];
+  stance.X_WR = Flatten(X_WBase) * data->X_WL[feet[base].sole_link].inverse();
+  const Eigen::Matrix3d R_WR = stance.X_WR.linear();
+  const Eigen::Vector3d p_WR = stance.X_WR.translation();
+  for (Eigen::Isometry3d& X : data->X_WL) {
+    // Plain 3x3 products: Eigen multiplies them faster than isometry blocks.
+    const Eigen::Matrix3d R = X.linear();
+    const Eigen::Vector3d p = X.translation();
+    X.linear() = R_WR * R;
+    X.translation() = p_WR + R_WR * p;
+  }
   data->p_WCom = stance.X_WR * data->p_WCom;
   stance.p_WCom = data->p_WCom;
   stance.support.push_back(base);
@@ -226,6 +232,14 @@ Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& fe
   }
   stance.polygon = ConvexHull(std::move(corners));
   return stance;
+}
+
+Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& feet,
+                     const Eigen::VectorXd& q, robot::KinematicsData* data,
+                     const std::vector<int>& preferred, const Eigen::Isometry3d& X_WBase,
+                     const StanceTolerance& tolerance) {
+  robot::ForwardKinematics(model, q, data);
+  return PlaceComputed(feet, data, preferred, X_WBase, tolerance);
 }
 
 }  // namespace odori::balance

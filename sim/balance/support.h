@@ -67,6 +67,18 @@ Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& fe
                      const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
                      const StanceTolerance& tolerance = {});
 
+/// PlaceOnGround for link poses ForwardKinematics already left in data in the root frame (root
+/// at the identity); moves them into the world frame.
+Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
+                     const std::vector<int>& preferred = {},
+                     const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
+                     const StanceTolerance& tolerance = {});
+
+/// How far (m) the other feet would go into the ground if foot `base` stood flat on it, for
+/// link poses in the root frame; 0 when they all stay above.
+double Penetration(const std::vector<Foot>& feet, const robot::KinematicsData& root_frame,
+                   int base);
+
 /// Corners of foot f's footprint in the world, for link poses already in data.
 std::vector<Eigen::Vector2d> FootprintCorners(const Foot& foot, const robot::KinematicsData& data);
 

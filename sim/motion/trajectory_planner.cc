@@ -141,7 +141,15 @@ Result<PlannedTrajectory> PlanTrajectory(const robot::RobotModel& model,
   const int segments = static_cast<int>(at.size()) - 1;
   std::vector<int> used(static_cast<std::size_t>(segments));
   std::vector<double> weight(static_cast<std::size_t>(segments));
+  const Eigen::Index last = motion.samples() - 1;
+  std::vector<Eigen::RowVectorXd> joint_partial(layers.size()), joint_layer(layers.size());
+  Eigen::RowVectorXd candidate(motion.samples());
   for (int i = 0; i < n; ++i) {
+    // This joint's rows, contiguous (the matrices store joints by column).
+    for (int m = 0; m < num_layers; ++m) {
+      joint_partial[m] = partial[m].row(i);
+      joint_layer[m] = layers[m].row(i);
+    }
     // Eq. 8 per segment: the most layers, then the largest weight of the last.
     for (int s = 0; s < segments; ++s) {
       const Eigen::Index from = at[s], to = at[s + 1];
@@ -149,8 +157,11 @@ Result<PlannedTrajectory> PlanTrajectory(const robot::RobotModel& model,
         return Feasible(x, from, to, dt, limits.lower[i], limits.upper[i], limits.velocity[i],
                         limits.acceleration[i]);
       };
+      // Feasible reads the segment and one sample either side.
+      const Eigen::Index window_from = std::max<Eigen::Index>(0, from - 1);
+      const Eigen::Index window = std::min(last, to + 1) - window_from + 1;
       int m = num_layers - 1;
-      while (m >= 0 && !feasible(partial[m].row(i))) --m;
+      while (m >= 0 && !feasible(joint_partial[m])) --m;
       used[s] = m + 1;
       weight[s] = 1.0;
       if (m == num_layers - 1 || m < 0) {
@@ -161,7 +172,10 @@ Result<PlannedTrajectory> PlanTrajectory(const robot::RobotModel& model,
         double lo = 0.0, hi = 1.0;
         for (int it = 0; it < 30; ++it) {
           const double w = 0.5 * (lo + hi);
-          if (feasible(partial[m].row(i) + w * layers[m + 1].row(i))) {
+          candidate.segment(window_from, window) =
+              joint_partial[m].segment(window_from, window) +
+              w * joint_layer[m + 1].segment(window_from, window);
+          if (feasible(candidate)) {
             lo = w;
           } else {
             hi = w;

@@ -146,6 +146,10 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::Create(const RobotModel& mod
   if (!(settings.position_gain > 0.0) || settings.position_gain > 1.0)
     return Error{"physics.position_gain", "must be in (0, 1]"};
   if (model.num_positions() == 0) return Error{"robot " + model.name(), "has no movable joints"};
+  bool any_shape = false;
+  for (const robot::Link& l : model.links()) any_shape = any_shape || !l.collisions.empty();
+  // Bullet solves constraints per simulation island, and a body without colliders has none.
+  if (!any_shape) return Error{"robot " + model.name(), "has no collision shapes to simulate"};
   if (q0.size() != model.num_positions())
     return Error{"initial configuration", "has " + std::to_string(q0.size()) +
                                               " values, the robot " +
@@ -200,7 +204,7 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::Create(const RobotModel& mod
 
   const PrincipalInertia& base = inertia[0];
   w.body = std::make_unique<btMultiBody>(bullet_links, base.mass, ToBt(base.diagonal),
-                                         /*fixedBase=*/false, /*canSleep=*/false);
+                                         settings.fixed_base, /*canSleep=*/false);
   w.mass_of_bullet_link.push_back(base.mass);
   for (int b = 0; b < bullet_links; ++b) {
     const int l = w.model_link_of_bullet_link[b + 1];
@@ -307,6 +311,7 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::Create(const RobotModel& mod
     auto motor = std::make_unique<btMultiBodyJointMotor>(w.body.get(), b, 0.0,
                                                          joint.effort * settings.time_step);
     if (joint.velocity > 0) motor->setRhsClamp(joint.velocity);
+    motor->finalizeMultiDof();  // allocates what getAppliedImpulse reads before the first solve
     w.motor_of_q[i] = motor.get();
     w.world->addMultiBodyConstraint(motor.get());
     w.constraints.push_back(std::move(motor));

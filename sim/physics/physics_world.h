@@ -13,9 +13,9 @@ namespace odori::physics {
 /// How the world is stepped and the robot driven. The defaults are the cheapest settings that
 /// keep NAO's joint tracking error under 0.01 rad on the bundled routines (see bench/).
 struct PhysicsSettings {
-  double time_step = 1e-3;     ///< s; one Step() advances exactly this much
-  int solver_iterations = 10;  ///< sequential-impulse iterations per step
-  double gravity = 9.81;       ///< m/s^2, along -z
+  double time_step = 1e-3;    ///< s; one Step() advances exactly this much
+  int solver_iterations = 5;  ///< sequential-impulse iterations per step
+  double gravity = 9.81;      ///< m/s^2, along -z
   /// Coulomb friction of the ground; the robot's links have 1, Bullet multiplies the two.
   double ground_friction = 0.8;
   /// Position feedback of the joint motors: the fraction of the position error the motor tries
@@ -23,6 +23,8 @@ struct PhysicsSettings {
   double position_gain = 0.2;
   /// Joint limits as unilateral constraints (they only act when a joint is pushed to its limit).
   bool joint_limits = true;
+  /// Bolt the root to the world (for reference chains and tests; the robot stands freely).
+  bool fixed_base = false;
   /// Links lighter than this without collision shapes (NAO's 2 mg grippers) are not simulated:
   /// their joints follow the targets kinematically. Featherstone dislikes near-zero inertias.
   double min_link_mass = 1e-3;

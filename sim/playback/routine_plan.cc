@@ -22,10 +22,15 @@ Result<RoutinePlan> PlanRoutine(const balance::LegIk& ik, std::vector<motion::Ke
                                                         options.trajectory.speed_fraction);
     plan.limited_after_zmp = motion::EnforceLimits(limits, &plan.trajectory);
   }
-  const balance::PlannedBalance balance =
-      balance::PlanBalance(ik, plan.trajectory, options.zmp.gravity);
-  plan.planned_min_zmp_margin = balance.min_zmp_margin();
-  plan.planned_min_com_margin = balance.min_com_margin();
+  if (options.dynamic_compensation && plan.limited_after_zmp.empty()) {
+    plan.planned_min_zmp_margin = plan.zmp.min_margin_after;
+    plan.planned_min_com_margin = plan.zmp.min_com_margin_after;
+  } else {
+    const balance::PlannedBalance b =
+        balance::PlanBalance(ik, plan.trajectory, options.zmp.gravity);
+    plan.planned_min_zmp_margin = b.min_zmp_margin();
+    plan.planned_min_com_margin = b.min_com_margin();
+  }
   return plan;
 }
 

@@ -12,21 +12,24 @@ KinematicsData::KinematicsData(const RobotModel& model)
 
 namespace {
 
-// Motion of the child frame relative to the joint frame for joint value `value`.
-Eigen::Isometry3d JointMotion(const Joint& joint, double value) {
-  Eigen::Isometry3d X_JC = Eigen::Isometry3d::Identity();
+// Pose of the child link in the parent link: the joint frame, then the joint's motion. Works
+// on plain 3x3 matrices and vectors, which Eigen multiplies faster than isometry blocks.
+void ChildInParent(const Joint& joint, double value, Eigen::Matrix3d* R_PC, Eigen::Vector3d* p_PC) {
+  const Eigen::Matrix3d R_PJ = joint.X_PJ.linear();
+  *p_PC = joint.X_PJ.translation();
   switch (joint.type) {
     case JointType::kRevolute:
     case JointType::kContinuous:
-      X_JC.linear() = Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+      *R_PC = R_PJ * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
       break;
     case JointType::kPrismatic:
-      X_JC.translation() = value * joint.axis;
+      *R_PC = R_PJ;
+      *p_PC += R_PJ * (value * joint.axis);
       break;
     case JointType::kFixed:
+      *R_PC = R_PJ;
       break;
   }
-  return X_JC;
 }
 
 }  // namespace
@@ -43,8 +46,14 @@ void ForwardKinematics(const RobotModel& model, const Eigen::VectorXd& q, Kinema
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const Joint& joint = joints[j];
     const double value = model.EffectivePosition(static_cast<int>(j), q);
-    data->X_WL[joint.child_link] =
-        data->X_WL[joint.parent_link] * joint.X_PJ * JointMotion(joint, value);
+    Eigen::Matrix3d R_PC;
+    Eigen::Vector3d p_PC;
+    ChildInParent(joint, value, &R_PC, &p_PC);
+    const Eigen::Matrix3d R_WP = data->X_WL[joint.parent_link].linear();
+    const Eigen::Vector3d p_WP = data->X_WL[joint.parent_link].translation();
+    Eigen::Isometry3d& X_WC = data->X_WL[joint.child_link];
+    X_WC.linear() = R_WP * R_PC;
+    X_WC.translation() = p_WP + R_WP * p_PC;
   }
   data->p_WCom = CenterOfMass(model, *data);
 }
