@@ -145,8 +145,13 @@ void BM_RoutineVideo640x480Mp4(benchmark::State& state) {
     state.SkipWithError(service.error().ToString().c_str());
     return;
   }
-  std::vector<renders::Keypose> keyposes;
-  for (int k = 0; k < 5; ++k) keyposes.push_back({0.5 * k, Posture(1000 + k)});
+  // Two seconds of motion: 51 frames blending through five postures.
+  std::vector<renders::VideoFrame> frames_in;
+  for (int f = 0; f <= 50; ++f) {
+    const int k = std::min(f / 13, 3);
+    const double u = (f - 13.0 * k) / 13.0;
+    frames_in.push_back({(1 - u) * Posture(1000 + k) + u * Posture(1001 + k), {}});
+  }
   renders::RoutineVideo video;
   video.fps = 25;
   const auto path =
@@ -154,7 +159,7 @@ void BM_RoutineVideo640x480Mp4(benchmark::State& state) {
   int frames = 0;
   for (auto _ : state) {
     auto writer = renders::VideoWriter::Open(path, renders::VideoFormat::kMp4, 640, 480, video.fps);
-    auto n = renders::RenderRoutineVideo(**service, "nao", Nao(), keyposes, video, writer->get());
+    auto n = renders::RenderVideo(**service, "nao", Nao(), frames_in, video, writer->get());
     if (!n.ok()) state.SkipWithError(n.error().ToString().c_str());
     frames += n.ok() ? *n : 0;
   }

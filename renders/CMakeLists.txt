@@ -7,7 +7,7 @@ pkg_check_modules(WEBPMUX REQUIRED IMPORTED_TARGET libwebpmux)
 
 odori_library(odori_renders
   SOURCES mesh.cc scene.cc gl_context.cc renderer.cc image_io.cc png_encoder.cc posture_render.cc render_service.cc
-    video_writer.cc routine_render.cc
+    video_writer.cc routine_render.cc chart.cc
   PUBLIC_DEPS odori_common odori_robot Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS PkgConfig::OSMESA ${OpenCV_LIBS} PkgConfig::LIBDEFLATE PkgConfig::WEBPMUX)
 target_include_directories(odori_renders SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -49,6 +49,7 @@ std::string RenderService::CacheKey(const RenderJob& job) {
         << v.camera->up.transpose() << ' ' << v.camera->fov_y_deg;
   key << '|';
   for (const std::string& j : v.scene.highlight_joints) key << j << ',';
+  if (v.scene.root_pose) key << '|' << v.scene.root_pose->matrix().reshaped().transpose();
   key << '|' << v.caption << '|' << (job.raw ? -1 : static_cast<int>(job.format));
   return key.str();
 }

@@ -1,7 +1,8 @@
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,17 +12,12 @@
 
 namespace odori::renders {
 
-/// A configuration at a time (seconds).
-struct Keypose {
-  double time = 0.0;
+/// One picture of a video: a configuration, and where the root link is when the frame comes
+/// from a simulation (otherwise the robot stands on the floor).
+struct VideoFrame {
   Eigen::VectorXd q;
+  std::optional<Eigen::Isometry3d> X_WRoot;
 };
-
-/// Configurations at `fps` from the first keypose's time to the last's, joint values interpolated
-/// linearly between keyposes (until trajectories under joint limits replace it).
-/// Error if times do not increase or fps is not positive.
-Result<std::vector<Eigen::VectorXd>> SampleKeyposes(const std::vector<Keypose>& keyposes,
-                                                    double fps);
 
 /// How a routine becomes moving pictures.
 struct RoutineVideo {
@@ -32,11 +28,11 @@ struct RoutineVideo {
 };
 
 /// Renders every frame through the service (frames in parallel, written in order) into `writer`,
-/// with one camera that frames the whole routine. `progress(done, total)` is called as frames are
+/// with one camera that frames the whole motion. `progress(done, total)` is called as frames are
 /// written. Returns the number of frames; nothing is left on disk on an Error.
-Result<int> RenderRoutineVideo(RenderService& service, const std::string& robot_key,
-                               const robot::RobotModel& model, const std::vector<Keypose>& keyposes,
-                               const RoutineVideo& video, VideoWriter* writer,
-                               const std::function<void(int, int)>& progress = {});
+Result<int> RenderVideo(RenderService& service, const std::string& robot_key,
+                        const robot::RobotModel& model, const std::vector<VideoFrame>& frames,
+                        const RoutineVideo& video, VideoWriter* writer,
+                        const std::function<void(int, int)>& progress = {});
 
 }  // namespace odori::renders

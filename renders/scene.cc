@@ -197,7 +197,8 @@ Result<Scene> BuildScene(const robot::RobotModel& model, const Eigen::VectorXd& 
     if (highlighted_links.count(joint.parent_link)) highlighted_links.insert(joint.child_link);
 
   robot::KinematicsData data(model);
-  robot::ForwardKinematics(model, q, &data);
+  robot::ForwardKinematics(model, q, &data,
+                           options.root_pose.value_or(Eigen::Isometry3d::Identity()));
 
   Scene scene;
   for (std::size_t l = 0; l < model.links().size(); ++l) {
@@ -217,11 +218,12 @@ Result<Scene> BuildScene(const robot::RobotModel& model, const Eigen::VectorXd& 
   if (scene.items.empty())
     return Fail("robot '" + model.name() + "'", "has no visual primitives to draw");
 
-  // Stand the robot on the floor: its lowest point at z = 0.
-  const double lift = -scene.bounds.min().z();
+  // Stand the robot on the floor: its lowest point at z = 0 (a given root pose stays put).
+  const double lift = options.root_pose ? 0.0 : -scene.bounds.min().z();
   for (DrawItem& item : scene.items) item.X_WS(2, 3) += static_cast<float>(lift);
   scene.bounds.translate(Eigen::Vector3d(0, 0, lift));
-  scene.X_WRoot.translation().z() = lift;
+  scene.X_WRoot = options.root_pose.value_or(Eigen::Isometry3d::Identity());
+  scene.X_WRoot.translation().z() += lift;
   for (int j : marker_joints) {
     const robot::Joint& joint = model.joints()[j];
     Eigen::Vector3d p = (data.X_WL[joint.parent_link] * joint.X_PJ).translation();

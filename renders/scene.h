@@ -65,6 +65,9 @@ struct SceneOptions {
   /// Joints whose moving parts (child link and descendants) are tinted and whose origins get a
   /// marker: what imagination changed.
   std::set<std::string, std::less<>> highlight_joints;
+  /// Where the root link is (a simulated state); without it the robot is lowered so that its
+  /// lowest point touches the floor.
+  std::optional<Eigen::Isometry3d> root_pose;
 };
 
 /// Poses the robot at configuration q (radians; hands as fractions), lowers it so that its lowest

@@ -60,6 +60,8 @@ case "$mode" in
     build release
     mkdir -p var
     ./build/release/server/app/odori space demo --db var/odori.sqlite
+    ./build/release/server/app/odori play --db var/odori.sqlite tap_phrase_b \
+      --report var/tap_phrase_b-playback.json --plot var/tap_phrase_b-margins.png
     ;;
   test)
     install_missing

@@ -15,6 +15,8 @@ using Action = std::function<int()>;
 void AddSpaceCommands(CLI::App& app, Action* action);
 /// `odori render ...`: off-screen pictures.
 void AddRenderCommands(CLI::App& app, Action* action);
+/// `odori play ...`: routines danced in physics.
+void AddPlayCommands(CLI::App& app, Action* action);
 /// `odori robot ...`: robot models.
 void AddRobotCommands(CLI::App& app, Action* action);
 

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   odori::app::Action action;
   odori::app::AddSpaceCommands(app, &action);
   odori::app::AddRenderCommands(app, &action);
+  odori::app::AddPlayCommands(app, &action);
   odori::app::AddRobotCommands(app, &action);
   // CLI11 would only say "a subcommand is required" for a misspelt command; name it instead.
   auto is_command = [&](const char* name) {
@@ -20,7 +21,8 @@ int main(int argc, char** argv) {
   };
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::fprintf(
-        stderr, "odori: error: unknown command '%s' (commands: space, render, robot; see --help)\n",
+        stderr,
+        "odori: error: unknown command '%s' (commands: space, render, play, robot; see --help)\n",
         argv[1]);
     return 2;
   }

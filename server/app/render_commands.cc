@@ -13,103 +13,16 @@
 #include "renders/video_writer.h"
 #include "server/app/commands.h"
 #include "server/app/joint_settings.h"
+#include "server/app/picture_options.h"
 #include "server/app/progress.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
+#include "sim/balance/support.h"
+#include "sim/playback/routine_plan.h"
 #include "sim/robot/urdf_loader.h"
 
 namespace odori::app {
 namespace {
-
-// Picture options every render command shares.
-struct PictureArgs {
-  std::string out;
-  std::string size = "640x480";
-  std::string view = "front";
-  std::string camera;  // "px,py,pz,tx,ty,tz[,fov]"
-  std::string format;
-  std::string caption;
-  bool no_caption = false;
-  bool sheet = false;
-  std::string aa = "msaa";
-};
-
-void AddPictureOptions(CLI::App* cmd, PictureArgs* a) {
-  cmd->add_option("--out,-o", a->out, "image file (.png, .jpg, .webp)")->required();
-  cmd->add_option("--size", a->size, "WIDTHxHEIGHT, from 256x256 to 1920x1080")
-      ->capture_default_str();
-  cmd->add_option("--view", a->view, "front, side, three-quarter or top")
-      ->check(CLI::IsMember({"front", "side", "three-quarter", "top"}))
-      ->capture_default_str();
-  cmd->add_option("--camera", a->camera, "any camera: px,py,pz,tx,ty,tz[,fov_deg] in metres, z up");
-  cmd->add_option("--format", a->format, "png, jpeg or webp (default: from --out)");
-  cmd->add_option("--caption", a->caption, "text under the picture (default: what it shows)");
-  cmd->add_flag("--no-caption", a->no_caption, "no caption");
-  cmd->add_flag("--sheet", a->sheet, "front, side and three-quarter views side by side");
-  cmd->add_option("--aa", a->aa, "antialiasing of the robot's edges: msaa (4x) or none")
-      ->check(CLI::IsMember({"msaa", "none"}))
-      ->capture_default_str();
-}
-
-Result<renders::PostureView> ToView(const PictureArgs& a, const std::string& default_caption) {
-  renders::PostureView v;
-  int w = 0, h = 0;
-  char x = 0;
-  std::istringstream size(a.size);
-  if (!(size >> w >> x >> h) || x != 'x' || !size.eof())
-    return Fail("--size " + a.size, "expected WIDTHxHEIGHT, e.g. 640x480");
-  if (w < 256 || h < 256 || w > 1920 || h > 1080)
-    return Fail("--size " + a.size, "must be from 256x256 to 1920x1080");
-  v.settings.width = w;
-  v.settings.height = h;
-  v.settings.antialiasing =
-      a.aa == "none" ? renders::Antialiasing::kNone : renders::Antialiasing::kMsaa4;
-  v.view = *renders::ParseView(a.view);
-  if (!a.camera.empty()) {
-    std::vector<double> n;
-    std::istringstream in(a.camera);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      try {
-        n.push_back(std::stod(item));
-      } catch (const std::exception&) {
-        return Fail("--camera", "'" + item + "' is not a number");
-      }
-    }
-    if (n.size() != 6 && n.size() != 7)
-      return Fail("--camera", "expected px,py,pz,tx,ty,tz[,fov_deg]");
-    renders::Camera c;
-    c.position = {n[0], n[1], n[2]};
-    c.target = {n[3], n[4], n[5]};
-    if (n.size() == 7) c.fov_y_deg = n[6];
-    if ((c.position - c.target).norm() < 1e-6 || !(c.fov_y_deg > 1 && c.fov_y_deg < 170))
-      return Fail("--camera",
-                  "needs a position away from the target and a field of view in (1, 170) degrees");
-    v.camera = c;
-  }
-  v.sheet = a.sheet;
-  v.caption = a.no_caption ? "" : (a.caption.empty() ? default_caption : a.caption);
-  return v;
-}
-
-// The image format --format names, or --out's extension.
-Result<renders::ImageFormat> ImageFormatOf(const PictureArgs& a) {
-  auto format =
-      a.format.empty() ? renders::FormatFromPath(a.out) : renders::ParseImageFormat(a.format);
-  if (!format)
-    return Fail(a.format.empty() ? "--out " + a.out : "--format " + a.format,
-                "unknown image format (use png, jpeg or webp)");
-  return *format;
-}
-
-// Encodes and writes the picture; the file appears whole or not at all.
-Result<void> WriteImage(const renders::Image& image, renders::ImageFormat format,
-                        const std::string& path) {
-  auto bytes = renders::EncodeImage(image, format);
-  if (!bytes.ok()) return bytes.error();
-  return WriteFileAtomically(
-      path, std::string_view(reinterpret_cast<const char*>(bytes->data()), bytes->size()));
-}
 
 // Renders and writes one posture's picture.
 int Picture(const robot::RobotModel& model, const Eigen::VectorXd& q, const PictureArgs& a,
@@ -218,12 +131,6 @@ int RunElement(const StoredArgs& a) {
   return Picture(o->robot->model, shot->q, a.picture, *view);
 }
 
-Result<std::unique_ptr<renders::RenderService>> StartService(int workers) {
-  const int n =
-      workers > 0 ? workers : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  return renders::RenderService::Start({n, 64u << 20});
-}
-
 struct RoutineArgs {
   SpaceTarget target;
   std::string routine;
@@ -233,45 +140,23 @@ struct RoutineArgs {
 };
 
 int RunRoutine(const RoutineArgs& a) {
-  auto format = renders::VideoFormatFromPath(a.picture.out);
-  if (!format)
-    return ReportError(
-        Fail("--out " + a.picture.out, "a routine renders to .mp4 or .webp (animated)"));
   auto o = OpenSpace(a.target);
   if (!o.ok()) return ReportError(o.error());
   const space::Routine* r = o->space->FindRoutine(a.routine);
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
-  std::vector<renders::Keypose> keyposes;
-  for (const space::RoutineStep& step : r->steps) {
-    const space::Posture* p = o->space->FindPosture(step.posture);
-    if (!p)
-      return ReportError(Fail("routine '" + r->name + "'",
-                              "names missing posture " + std::to_string(step.posture)));
-    auto q = space::ToConfiguration(*o->space, o->robot->model, o->space->PostureRobotValues(*p));
-    if (!q.ok()) return ReportError(q.error());
-    keyposes.push_back({step.time, std::move(*q)});
-  }
-  auto view = ToView(a.picture, "routine " + r->name);
-  if (!view.ok()) return ReportError(view.error());
-  renders::RoutineVideo video;
-  video.view = view->view;
-  video.settings = view->settings;
-  video.fps = a.fps;
-  video.caption = view->caption;
-  auto writer = renders::VideoWriter::Open(a.picture.out, *format, video.settings.width,
-                                           video.settings.height, a.fps);
-  if (!writer.ok()) return ReportError(writer.error());
-  auto service = StartService(a.workers);
-  if (!service.ok()) return ReportError(service.error());
-  ProgressBar bar("rendering frames");
-  auto frames = renders::RenderRoutineVideo(**service, o->space->name(), o->robot->model, keyposes,
-                                            video, writer->get(),
-                                            [&](int done, int total) { bar.Update(done, total); });
-  bar.Finish();
-  if (!frames.ok()) return ReportError(frames.error());
-  std::printf("wrote %s: %d frames at %g fps (%dx%d)\n", a.picture.out.c_str(), *frames, a.fps,
-              video.settings.width, video.settings.height);
-  return 0;
+  auto keyposes = space::RoutineKeyposes(*o->space, o->robot->model, *r);
+  if (!keyposes.ok()) return ReportError(keyposes.error());
+  // The motion the robot would dance: trajectories under its limits, balance compensated.
+  auto feet = balance::FindFeet(o->robot->model);
+  if (!feet.ok()) return ReportError(feet.error());
+  const balance::LegIk ik(o->robot->model, *feet);
+  auto plan = playback::PlanRoutine(ik, std::move(*keyposes));
+  if (!plan.ok()) return ReportError(plan.error());
+  std::vector<renders::VideoFrame> frames;
+  for (Eigen::VectorXd& q : plan->trajectory.Frames(a.fps)) frames.push_back({std::move(q), {}});
+  auto written = WriteVideo(o->robot->model, o->space->name(), frames, a.fps, a.picture,
+                            "routine " + r->name, a.workers);
+  return written.ok() ? 0 : ReportError(written.error());
 }
 
 struct SheetArgs {

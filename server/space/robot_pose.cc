@@ -29,4 +29,20 @@ std::vector<double> ElementInPosture(const DanceSpace& space, const ElementRef& 
   return values;
 }
 
+Result<std::vector<robot::Keypose>> RoutineKeyposes(const DanceSpace& space,
+                                                    const robot::RobotModel& robot,
+                                                    const Routine& routine) {
+  std::vector<robot::Keypose> keyposes;
+  for (const RoutineStep& step : routine.steps) {
+    const Posture* p = space.FindPosture(step.posture);
+    if (!p)
+      return Error{"routine '" + routine.name + "'",
+                   "names missing posture " + std::to_string(step.posture)};
+    auto q = ToConfiguration(space, robot, space.PostureRobotValues(*p));
+    if (!q.ok()) return q.error();
+    keyposes.push_back({step.time, std::move(*q)});
+  }
+  return keyposes;
+}
+
 }  // namespace odori::space

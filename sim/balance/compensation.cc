@@ -85,7 +85,9 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
   PlannedBalance out;
   const Eigen::Index samples = trajectory.samples();
   const auto num_links = static_cast<Eigen::Index>(model.links().size());
-  Eigen::MatrixXd positions(3 * num_links, samples);  // link COMs per sample
+  // Per sample, in the root frame: link COMs, and every sole's pose.
+  Eigen::MatrixXd com_root(3 * num_links, samples);
+  std::vector<std::vector<Eigen::Isometry3d>> sole_root(static_cast<std::size_t>(samples));
   // Which foot carries each sample: a foot can when, flat on the ground, no other foot goes
   // into it. Keep the base while it can, and switch to the one that can for longest: switching
   // needlessly (say to a foot about to lift) would make the body jump between samples.
@@ -97,6 +99,9 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
     for (Eigen::Index f = 0; f < num_feet; ++f)
       if (Penetration(feet, data, static_cast<int>(f)) <= tolerance.height)
         run(f, k) = run(f, k + 1) + 1;
+    for (Eigen::Index l = 0; l < num_links; ++l)
+      com_root.block<3, 1>(3 * l, k) = data.X_WL[l] * model.links()[l].inertial.p_LCom;
+    for (const Foot& f : feet) sole_root[k].push_back(data.X_WL[f.sole_link]);
   }
   std::vector<Eigen::Isometry3d> soles(feet.size());
   int base = -1;
@@ -112,21 +117,30 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
                            : PlaceComputed(feet, &data, {base}, soles[base]);
     base = stance.base_foot;
     for (std::size_t f = 0; f < feet.size(); ++f) soles[f] = data.X_WL[feet[f].sole_link];
-    for (Eigen::Index l = 0; l < num_links; ++l)
-      positions.block<3, 1>(3 * l, k) = data.X_WL[l] * model.links()[l].inertial.p_LCom;
     out.stances.push_back(std::move(stance));
   }
+  // Accelerations by central differences with the three samples seen from the middle one's base
+  // foot, fixed where it stands: a change of base foot between samples (the body pivoting onto
+  // the other foot) would otherwise read as a jump.
   const double dt = trajectory.dt;
+  Eigen::Matrix3Xd window[3];
   for (Eigen::Index k = 0; k < samples; ++k) {
+    const Stance& stance = out.stances[static_cast<std::size_t>(k)];
+    const int b = stance.base_foot;
+    const Eigen::Isometry3d X_WB = stance.X_WR * sole_root[k][b];
+    for (int w = 0; w < 3; ++w) {
+      const Eigen::Index j = std::clamp<Eigen::Index>(k + w - 1, 0, samples - 1);
+      const Eigen::Isometry3d X_WR = X_WB * sole_root[j][b].inverse();
+      const Eigen::Matrix3Xd local = com_root.col(j).reshaped(3, num_links);
+      window[w] = (X_WR.linear() * local).colwise() + X_WR.translation();
+    }
     double num_x = 0, num_y = 0, den = 0;
     for (Eigen::Index l = 0; l < num_links; ++l) {
       const double m = model.links()[l].inertial.mass;
       if (m <= 0) continue;
-      const Eigen::Vector3d p = positions.block<3, 1>(3 * l, k);
+      const Eigen::Vector3d p = window[1].col(l);
       Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-      if (k > 0 && k + 1 < samples)
-        acc = (positions.block<3, 1>(3 * l, k + 1) - 2 * p + positions.block<3, 1>(3 * l, k - 1)) /
-              (dt * dt);
+      if (k > 0 && k + 1 < samples) acc = (window[2].col(l) - 2 * p + window[0].col(l)) / (dt * dt);
       num_x += m * (p.x() * (acc.z() + gravity) - p.z() * acc.x());
       num_y += m * (p.y() * (acc.z() + gravity) - p.z() * acc.y());
       den += m * (acc.z() + gravity);
@@ -166,13 +180,15 @@ ZmpResult CompensateZmp(const LegIk& ik, motion::JointTrajectory* trajectory,
     height /= static_cast<double>(samples);
     const double a = height / (options.gravity * trajectory->dt * trajectory->dt);
     const std::vector<double> dx = SolveCartTable(ex, a), dy = SolveCartTable(ey, a);
+    Eigen::MatrixXd moved = trajectory->q;
     for (std::size_t k = 0; k < samples; ++k) {
       const Eigen::Vector2d shift(dx[k], dy[k]);
       if (shift.norm() < 1e-5) continue;
-      Eigen::VectorXd q = trajectory->q.col(static_cast<Eigen::Index>(k));
+      Eigen::VectorXd q = moved.col(static_cast<Eigen::Index>(k));
       ik.MoveCom(planned.stances[k], planned.stances[k].p_WCom.head<2>() + shift, &q, ik_options);
-      trajectory->q.col(static_cast<Eigen::Index>(k)) = q;
+      moved.col(static_cast<Eigen::Index>(k)) = q;
     }
+    trajectory->q = std::move(moved);
     PlannedBalance next = PlanBalance(ik, *trajectory, options.gravity);
     if (next.min_zmp_margin() <= out.min_margin_after) {
       // No better than before (the IK could not follow, or the linear model broke down): keep

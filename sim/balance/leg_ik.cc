@@ -16,6 +16,13 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& target, const Eigen::Matrix
 
 }  // namespace
 
+std::vector<int> LegIk::Held(const Stance& stance) const {
+  std::vector<int> held;
+  for (int f = 0; f < static_cast<int>(feet_.size()); ++f)
+    if (f != stance.base_foot) held.push_back(f);
+  return held;
+}
+
 LegIk::LegIk(const robot::RobotModel& model, std::vector<Foot> feet)
     : model_(model), feet_(std::move(feet)) {
   const int num_links = static_cast<int>(model.links().size());
@@ -23,24 +30,16 @@ LegIk::LegIk(const robot::RobotModel& model, std::vector<Foot> feet)
   for (int l = 0; l < num_links; ++l)
     for (int up = l; up > 0; up = model.joints()[model.links()[up].parent_joint].parent_link)
       in_subtree_[model.links()[up].parent_joint][l] = true;
-  std::vector<std::vector<int>> chains;
   for (const Foot& f : feet_) {
-    chains.emplace_back();
     for (int l = f.foot_link; l > 0;
          l = model.joints()[model.links()[l].parent_joint].parent_link) {
       const robot::Joint& j = model.joints()[model.links()[l].parent_joint];
       if (!j.movable()) continue;
       const int driver = j.mimic ? model.joints()[j.mimic->master].q_index : j.q_index;
-      chains.back().push_back(driver);
       if (std::find(legs_.begin(), legs_.end(), driver) == legs_.end()) legs_.push_back(driver);
     }
   }
   std::sort(legs_.begin(), legs_.end());
-  for (const auto& chain : chains) {
-    on_chain_.emplace_back(legs_.size(), false);
-    for (std::size_t c = 0; c < legs_.size(); ++c)
-      on_chain_.back()[c] = std::find(chain.begin(), chain.end(), legs_[c]) != chain.end();
-  }
 }
 
 void LegIk::Linearise(const Stance& stance, const robot::KinematicsData& data_in,
@@ -64,7 +63,8 @@ void LegIk::Linearise(const Stance& stance, const robot::KinematicsData& data_in
   const Eigen::Vector3d total_moment = moment[0];
   const int base_link = feet_[stance.base_foot].foot_link;
 
-  jacobian->setZero(2 + 6 * static_cast<Eigen::Index>(stance.support.size() - 1),
+  const std::vector<int> held = Held(stance);
+  jacobian->setZero(2 + 6 * static_cast<Eigen::Index>(held.size()),
                     static_cast<Eigen::Index>(legs_.size()));
   for (std::size_t c = 0; c < legs_.size(); ++c) {
     const int master = model_.position_joints()[legs_[c]];
@@ -91,15 +91,15 @@ void LegIk::Linearise(const Stance& stance, const robot::KinematicsData& data_in
         dcom = a.cross(below - o) * mass[child] / total;
       }
       jacobian->block<2, 1>(0, static_cast<Eigen::Index>(c)) += dcom.head<2>();
-      for (std::size_t s = 1; s < stance.support.size(); ++s) {
-        const Foot& f = feet_[stance.support[s]];
+      for (std::size_t s = 0; s < held.size(); ++s) {
+        const Foot& f = feet_[held[s]];
         const bool below = in_subtree_[j][f.foot_link];
         double sign = 0.0;
         if (base_below && !below) sign = -1.0;
         if (!base_below && below) sign = 1.0;
         if (sign == 0.0) continue;
         const Eigen::Vector3d p = data->X_WL[f.sole_link].translation();
-        const auto row = static_cast<Eigen::Index>(2 + 6 * (s - 1));
+        const auto row = static_cast<Eigen::Index>(2 + 6 * s);
         jacobian->block<3, 1>(row, static_cast<Eigen::Index>(c)) += sign * a.cross(p - o);
         jacobian->block<3, 1>(row + 3, static_cast<Eigen::Index>(c)) += sign * a;
       }
@@ -113,9 +113,9 @@ double LegIk::MoveCom(const Stance& stance, const Eigen::Vector2d& com_target, E
   robot::ForwardKinematics(model_, *q, &data, stance.X_WR);
   // What stays put: the base sole, and every other support foot's sole.
   const Eigen::Isometry3d X_WBase = data.X_WL[feet_[stance.base_foot].sole_link];
+  const std::vector<int> held = Held(stance);
   std::vector<Eigen::Isometry3d> hold;
-  for (std::size_t s = 1; s < stance.support.size(); ++s)
-    hold.push_back(data.X_WL[feet_[stance.support[s]].sole_link]);
+  for (int f : held) hold.push_back(data.X_WL[feet_[f].sole_link]);
   const Eigen::VectorXd start = *q;
   const auto n = static_cast<Eigen::Index>(legs_.size());
 
@@ -134,7 +134,7 @@ double LegIk::MoveCom(const Stance& stance, const Eigen::Vector2d& com_target, E
     error.head<2>() = com_target - data.p_WCom.head<2>();
     double foot_error = 0.0;
     for (std::size_t s = 0; s < hold.size(); ++s) {
-      const Eigen::Isometry3d& now = data.X_WL[feet_[stance.support[s + 1]].sole_link];
+      const Eigen::Isometry3d& now = data.X_WL[feet_[held[s]].sole_link];
       const auto row = static_cast<Eigen::Index>(2 + 6 * s);
       error.segment<3>(row) = hold[s].translation() - now.translation();
       error.segment<3>(row + 3) = RotationError(hold[s].linear(), now.linear());
@@ -155,10 +155,7 @@ double LegIk::MoveCom(const Stance& stance, const Eigen::Vector2d& com_target, E
     }
     // Active set: a joint at a limit that the step would push further is frozen and the step
     // solved again, so the other joints take over instead of the solver stalling on the limit.
-    std::vector<bool> frozen(static_cast<std::size_t>(n), true);
-    for (int f : stance.support)
-      for (Eigen::Index c = 0; c < n; ++c)
-        if (on_chain_[f][static_cast<std::size_t>(c)]) frozen[static_cast<std::size_t>(c)] = false;
+    std::vector<bool> frozen(static_cast<std::size_t>(n), false);
     Eigen::VectorXd step;
     for (Eigen::Index pass = 0; pass <= n; ++pass) {
       Eigen::MatrixXd reduced = normal;

@@ -29,9 +29,9 @@ class LegIk {
   };
 
   /// Solves for q (in place) whose COM is at com_target (x, y in the world) with the stance's
-  /// base foot fixed at its world pose and its other support feet unmoved. Only the joints of
-  /// the support legs change, within their limits (a lifted leg keeps its shape). Returns the
-  /// remaining COM distance to the target (m).
+  /// base foot fixed at its world pose and every other foot where it is in the world (a lifted
+  /// foot keeps its place in the dance; the waist moves). Only leg joints change, within their
+  /// limits. Returns the remaining COM distance to the target (m).
   double MoveCom(const Stance& stance, const Eigen::Vector2d& com_target, Eigen::VectorXd* q,
                  const Options& options) const;
   double MoveCom(const Stance& stance, const Eigen::Vector2d& com_target,
@@ -40,15 +40,16 @@ class LegIk {
   }
 
  private:
-  // Derivatives of the COM (rows 0-1) and of the other support feet's poses (6 rows each) with
-  // respect to the leg joints, base foot fixed, for link poses already in data.
+  // Every foot but the base one: held where it is in the world.
+  [[nodiscard]] std::vector<int> Held(const Stance& stance) const;
+  // Derivatives of the COM (rows 0-1) and of the held feet's poses (6 rows each) with respect
+  // to the leg joints, base foot fixed, for link poses already in data.
   void Linearise(const Stance& stance, const robot::KinematicsData& data,
                  Eigen::MatrixXd* jacobian) const;
 
   const robot::RobotModel& model_;
   std::vector<Foot> feet_;
   std::vector<int> legs_;                      // q indices
-  std::vector<std::vector<bool>> on_chain_;    // [foot][leg column]: the joint moves that foot
   std::vector<std::vector<bool>> in_subtree_;  // [joint][link]: link is below joint
 };
 

@@ -43,6 +43,17 @@ void JointTrajectory::Sample(double t, Eigen::VectorXd* position, Eigen::VectorX
   *position = q.col(k) + f * dt * *velocity;
 }
 
+std::vector<Eigen::VectorXd> JointTrajectory::Frames(double fps) const {
+  std::vector<Eigen::VectorXd> out;
+  const auto count = static_cast<long>(std::floor(duration() * fps + 1e-9)) + 1;
+  Eigen::VectorXd q_t, qd_t;
+  for (long f = 0; f < count; ++f) {
+    Sample(t0 + static_cast<double>(f) / fps, &q_t, &qd_t);
+    out.push_back(q_t);
+  }
+  return out;
+}
+
 std::optional<LimitViolation> CheckLimits(const JointTrajectory& trajectory,
                                           const JointLimits& limits, double tolerance) {
   const Eigen::MatrixXd& q = trajectory.q;

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sim/robot/robot_model.h"
 
@@ -32,6 +33,8 @@ struct JointTrajectory {
   }
   /// Position and velocity at time t (linear between samples, held outside).
   void Sample(double t, Eigen::VectorXd* position, Eigen::VectorXd* velocity) const;
+  /// Configurations at `fps` from t0 to the end (for video). Precondition: fps > 0.
+  [[nodiscard]] std::vector<Eigen::VectorXd> Frames(double fps) const;
 };
 
 /// The first sample that breaks a limit.

@@ -36,7 +36,9 @@ bool Feasible(const Eigen::Ref<const Eigen::RowVectorXd>& x, Eigen::Index from, 
 double BrakingSpeed(double distance, double a, double dt) {
   if (distance <= 0) return 0.0;
   const double h = 0.5 * a * dt;
-  return std::max(0.0, std::sqrt(2 * a * distance + h * h) - h - a * dt);
+  const double braking = std::sqrt(2 * a * distance + h * h) - h - a * dt;
+  // Within one step of deceleration of the spot, land on it: one more step stops there.
+  return std::max(braking, std::min(distance / dt, a * dt));
 }
 
 }  // namespace

@@ -5,15 +5,12 @@
 
 #include "common/result.h"
 #include "sim/motion/joint_trajectory.h"
+#include "sim/robot/keypose.h"
 #include "sim/robot/robot_model.h"
 
 namespace odori::motion {
 
-/// A configuration the robot reaches at a time (s), at rest.
-struct Keypose {
-  double time = 0.0;
-  Eigen::VectorXd q;
-};
+using robot::Keypose;
 
 struct TrajectoryOptions {
   double sample_period = 0.01;     ///< s (NAO's motion cycle is 10 ms)

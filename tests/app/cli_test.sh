@@ -85,6 +85,25 @@ fails "empty sheet" "nothing to show" "$odori" render sheet --db "$db" -o "$work
 check "render pose" "$odori" render pose "$data/robots/nao/nao.urdf" --set LShoulderPitch=-90 -o "$work/pose.png"
 fails "pose out of limits" "LElbowRoll" "$odori" render pose "$data/robots/nao/nao.urdf" --set LElbowRoll=10 -o "$work/pose.png"
 
+check "play" "$odori" play --db "$db" tap_phrase_b --report "$work/play.json" --plot "$work/margins.png"
+says "play summary" "stayed up"
+says "play compensation" "ZMP"
+check "report is json" /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['odori_playback_report'] == 1 and r['result']['fell'] is False and r['plan']['samples'] > 0" "$work/play.json"
+check "plot written" test -s "$work/margins.png"
+check "play json" bash -c "\"\$0\" play --db \"\$1\" tap_phrase_b --json --tail 0 --bpm 90 --no-static --no-dynamic >\"\$2\"" "$odori" "$db" "$work/stdout.json"
+check "json on stdout" /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['plan']['zmp_compensation']['iterations'] == 0" "$work/stdout.json"
+check "play video" "$odori" play --db "$db" tap_phrase_b --video "$work/sim.mp4" --size 320x256 --fps 10 --tail 0
+check "video written" test -s "$work/sim.mp4"
+printf '0.0 0.6\n1.2, 1.8 # the last beats\n2.4\n' >"$work/beats.txt"
+check "play on beats" "$odori" play --db "$db" tap_phrase_b --beats "$work/beats.txt" --beats-per-step 2 --tail 0
+printf '0.0 0.6\n1.2 one\n' >"$work/badbeats.txt"
+fails "bad beats" "badbeats.txt:2: 'one' is not a time" "$odori" play --db "$db" tap_phrase_b --beats "$work/badbeats.txt"
+fails "too few beats" "need 9 beats" "$odori" play --db "$db" tap_phrase_b --beats "$work/beats.txt" --beats-per-step 4
+fails "unknown routine to play" "no routine 'nope'" "$odori" play --db "$db" nope
+fails "plot not png" "the plot is a .png" "$odori" play --db "$db" tap_phrase_b --plot "$work/m.jpg"
+fails "video not mp4" "renders to .mp4 or .webp" "$odori" play --db "$db" tap_phrase_b --video "$work/v.avi"
+fails "bad tempo" "--bpm" "$odori" play --db "$db" tap_phrase_b --bpm 1000
+
 printf 'garbage that is not sqlite, long enough to hold a header page...' >"$work/junk.sqlite"
 fails "corrupt database" "left untouched" "$odori" space show --db "$work/junk.sqlite"
 

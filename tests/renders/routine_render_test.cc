@@ -31,20 +31,27 @@ std::filesystem::path Temp(const std::string& name) {
          ("odori-video-" + std::to_string(::getpid()) + "-" + name);
 }
 
-TEST(RoutineRenderTest, KeyposesAreSampledLinearly) {
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(2), b(2), c(2);
-  b << 10, -4;
-  c << 10, 0;
-  auto frames = SampleKeyposes({{0.0, a}, {1.0, b}, {1.5, c}}, 4.0);
-  ASSERT_TRUE(frames.ok());
-  ASSERT_EQ(frames->size(), 7u);  // t = 0, .25, .5, .75, 1, 1.25, 1.5
-  EXPECT_NEAR((*frames)[1][0], 2.5, 1e-12);
-  EXPECT_NEAR((*frames)[2][1], -2.0, 1e-12);
-  EXPECT_NEAR((*frames)[4][0], 10.0, 1e-12);
-  EXPECT_NEAR((*frames)[5][1], -2.0, 1e-12);
-  EXPECT_NEAR((*frames)[6][1], 0.0, 1e-12);
-  EXPECT_FALSE(SampleKeyposes({{1.0, a}, {1.0, b}}, 4.0).ok());
-  EXPECT_FALSE(SampleKeyposes({}, 4.0).ok());
+// Head yaw turning from `from` to `to` degrees over `count` frames.
+std::vector<VideoFrame> Turn(double from, double to, int count) {
+  std::vector<VideoFrame> frames;
+  for (int f = 0; f < count; ++f)
+    frames.push_back({Pose(from + (to - from) * f / (count - 1)), {}});
+  return frames;
+}
+
+TEST(RoutineRenderTest, SimulatedFramesKeepTheirRootPose) {
+  SceneOptions options;
+  options.root_pose = Eigen::Isometry3d(Eigen::Translation3d(0.5, 0, 1.0));
+  auto lifted = BuildScene(Nao(), Pose(0), options);
+  auto standing = BuildScene(Nao(), Pose(0));
+  ASSERT_TRUE(lifted.ok() && standing.ok());
+  EXPECT_NEAR(standing->bounds.min().z(), 0.0, 1e-9);
+  EXPECT_GT(lifted->bounds.min().z(), 0.5);  // a torso 1 m up has its feet well off the floor
+  EXPECT_NEAR(lifted->X_WRoot.translation().x(), 0.5, 1e-12);
+  RenderJob a, b;
+  a.q = b.q = Pose(0);
+  b.view.scene.root_pose = options.root_pose;
+  EXPECT_NE(RenderService::CacheKey(a), RenderService::CacheKey(b));
 }
 
 std::unique_ptr<RenderService> Service() {
@@ -67,9 +74,8 @@ TEST(RoutineRenderTest, Mp4HasEveryFrame) {
   auto writer = VideoWriter::Open(path, VideoFormat::kMp4, 160, 120, 10.0);
   ASSERT_TRUE(writer.ok()) << writer.error().ToString();
   int reported = 0;
-  auto frames =
-      RenderRoutineVideo(*service, "nao", Nao(), {{0.0, Pose(-40)}, {1.0, Pose(40)}},
-                         SmallVideo(10.0), writer->get(), [&](int done, int) { reported = done; });
+  auto frames = RenderVideo(*service, "nao", Nao(), Turn(-40, 40, 11), SmallVideo(10.0),
+                            writer->get(), [&](int done, int) { reported = done; });
   ASSERT_TRUE(frames.ok()) << frames.error().ToString();
   EXPECT_EQ(*frames, 11);
   EXPECT_EQ(reported, 11);
@@ -90,8 +96,7 @@ TEST(RoutineRenderTest, AnimatedWebpIsWritten) {
   const auto path = Temp("turn.webp");
   auto writer = VideoWriter::Open(path, VideoFormat::kAnimatedWebp, 160, 120, 5.0);
   ASSERT_TRUE(writer.ok());
-  auto frames = RenderRoutineVideo(*service, "nao", Nao(), {{0.0, Pose(0)}, {1.0, Pose(30)}},
-                                   SmallVideo(5.0), writer->get());
+  auto frames = RenderVideo(*service, "nao", Nao(), Turn(0, 30, 6), SmallVideo(5.0), writer->get());
   ASSERT_TRUE(frames.ok());
   std::ifstream in(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
@@ -113,8 +118,8 @@ TEST(RoutineRenderTest, FailuresLeaveNoFile) {
   ASSERT_TRUE(writer.ok());
   Eigen::VectorXd bad = Pose(0);
   bad[*Nao().FindPosition("HeadPitch")] = 2.0;
-  auto frames = RenderRoutineVideo(*service, "nao", Nao(), {{0.0, Pose(0)}, {1.0, bad}},
-                                   SmallVideo(10.0), writer->get());
+  auto frames = RenderVideo(*service, "nao", Nao(), {{Pose(0), {}}, {bad, {}}}, SmallVideo(10.0),
+                            writer->get());
   ASSERT_FALSE(frames.ok());
   EXPECT_THAT(frames.error().ToString(), HasSubstr("HeadPitch"));
   writer->reset();

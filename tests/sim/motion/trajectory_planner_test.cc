@@ -113,6 +113,7 @@ TEST(TrajectoryPlannerTest, FastRoutinesDropLayersButNeverExceedALimit) {
       ASSERT_TRUE(plan.ok()) << plan.error().ToString();
       ExpectWithinLimits(plan->trajectory, limits);
       EXPECT_FALSE(CheckLimits(plan->trajectory, limits).has_value());
+      EXPECT_LT(plan->report.overrun, 1.0);  // the limit tracker comes to rest soon after
       if (interval < 0.2) {
         EXPECT_FALSE(plan->report.reductions.empty() && plan->report.filtered.empty());
       }
