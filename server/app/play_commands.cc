@@ -38,7 +38,7 @@ struct PlayArgs {
   double tail = 1.0;
   bool no_static = false;
   bool no_dynamic = false;
-  double margin_mm = 10;
+  double margin_mm = 30;
   bool fail_on_fall = false;
 };
 

@@ -88,6 +88,7 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
   // Per sample, in the root frame: link COMs, and every sole's pose.
   Eigen::MatrixXd com_root(3 * num_links, samples);
   std::vector<std::vector<Eigen::Isometry3d>> sole_root(static_cast<std::size_t>(samples));
+  std::vector<Eigen::Vector3d> total_com_root(static_cast<std::size_t>(samples));
   // Which foot carries each sample: a foot can when, flat on the ground, no other foot goes
   // into it. Keep the base while it can, and switch to the one that can for longest: switching
   // needlessly (say to a foot about to lift) would make the body jump between samples.
@@ -96,27 +97,26 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
   Eigen::MatrixXi run = Eigen::MatrixXi::Zero(num_feet, samples + 1);
   for (Eigen::Index k = samples; k-- > 0;) {
     robot::ForwardKinematics(model, trajectory.q.col(k), &data);
+    sole_root[k] = SolePoses(feet, data);
+    total_com_root[k] = data.p_WCom;
     for (Eigen::Index f = 0; f < num_feet; ++f)
-      if (Penetration(feet, data, static_cast<int>(f)) <= tolerance.height)
+      if (Penetration(feet, sole_root[k], static_cast<int>(f)) <= tolerance.height)
         run(f, k) = run(f, k + 1) + 1;
     for (Eigen::Index l = 0; l < num_links; ++l)
       com_root.block<3, 1>(3 * l, k) = data.X_WL[l] * model.links()[l].inertial.p_LCom;
-    for (const Foot& f : feet) sole_root[k].push_back(data.X_WL[f.sole_link]);
   }
   std::vector<Eigen::Isometry3d> soles(feet.size());
   int base = -1;
   for (Eigen::Index k = 0; k < samples; ++k) {
-    const Eigen::VectorXd q = trajectory.q.col(k);
     if (base < 0 || run(base, k) == 0) {
       Eigen::Index longest = 0;
       run.col(k).maxCoeff(&longest);
       base = static_cast<int>(longest);
     }
-    robot::ForwardKinematics(model, q, &data);
-    Stance stance = k == 0 ? PlaceComputed(feet, &data, {base})
-                           : PlaceComputed(feet, &data, {base}, soles[base]);
+    Stance stance = StanceOf(feet, sole_root[k], total_com_root[k], {base},
+                             k == 0 ? Eigen::Isometry3d::Identity() : soles[base]);
     base = stance.base_foot;
-    for (std::size_t f = 0; f < feet.size(); ++f) soles[f] = data.X_WL[feet[f].sole_link];
+    for (std::size_t f = 0; f < feet.size(); ++f) soles[f] = stance.X_WR * sole_root[k][f];
     out.stances.push_back(std::move(stance));
   }
   // Accelerations by central differences with the three samples seen from the middle one's base

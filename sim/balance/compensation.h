@@ -51,7 +51,7 @@ PlannedBalance PlanBalance(const LegIk& ik, const motion::JointTrajectory& traje
 /// along the whole motion, the legs re-solved to carry the COM there with the support feet
 /// fixed, and the ZMP recomputed; repeated until the ZMP is inside or `max_iterations`.
 struct ZmpOptions {
-  double margin = 0.01;  ///< m
+  double margin = 0.03;  ///< m (tracking errors in physics eat about a centimetre)
   int max_iterations = 8;
   double tolerance = 0.001;  ///< m of ZMP margin short of `margin` accepted
   double gravity = 9.81;

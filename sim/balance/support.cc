@@ -170,30 +170,38 @@ std::vector<Eigen::Vector2d> FootprintCorners(const Foot& foot, const robot::Kin
   return out;
 }
 
-double Penetration(const std::vector<Foot>& feet, const robot::KinematicsData& root_frame,
+std::vector<Eigen::Isometry3d> SolePoses(const std::vector<Foot>& feet,
+                                         const robot::KinematicsData& data) {
+  std::vector<Eigen::Isometry3d> soles;
+  soles.reserve(feet.size());
+  for (const Foot& f : feet) soles.push_back(data.X_WL[f.sole_link]);
+  return soles;
+}
+
+double Penetration(const std::vector<Foot>& feet, const std::vector<Eigen::Isometry3d>& X_RS,
                    int base) {
   // Only heights matter, and they do not depend on where on the ground the base foot is.
-  const Eigen::Isometry3d X_BR = root_frame.X_WL[feet[base].sole_link].inverse();
+  const Eigen::Isometry3d X_BR = X_RS[base].inverse();
   double penetration = 0.0;
   for (int f = 0; f < static_cast<int>(feet.size()); ++f) {
     if (f == base) continue;
-    const Eigen::Isometry3d X_BS = X_BR * root_frame.X_WL[feet[f].sole_link];
+    const Eigen::Isometry3d X_BS = X_BR * X_RS[f];
     for (const Eigen::Vector3d& c : SoleCorners(feet[f]))
       penetration = std::max(penetration, -(X_BS * c).z());
   }
   return penetration;
 }
 
-Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
-                     const std::vector<int>& preferred, const Eigen::Isometry3d& X_WBase,
-                     const StanceTolerance& tolerance) {
+Stance StanceOf(const std::vector<Foot>& feet, const std::vector<Eigen::Isometry3d>& X_RS,
+                const Eigen::Vector3d& p_RCom, const std::vector<int>& preferred,
+                const Eigen::Isometry3d& X_WBase, const StanceTolerance& tolerance) {
   std::vector<int> order = preferred;
   for (int f = 0; f < static_cast<int>(feet.size()); ++f)
     if (std::find(order.begin(), order.end(), f) == order.end()) order.push_back(f);
   int base = order[0];
   double least_penetration = std::numeric_limits<double>::infinity();
   for (int candidate : order) {
-    const double penetration = Penetration(feet, *data, candidate);
+    const double penetration = Penetration(feet, X_RS, candidate);
     if (penetration <= tolerance.height) {
       base = candidate;
       break;
@@ -206,7 +214,34 @@ Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
 
   Stance stance;
   stance.base_foot = base;
-  stance.X_WR = Flatten(X_WBase) * data->X_WL[feet[base].sole_link].inverse();
+  stance.X_WR = Flatten(X_WBase) * X_RS[base].inverse();
+  stance.p_WCom = stance.X_WR * p_RCom;
+  std::vector<Eigen::Vector2d> corners;
+  for (int f = 0; f < static_cast<int>(feet.size()); ++f) {
+    const Eigen::Isometry3d X_WS = stance.X_WR * X_RS[f];
+    bool on_ground = f == base;
+    if (!on_ground) {
+      on_ground = std::acos(std::clamp(X_WS.linear()(2, 2), -1.0, 1.0)) <= tolerance.tilt;
+      for (const Eigen::Vector3d& c : SoleCorners(feet[f]))
+        on_ground = on_ground && std::abs((X_WS * c).z()) <= tolerance.height;
+    }
+    if (!on_ground) continue;
+    if (f == base) {
+      stance.support.insert(stance.support.begin(), f);
+    } else {
+      stance.support.push_back(f);
+    }
+    for (const Eigen::Vector3d& c : SoleCorners(feet[f])) corners.push_back((X_WS * c).head<2>());
+  }
+  stance.polygon = ConvexHull(std::move(corners));
+  return stance;
+}
+
+Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
+                     const std::vector<int>& preferred, const Eigen::Isometry3d& X_WBase,
+                     const StanceTolerance& tolerance) {
+  Stance stance =
+      StanceOf(feet, SolePoses(feet, *data), data->p_WCom, preferred, X_WBase, tolerance);
   const Eigen::Matrix3d R_WR = stance.X_WR.linear();
   const Eigen::Vector3d p_WR = stance.X_WR.translation();
   for (Eigen::Isometry3d& X : data->X_WL) {
@@ -216,21 +251,7 @@ Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
     X.linear() = R_WR * R;
     X.translation() = p_WR + R_WR * p;
   }
-  data->p_WCom = stance.X_WR * data->p_WCom;
-  stance.p_WCom = data->p_WCom;
-  stance.support.push_back(base);
-  std::vector<Eigen::Vector2d> corners = FootprintCorners(feet[base], *data);
-  for (int f = 0; f < static_cast<int>(feet.size()); ++f) {
-    if (f == base) continue;
-    const Eigen::Isometry3d& X_WS = data->X_WL[feet[f].sole_link];
-    bool on_ground = std::acos(std::clamp(X_WS.linear()(2, 2), -1.0, 1.0)) <= tolerance.tilt;
-    for (const Eigen::Vector3d& c : SoleCorners(feet[f]))
-      on_ground = on_ground && std::abs((X_WS * c).z()) <= tolerance.height;
-    if (!on_ground) continue;
-    stance.support.push_back(f);
-    for (const auto& c : FootprintCorners(feet[f], *data)) corners.push_back(c);
-  }
-  stance.polygon = ConvexHull(std::move(corners));
+  data->p_WCom = stance.p_WCom;
   return stance;
 }
 

@@ -74,10 +74,20 @@ Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
                      const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
                      const StanceTolerance& tolerance = {});
 
-/// How far (m) the other feet would go into the ground if foot `base` stood flat on it, for
-/// link poses in the root frame; 0 when they all stay above.
-double Penetration(const std::vector<Foot>& feet, const robot::KinematicsData& root_frame,
+/// The poses of the feet's sole frames in data (in whatever frame data holds).
+std::vector<Eigen::Isometry3d> SolePoses(const std::vector<Foot>& feet,
+                                         const robot::KinematicsData& data);
+
+/// How far (m) the other feet would go into the ground if foot `base` stood flat on it, from the
+/// soles' poses in the root frame; 0 when they all stay above.
+double Penetration(const std::vector<Foot>& feet, const std::vector<Eigen::Isometry3d>& X_RS,
                    int base);
+
+/// The stance (see PlaceOnGround) from the soles' poses and the COM in the root frame only.
+Stance StanceOf(const std::vector<Foot>& feet, const std::vector<Eigen::Isometry3d>& X_RS,
+                const Eigen::Vector3d& p_RCom, const std::vector<int>& preferred = {},
+                const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
+                const StanceTolerance& tolerance = {});
 
 /// Corners of foot f's footprint in the world, for link poses already in data.
 std::vector<Eigen::Vector2d> FootprintCorners(const Foot& foot, const robot::KinematicsData& data);

@@ -13,7 +13,7 @@ namespace odori::playback {
 struct RoutinePlanOptions {
   motion::TrajectoryOptions trajectory;
   bool static_compensation = true;   ///< (a) each keypose's COM inside its feet
-  double static_margin = 0.01;       ///< m
+  double static_margin = 0.03;       ///< m
   bool dynamic_compensation = true;  ///< (b) the planned ZMP inside the feet
   balance::ZmpOptions zmp;
 };
