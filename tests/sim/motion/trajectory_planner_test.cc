@@ -121,6 +121,32 @@ TEST(TrajectoryPlannerTest, FastRoutinesDropLayersButNeverExceedALimit) {
   }
 }
 
+TEST(TrajectoryPlannerTest, LimitTrackerFollowsAnImpossibleStepWithinLimits) {
+  const robot::RobotModel& nao = Nao();
+  const JointLimits limits = LimitsOf(nao);
+  // Jumps between random postures every 0.15 s: no joint can follow a step.
+  std::mt19937_64 rng(4);
+  JointTrajectory t;
+  t.q.resize(nao.num_positions(), 61);
+  Eigen::VectorXd q = RandomPosture(rng);
+  for (Eigen::Index k = 0; k < t.samples(); ++k) {
+    if (k % 15 == 0 && k > 0) q = RandomPosture(rng);
+    t.q.col(k) = q;
+  }
+  const Eigen::VectorXd last = t.q.col(t.samples() - 1);
+  const std::vector<int> changed = EnforceLimits(limits, &t);
+  EXPECT_EQ(static_cast<int>(changed.size()), nao.num_positions());
+  ExpectWithinLimits(t, limits);
+  // It comes to rest on the last target.
+  EXPECT_LT((t.q.col(t.samples() - 1) - last).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(t.samples(), 61 + 200);
+  // A trajectory already within limits is left exactly as it is.
+  JointTrajectory still;
+  still.q = last.replicate(1, 20);
+  EXPECT_TRUE(EnforceLimits(limits, &still).empty());
+  EXPECT_EQ(still.q, last.replicate(1, 20));
+}
+
 TEST(TrajectoryPlannerTest, FasterMusicKeepsFewerLayers) {
   const robot::RobotModel& nao = Nao();
   auto total_layers = [&](double interval) {

@@ -84,7 +84,7 @@ TEST(PlaybackTest, PostureFarOutsideTheFeetFallsWhenItGetsThere) {
   ASSERT_TRUE(r->fell);
   EXPECT_GT(r->fall_time, 1.1);
   EXPECT_LT(r->fall_time, 2.5);
-  EXPECT_FALSE(r->fall_reason.empty());
+  EXPECT_EQ(r->fall_reason, "tilt");  // the torso tips past 40 degrees before anything lands
   EXPECT_LT(r->min_com_margin, 0.0);
   // It stops soon after the fall.
   EXPECT_LT(r->simulated, r->fall_time + 0.6);
@@ -128,8 +128,12 @@ TEST(PlaybackTest, SameRoutineTwiceGivesIdenticalReports) {
     EXPECT_EQ(a->series[k].zmp, b->series[k].zmp);
     EXPECT_EQ(a->series[k].com, b->series[k].com);
   }
-  for (std::size_t j = 0; j < a->peak_torques.size(); ++j)
+  for (std::size_t j = 0; j < a->peak_torques.size(); ++j) {
     EXPECT_EQ(a->peak_torques[j].torque, b->peak_torques[j].torque);
+    // Motors never push harder than the URDF allows.
+    EXPECT_LE(a->peak_torques[j].torque, a->peak_torques[j].effort * (1 + 1e-9))
+        << a->peak_torques[j].joint;
+  }
 }
 
 TEST(PlaybackTest, InputsThatCannotBeSimulatedAreRefused) {
