@@ -33,6 +33,7 @@ add_subdirectory(sim/motion)
 add_subdirectory(sim/balance)
 add_subdirectory(sim/playback)
 add_subdirectory(server/space)
+add_subdirectory(protocol)
 add_subdirectory(renders)
 add_subdirectory(server/app)
 

@@ -28,6 +28,20 @@ odori_test_binary(space_tests
     server/space/space_json_test.cc server/space/sqlite_store_test.cc
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
+odori_test_binary(protocol_tests
+  SOURCES protocol/codec_test.cc
+  DEPS odori_protocol nlohmann_json::nlohmann_json)
+target_compile_definitions(protocol_tests PRIVATE ODORI_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# The JSON Schemas checked against what the codec writes, by an independent validator.
+add_executable(protocol_samples protocol/protocol_samples.cc)
+target_link_libraries(protocol_samples PRIVATE odori_protocol)
+target_include_directories(protocol_samples PRIVATE ${PROJECT_SOURCE_DIR})
+odori_target_defaults(protocol_samples)
+add_test(NAME protocol_schema_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/protocol/schema_test.py
+    $<TARGET_FILE:protocol_samples> ${PROJECT_SOURCE_DIR})
+
 # The video test reads MP4 files back with OpenCV's player.
 find_package(OpenCV 4 REQUIRED COMPONENTS core videoio)
 odori_test_binary(renders_tests

@@ -1,0 +1,431 @@
+#include "protocol/codec.h"
+
+#include <algorithm>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "common/check.h"
+
+namespace odori::protocol {
+namespace {
+
+using nlohmann::json;
+
+// Thrown inside this file only, caught by ParseClientMessage.
+struct Reject {
+  ErrorCode code;
+  std::string field;
+  std::string message;
+};
+
+[[noreturn]] void Fail(const std::string& field, const std::string& message,
+                       ErrorCode code = ErrorCode::kBadRequest) {
+  throw Reject{code, field, message};
+}
+
+bool IdChar(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
+         c == '_' || c == '.' || c == ':';
+}
+
+// Typed access to one JSON object's fields, remembering which were read so that the rest can
+// be refused as unknown.
+class Fields {
+ public:
+  Fields(const json& object, std::string prefix) : object_(object), prefix_(std::move(prefix)) {}
+
+  [[nodiscard]] bool Has(const std::string& name) const { return object_.contains(name); }
+
+  std::string String(const std::string& name, std::size_t min, std::size_t max,
+                     bool optional = false) {
+    const json* v = Get(name, optional);
+    if (!v) return {};
+    if (!v->is_string()) Fail(Path(name), "must be a string");
+    const auto& s = v->get_ref<const std::string&>();
+    if (s.size() < min || s.size() > max)
+      Fail(Path(name),
+           "must be " + std::to_string(min) + " to " + std::to_string(max) + " characters long");
+    return s;
+  }
+
+  // An identifier: 1-64 characters of letters, digits and - _ . :
+  std::string Id(const std::string& name) {
+    std::string s = String(name, 1, 64);
+    if (!std::all_of(s.begin(), s.end(), IdChar))
+      Fail(Path(name), "may hold only letters, digits and - _ . :");
+    return s;
+  }
+
+  std::int64_t Integer(const std::string& name, std::int64_t min, std::int64_t max,
+                       bool optional = false, std::int64_t fallback = 0) {
+    const json* v = Get(name, optional);
+    if (!v) return fallback;
+    if (!v->is_number_integer()) Fail(Path(name), "must be an integer");
+    if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(max))
+      Fail(Path(name), "must be from " + std::to_string(min) + " to " + std::to_string(max));
+    const auto i = v->get<std::int64_t>();
+    if (i < min || i > max)
+      Fail(Path(name), "must be from " + std::to_string(min) + " to " + std::to_string(max));
+    return i;
+  }
+
+  std::uint64_t Unsigned(const std::string& name) {
+    const json* v = Get(name, false);
+    if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<std::int64_t>() >= 0))
+      Fail(Path(name), "must be an integer from 0 to 18446744073709551615");
+    return v->get<std::uint64_t>();
+  }
+
+  const json& Array(const std::string& name, std::size_t min, std::size_t max,
+                    bool optional = false) {
+    static const json kEmpty = json::array();
+    const json* v = Get(name, optional);
+    if (!v) return kEmpty;
+    if (!v->is_array()) Fail(Path(name), "must be an array");
+    if (v->size() < min || v->size() > max)
+      Fail(Path(name),
+           "must have " + std::to_string(min) + " to " + std::to_string(max) + " items");
+    return *v;
+  }
+
+  const json& Object(const std::string& name) {
+    const json* v = Get(name, false);
+    if (!v->is_object()) Fail(Path(name), "must be an object");
+    return *v;
+  }
+
+  // Every field of the object must have been read.
+  void NoOthers() const {
+    for (const auto& [key, value] : object_.items())
+      if (!read_.count(key)) Fail(Path(key), "is not a field of this message");
+  }
+
+  [[nodiscard]] std::string Path(const std::string& name) const {
+    return prefix_.empty() ? name : prefix_ + "." + name;
+  }
+
+ private:
+  const json* Get(const std::string& name, bool optional) {
+    read_.insert(name);
+    auto it = object_.find(name);
+    if (it == object_.end()) {
+      if (!optional) Fail(Path(name), "is missing");
+      return nullptr;
+    }
+    return &*it;
+  }
+
+  const json& object_;
+  std::string prefix_;
+  std::set<std::string> read_;
+};
+
+ClientMessage ParseHello(Fields& f, std::string id) {
+  Hello m;
+  m.id = std::move(id);
+  m.protocol = static_cast<int>(f.Integer("protocol", 0, 1000000));
+  m.token = f.String("token", 1, 256);
+  m.client = f.String("client", 0, 128, true);
+  f.NoOthers();
+  if (m.protocol != kProtocolVersion)
+    Fail("protocol",
+         "version " + std::to_string(m.protocol) + " is not supported; this server speaks " +
+             std::to_string(kProtocolVersion),
+         ErrorCode::kVersionUnsupported);
+  return m;
+}
+
+ClientMessage ParseSessionCreate(Fields& f, std::string id) {
+  SessionCreate m;
+  m.id = std::move(id);
+  m.space = f.String("space", 1, 128);
+  std::set<std::string> seen;
+  const json& limbs = f.Array("limbs", 1, 32);
+  for (std::size_t i = 0; i < limbs.size(); ++i) {
+    const std::string path = f.Path("limbs") + "[" + std::to_string(i) + "]";
+    if (!limbs[i].is_string() || limbs[i].get_ref<const std::string&>().empty() ||
+        limbs[i].get_ref<const std::string&>().size() > 64)
+      Fail(path, "must be a limb name of 1 to 64 characters");
+    if (!seen.insert(limbs[i].get<std::string>()).second) Fail(path, "is named twice");
+    m.limbs.push_back(limbs[i].get<std::string>());
+  }
+  m.population = static_cast<int>(f.Integer("population", 2, 1000));
+  m.generations = static_cast<int>(f.Integer("generations", 1, 1000));
+  m.seed = f.Unsigned("seed");
+  const json& criteria = f.Array("criteria", 1, 8, true);
+  seen.clear();
+  for (std::size_t i = 0; i < criteria.size(); ++i) {
+    const std::string path = f.Path("criteria") + "[" + std::to_string(i) + "]";
+    if (!criteria[i].is_object()) Fail(path, "must be an object");
+    Fields c(criteria[i], path);
+    Criterion cr;
+    cr.name = c.String("name", 1, 64);
+    cr.min = static_cast<int>(c.Integer("min", 0, 100, true, 1));
+    cr.max = static_cast<int>(c.Integer("max", 0, 100, true, 10));
+    c.NoOthers();
+    if (cr.min >= cr.max) Fail(path, "min must be below max");
+    if (!seen.insert(cr.name).second) Fail(path + ".name", "is named twice");
+    m.criteria.push_back(cr);
+  }
+  m.panel = static_cast<int>(f.Integer("panel", 0, 100, true, 0));
+  f.NoOthers();
+  return m;
+}
+
+ClientMessage ParseSessionControl(Fields& f, std::string id) {
+  SessionControl m;
+  m.id = std::move(id);
+  m.session = f.Id("session");
+  const std::string action = f.String("action", 1, 16);
+  if (action == "start") {
+    m.action = SessionControl::Action::kStart;
+  } else if (action == "pause") {
+    m.action = SessionControl::Action::kPause;
+  } else if (action == "resume") {
+    m.action = SessionControl::Action::kResume;
+  } else if (action == "close") {
+    m.action = SessionControl::Action::kClose;
+  } else {
+    Fail("action", "must be start, pause, resume or close");
+  }
+  f.NoOthers();
+  return m;
+}
+
+ClientMessage ParseScoreSubmit(Fields& f, std::string id) {
+  ScoreSubmit m;
+  m.id = std::move(id);
+  m.session = f.Id("session");
+  m.candidate = f.Id("candidate");
+  m.score_id = f.Id("score_id");
+  const json& scores = f.Object("scores");
+  if (scores.empty() || scores.size() > 8) Fail(f.Path("scores"), "must have 1 to 8 criteria");
+  for (const auto& [name, value] : scores.items()) {
+    const std::string path = f.Path("scores") + "." + name;
+    if (name.empty() || name.size() > 64) Fail(path, "criterion names are 1 to 64 characters");
+    if (!value.is_number_integer() || value.get<std::int64_t>() < 0 ||
+        value.get<std::int64_t>() > 100)
+      Fail(path, "must be an integer from 0 to 100");
+    m.scores.emplace_back(name, value.get<int>());
+  }
+  m.comment = f.String("comment", 0, 2000, true);
+  f.NoOthers();
+  return m;
+}
+
+ClientMessage Parse(const json& doc) {
+  if (!doc.is_object()) Fail("", "a message is a JSON object");
+  Fields f(doc, "");
+  const std::string type = f.String("type", 1, 32);
+  std::string id = f.Id("id");
+  if (type == "hello") return ParseHello(f, std::move(id));
+  if (type == "session.create") return ParseSessionCreate(f, std::move(id));
+  if (type == "session.control") return ParseSessionControl(f, std::move(id));
+  if (type == "session.get") {
+    SessionGet m{std::move(id), f.Id("session")};
+    f.NoOthers();
+    return m;
+  }
+  if (type == "session.list") {
+    f.NoOthers();
+    return SessionList{std::move(id)};
+  }
+  if (type == "invite.create") {
+    InviteCreate m{std::move(id), f.Id("session"), f.String("name", 1, 128)};
+    f.NoOthers();
+    return m;
+  }
+  if (type == "invite.revoke") {
+    InviteRevoke m{std::move(id), f.Id("session"), f.Id("invite")};
+    f.NoOthers();
+    return m;
+  }
+  if (type == "score.submit") return ParseScoreSubmit(f, std::move(id));
+  if (type == "events.resume") {
+    EventsResume m;
+    m.id = std::move(id);
+    m.session = f.Id("session");
+    m.after_seq = f.Integer("after_seq", 0, std::numeric_limits<std::int64_t>::max());
+    f.NoOthers();
+    return m;
+  }
+  Fail("type",
+       "'" + type + "' is not a message type of protocol " + std::to_string(kProtocolVersion));
+}
+
+json ObjectFromText(const std::string& text) {
+  json v = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  ODORI_CHECK_MSG(v.is_object(), "server-built JSON is not an object: " + text);
+  return v;
+}
+
+}  // namespace
+
+std::string_view ErrorCodeName(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kBadRequest:
+      return "bad_request";
+    case ErrorCode::kUnauthorized:
+      return "unauthorized";
+    case ErrorCode::kForbidden:
+      return "forbidden";
+    case ErrorCode::kNotFound:
+      return "not_found";
+    case ErrorCode::kConflict:
+      return "conflict";
+    case ErrorCode::kRateLimited:
+      return "rate_limited";
+    case ErrorCode::kTooLarge:
+      return "too_large";
+    case ErrorCode::kVersionUnsupported:
+      return "version_unsupported";
+    case ErrorCode::kInternal:
+      return "internal";
+  }
+  return "internal";
+}
+
+std::string_view TypeName(const ClientMessage& message) {
+  struct Names {
+    std::string_view operator()(const Hello&) const { return "hello"; }
+    std::string_view operator()(const SessionCreate&) const { return "session.create"; }
+    std::string_view operator()(const SessionControl&) const { return "session.control"; }
+    std::string_view operator()(const SessionGet&) const { return "session.get"; }
+    std::string_view operator()(const SessionList&) const { return "session.list"; }
+    std::string_view operator()(const InviteCreate&) const { return "invite.create"; }
+    std::string_view operator()(const InviteRevoke&) const { return "invite.revoke"; }
+    std::string_view operator()(const ScoreSubmit&) const { return "score.submit"; }
+    std::string_view operator()(const EventsResume&) const { return "events.resume"; }
+  };
+  return std::visit(Names{}, message);
+}
+
+const std::string& RequestId(const ClientMessage& message) {
+  return std::visit([](const auto& m) -> const std::string& { return m.id; }, message);
+}
+
+std::variant<ClientMessage, Rejection> ParseClientMessage(std::string_view frame,
+                                                          const Limits& limits) {
+  if (frame.size() > limits.max_frame_bytes)
+    return Rejection{ErrorCode::kTooLarge,
+                     "a frame is at most " + std::to_string(limits.max_frame_bytes) + " bytes, " +
+                         "this one has " + std::to_string(frame.size()),
+                     "", ""};
+  const json doc = json::parse(frame, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) return Rejection{ErrorCode::kBadRequest, "the frame is not JSON", "", ""};
+  try {
+    return Parse(doc);
+  } catch (const Reject& r) {
+    Rejection out{r.code, r.field.empty() ? r.message : r.field + ": " + r.message, r.field, ""};
+    // Name the request the error answers when its id could be read.
+    if (doc.is_object()) {
+      auto it = doc.find("id");
+      if (it != doc.end() && it->is_string() && !it->get_ref<const std::string&>().empty() &&
+          it->get_ref<const std::string&>().size() <= 64) {
+        const auto& id = it->get_ref<const std::string&>();
+        if (std::all_of(id.begin(), id.end(), IdChar)) out.id = id;
+      }
+    }
+    return out;
+  } catch (const json::exception& e) {
+    return Rejection{ErrorCode::kBadRequest, std::string("malformed message: ") + e.what(), "", ""};
+  }
+}
+
+ErrorReply ToErrorReply(const Rejection& rejection) {
+  return {rejection.id, rejection.code, rejection.message, rejection.field};
+}
+
+std::string Serialize(const Welcome& m) {
+  json j = {{"type", "welcome"},
+            {"id", m.id},
+            {"protocol", kProtocolVersion},
+            {"role", m.role},
+            {"server", m.server},
+            {"limits",
+             {{"max_frame_bytes", m.limits.max_frame_bytes},
+              {"max_messages_per_second", m.limits.max_messages_per_second},
+              {"idle_timeout_s", m.limits.idle_timeout_s},
+              {"max_queued_messages", m.limits.max_queued_messages}}}};
+  if (!m.session.empty()) j["session"] = m.session;
+  return j.dump();
+}
+
+std::string Serialize(const Result& m) {
+  return json({{"type", "result"}, {"id", m.id}, {"result", ObjectFromText(m.result_json)}}).dump();
+}
+
+std::string Serialize(const ErrorReply& m) {
+  json j = {{"type", "error"},
+            {"id", m.id.empty() ? json(nullptr) : json(m.id)},
+            {"code", std::string(ErrorCodeName(m.code))},
+            {"message", m.message}};
+  if (!m.field.empty()) j["field"] = m.field;
+  return j.dump();
+}
+
+std::string Serialize(const Event& m) {
+  return json({{"type", "event"},
+               {"session", m.session},
+               {"seq", m.seq},
+               {"name", m.name},
+               {"data", ObjectFromText(m.data_json)}})
+      .dump();
+}
+
+std::string Serialize(const ClientMessage& message) {
+  json j = {{"type", std::string(TypeName(message))}, {"id", RequestId(message)}};
+  struct Fill {
+    json& j;
+    void operator()(const Hello& m) const {
+      j["protocol"] = m.protocol;
+      j["token"] = m.token;
+      if (!m.client.empty()) j["client"] = m.client;
+    }
+    void operator()(const SessionCreate& m) const {
+      j["space"] = m.space;
+      j["limbs"] = m.limbs;
+      j["population"] = m.population;
+      j["generations"] = m.generations;
+      j["seed"] = m.seed;
+      if (!m.criteria.empty()) {
+        j["criteria"] = json::array();
+        for (const Criterion& c : m.criteria)
+          j["criteria"].push_back({{"name", c.name}, {"min", c.min}, {"max", c.max}});
+      }
+      if (m.panel) j["panel"] = m.panel;
+    }
+    void operator()(const SessionControl& m) const {
+      static const char* kNames[] = {"start", "pause", "resume", "close"};
+      j["session"] = m.session;
+      j["action"] = kNames[static_cast<int>(m.action)];
+    }
+    void operator()(const SessionGet& m) const { j["session"] = m.session; }
+    void operator()(const SessionList&) const {}
+    void operator()(const InviteCreate& m) const {
+      j["session"] = m.session;
+      j["name"] = m.name;
+    }
+    void operator()(const InviteRevoke& m) const {
+      j["session"] = m.session;
+      j["invite"] = m.invite;
+    }
+    void operator()(const ScoreSubmit& m) const {
+      j["session"] = m.session;
+      j["candidate"] = m.candidate;
+      j["score_id"] = m.score_id;
+      j["scores"] = json::object();
+      for (const auto& [name, value] : m.scores) j["scores"][name] = value;
+      if (!m.comment.empty()) j["comment"] = m.comment;
+    }
+    void operator()(const EventsResume& m) const {
+      j["session"] = m.session;
+      j["after_seq"] = m.after_seq;
+    }
+  };
+  std::visit(Fill{j}, message);
+  return j.dump();
+}
+
+}  // namespace odori::protocol

@@ -1,0 +1,170 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace odori::protocol {
+
+/// The protocol version this build speaks (docs/PROTOCOL.md).
+inline constexpr int kProtocolVersion = 1;
+
+/// Stable error codes; their names are part of the protocol.
+enum class ErrorCode {
+  kBadRequest,
+  kUnauthorized,
+  kForbidden,
+  kNotFound,
+  kConflict,
+  kRateLimited,
+  kTooLarge,
+  kVersionUnsupported,
+  kInternal,
+};
+
+/// "bad_request", "unauthorized", ...
+std::string_view ErrorCodeName(ErrorCode code);
+
+// Client to server. Every message carries the request id its reply will repeat.
+
+/// Opens a connection: the version the client speaks and its token (operator or invitation).
+struct Hello {
+  std::string id;
+  int protocol = 0;
+  std::string token;
+  std::string client;  ///< free text naming the client, may be empty
+};
+
+/// One scoring criterion: integer scores from min to max.
+struct Criterion {
+  std::string name;
+  int min = 1;
+  int max = 10;
+};
+
+/// Operator: a new evolutionary session on a dance space.
+struct SessionCreate {
+  std::string id;
+  std::string space;
+  std::vector<std::string> limbs;  ///< limbs that evolve (the others keep learned elements)
+  int population = 0;
+  int generations = 0;
+  std::uint64_t seed = 0;
+  /// Empty: the paper's two, "basic feature retention" and "innovation", 1-10.
+  std::vector<Criterion> criteria;
+  int panel = 0;  ///< evaluators expected (0: whoever is invited)
+};
+
+/// Operator: drive a session.
+struct SessionControl {
+  enum class Action { kStart, kPause, kResume, kClose };
+  std::string id;
+  std::string session;
+  Action action = Action::kStart;
+};
+
+/// Operator or the session's evaluator: the session's state.
+struct SessionGet {
+  std::string id;
+  std::string session;
+};
+
+/// Operator: every session.
+struct SessionList {
+  std::string id;
+};
+
+/// Operator: an invitation token for one evaluator of one session.
+struct InviteCreate {
+  std::string id;
+  std::string session;
+  std::string name;  ///< how the operator knows the evaluator
+};
+
+/// Operator: an invitation no longer admits anyone.
+struct InviteRevoke {
+  std::string id;
+  std::string session;
+  std::string invite;
+};
+
+/// Evaluator: scores for one candidate it was given. `score_id` is the client's own id for the
+/// score: sending it again is harmless.
+struct ScoreSubmit {
+  std::string id;
+  std::string session;
+  std::string candidate;
+  std::string score_id;
+  std::vector<std::pair<std::string, int>> scores;  ///< criterion name -> score
+  std::string comment;
+};
+
+/// Events of a session after `after_seq` (a reconnecting client names the last it saw).
+struct EventsResume {
+  std::string id;
+  std::string session;
+  std::int64_t after_seq = 0;
+};
+
+using ClientMessage = std::variant<Hello, SessionCreate, SessionControl, SessionGet, SessionList,
+                                   InviteCreate, InviteRevoke, ScoreSubmit, EventsResume>;
+
+/// The wire name of a client message ("hello", "session.create", ...).
+std::string_view TypeName(const ClientMessage& message);
+/// The request id every client message carries.
+const std::string& RequestId(const ClientMessage& message);
+
+/// Why a frame was refused: the code, a message naming the offending field, the field's path
+/// ("scores.innovation"), and the request id when it could be read.
+struct Rejection {
+  ErrorCode code = ErrorCode::kBadRequest;
+  std::string message;
+  std::string field;
+  std::string id;
+};
+
+// Server to client.
+
+/// Limits the server enforces on a connection, told to the client in `welcome`.
+struct Limits {
+  std::size_t max_frame_bytes = 64 * 1024;
+  int max_messages_per_second = 50;
+  int idle_timeout_s = 60;
+  int max_queued_messages = 256;
+};
+
+/// The reply to `hello`.
+struct Welcome {
+  std::string id;
+  std::string role;  ///< "operator" or "evaluator"
+  std::string server;
+  std::string session;  ///< an evaluator's session; empty for operators
+  Limits limits;
+};
+
+/// A successful reply: `result` is a JSON object (text) built by the server.
+struct Result {
+  std::string id;
+  std::string result_json = "{}";
+};
+
+/// A failed request (or a frame that could not be read: `id` empty).
+struct ErrorReply {
+  std::string id;
+  ErrorCode code = ErrorCode::kInternal;
+  std::string message;
+  std::string field;
+};
+
+/// A session event: per-session monotonic `seq`, a name and its data (a JSON object, text).
+struct Event {
+  std::string session;
+  std::int64_t seq = 0;
+  std::string name;
+  std::string data_json = "{}";
+};
+
+}  // namespace odori::protocol

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <vector>
+
+#include "protocol/messages.h"
+
+namespace odori::protocol::testing {
+
+/// One of every client message, with optional fields filled in.
+inline std::vector<ClientMessage> ClientSamples() {
+  SessionCreate create{"r2",
+                       "nao-tibetan-tap",
+                       {"L1", "L2"},
+                       12,
+                       5,
+                       18446744073709551615ull,
+                       {{"basic feature retention", 1, 10}, {"innovation", 1, 10}},
+                       3};
+  return {Hello{"r1", kProtocolVersion, "op-token", "odori-cli 0.1"},
+          create,
+          SessionControl{"r3", "s1", SessionControl::Action::kPause},
+          SessionGet{"r4", "s1"},
+          SessionList{"r5"},
+          InviteCreate{"r6", "s1", "Ms. Tanaka"},
+          InviteRevoke{"r7", "s1", "inv-3"},
+          ScoreSubmit{"r8",
+                      "s1",
+                      "c-17",
+                      "k-1",
+                      {{"innovation", 7}, {"basic feature retention", 9}},
+                      "graceful arms"},
+          EventsResume{"r9", "s1", 41}};
+}
+
+}  // namespace odori::protocol::testing
