@@ -28,6 +28,10 @@ odori_test_binary(space_tests
     server/space/space_json_test.cc server/space/sqlite_store_test.cc
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
+odori_test_binary(session_tests
+  SOURCES server/session/session_test.cc
+  DEPS odori_session odori_space)
+
 odori_test_binary(protocol_tests
   SOURCES protocol/codec_test.cc
   DEPS odori_protocol nlohmann_json::nlohmann_json)
