@@ -29,8 +29,8 @@ odori_test_binary(space_tests
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 odori_test_binary(session_tests
-  SOURCES server/session/session_test.cc
-  DEPS odori_session odori_space)
+  SOURCES server/session/session_test.cc server/session/session_engine_test.cc
+  DEPS odori_session odori_space nlohmann_json::nlohmann_json)
 
 odori_test_binary(protocol_tests
   SOURCES protocol/codec_test.cc

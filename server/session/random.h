@@ -27,6 +27,9 @@ class Random {
     return x % n;
   }
 
+  /// The whole state: two generators with equal states draw the same numbers.
+  [[nodiscard]] std::uint64_t state() const { return state_; }
+
   /// Uniform in [0, 1), 53 bits.
   double Unit() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
 

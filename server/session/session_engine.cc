@@ -1,0 +1,306 @@
+#include "server/session/session_engine.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+namespace odori::session {
+namespace {
+
+using nlohmann::json;
+using protocol::ErrorCode;
+
+using Outcome = std::variant<std::vector<SessionEvent>, Refusal>;
+
+Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
+  return Refusal{code, std::move(message), std::move(field)};
+}
+
+std::vector<protocol::Criterion> PaperCriteria() {
+  return {{"basic feature retention", 1, 10}, {"innovation", 1, 10}};
+}
+
+}  // namespace
+
+std::string_view PhaseName(Phase phase) {
+  switch (phase) {
+    case Phase::kCreated:
+      return "created";
+    case Phase::kRunning:
+      return "running";
+    case Phase::kPaused:
+      return "paused";
+    case Phase::kClosed:
+      return "closed";
+    case Phase::kFinished:
+      return "finished";
+  }
+  return "created";
+}
+
+SessionEngine::SessionEngine(std::string id, const space::DanceSpace& space, SessionConfig config,
+                             EvolutionSettings settings, space::Posture base)
+    : id_(std::move(id)),
+      space_(&space),
+      config_(std::move(config)),
+      settings_(std::move(settings)),
+      base_(std::move(base)),
+      random_(config_.seed) {}
+
+Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSpace& space,
+                                            SessionConfig config) {
+  if (config.generations < 1 || config.generations > 1000)
+    return Error{"generations", "must be from 1 to 1000"};
+  if (config.criteria.empty()) config.criteria = PaperCriteria();
+  std::set<std::string> names;
+  for (const protocol::Criterion& c : config.criteria) {
+    if (c.name.empty() || !names.insert(c.name).second)
+      return Error{"criteria", "names must be distinct and not empty"};
+    if (c.min >= c.max) return Error{"criteria " + c.name, "min must be below max"};
+  }
+  const space::Posture* base = space.FindPosture(config.base);
+  if (!base)
+    return Error{"base posture", "the space has no posture " + std::to_string(config.base)};
+  EvolutionSettings settings;
+  settings.evolving = config.limbs;
+  settings.population = config.population;
+  settings.elite = std::max(1, config.population / 10);
+  if (settings.elite >= settings.population) settings.elite = settings.population - 1;
+  ODORI_TRY(ValidateSettings(space, *base, settings));
+  return SessionEngine(std::move(id), space, std::move(config), std::move(settings), *base);
+}
+
+SessionEvent SessionEngine::Emit(std::string name, std::string data_json, std::string evaluator) {
+  return SessionEvent{++seq_, std::move(name), std::move(data_json), std::move(evaluator)};
+}
+
+Outcome SessionEngine::Start() {
+  if (phase_ != Phase::kCreated)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)) +
+                                            ", only a created session starts");
+  std::vector<SessionEvent> events;
+  phase_ = Phase::kRunning;
+  events.push_back(Emit(
+      "session.started",
+      json({{"generations", config_.generations}, {"population", config_.population}}).dump()));
+  BeginGeneration(InitialPopulation(*space_, base_, settings_, &random_), &events);
+  return events;
+}
+
+Outcome SessionEngine::Pause() {
+  if (phase_ != Phase::kRunning)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)) +
+                                            ", only a running one pauses");
+  phase_ = Phase::kPaused;
+  return std::vector<SessionEvent>{Emit("session.paused", "{}")};
+}
+
+Outcome SessionEngine::Resume() {
+  if (phase_ != Phase::kPaused)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)) +
+                                            ", only a paused one resumes");
+  phase_ = Phase::kRunning;
+  return std::vector<SessionEvent>{Emit("session.resumed", "{}")};
+}
+
+Outcome SessionEngine::Close() {
+  if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
+    return Refuse(ErrorCode::kConflict, "the session is already " + std::string(PhaseName(phase_)));
+  phase_ = Phase::kClosed;
+  return std::vector<SessionEvent>{
+      Emit("session.closed", json({{"generation", generation_}}).dump())};
+}
+
+Outcome SessionEngine::Join(const std::string& evaluator) {
+  if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
+  if (std::find(panel_.begin(), panel_.end(), evaluator) != panel_.end())
+    return std::vector<SessionEvent>{};  // reconnecting: nothing new
+  panel_.push_back(evaluator);
+  std::vector<SessionEvent> events;
+  events.push_back(Emit("panel.joined", json({{"evaluator", evaluator}}).dump()));
+  if (generation_ >= 0) Assign(evaluator, &events);
+  return events;
+}
+
+void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
+                                    std::vector<SessionEvent>* events) {
+  ++generation_;
+  candidates_.clear();
+  orders_.clear();
+  scores_.clear();
+  scored_.clear();
+  json ids = json::array();
+  for (std::size_t i = 0; i < genomes.size(); ++i) {
+    const std::string cid = "g" + std::to_string(generation_) + "c" + std::to_string(i);
+    json genome = json::array();
+    for (space::ElementId e : genomes[i]) genome.push_back(e);
+    ids.push_back({{"candidate", cid}, {"elements", genome}});
+    candidates_.emplace_back(cid, std::move(genomes[i]));
+  }
+  events->push_back(
+      Emit("generation.started", json({{"generation", generation_}, {"candidates", ids}}).dump()));
+  for (const std::string& evaluator : panel_) Assign(evaluator, events);
+}
+
+void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEvent>* events) {
+  std::vector<std::string> order;
+  for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
+    order.push_back(candidates_[i].first);
+  events->push_back(
+      Emit("candidates.assigned",
+           json({{"evaluator", evaluator}, {"generation", generation_}, {"order", order}}).dump(),
+           evaluator));
+  orders_[evaluator] = std::move(order);
+}
+
+std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string& evaluator) const {
+  auto it = orders_.find(evaluator);
+  if (it == orders_.end()) return std::nullopt;
+  return it->second;
+}
+
+Outcome SessionEngine::Score(const std::string& evaluator, const protocol::ScoreSubmit& s) {
+  if (auto used = scores_.find(s.score_id); used != scores_.end()) {
+    const StoredScore& prior = used->second;
+    if (prior.evaluator == evaluator && prior.candidate == s.candidate && prior.scores == s.scores)
+      return std::vector<SessionEvent>{};  // the same score again: already counted
+    return Refuse(ErrorCode::kConflict, "score_id " + s.score_id + " was used for another score",
+                  "score_id");
+  }
+  if (phase_ == Phase::kPaused) return Refuse(ErrorCode::kConflict, "the session is paused");
+  if (phase_ != Phase::kRunning)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
+  const auto order = orders_.find(evaluator);
+  if (order == orders_.end())
+    return Refuse(ErrorCode::kForbidden, "this evaluator has no candidates in this generation");
+  if (std::none_of(candidates_.begin(), candidates_.end(),
+                   [&](const auto& c) { return c.first == s.candidate; }))
+    return Refuse(
+        ErrorCode::kNotFound,
+        "candidate " + s.candidate + " is not in generation " + std::to_string(generation_),
+        "candidate");
+  if (std::find(order->second.begin(), order->second.end(), s.candidate) == order->second.end())
+    return Refuse(ErrorCode::kForbidden,
+                  "candidate " + s.candidate + " was not given to this evaluator", "candidate");
+  if (scored_.count({evaluator, s.candidate}))
+    return Refuse(ErrorCode::kConflict, "candidate " + s.candidate + " is already scored",
+                  "candidate");
+  // Exactly the session's criteria, each within its range.
+  for (const auto& [name, value] : s.scores) {
+    auto c = std::find_if(config_.criteria.begin(), config_.criteria.end(),
+                          [&](const protocol::Criterion& cr) { return cr.name == name; });
+    if (c == config_.criteria.end())
+      return Refuse(ErrorCode::kBadRequest, "the session has no criterion '" + name + "'",
+                    "scores." + name);
+    if (value < c->min || value > c->max)
+      return Refuse(ErrorCode::kBadRequest,
+                    "scores." + name + ": must be from " + std::to_string(c->min) + " to " +
+                        std::to_string(c->max),
+                    "scores." + name);
+  }
+  for (const protocol::Criterion& c : config_.criteria)
+    if (std::none_of(s.scores.begin(), s.scores.end(),
+                     [&](const auto& p) { return p.first == c.name; }))
+      return Refuse(ErrorCode::kBadRequest, "scores." + c.name + ": is missing",
+                    "scores." + c.name);
+
+  scores_[s.score_id] = StoredScore{evaluator, s.candidate, s.scores};
+  scored_[{evaluator, s.candidate}] = s.score_id;
+  std::size_t done = 0;
+  for (const std::string& cid : order->second) done += scored_.count({evaluator, cid});
+  std::vector<SessionEvent> events;
+  events.push_back(Emit("score.accepted", json({{"evaluator", evaluator},
+                                                {"candidate", s.candidate},
+                                                {"generation", generation_},
+                                                {"done", done},
+                                                {"of", order->second.size()}})
+                                              .dump()));
+  FinishGenerationIfComplete(&events);
+  return events;
+}
+
+void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events) {
+  if (orders_.empty()) return;
+  for (const auto& [evaluator, order] : orders_)
+    for (const std::string& cid : order)
+      if (!scored_.count({evaluator, cid})) return;
+
+  std::vector<CandidateResult> results;
+  std::vector<Scored> scored;
+  for (const auto& [cid, genome] : candidates_) {
+    CandidateResult r{cid, genome, {}, 0.0};
+    for (const protocol::Criterion& c : config_.criteria) {
+      std::vector<int> values;
+      for (const auto& [evaluator, order] : orders_) {
+        auto it = scored_.find({evaluator, cid});
+        if (it == scored_.end()) continue;
+        for (const auto& [name, value] : scores_.at(it->second).scores)
+          if (name == c.name) values.push_back(value);
+      }
+      r.criteria.push_back(Aggregate(values));
+      r.fitness += r.criteria.back().final / static_cast<double>(config_.criteria.size());
+    }
+    scored.push_back({genome, r.fitness});
+    results.push_back(std::move(r));
+  }
+  std::stable_sort(
+      results.begin(), results.end(),
+      [](const CandidateResult& a, const CandidateResult& b) { return a.fitness > b.fitness; });
+  json out = json::array();
+  for (const CandidateResult& r : results) {
+    json criteria = json::object();
+    for (std::size_t c = 0; c < config_.criteria.size(); ++c)
+      criteria[config_.criteria[c].name] = {{"final", r.criteria[c].final},
+                                            {"count", r.criteria[c].count},
+                                            {"spread", r.criteria[c].spread}};
+    out.push_back({{"candidate", r.candidate}, {"fitness", r.fitness}, {"criteria", criteria}});
+  }
+  history_.push_back(results);
+  events->push_back(
+      Emit("generation.completed", json({{"generation", generation_}, {"results", out}}).dump()));
+  if (generation_ + 1 < config_.generations) {
+    BeginGeneration(NextGeneration(*space_, scored, settings_, &random_), events);
+    return;
+  }
+  phase_ = Phase::kFinished;
+  json best = json::array();
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, results.size()); ++i)
+    best.push_back({{"candidate", results[i].candidate}, {"fitness", results[i].fitness}});
+  events->push_back(Emit("session.finished", json({{"best", best}}).dump()));
+}
+
+std::uint64_t SessionEngine::Digest() const {
+  std::ostringstream text;
+  text << id_ << '|' << PhaseName(phase_) << '|' << generation_ << '|' << seq_ << '|'
+       << random_.state() << '|';
+  for (const std::string& e : panel_) text << e << ',';
+  text << '|';
+  for (const auto& [cid, genome] : candidates_) {
+    text << cid << ':';
+    for (space::ElementId e : genome) text << e << ',';
+  }
+  text << '|';
+  for (const auto& [evaluator, order] : orders_) {
+    text << evaluator << ':';
+    for (const std::string& cid : order) text << cid << ',';
+  }
+  text << '|';
+  for (const auto& [score_id, s] : scores_) {
+    text << score_id << '=' << s.evaluator << '/' << s.candidate << ':';
+    for (const auto& [name, value] : s.scores) text << name << '=' << value << ',';
+  }
+  text << '|';
+  for (const auto& generation : history_)
+    for (const CandidateResult& r : generation) text << r.candidate << '=' << r.fitness << ',';
+  // FNV-1a, 64 bits.
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (unsigned char c : text.str()) {
+    hash ^= c;
+    hash *= 0x100000001b3ull;
+  }
+  return hash;
+}
+
+}  // namespace odori::session

@@ -1,0 +1,130 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+#include "protocol/messages.h"
+#include "server/session/evolution.h"
+#include "server/session/panel_score.h"
+#include "server/session/random.h"
+#include "server/space/dance_space.h"
+
+namespace odori::session {
+
+/// What an operator asks for when creating a session.
+struct SessionConfig {
+  std::vector<int> limbs;  ///< limb indices that evolve
+  int population = 12;
+  int generations = 5;
+  std::uint64_t seed = 0;
+  std::vector<protocol::Criterion> criteria;  ///< empty: the paper's two, 1-10
+  int panel = 0;                              ///< evaluators expected (informational)
+  space::PostureId base = 0;                  ///< the learned posture evolution starts from
+};
+
+enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
+std::string_view PhaseName(Phase phase);
+
+/// A refused command: the protocol's error code and a message naming what is wrong.
+struct Refusal {
+  protocol::ErrorCode code = protocol::ErrorCode::kBadRequest;
+  std::string message;
+  std::string field;
+};
+
+/// Something that happened, to be journaled and sent: a name and its data as a JSON object.
+/// `evaluator` is set when only that evaluator (and operators) should receive it.
+struct SessionEvent {
+  std::int64_t seq = 0;
+  std::string name;
+  std::string data_json;
+  std::string evaluator;
+};
+
+/// One candidate's outcome in a finished generation.
+struct CandidateResult {
+  std::string candidate;
+  Genome genome;
+  std::vector<PanelScore> criteria;  ///< in the session's criteria order
+  double fitness = 0.0;              ///< mean of the criteria's final scores
+};
+
+/// A scoring session as a deterministic state machine: commands in, events out. Everything it
+/// does follows from its configuration, its seed and the commands in order, so a journal of the
+/// commands replays it exactly (Digest() after each event checks that). No I/O here.
+class SessionEngine {
+ public:
+  /// Error naming the field for limbs, population, generations, criteria or base posture that
+  /// the space or the evolution rules do not allow.
+  static Result<SessionEngine> Create(std::string id, const space::DanceSpace& space,
+                                      SessionConfig config);
+
+  // Commands. Each either changes the state and returns the events it caused, or changes
+  // nothing and returns why not.
+  std::variant<std::vector<SessionEvent>, Refusal> Start();
+  std::variant<std::vector<SessionEvent>, Refusal> Pause();
+  std::variant<std::vector<SessionEvent>, Refusal> Resume();
+  std::variant<std::vector<SessionEvent>, Refusal> Close();
+  /// An evaluator joins the panel; during a generation it is given that generation's candidates.
+  std::variant<std::vector<SessionEvent>, Refusal> Join(const std::string& evaluator);
+  /// A score. Resending the same score_id with the same content returns no events and is
+  /// accepted (idempotent); a different content under a used score_id is a conflict.
+  std::variant<std::vector<SessionEvent>, Refusal> Score(const std::string& evaluator,
+                                                         const protocol::ScoreSubmit& score);
+
+  [[nodiscard]] const std::string& id() const { return id_; }
+  [[nodiscard]] Phase phase() const { return phase_; }
+  [[nodiscard]] int generation() const { return generation_; }
+  [[nodiscard]] std::int64_t last_seq() const { return seq_; }
+  [[nodiscard]] const std::vector<protocol::Criterion>& criteria() const {
+    return config_.criteria;
+  }
+  /// The current generation's candidates (id -> genome), in creation order.
+  [[nodiscard]] const std::vector<std::pair<std::string, Genome>>& candidates() const {
+    return candidates_;
+  }
+  /// The order an evaluator sees the current generation in (candidate ids), if it has one.
+  [[nodiscard]] std::optional<std::vector<std::string>> OrderOf(const std::string& evaluator) const;
+  /// Every finished generation's results, best first within each.
+  [[nodiscard]] const std::vector<std::vector<CandidateResult>>& history() const {
+    return history_;
+  }
+  /// A 64-bit digest of the whole state (FNV-1a over a canonical text form).
+  [[nodiscard]] std::uint64_t Digest() const;
+
+ private:
+  SessionEngine(std::string id, const space::DanceSpace& space, SessionConfig config,
+                EvolutionSettings settings, space::Posture base);
+  SessionEvent Emit(std::string name, std::string data_json, std::string evaluator = {});
+  void BeginGeneration(std::vector<Genome> genomes, std::vector<SessionEvent>* events);
+  void Assign(const std::string& evaluator, std::vector<SessionEvent>* events);
+  void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
+
+  struct StoredScore {
+    std::string evaluator, candidate;
+    std::vector<std::pair<std::string, int>> scores;
+  };
+
+  std::string id_;
+  const space::DanceSpace* space_;
+  SessionConfig config_;
+  EvolutionSettings settings_;
+  space::Posture base_;
+  Random random_;
+  Phase phase_ = Phase::kCreated;
+  int generation_ = -1;
+  std::int64_t seq_ = 0;
+  std::vector<std::string> panel_;  ///< evaluators in joining order
+  std::vector<std::pair<std::string, Genome>> candidates_;
+  std::map<std::string, std::vector<std::string>> orders_;  ///< evaluator -> candidate ids
+  std::map<std::string, StoredScore> scores_;               ///< score_id -> score, this generation
+  std::map<std::pair<std::string, std::string>, std::string>
+      scored_;  ///< (evaluator, candidate) -> score_id
+  std::vector<std::vector<CandidateResult>> history_;
+};
+
+}  // namespace odori::session

@@ -1,0 +1,230 @@
+#include "server/session/session_engine.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "server/space/imagination.h"
+#include "tests/server/space/test_space.h"
+
+namespace odori::session {
+namespace {
+
+using nlohmann::json;
+using protocol::ErrorCode;
+using Events = std::vector<SessionEvent>;
+
+const space::DanceSpace& Space() {
+  static const space::DanceSpace space = [] {
+    space::DanceSpace s = space::testing::LearnedBundledSpace();
+    space::Imagine(&s, &space::testing::BundledCase().robot.couplings, {});
+    return s;
+  }();
+  return space;
+}
+
+SessionConfig Config(std::uint64_t seed = 7) {
+  SessionConfig c;
+  c.limbs = {0, 1};
+  c.population = 6;
+  c.generations = 3;
+  c.seed = seed;
+  c.base = Space().postures().front().id;
+  return c;
+}
+
+Events Ok(std::variant<Events, Refusal> r) {
+  if (auto* refusal = std::get_if<Refusal>(&r)) ADD_FAILURE() << refusal->message;
+  return std::get<Events>(std::move(r));
+}
+
+Refusal Refused(std::variant<Events, Refusal> r) {
+  EXPECT_TRUE(std::holds_alternative<Refusal>(r)) << "the command was carried out";
+  return std::holds_alternative<Refusal>(r) ? std::get<Refusal>(r) : Refusal{};
+}
+
+protocol::ScoreSubmit ScoreFor(const std::string& candidate, const std::string& score_id,
+                               int retention, int innovation) {
+  protocol::ScoreSubmit s;
+  s.id = "r-" + score_id;
+  s.session = "s1";
+  s.candidate = candidate;
+  s.score_id = score_id;
+  s.scores = {{"basic feature retention", retention}, {"innovation", innovation}};
+  return s;
+}
+
+// A scripted evaluator: scores depend on the candidate's genome and the evaluator only.
+int Taste(const Genome& g, int evaluator, int salt) {
+  std::uint64_t h = static_cast<std::uint64_t>(evaluator * 31 + salt);
+  for (space::ElementId e : g) h = h * 1000003u + static_cast<std::uint64_t>(e);
+  return 1 + static_cast<int>(h % 10);
+}
+
+// Plays a whole session: three evaluators (one joins after the start) score everything.
+// Returns every event, and the digest after each.
+std::pair<Events, std::vector<std::uint64_t>> PlaySession(SessionEngine* engine) {
+  Events all;
+  std::vector<std::uint64_t> digests;
+  auto take = [&](Events events) {
+    for (SessionEvent& e : events) {
+      all.push_back(std::move(e));
+      digests.push_back(engine->Digest());
+    }
+  };
+  take(Ok(engine->Join("ana")));
+  take(Ok(engine->Join("ben")));
+  take(Ok(engine->Start()));
+  take(Ok(engine->Join("chie")));
+  const std::vector<std::string> panel = {"ana", "ben", "chie"};
+  int n = 0;
+  while (engine->phase() == Phase::kRunning) {
+    const int generation = engine->generation();
+    for (std::size_t e = 0; e < panel.size(); ++e) {
+      const std::vector<std::string> order = *engine->OrderOf(panel[e]);
+      for (const std::string& cid : order) {
+        const auto& candidates = engine->candidates();
+        const auto it = std::find_if(candidates.begin(), candidates.end(),
+                                     [&](const auto& c) { return c.first == cid; });
+        take(Ok(engine->Score(panel[e], ScoreFor(cid, "k" + std::to_string(n++),
+                                                 Taste(it->second, static_cast<int>(e), 1),
+                                                 Taste(it->second, static_cast<int>(e), 2)))));
+        if (engine->generation() != generation) break;
+      }
+      if (engine->generation() != generation) break;
+    }
+  }
+  return {all, digests};
+}
+
+TEST(SessionEngineTest, AWholeSessionRunsItsGenerations) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  const auto [events, digests] = PlaySession(&*engine);
+  EXPECT_EQ(engine->phase(), Phase::kFinished);
+  ASSERT_EQ(engine->history().size(), 3u);
+  for (const auto& generation : engine->history()) {
+    ASSERT_EQ(generation.size(), 6u);
+    for (const CandidateResult& r : generation) ASSERT_EQ(r.criteria[0].count, 3);
+    // Best first.
+    for (std::size_t i = 1; i < generation.size(); ++i)
+      EXPECT_GE(generation[i - 1].fitness, generation[i].fitness);
+  }
+  // Events are numbered 1, 2, 3, ... without a gap.
+  for (std::size_t i = 0; i < events.size(); ++i)
+    EXPECT_EQ(events[i].seq, static_cast<std::int64_t>(i + 1));
+  EXPECT_EQ(events.back().name, "session.finished");
+  int generations_started = 0, completed = 0, assigned = 0;
+  for (const SessionEvent& e : events) {
+    generations_started += e.name == "generation.started";
+    completed += e.name == "generation.completed";
+    assigned += e.name == "candidates.assigned";
+    if (e.name == "candidates.assigned") {
+      EXPECT_FALSE(e.evaluator.empty());
+    }
+  }
+  EXPECT_EQ(generations_started, 3);
+  EXPECT_EQ(completed, 3);
+  EXPECT_EQ(assigned, 9);  // three evaluators, three generations
+  // The final score follows the paper's rule.
+  const json done = json::parse(
+      events[static_cast<std::size_t>(std::find_if(events.begin(), events.end(),
+                                                   [](const SessionEvent& e) {
+                                                     return e.name == "generation.completed";
+                                                   }) -
+                                      events.begin())]
+          .data_json);
+  const CandidateResult& first = engine->history()[0][0];
+  EXPECT_EQ(done["results"][0]["candidate"], first.candidate);
+  EXPECT_DOUBLE_EQ(done["results"][0]["criteria"]["innovation"]["final"].get<double>(),
+                   first.criteria[1].final);
+}
+
+TEST(SessionEngineTest, ReplayingTheSameCommandsGivesTheSameStateAfterEveryEvent) {
+  auto a = SessionEngine::Create("s1", Space(), Config(11));
+  auto b = SessionEngine::Create("s1", Space(), Config(11));
+  const auto [events_a, digests_a] = PlaySession(&*a);
+  const auto [events_b, digests_b] = PlaySession(&*b);
+  ASSERT_EQ(events_a.size(), events_b.size());
+  for (std::size_t i = 0; i < events_a.size(); ++i) {
+    EXPECT_EQ(events_a[i].name, events_b[i].name);
+    EXPECT_EQ(events_a[i].data_json, events_b[i].data_json);
+    EXPECT_EQ(digests_a[i], digests_b[i]) << "first divergence at event " << i + 1;
+  }
+  auto c = SessionEngine::Create("s1", Space(), Config(12));
+  const auto [events_c, digests_c] = PlaySession(&*c);
+  EXPECT_NE(digests_a.back(), digests_c.back());
+}
+
+TEST(SessionEngineTest, ScoresAreCheckedAndIdempotent) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok());
+  Ok(engine->Join("ana"));
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor("g0c0", "k1", 5, 5))).code, ErrorCode::kConflict);
+  Ok(engine->Start());
+  EXPECT_EQ(Refused(engine->Start()).code, ErrorCode::kConflict);
+  const std::string c0 = engine->OrderOf("ana")->front();
+  const std::uint64_t before = engine->Digest();
+  EXPECT_EQ(Refused(engine->Score("zed", ScoreFor(c0, "k1", 5, 5))).code, ErrorCode::kForbidden);
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor("g9c9", "k1", 5, 5))).code, ErrorCode::kNotFound);
+  Refusal r = Refused(engine->Score("ana", ScoreFor(c0, "k1", 11, 5)));
+  EXPECT_EQ(r.code, ErrorCode::kBadRequest);
+  EXPECT_EQ(r.field, "scores.basic feature retention");
+  protocol::ScoreSubmit partial = ScoreFor(c0, "k1", 5, 5);
+  partial.scores.pop_back();
+  EXPECT_EQ(Refused(engine->Score("ana", partial)).field, "scores.innovation");
+  protocol::ScoreSubmit unknown = ScoreFor(c0, "k1", 5, 5);
+  unknown.scores.push_back({"elegance", 5});
+  EXPECT_EQ(Refused(engine->Score("ana", unknown)).field, "scores.elegance");
+  EXPECT_EQ(engine->Digest(), before);  // refusals changed nothing
+
+  EXPECT_EQ(Ok(engine->Score("ana", ScoreFor(c0, "k1", 8, 3))).size(), 1u);
+  const std::uint64_t after = engine->Digest();
+  EXPECT_TRUE(Ok(engine->Score("ana", ScoreFor(c0, "k1", 8, 3))).empty());  // resent
+  EXPECT_EQ(engine->Digest(), after);
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor(c0, "k1", 9, 3))).code, ErrorCode::kConflict);
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor(c0, "k2", 9, 3))).code, ErrorCode::kConflict);
+
+  Ok(engine->Pause());
+  const std::string c1 = (*engine->OrderOf("ana"))[1];
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor(c1, "k3", 5, 5))).code, ErrorCode::kConflict);
+  EXPECT_EQ(Refused(engine->Pause()).code, ErrorCode::kConflict);
+  Ok(engine->Resume());
+  EXPECT_EQ(Ok(engine->Score("ana", ScoreFor(c1, "k3", 5, 5))).size(), 1u);
+  Ok(engine->Close());
+  EXPECT_EQ(Refused(engine->Join("ben")).code, ErrorCode::kConflict);
+  EXPECT_EQ(Refused(engine->Close()).code, ErrorCode::kConflict);
+}
+
+TEST(SessionEngineTest, EachEvaluatorGetsItsOwnOrder) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok());
+  for (const char* who : {"ana", "ben", "chie", "dai"}) Ok(engine->Join(who));
+  Ok(engine->Start());
+  std::set<std::vector<std::string>> orders;
+  for (const char* who : {"ana", "ben", "chie", "dai"}) {
+    auto order = *engine->OrderOf(who);
+    EXPECT_EQ(order.size(), 6u);
+    orders.insert(order);
+  }
+  EXPECT_GT(orders.size(), 1u);
+  EXPECT_TRUE(Ok(engine->Join("ana")).empty());  // joining again is a reconnection
+}
+
+TEST(SessionEngineTest, BadConfigurationsAreNamed) {
+  SessionConfig c = Config();
+  c.base = 999999;
+  EXPECT_EQ(SessionEngine::Create("s", Space(), c).error().where, "base posture");
+  c = Config();
+  c.population = 1;
+  EXPECT_EQ(SessionEngine::Create("s", Space(), c).error().where, "population");
+  c = Config();
+  c.criteria = {{"x", 5, 5}};
+  EXPECT_FALSE(SessionEngine::Create("s", Space(), c).ok());
+  c = Config();
+  c.limbs = {};
+  EXPECT_FALSE(SessionEngine::Create("s", Space(), c).ok());
+}
+
+}  // namespace
+}  // namespace odori::session
