@@ -35,6 +35,7 @@ add_subdirectory(sim/playback)
 add_subdirectory(server/space)
 add_subdirectory(protocol)
 add_subdirectory(server/session)
+add_subdirectory(server/observe)
 add_subdirectory(renders)
 add_subdirectory(server/app)
 

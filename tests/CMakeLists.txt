@@ -32,6 +32,10 @@ odori_test_binary(session_tests
   SOURCES server/session/session_test.cc server/session/session_engine_test.cc
   DEPS odori_session odori_space nlohmann_json::nlohmann_json)
 
+odori_test_binary(observe_tests
+  SOURCES server/observe/beat_tracker_test.cc
+  DEPS odori_observe)
+
 odori_test_binary(protocol_tests
   SOURCES protocol/codec_test.cc
   DEPS odori_protocol nlohmann_json::nlohmann_json)

@@ -1,0 +1,8 @@
+# server/observe: learning from observation. Music in (libsndfile), its rhythm out.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+
+odori_library(odori_observe
+  SOURCES audio.cc beat_tracker.cc
+  PUBLIC_DEPS odori_common Eigen3::Eigen
+  PRIVATE_DEPS PkgConfig::SNDFILE)
