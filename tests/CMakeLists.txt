@@ -33,7 +33,8 @@ odori_test_binary(session_tests
   DEPS odori_session odori_space nlohmann_json::nlohmann_json)
 
 odori_test_binary(observe_tests
-  SOURCES server/observe/beat_tracker_test.cc
+  SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
+    server/observe/keyposes_test.cc
   DEPS odori_observe)
 
 odori_test_binary(protocol_tests

@@ -1,8 +1,9 @@
-# server/observe: learning from observation. Music in (libsndfile), its rhythm out.
+# server/observe: learning from observation. Motion capture (BVH) and music (libsndfile) in,
+# the music's rhythm out.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 odori_library(odori_observe
-  SOURCES audio.cc beat_tracker.cc
+  SOURCES audio.cc beat_tracker.cc bvh.cc keyposes.cc
   PUBLIC_DEPS odori_common Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::SNDFILE)

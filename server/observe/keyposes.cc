@@ -1,0 +1,130 @@
+#include "server/observe/keyposes.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace odori::observe {
+namespace {
+
+// The beat nearest to t within the window, or -1.
+int NearestBeat(const std::vector<double>& beats, double t, double window) {
+  int best = -1;
+  for (std::size_t b = 0; b < beats.size(); ++b)
+    if (std::abs(beats[b] - t) <= window &&
+        (best < 0 || std::abs(beats[b] - t) < std::abs(beats[static_cast<std::size_t>(best)] - t)))
+      best = static_cast<int>(b);
+  return best;
+}
+
+std::vector<double> CandidateTimes(const std::vector<Eigen::Vector3d>& positions, double dt,
+                                   const KeyposeOptions& o) {
+  const std::vector<double> speed = Speeds(positions, dt);
+  // Thresholds relative to how fast this point usually moves (its 95th percentile speed), so
+  // that one fast flourish does not hide the slower motion between other pauses.
+  std::vector<double> sorted = speed;
+  std::sort(sorted.begin(), sorted.end());
+  const double typical =
+      sorted.empty() ? 0.0 : sorted[static_cast<std::size_t>(0.95 * (sorted.size() - 1))];
+  const double lo = o.min_speed > 0 ? o.min_speed : 0.05 * typical;
+  const double hi = o.max_speed > 0 ? o.max_speed : 0.2 * typical;
+  std::vector<double> times;
+  for (Eigen::Index k : PauseCandidates(speed, lo, hi))
+    times.push_back(static_cast<double>(k) * dt);
+  return times;
+}
+
+}  // namespace
+
+std::vector<double> Speeds(const std::vector<Eigen::Vector3d>& p, double dt) {
+  std::vector<double> v(p.size(), 0.0);
+  if (p.size() < 2) return v;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1, b = std::min(k + 1, p.size() - 1);
+    v[k] = (p[b] - p[a]).norm() / (static_cast<double>(b - a) * dt);
+  }
+  return v;
+}
+
+std::vector<Eigen::Index> PauseCandidates(const std::vector<double>& speed, double min_speed,
+                                          double max_speed) {
+  std::vector<Eigen::Index> out;
+  double peak_since = 0.0;  // fastest since the last candidate
+  const auto n = static_cast<Eigen::Index>(speed.size());
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double v = speed[static_cast<std::size_t>(k)];
+    peak_since = std::max(peak_since, v);
+    const bool minimum = (k == 0 || v <= speed[static_cast<std::size_t>(k - 1)]) &&
+                         (k + 1 == n || v < speed[static_cast<std::size_t>(k + 1)]);
+    if (!minimum || v >= min_speed) continue;
+    if (!out.empty() && peak_since <= max_speed) {
+      // No real motion since the last candidate: one pause, keep its slowest moment.
+      if (v < speed[static_cast<std::size_t>(out.back())]) out.back() = k;
+    } else {
+      out.push_back(k);
+    }
+    peak_since = 0.0;
+  }
+  return out;
+}
+
+std::vector<double> CombineWithBeats(const std::vector<std::vector<double>>& effectors,
+                                     const std::vector<double>& com,
+                                     const std::vector<double>& beats, double window) {
+  std::vector<int> effector_votes(beats.size(), 0);
+  std::vector<bool> com_vote(beats.size(), false);
+  for (const std::vector<double>& sequence : effectors) {
+    std::vector<bool> seen(beats.size(), false);
+    for (double t : sequence) {
+      const int b = NearestBeat(beats, t, window);
+      if (b >= 0) seen[static_cast<std::size_t>(b)] = true;
+    }
+    for (std::size_t b = 0; b < beats.size(); ++b) effector_votes[b] += seen[b];
+  }
+  for (double t : com) {
+    const int b = NearestBeat(beats, t, window);
+    if (b >= 0) com_vote[static_cast<std::size_t>(b)] = true;
+  }
+  std::vector<double> out;
+  for (std::size_t b = 0; b < beats.size(); ++b)
+    if (com_vote[b] && effector_votes[b] >= 2) out.push_back(beats[b]);
+  return out;
+}
+
+Result<std::vector<double>> DetectKeyposes(const BvhMotion& motion,
+                                           const std::vector<double>& beats,
+                                           const KeyposeOptions& o) {
+  std::vector<int> hands, feet;
+  for (const std::string& name : o.hands) {
+    const int j = motion.Find(name);
+    if (j < 0) return Error{"skeleton", "has no hand joint '" + name + "'"};
+    hands.push_back(j);
+  }
+  for (const std::string& name : o.feet) {
+    const int j = motion.Find(name);
+    if (j < 0) return Error{"skeleton", "has no foot joint '" + name + "'"};
+    feet.push_back(j);
+  }
+  const auto frames = static_cast<std::size_t>(motion.frames.rows());
+  std::vector<std::vector<Eigen::Vector3d>> hand_paths(hands.size()), foot_paths(feet.size());
+  std::vector<Eigen::Vector3d> com(frames);
+  for (std::size_t k = 0; k < frames; ++k) {
+    const auto poses = JointPoses(motion, static_cast<Eigen::Index>(k));
+    const Eigen::Isometry3d body_inverse = poses[0].inverse();
+    for (std::size_t h = 0; h < hands.size(); ++h)
+      hand_paths[h].push_back(body_inverse *
+                              poses[static_cast<std::size_t>(hands[h])].translation());
+    for (std::size_t f = 0; f < feet.size(); ++f)
+      foot_paths[f].push_back(poses[static_cast<std::size_t>(feet[f])].translation());
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : poses) mean += p.translation();
+    com[k] = mean / static_cast<double>(poses.size());
+  }
+  std::vector<std::vector<double>> effectors;
+  for (const auto& path : hand_paths)
+    effectors.push_back(CandidateTimes(path, motion.frame_time, o));
+  for (const auto& path : foot_paths)
+    effectors.push_back(CandidateTimes(path, motion.frame_time, o));
+  return CombineWithBeats(effectors, CandidateTimes(com, motion.frame_time, o), beats, o.window);
+}
+
+}  // namespace odori::observe
