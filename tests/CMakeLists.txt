@@ -34,7 +34,7 @@ odori_test_binary(session_tests
 
 odori_test_binary(observe_tests
   SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
-    server/observe/keyposes_test.cc
+    server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc
   DEPS odori_observe)
 
 odori_test_binary(protocol_tests
