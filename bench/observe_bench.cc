@@ -1,0 +1,78 @@
+// Learning from observation, what it costs: beat tracking of one minute of music (22.05 kHz
+// mono) and keypose detection on one minute of 120 fps capture. Target for the whole pipeline:
+// one minute of 120 fps capture with its music in under 1 s.
+#include <benchmark/benchmark.h>
+
+#include <sstream>
+
+#include "server/observe/beat_tracker.h"
+#include "server/observe/keyposes.h"
+#include "tests/server/observe/synthetic_audio.h"
+
+namespace odori::bench {
+namespace {
+
+void BM_TrackBeatsOneMinute(benchmark::State& state) {
+  const auto rhythm = observe::testing::Band(112, 60.0);
+  double f = 0;
+  for (auto _ : state) {
+    auto beats = observe::TrackBeats(rhythm.audio);
+    if (!beats.ok()) {
+      state.SkipWithError(beats.error().ToString().c_str());
+      return;
+    }
+    f = observe::BeatFMeasure(beats->times, rhythm.beats);
+  }
+  state.counters["f_measure"] = f;
+  state.SetLabel("60 s synthetic band at 112 BPM; part of the < 1 s per minute target");
+}
+BENCHMARK(BM_TrackBeatsOneMinute)->Unit(benchmark::kMillisecond);
+
+// A 21-joint skeleton waving every limb for a minute at 120 fps.
+std::string Capture() {
+  std::ostringstream bvh;
+  bvh << "HIERARCHY\nROOT Hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition "
+         "Zrotation Xrotation Yrotation\n";
+  const char* limbs[4][4] = {{"LeftArm", "LeftForeArm", "LeftHand", "L"},
+                             {"RightArm", "RightForeArm", "RightHand", "R"},
+                             {"LeftUpLeg", "LeftLeg", "LeftFoot", "L"},
+                             {"RightUpLeg", "RightLeg", "RightFoot", "R"}};
+  for (auto& limb : limbs) {
+    bvh << " JOINT " << limb[0]
+        << "\n {\n  OFFSET 10 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        << "  JOINT " << limb[1]
+        << "\n  {\n   OFFSET 0 -25 0\n   CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        << "   JOINT " << limb[2]
+        << "\n   {\n    OFFSET 0 -25 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        << "    End Site\n    {\n     OFFSET 0 -5 0\n    }\n   }\n  }\n }\n";
+  }
+  bvh << "}\nMOTION\nFrames: 7200\nFrame Time: 0.0083333\n";
+  for (int f = 0; f < 7200; ++f) {
+    const double t = f / 120.0;
+    bvh << "0 0 0 0 0 0";
+    for (int c = 0; c < 36; ++c) bvh << ' ' << 30 * std::sin(2.0 * t + 0.3 * c);
+    bvh << '\n';
+  }
+  return bvh.str();
+}
+
+void BM_KeyposesOneMinute120fps(benchmark::State& state) {
+  const std::string text = Capture();
+  std::vector<double> beats;
+  for (double t = 0.5; t < 60; t += 0.5) beats.push_back(t);
+  for (auto _ : state) {
+    auto motion = observe::ParseBvh(text, "capture.bvh");
+    if (!motion.ok()) {
+      state.SkipWithError(motion.error().ToString().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(observe::DetectKeyposes(*motion, beats));
+  }
+  state.SetLabel("parse + keyposes, 7200 frames x 21 joints; part of the < 1 s per minute target");
+}
+BENCHMARK(BM_KeyposesOneMinute120fps)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace odori::bench
+
+BENCHMARK_MAIN();
