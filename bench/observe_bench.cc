@@ -7,6 +7,8 @@
 
 #include "server/observe/beat_tracker.h"
 #include "server/observe/keyposes.h"
+#include "server/observe/retarget.h"
+#include "sim/robot/urdf_loader.h"
 #include "tests/server/observe/synthetic_audio.h"
 
 namespace odori::bench {
@@ -37,6 +39,9 @@ std::string Capture() {
                              {"RightArm", "RightForeArm", "RightHand", "R"},
                              {"LeftUpLeg", "LeftLeg", "LeftFoot", "L"},
                              {"RightUpLeg", "RightLeg", "RightFoot", "R"}};
+  bvh << " JOINT Neck\n {\n  OFFSET 0 50 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End "
+         "Site\n"
+      << "  {\n   OFFSET 0 10 0\n  }\n }\n";
   for (auto& limb : limbs) {
     bvh << " JOINT " << limb[0]
         << "\n {\n  OFFSET 10 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
@@ -49,7 +54,7 @@ std::string Capture() {
   bvh << "}\nMOTION\nFrames: 7200\nFrame Time: 0.0083333\n";
   for (int f = 0; f < 7200; ++f) {
     const double t = f / 120.0;
-    bvh << "0 0 0 0 0 0";
+    bvh << "0 0 0 0 0 0 0 0 0";
     for (int c = 0; c < 36; ++c) bvh << ' ' << 30 * std::sin(2.0 * t + 0.3 * c);
     bvh << '\n';
   }
@@ -68,9 +73,30 @@ void BM_KeyposesOneMinute120fps(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(observe::DetectKeyposes(*motion, beats));
   }
-  state.SetLabel("parse + keyposes, 7200 frames x 21 joints; part of the < 1 s per minute target");
+  state.SetLabel("parse + keyposes, 7200 frames x 24 joints; part of the < 1 s per minute target");
 }
 BENCHMARK(BM_KeyposesOneMinute120fps)->Unit(benchmark::kMillisecond);
+
+void BM_RetargetOneMinute120fps(benchmark::State& state) {
+  auto motion = observe::ParseBvh(Capture(), "capture.bvh");
+  auto robot = robot::LoadUrdfFile(std::string(ODORI_BENCH_DATA_DIR) + "/robots/nao/nao.urdf");
+  if (!motion.ok() || !robot.ok()) {
+    state.SkipWithError("cannot load the capture or NAO");
+    return;
+  }
+  auto map = observe::MapSkeleton(*motion);
+  if (!map.ok()) {
+    state.SkipWithError(map.error().ToString().c_str());
+    return;
+  }
+  for (auto _ : state) {
+    observe::RetargetReport report;
+    benchmark::DoNotOptimize(observe::Retarget(*motion, *map, robot->model, &report));
+  }
+  state.SetLabel(
+      "arms and legs to NAO from bone directions, 7200 frames; part of the < 1 s target");
+}
+BENCHMARK(BM_RetargetOneMinute120fps)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace odori::bench

@@ -35,7 +35,8 @@ odori_test_binary(session_tests
 odori_test_binary(observe_tests
   SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
     server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc
-  DEPS odori_observe)
+    server/observe/retarget_test.cc
+  DEPS odori_observe odori_robot)
 
 odori_test_binary(protocol_tests
   SOURCES protocol/codec_test.cc

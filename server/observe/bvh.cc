@@ -64,7 +64,7 @@ class Parser {
     m.frame_time = frame_time;
     const auto rows = static_cast<Eigen::Index>(frames);
     m.frames.resize(rows, channels);
-    for (Eigen::Index r = 0; r < rows; ++r) {
+    for (Eigen::Index r = 0; r < rows && channels > 0; ++r) {
       if (pos_ >= tokens_.size())
         return Fail(LineOfPrevious(), "the file announces " + std::to_string(rows) +
                                           " frames but has " + std::to_string(r));

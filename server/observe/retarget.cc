@@ -1,0 +1,295 @@
+#include "server/observe/retarget.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+namespace odori::observe {
+namespace {
+
+using Roles = std::vector<std::pair<std::string, std::string SkeletonMap::*>>;
+
+const Roles& RoleFields() {
+  static const Roles roles = {
+      {"hips", &SkeletonMap::hips},
+      {"neck", &SkeletonMap::neck},
+      {"left_upper_arm", &SkeletonMap::left_upper_arm},
+      {"left_forearm", &SkeletonMap::left_forearm},
+      {"left_hand", &SkeletonMap::left_hand},
+      {"right_upper_arm", &SkeletonMap::right_upper_arm},
+      {"right_forearm", &SkeletonMap::right_forearm},
+      {"right_hand", &SkeletonMap::right_hand},
+      {"left_thigh", &SkeletonMap::left_thigh},
+      {"left_shin", &SkeletonMap::left_shin},
+      {"left_foot", &SkeletonMap::left_foot},
+      {"right_thigh", &SkeletonMap::right_thigh},
+      {"right_shin", &SkeletonMap::right_shin},
+      {"right_foot", &SkeletonMap::right_foot},
+  };
+  return roles;
+}
+
+// Candidate names per role, scheme by scheme.
+const std::vector<std::vector<std::string>>& Schemes() {
+  static const std::vector<std::vector<std::string>> schemes = {
+      // CMU / Mixamo
+      {"Hips", "Neck", "LeftArm", "LeftForeArm", "LeftHand", "RightArm", "RightForeArm",
+       "RightHand", "LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg", "RightLeg", "RightFoot"},
+      // Poser / MotionBuilder
+      {"hip", "neck", "lShldr", "lForeArm", "lHand", "rShldr", "rForeArm", "rHand", "lThigh",
+       "lShin", "lFoot", "rThigh", "rShin", "rFoot"},
+  };
+  return schemes;
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// The capture joint called `name`, ignoring case and any "prefix:".
+int FindLoose(const BvhMotion& m, const std::string& name) {
+  const std::string want = Lower(name);
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    std::string have = m.joints[j].name;
+    if (auto colon = have.rfind(':'); colon != std::string::npos) have = have.substr(colon + 1);
+    if (Lower(have) == want) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+// One chain of NAO joints that should make NAO's bones point along the dancer's.
+struct Chain {
+  std::vector<int> q;  // q indices
+  struct Bone {
+    Bone(int link_index, Eigen::Vector3d local_axis, int from_joint, int to_joint)
+        : link(link_index), axis(std::move(local_axis)), from(from_joint), to(to_joint) {}
+    int link = -1;  // NAO link whose local axis is the bone
+    Eigen::Vector3d axis;
+    int from = -1, to = -1;  // capture joints
+    std::vector<int> path;   // joints from the root down to the link
+  };
+  std::vector<Bone> bones;
+};
+
+std::vector<int> PathFromRoot(const robot::RobotModel& nao, int link) {
+  std::vector<int> path;
+  for (int l = link; l > 0; l = nao.joints()[nao.links()[l].parent_joint].parent_link)
+    path.insert(path.begin(), nao.links()[l].parent_joint);
+  return path;
+}
+
+// Orientation of a link in the root frame: only the rotations along its path (cheaper than
+// forward kinematics of the whole robot, which the solver would call thousands of times a second).
+Eigen::Matrix3d LinkRotation(const robot::RobotModel& nao, const std::vector<int>& path,
+                             const Eigen::VectorXd& q) {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  for (int j : path) {
+    const robot::Joint& joint = nao.joints()[j];
+    R = R * joint.X_PJ.linear();
+    if (joint.type == robot::JointType::kRevolute || joint.type == robot::JointType::kContinuous)
+      R = R * Eigen::AngleAxisd(nao.EffectivePosition(j, q), joint.axis).toRotationMatrix();
+  }
+  return R;
+}
+
+int Q(const robot::RobotModel& nao, const char* joint) {
+  return nao.FindPosition(joint).value_or(-1);
+}
+int Link(const robot::RobotModel& nao, const char* link) { return nao.FindLink(link).value_or(-1); }
+
+// Closed-form angles for chain c (0, 1: left, right arm; 2, 3: left, right leg) from its two
+// bone directions in the torso frame, clamped to the limits. NAO's arm at zero points along x:
+// upper arm = Ry(pitch) Rz(roll) x, forearm in the upper arm's frame = Rx(yaw) Rz(roll) x. Its
+// leg points down: thigh = Rx(roll) Ry(pitch) (-z), shin in the thigh's frame = Ry(knee) (-z).
+void InitialAngles(const robot::RobotModel& nao, std::size_t c,
+                   const std::vector<Eigen::Vector3d>& d, Eigen::VectorXd* q) {
+  auto set = [&](const std::string& joint, double value) {
+    const int i = Q(nao, joint.c_str());
+    const robot::Joint& j = nao.joints()[nao.position_joints()[i]];
+    (*q)[i] = std::clamp(value, j.lower, j.upper);
+  };
+  const bool left = c % 2 == 0;
+  const std::string s = left ? "L" : "R";
+  if (c < 2) {
+    const Eigen::Vector3d& u = d[0];
+    const double roll = std::asin(std::clamp(u.y(), -1.0, 1.0));
+    const double pitch = std::atan2(-u.z(), u.x());
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
+                                  .toRotationMatrix();
+    const Eigen::Vector3d f = R.transpose() * d[1];
+    const double bend = std::acos(std::clamp(f.x(), -1.0, 1.0));
+    set(s + "ShoulderPitch", pitch);
+    set(s + "ShoulderRoll", roll);
+    set(s + "ElbowRoll", left ? -bend : bend);
+    // A straight arm leaves the elbow's yaw open: keep the last one.
+    if (std::sin(bend) > 1e-3)
+      set(s + "ElbowYaw", left ? std::atan2(-f.z(), -f.y()) : std::atan2(f.z(), f.y()));
+  } else {
+    const Eigen::Vector3d& t = d[0];
+    const double pitch = std::asin(std::clamp(-t.x(), -1.0, 1.0));
+    const double roll = std::atan2(t.y(), -t.z());
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
+                                  .toRotationMatrix();
+    const Eigen::Vector3d shin = R.transpose() * d[1];
+    set(s + "HipRoll", roll);
+    set(s + "HipPitch", pitch);
+    set(s + "KneePitch", std::atan2(-shin.x(), -shin.z()));
+  }
+}
+
+}  // namespace
+
+Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
+                                const std::map<std::string, std::string>& table) {
+  SkeletonMap map;
+  if (!table.empty()) {
+    for (const auto& [role, field] : RoleFields()) {
+      auto it = table.find(role);
+      if (it == table.end()) return Error{"skeleton map", "names no joint for '" + role + "'"};
+      if (motion.Find(it->second) < 0)
+        return Error{"skeleton map, " + role, "the capture has no joint '" + it->second + "'"};
+      map.*field = it->second;
+    }
+    for (const auto& [role, name] : table)
+      if (std::none_of(RoleFields().begin(), RoleFields().end(),
+                       [&](const auto& r) { return r.first == role; }))
+        return Error{"skeleton map", "'" + role + "' is not a role"};
+    return map;
+  }
+  std::string missing;
+  for (const auto& scheme : Schemes()) {
+    missing.clear();
+    for (std::size_t r = 0; r < RoleFields().size(); ++r) {
+      const int j = FindLoose(motion, scheme[r]);
+      if (j < 0) {
+        missing += (missing.empty() ? "" : ", ") + RoleFields()[r].first + " (" + scheme[r] + ")";
+        continue;
+      }
+      map.*RoleFields()[r].second = motion.joints[static_cast<std::size_t>(j)].name;
+    }
+    if (missing.empty()) return map;
+  }
+  return Error{"skeleton",
+               "matches no known naming scheme (missing " + missing + "); give a skeleton map"};
+}
+
+std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap& map,
+                                      const robot::RobotModel& nao, RetargetReport* report) {
+  auto j = [&](const std::string& name) { return motion.Find(name); };
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), down = -Eigen::Vector3d::UnitZ();
+  std::vector<Chain> chains = {
+      {{Q(nao, "LShoulderPitch"), Q(nao, "LShoulderRoll"), Q(nao, "LElbowYaw"),
+        Q(nao, "LElbowRoll")},
+       {{Link(nao, "LBicep"), x, j(map.left_upper_arm), j(map.left_forearm)},
+        {Link(nao, "LForeArm"), x, j(map.left_forearm), j(map.left_hand)}}},
+      {{Q(nao, "RShoulderPitch"), Q(nao, "RShoulderRoll"), Q(nao, "RElbowYaw"),
+        Q(nao, "RElbowRoll")},
+       {{Link(nao, "RBicep"), x, j(map.right_upper_arm), j(map.right_forearm)},
+        {Link(nao, "RForeArm"), x, j(map.right_forearm), j(map.right_hand)}}},
+      {{Q(nao, "LHipRoll"), Q(nao, "LHipPitch"), Q(nao, "LKneePitch")},
+       {{Link(nao, "LThigh"), down, j(map.left_thigh), j(map.left_shin)},
+        {Link(nao, "LTibia"), down, j(map.left_shin), j(map.left_foot)}}},
+      {{Q(nao, "RHipRoll"), Q(nao, "RHipPitch"), Q(nao, "RKneePitch")},
+       {{Link(nao, "RThigh"), down, j(map.right_thigh), j(map.right_shin)},
+        {Link(nao, "RTibia"), down, j(map.right_shin), j(map.right_foot)}}},
+  };
+  auto limits = [&](int i) -> std::pair<double, double> {
+    const robot::Joint& jt = nao.joints()[nao.position_joints()[i]];
+    return {jt.lower, jt.upper};
+  };
+  for (Chain& chain : chains)
+    for (Chain::Bone& b : chain.bones) b.path = PathFromRoot(nao, b.link);
+  Eigen::VectorXd q = nao.ZeroConfiguration();
+  for (int i = 0; i < nao.num_positions(); ++i)
+    q[i] = std::clamp(q[i], limits(i).first, limits(i).second);
+  std::vector<Eigen::VectorXd> out;
+  const int hips = j(map.hips), neck = j(map.neck), lthigh = j(map.left_thigh),
+            rthigh = j(map.right_thigh);
+  for (Eigen::Index f = 0; f < motion.frames.rows(); ++f) {
+    const auto poses = JointPoses(motion, f);
+    auto at = [&](int joint) { return poses[static_cast<std::size_t>(joint)].translation(); };
+    // The dancer's body frame, as NAO's torso frame: x forward, y left, z up.
+    const Eigen::Vector3d up = (at(neck) - at(hips)).normalized();
+    Eigen::Vector3d left = at(lthigh) - at(rthigh);
+    left = (left - left.dot(up) * up).normalized();
+    Eigen::Matrix3d R_WB;
+    R_WB.col(0) = left.cross(up);
+    R_WB.col(1) = left;
+    R_WB.col(2) = up;
+    for (std::size_t k = 0; k < chains.size(); ++k) {
+      const Chain& chain = chains[k];
+      std::vector<Eigen::Vector3d> target;
+      for (const Chain::Bone& b : chain.bones)
+        target.push_back(R_WB.transpose() * (at(b.to) - at(b.from)).normalized());
+      // Start from the closed-form angles (the limits can trap a local search started from the
+      // previous frame), then refine numerically against NAO's own kinematics.
+      InitialAngles(nao, k, target, &q);
+      const auto n = static_cast<Eigen::Index>(chain.q.size());
+      auto residual = [&](const Eigen::VectorXd& config) {
+        Eigen::VectorXd r(3 * static_cast<Eigen::Index>(chain.bones.size()));
+        for (std::size_t b = 0; b < chain.bones.size(); ++b)
+          r.segment<3>(3 * static_cast<Eigen::Index>(b)) =
+              LinkRotation(nao, chain.bones[b].path, config) * chain.bones[b].axis - target[b];
+        return r;
+      };
+      // Gauss-Newton within the limits; the closed form is exact when no limit binds.
+      for (int it = 0; it < 20; ++it) {
+        const Eigen::VectorXd r = residual(q);
+        if (r.norm() < 1e-9) break;
+        Eigen::MatrixXd J(r.size(), n);
+        for (Eigen::Index c = 0; c < n; ++c) {
+          Eigen::VectorXd plus = q, minus = q;
+          plus[chain.q[static_cast<std::size_t>(c)]] += 1e-6;
+          minus[chain.q[static_cast<std::size_t>(c)]] -= 1e-6;
+          J.col(c) = (residual(plus) - residual(minus)) / 2e-6;
+        }
+        Eigen::MatrixXd normal = J.transpose() * J;
+        normal.diagonal().array() += 1e-4;
+        const Eigen::VectorXd step = normal.ldlt().solve(-J.transpose() * r);
+        double moved = 0.0;  // after clamping: a step into a limit moves nothing
+        for (Eigen::Index c = 0; c < n; ++c) {
+          const int i = chain.q[static_cast<std::size_t>(c)];
+          const double before = q[i];
+          q[i] = std::clamp(q[i] + step[c], limits(i).first, limits(i).second);
+          moved = std::max(moved, std::abs(q[i] - before));
+        }
+        if (moved < 1e-7) break;
+      }
+      if (report) {
+        const Eigen::VectorXd r = residual(q);
+        for (std::size_t b = 0; b < chain.bones.size(); ++b) {
+          const Eigen::Vector3d d = r.segment<3>(3 * static_cast<Eigen::Index>(b)) + target[b];
+          const double angle = std::acos(std::clamp(d.normalized().dot(target[b]), -1.0, 1.0));
+          const std::string& name = nao.links()[static_cast<std::size_t>(chain.bones[b].link)].name;
+          report->worst_bone_error[name] = std::max(report->worst_bone_error[name], angle);
+        }
+        for (int i : chain.q) {
+          const auto [lo, hi] = limits(i);
+          if (q[i] <= lo + 1e-9 || q[i] >= hi - 1e-9)
+            ++report->frames_at_limit[nao.joints()[nao.position_joints()[i]].name];
+        }
+      }
+    }
+    // Feet parallel to the torso: the ankles undo the hips and knees.
+    for (const char* side : {"L", "R"}) {
+      const std::string s(side);
+      const int pitch = Q(nao, (s + "AnklePitch").c_str()),
+                roll = Q(nao, (s + "AnkleRoll").c_str());
+      q[pitch] =
+          std::clamp(-(q[Q(nao, (s + "HipPitch").c_str())] + q[Q(nao, (s + "KneePitch").c_str())]),
+                     limits(pitch).first, limits(pitch).second);
+      q[roll] =
+          std::clamp(-q[Q(nao, (s + "HipRoll").c_str())], limits(roll).first, limits(roll).second);
+    }
+    nao.ApplyMimic(&q);
+    out.push_back(q);
+  }
+  return out;
+}
+
+}  // namespace odori::observe

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+#include "server/observe/bvh.h"
+#include "sim/robot/robot_model.h"
+
+namespace odori::observe {
+
+/// Which capture joints play which part. Each bone runs from a joint to the next one down.
+struct SkeletonMap {
+  std::string hips, neck;
+  std::string left_upper_arm, left_forearm, left_hand;
+  std::string right_upper_arm, right_forearm, right_hand;
+  std::string left_thigh, left_shin, left_foot;
+  std::string right_thigh, right_shin, right_foot;
+};
+
+/// The map for a capture: the user's table (role -> joint name, roles as SkeletonMap's fields)
+/// when given, otherwise the first naming scheme whose joints the capture has: CMU/Mixamo
+/// (LeftArm, LeftForeArm, LeftHand, LeftUpLeg, LeftLeg, LeftFoot, with any "prefix:" such as
+/// "mixamorig:" ignored) or Poser/MotionBuilder (lShldr, lForeArm, lHand, lThigh, lShin, lFoot).
+/// Error naming the roles no scheme could fill, or a table entry the capture lacks.
+Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
+                                const std::map<std::string, std::string>& table = {});
+
+/// How much NAO could not follow: per joint, the frames it spent at a limit; per bone, the worst
+/// angle (rad) between the dancer's bone and NAO's.
+struct RetargetReport {
+  std::map<std::string, int> frames_at_limit;
+  std::map<std::string, double> worst_bone_error;
+};
+
+/// NAO configurations, one per capture frame, from bone directions (not channel values): the
+/// dancer's body frame (hips, spine up to the neck, left from the right thigh to the left) is
+/// NAO's torso frame; each arm and leg chain is solved so that NAO's upper arm and forearm (thigh
+/// and shin) point where the dancer's do, within NAO's joint limits. Head, wrists, hands,
+/// HipYawPitch and ankles stay at 0 (ankles keep the feet parallel to the torso).
+std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap& map,
+                                      const robot::RobotModel& nao, RetargetReport* report);
+
+}  // namespace odori::observe
