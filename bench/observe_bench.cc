@@ -5,10 +5,10 @@
 
 #include <sstream>
 
+#include "bench/bench_robot.h"
 #include "server/observe/beat_tracker.h"
 #include "server/observe/keyposes.h"
 #include "server/observe/retarget.h"
-#include "sim/robot/urdf_loader.h"
 #include "tests/server/observe/synthetic_audio.h"
 
 namespace odori::bench {
@@ -79,9 +79,8 @@ BENCHMARK(BM_KeyposesOneMinute120fps)->Unit(benchmark::kMillisecond);
 
 void BM_RetargetOneMinute120fps(benchmark::State& state) {
   auto motion = observe::ParseBvh(Capture(), "capture.bvh");
-  auto robot = robot::LoadUrdfFile(std::string(ODORI_BENCH_DATA_DIR) + "/robots/nao/nao.urdf");
-  if (!motion.ok() || !robot.ok()) {
-    state.SkipWithError("cannot load the capture or NAO");
+  if (!motion.ok()) {
+    state.SkipWithError(motion.error().ToString().c_str());
     return;
   }
   auto map = observe::MapSkeleton(*motion);
@@ -91,7 +90,7 @@ void BM_RetargetOneMinute120fps(benchmark::State& state) {
   }
   for (auto _ : state) {
     observe::RetargetReport report;
-    benchmark::DoNotOptimize(observe::Retarget(*motion, *map, robot->model, &report));
+    benchmark::DoNotOptimize(observe::Retarget(*motion, *map, Nao(), &report));
   }
   state.SetLabel(
       "arms and legs to NAO from bone directions, 7200 frames; part of the < 1 s target");

@@ -6,22 +6,13 @@
 
 #include <random>
 
+#include "bench/bench_robot.h"
 #include "sim/balance/support.h"
 #include "sim/playback/playback.h"
 #include "sim/playback/routine_plan.h"
-#include "sim/robot/urdf_loader.h"
 
 namespace odori::bench {
 namespace {
-
-const robot::RobotModel& Nao() {
-  static const robot::RobotModel model = [] {
-    auto loaded = robot::LoadUrdfFile(std::string(ODORI_BENCH_DATA_DIR) + "/robots/nao/nao.urdf");
-    if (!loaded.ok()) std::abort();
-    return std::move(loaded->model);
-  }();
-  return model;
-}
 
 const std::vector<balance::Foot>& Feet() {
   static const std::vector<balance::Foot> feet = *balance::FindFeet(Nao());

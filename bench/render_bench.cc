@@ -9,24 +9,15 @@
 #include <numbers>
 #include <thread>
 
+#include "bench/bench_robot.h"
 #include "renders/image_io.h"
 #include "renders/render_service.h"
 #include "renders/renderer.h"
 #include "renders/routine_render.h"
 #include "renders/video_writer.h"
-#include "sim/robot/urdf_loader.h"
 
 namespace odori::bench {
 namespace {
-
-const robot::RobotModel& Nao() {
-  static const robot::RobotModel model = [] {
-    auto loaded = robot::LoadUrdfFile(std::string(ODORI_BENCH_DATA_DIR) + "/robots/nao/nao.urdf");
-    if (!loaded.ok()) std::abort();
-    return std::move(loaded->model);
-  }();
-  return model;
-}
 
 // A different posture for every n, so that nothing comes from the cache.
 Eigen::VectorXd Posture(int n) {

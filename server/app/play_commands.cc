@@ -141,8 +141,9 @@ int RunPlay(const PlayArgs& a) {
   options.realtime = a.realtime;
   options.tail = a.tail;
   options.record_states = !a.video.out.empty();
-  options.record_period = std::max(options.physics.time_step, 1.0 / std::max(a.fps, 1.0));
-  if (a.video.out.empty()) options.record_period = std::max(options.physics.time_step, 0.01);
+  // Recorded states become video frames; without a video every 10 ms is enough for the plot.
+  options.record_period =
+      std::max(options.physics.time_step, a.video.out.empty() ? 0.01 : 1.0 / a.fps);
   auto report = playback::Play(model, *feet, plan->trajectory, options);
   if (!report.ok()) return ReportError(report.error());
 
@@ -193,11 +194,7 @@ int RunPlay(const PlayArgs& a) {
     std::vector<renders::VideoFrame> frames;
     for (const physics::RobotState& s : report->states) {
       Eigen::VectorXd q = s.q;
-      // Limit constraints are soft: a simulated joint may sit a hair past its range.
-      for (int i = 0; i < model.num_positions(); ++i) {
-        const robot::Joint& j = model.joints()[model.position_joints()[i]];
-        if (j.lower < j.upper) q[i] = std::clamp(q[i], j.lower, j.upper);
-      }
+      model.ClampToLimits(&q);  // limit constraints are soft: a joint may sit a hair past
       frames.push_back({std::move(q), s.X_WR});
     }
     if (auto w = WriteVideo(model, o->space->name(), frames, 1.0 / options.record_period, a.video,

@@ -205,8 +205,7 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
   for (Chain& chain : chains)
     for (Chain::Bone& b : chain.bones) b.path = PathFromRoot(nao, b.link);
   Eigen::VectorXd q = nao.ZeroConfiguration();
-  for (int i = 0; i < nao.num_positions(); ++i)
-    q[i] = std::clamp(q[i], limits(i).first, limits(i).second);
+  nao.ClampToLimits(&q);
   std::vector<Eigen::VectorXd> out;
   const int hips = j(map.hips), neck = j(map.neck), lthigh = j(map.left_thigh),
             rthigh = j(map.right_thigh);

@@ -163,13 +163,6 @@ Eigen::Vector2d ClosestInside(const Polygon& polygon, const Eigen::Vector2d& p, 
   return best;
 }
 
-std::vector<Eigen::Vector2d> FootprintCorners(const Foot& foot, const robot::KinematicsData& data) {
-  std::vector<Eigen::Vector2d> out;
-  for (const Eigen::Vector3d& c : SoleCorners(foot))
-    out.push_back((data.X_WL[foot.sole_link] * c).head<2>());
-  return out;
-}
-
 std::vector<Eigen::Isometry3d> SolePoses(const std::vector<Foot>& feet,
                                          const robot::KinematicsData& data) {
   std::vector<Eigen::Isometry3d> soles;
@@ -237,9 +230,11 @@ Stance StanceOf(const std::vector<Foot>& feet, const std::vector<Eigen::Isometry
   return stance;
 }
 
-Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
+Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& feet,
+                     const Eigen::VectorXd& q, robot::KinematicsData* data,
                      const std::vector<int>& preferred, const Eigen::Isometry3d& X_WBase,
                      const StanceTolerance& tolerance) {
+  robot::ForwardKinematics(model, q, data);
   Stance stance =
       StanceOf(feet, SolePoses(feet, *data), data->p_WCom, preferred, X_WBase, tolerance);
   const Eigen::Matrix3d R_WR = stance.X_WR.linear();
@@ -253,14 +248,6 @@ Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
   }
   data->p_WCom = stance.p_WCom;
   return stance;
-}
-
-Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& feet,
-                     const Eigen::VectorXd& q, robot::KinematicsData* data,
-                     const std::vector<int>& preferred, const Eigen::Isometry3d& X_WBase,
-                     const StanceTolerance& tolerance) {
-  robot::ForwardKinematics(model, q, data);
-  return PlaceComputed(feet, data, preferred, X_WBase, tolerance);
 }
 
 }  // namespace odori::balance

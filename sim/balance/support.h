@@ -67,13 +67,6 @@ Stance PlaceOnGround(const robot::RobotModel& model, const std::vector<Foot>& fe
                      const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
                      const StanceTolerance& tolerance = {});
 
-/// PlaceOnGround for link poses ForwardKinematics already left in data in the root frame (root
-/// at the identity); moves them into the world frame.
-Stance PlaceComputed(const std::vector<Foot>& feet, robot::KinematicsData* data,
-                     const std::vector<int>& preferred = {},
-                     const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
-                     const StanceTolerance& tolerance = {});
-
 /// The poses of the feet's sole frames in data (in whatever frame data holds).
 std::vector<Eigen::Isometry3d> SolePoses(const std::vector<Foot>& feet,
                                          const robot::KinematicsData& data);
@@ -88,8 +81,5 @@ Stance StanceOf(const std::vector<Foot>& feet, const std::vector<Eigen::Isometry
                 const Eigen::Vector3d& p_RCom, const std::vector<int>& preferred = {},
                 const Eigen::Isometry3d& X_WBase = Eigen::Isometry3d::Identity(),
                 const StanceTolerance& tolerance = {});
-
-/// Corners of foot f's footprint in the world, for link poses already in data.
-std::vector<Eigen::Vector2d> FootprintCorners(const Foot& foot, const robot::KinematicsData& data);
 
 }  // namespace odori::balance

@@ -15,19 +15,17 @@ namespace {
 // Pose of the child link in the parent link: the joint frame, then the joint's motion. Works
 // on plain 3x3 matrices and vectors, which Eigen multiplies faster than isometry blocks.
 void ChildInParent(const Joint& joint, double value, Eigen::Matrix3d* R_PC, Eigen::Vector3d* p_PC) {
-  const Eigen::Matrix3d R_PJ = joint.X_PJ.linear();
+  *R_PC = joint.X_PJ.linear();
   *p_PC = joint.X_PJ.translation();
   switch (joint.type) {
     case JointType::kRevolute:
     case JointType::kContinuous:
-      *R_PC = R_PJ * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
+      *R_PC = *R_PC * Eigen::AngleAxisd(value, joint.axis).toRotationMatrix();
       break;
     case JointType::kPrismatic:
-      *R_PC = R_PJ;
-      *p_PC += R_PJ * (value * joint.axis);
+      *p_PC += *R_PC * (value * joint.axis);
       break;
     case JointType::kFixed:
-      *R_PC = R_PJ;
       break;
   }
 }

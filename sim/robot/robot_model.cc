@@ -1,5 +1,6 @@
 #include "sim/robot/robot_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -80,6 +81,15 @@ void RobotModel::ApplyMimic(Eigen::VectorXd* q) const {
   ODORI_CHECK(q->size() == num_positions());
   for (const Joint& jt : joints_)
     if (jt.mimic) (*q)[jt.q_index] = EffectivePosition(jt.child_link - 1, *q);
+}
+
+void RobotModel::ClampToLimits(Eigen::VectorXd* q) const {
+  ODORI_CHECK(q->size() == num_positions());
+  for (int i = 0; i < num_positions(); ++i) {
+    const Joint& j = joints_[position_joints_[i]];
+    if (j.type != JointType::kContinuous && j.lower < j.upper)
+      (*q)[i] = std::clamp((*q)[i], j.lower, j.upper);
+  }
 }
 
 }  // namespace odori::robot

@@ -105,6 +105,9 @@ class RobotModel {
   [[nodiscard]] double EffectivePosition(int joint, const Eigen::VectorXd& q) const;
   /// Copies masters' values into mimic entries, so that q reads as the robot would move.
   void ApplyMimic(Eigen::VectorXd* q) const;
+  /// Moves every entry of q into its joint's range (continuous joints and joints without a
+  /// range are left alone).
+  void ClampToLimits(Eigen::VectorXd* q) const;
 
   /// A configuration from (joint name, value) pairs in robot units over `base` (the zero
   /// configuration if empty); mimic joints then follow their masters. Error naming the joint

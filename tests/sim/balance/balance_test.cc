@@ -3,31 +3,15 @@
 #include "sim/balance/compensation.h"
 #include "sim/balance/leg_ik.h"
 #include "sim/balance/support.h"
-#include "tests/sim/robot/test_robot.h"
+#include "tests/sim/test_poses.h"
 
 namespace odori::balance {
 namespace {
 
-using robot::testing::Nao;
-
-Eigen::VectorXd Standing() {
-  const robot::RobotModel& nao = Nao();
-  Eigen::VectorXd q = nao.ZeroConfiguration();
-  for (int i = 0; i < nao.num_positions(); ++i) {
-    const robot::Joint& j = nao.joints()[nao.position_joints()[i]];
-    q[i] = std::clamp(q[i], j.lower, j.upper);
-  }
-  return q;
-}
-
-void Set(Eigen::VectorXd* q, const char* joint, double value) {
-  (*q)[*Nao().FindPosition(joint)] = value;
-}
-
-const std::vector<Foot>& Feet() {
-  static const std::vector<Foot> feet = *FindFeet(Nao());
-  return feet;
-}
+using sim::testing::Feet;
+using sim::testing::Nao;
+using sim::testing::Set;
+using sim::testing::Standing;
 
 TEST(SupportTest, HullMarginsAndClosestPoint) {
   const Polygon square = ConvexHull({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {1, 0}});

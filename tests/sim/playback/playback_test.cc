@@ -4,31 +4,15 @@
 
 #include "sim/balance/compensation.h"
 #include "sim/playback/routine_plan.h"
-#include "tests/sim/robot/test_robot.h"
+#include "tests/sim/test_poses.h"
 
 namespace odori::playback {
 namespace {
 
-using robot::testing::Nao;
-
-Eigen::VectorXd Standing() {
-  const robot::RobotModel& nao = Nao();
-  Eigen::VectorXd q = nao.ZeroConfiguration();
-  for (int i = 0; i < nao.num_positions(); ++i) {
-    const robot::Joint& j = nao.joints()[nao.position_joints()[i]];
-    q[i] = std::clamp(q[i], j.lower, j.upper);
-  }
-  return q;
-}
-
-void Set(Eigen::VectorXd* q, const char* joint, double value) {
-  (*q)[*Nao().FindPosition(joint)] = value;
-}
-
-const std::vector<balance::Foot>& Feet() {
-  static const std::vector<balance::Foot> feet = *balance::FindFeet(Nao());
-  return feet;
-}
+using sim::testing::Feet;
+using sim::testing::Nao;
+using sim::testing::Set;
+using sim::testing::Standing;
 
 motion::JointTrajectory Hold(const Eigen::VectorXd& q, double seconds) {
   motion::JointTrajectory t;
