@@ -170,6 +170,7 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
   }
   m.panel = static_cast<int>(f.Integer("panel", 0, 100, true, 0));
   m.base = f.Integer("base", 1, std::numeric_limits<std::int64_t>::max(), true, 0);
+  m.practice = static_cast<int>(f.Integer("practice", 0, 10, true, 0));
   f.NoOthers();
   return m;
 }
@@ -231,6 +232,10 @@ ClientMessage Parse(const json& doc) {
   if (type == "session.list") {
     f.NoOthers();
     return SessionList{std::move(id)};
+  }
+  if (type == "space.list") {
+    f.NoOthers();
+    return SpaceList{std::move(id)};
   }
   if (type == "invite.create") {
     InviteCreate m{std::move(id), f.Id("session"), f.String("name", 1, 128)};
@@ -296,6 +301,7 @@ std::string_view TypeName(const ClientMessage& message) {
     std::string_view operator()(const SessionControl&) const { return "session.control"; }
     std::string_view operator()(const SessionGet&) const { return "session.get"; }
     std::string_view operator()(const SessionList&) const { return "session.list"; }
+    std::string_view operator()(const SpaceList&) const { return "space.list"; }
     std::string_view operator()(const InviteCreate&) const { return "invite.create"; }
     std::string_view operator()(const InviteRevoke&) const { return "invite.revoke"; }
     std::string_view operator()(const ScoreSubmit&) const { return "score.submit"; }
@@ -410,6 +416,7 @@ std::string Serialize(const ClientMessage& message) {
       }
       if (m.panel) j["panel"] = m.panel;
       if (m.base) j["base"] = m.base;
+      if (m.practice) j["practice"] = m.practice;
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};
@@ -418,6 +425,7 @@ std::string Serialize(const ClientMessage& message) {
     }
     void operator()(const SessionGet& m) const { j["session"] = m.session; }
     void operator()(const SessionList&) const {}
+    void operator()(const SpaceList&) const {}
     void operator()(const InviteCreate& m) const {
       j["session"] = m.session;
       j["name"] = m.name;

@@ -58,6 +58,8 @@ struct SessionCreate {
   int panel = 0;  ///< evaluators a generation waits for (0: whoever has joined)
   /// The posture evolution starts from (0: the space's first learned posture).
   std::int64_t base = 0;
+  /// Learned postures an evaluator may score for practice before the real items (not counted).
+  int practice = 0;
 };
 
 /// Operator: drive a session.
@@ -76,6 +78,11 @@ struct SessionGet {
 
 /// Operator: every session.
 struct SessionList {
+  std::string id;
+};
+
+/// Operator: every dance space a session can be created on.
+struct SpaceList {
   std::string id;
 };
 
@@ -112,7 +119,7 @@ struct EventsResume {
 };
 
 using ClientMessage = std::variant<Hello, SessionCreate, SessionControl, SessionGet, SessionList,
-                                   InviteCreate, InviteRevoke, ScoreSubmit, EventsResume>;
+                                   SpaceList, InviteCreate, InviteRevoke, ScoreSubmit, EventsResume>;
 
 /// The wire name of a client message ("hello", "session.create", ...).
 std::string_view TypeName(const ClientMessage& message);

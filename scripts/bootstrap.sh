@@ -21,10 +21,16 @@ PACKAGES=(
   clang libclang-rt-14-dev
 )
 
-install_missing() {
+# Only the tests need a browser and Node.js (the web client's end-to-end tests drive Debian's
+# Chromium with playwright-core from npm). Node.js comes with npm; a machine that already has
+# a Node.js of its own keeps it.
+TEST_PACKAGES=(chromium)
+command -v npm >/dev/null || TEST_PACKAGES+=(nodejs npm)
+
+install_missing() {  # install_missing [extra packages...]
   local missing=()
   local status
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
     [[ "$status" == "install ok installed" ]] || missing+=("$p")
   done
@@ -37,6 +43,15 @@ install_missing() {
   fi
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+install_web_test_modules() {
+  # npm ci installs exactly what tests/web/package-lock.json pins, from npm's registry.
+  if ! cmp -s tests/web/package-lock.json tests/web/node_modules/.odori-installed-lock; then
+    echo "odori: installing the web tests' npm modules"
+    (cd tests/web && npm ci --no-audit --no-fund --loglevel=error &&
+      cp package-lock.json node_modules/.odori-installed-lock)
+  fi
 }
 
 build() {  # build <preset>
@@ -55,7 +70,8 @@ run_tests() {  # run_tests <preset>
 mode=${1:-}
 case "$mode" in
   deps)
-    install_missing
+    install_missing "${TEST_PACKAGES[@]}"
+    install_web_test_modules
     ;;
   run)
     install_missing
@@ -70,7 +86,8 @@ case "$mode" in
       --host "${ODORI_HOST:-127.0.0.1}" --port "${ODORI_PORT:-8080}"
     ;;
   test)
-    install_missing
+    install_missing "${TEST_PACKAGES[@]}"
+    install_web_test_modules
     build dev
     run_tests dev
     build asan-ubsan

@@ -44,6 +44,13 @@ add_test(NAME server_conformance_test
     $<TARGET_FILE:odori> ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_conformance_test PROPERTIES TIMEOUT 1200)
 
+# The web client in a real browser (Debian's Chromium, driven by playwright-core from npm,
+# installed by scripts/bootstrap.sh) against a real server; screenshots land in artefacts/web.
+add_test(NAME web_e2e_test
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/e2e.mjs $<TARGET_FILE:odori> ${PROJECT_SOURCE_DIR}
+    ${CMAKE_BINARY_DIR}/artefacts/web)
+set_tests_properties(web_e2e_test PROPERTIES TIMEOUT 900)
+
 odori_test_binary(observe_tests
   SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
     server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc

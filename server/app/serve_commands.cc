@@ -85,6 +85,8 @@ int Serve(ServeArgs a) {
               a.db.c_str(), (*service)->session_count());
   std::printf("operator token: %s%s\n", a.operator_token.c_str(),
               generated ? "  (new for this run; set ODORI_OPERATOR_TOKEN to keep one)" : "");
+  std::printf("dashboard: %s/operator.html#token=%s\n", o.public_url.c_str(),
+              a.operator_token.c_str());
   if (a.demo) {
     auto url = (*service)->PrepareDemo("demo evaluator");
     if (!url.ok()) return ReportError(url.error());

@@ -225,15 +225,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return Reply(request, {405, "text/plain; charset=utf-8", "only GET is served here\n"});
     if (path == "/healthz") return Reply(request, server_->service->Health());
     if (path == "/metrics") return Reply(request, server_->service->MetricsPage());
+    std::string token = QueryParam(query, "token");
+    const std::string auth(request[http::field::authorization]);
+    if (auth.rfind("Bearer ", 0) == 0) token = auth.substr(7);
+    const std::string sessions = "/sessions/";
+    if (path.rfind(sessions, 0) == 0) {
+      const std::string rest = path.substr(sessions.size());
+      const std::size_t slash = rest.find('/');
+      if (slash == std::string::npos)
+        return Reply(request, {404, "text/plain; charset=utf-8", "not found: " + path + "\n"});
+      auto reply = server_->service->GetExport(token, rest.substr(0, slash), rest.substr(slash + 1));
+      return Reply(request, std::move(reply));
+    }
     const std::string renders = "/renders/";
     if (path.rfind(renders, 0) == 0 && path.size() > renders.size() + 4 &&
         path.substr(path.size() - 4) == ".png") {
-      std::string token = QueryParam(query, "token");
-      const std::string auth(request[http::field::authorization]);
-      if (auth.rfind("Bearer ", 0) == 0) token = auth.substr(7);
       const std::string id = path.substr(renders.size(), path.size() - renders.size() - 4);
       server_->service->GetRender(
-          token, id,
+          token, id, QueryParam(query, "view"),
           [self = shared_from_this(), request = std::move(request)](service::HttpReply reply) {
             self->Reply(request, std::move(reply), "private, max-age=3600");
           });

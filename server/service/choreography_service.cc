@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "renders/render_service.h"
 #include "server/service/tokens.h"
 #include "server/session/session_command.h"
+#include "server/session/session_export.h"
 #include "server/session/session_replay.h"
 #include "server/space/robot_pose.h"
 #include "server/space/sqlite_store.h"
@@ -374,11 +376,14 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
 
 void ChoreographyService::Prerender(LiveSession& s) {
   if (!renders_) return;
+  const renders::View view =
+      renders::ParseView(options_.image_view).value_or(renders::View::kThreeQuarter);
   for (const auto& [cid, genome] : s.engine->candidates())
-    RenderCandidate(s, genome, Now(), [](HttpReply) {});
+    RenderCandidate(s, genome, view, true, Now(), [](HttpReply) {});
 }
 
 void ChoreographyService::GetRender(std::string_view token, std::string_view id,
+                                    std::string_view view_name,
                                     std::function<void(HttpReply)> done) {
   const double started = Now();
   auto who = Authenticate(token);
@@ -392,7 +397,21 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
                  "this invitation is for session " + who->session + ", not " + sid});
   LiveSession* s = Find(sid);
   if (!s) return done({404, "text/plain; charset=utf-8", "no session " + sid});
+  auto view = renders::ParseView(view_name.empty() ? options_.image_view : view_name);
+  if (!view)
+    return done({400, "text/plain; charset=utf-8",
+                 "view: must be front, side, three-quarter or top, not " + std::string(view_name)});
   const session::Genome* genome = nullptr;
+  bool practice = false;
+  if (cid.rfind("practice-", 0) == 0) {
+    const std::vector<const space::Posture*> items = PracticePostures(*s);
+    const std::string k = cid.substr(9);
+    const std::size_t n = k.size() < 3 && !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit)
+                              ? std::stoul(k)
+                              : 0;
+    if (n >= 1 && n <= items.size()) genome = &items[n - 1]->elements;
+    practice = true;
+  }
   for (const auto& [c, g] : s->engine->candidates())
     if (c == cid) genome = &g;
   for (const auto& generation : s->engine->history())
@@ -401,11 +420,54 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
   if (!genome)
     return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
   if (!renders_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
-  RenderCandidate(*s, *genome, started, std::move(done));
+  RenderCandidate(*s, *genome, *view, !practice, started, std::move(done));
+}
+
+std::vector<const space::Posture*> ChoreographyService::PracticePostures(
+    const LiveSession& s) const {
+  // Learned postures other than the base, as they were when the session began: familiar
+  // material, so the practice round teaches the scale without biasing the real items.
+  std::vector<const space::Posture*> items;
+  const session::SessionConfig& c = s.engine->config();
+  for (const space::Posture& p : s.space->space->postures()) {
+    if (static_cast<int>(items.size()) >= c.practice) break;
+    if (p.demonstration != 0 && p.id != c.base && (!c.below_id || p.id < c.below_id))
+      items.push_back(&p);
+  }
+  return items;
+}
+
+HttpReply ChoreographyService::GetExport(std::string_view token, std::string_view session,
+                                         std::string_view file) const {
+  auto who = Authenticate(token);
+  if (!who.ok()) return {401, "text/plain; charset=utf-8", "token: " + who.error().message};
+  if (who->role != Role::kOperator)
+    return {403, "text/plain; charset=utf-8", "exports are for operators"};
+  const std::string sid(session);
+  const auto found = sessions_.find(sid);
+  if (found == sessions_.end()) return {404, "text/plain; charset=utf-8", "no session " + sid};
+  const session::SessionEngine& engine = *found->second->engine;
+  if (file == "scores.csv") {
+    auto scores = read_journal_->Scores(sid);
+    auto invitations = read_journal_->Invitations();
+    if (!scores.ok()) return {500, "text/plain; charset=utf-8", scores.error().message};
+    if (!invitations.ok()) return {500, "text/plain; charset=utf-8", invitations.error().message};
+    return {200, "text/csv; charset=utf-8",
+            session::ScoresCsv(engine.criteria(), *scores, *invitations)};
+  }
+  if (file == "report.json") {
+    auto stored = read_journal_->LoadSession(sid);
+    if (!stored.ok()) return {500, "text/plain; charset=utf-8", stored.error().message};
+    if (!*stored) return {404, "text/plain; charset=utf-8", "session " + sid + " is not stored"};
+    return {200, "application/json", session::ReportJson(**stored, engine)};
+  }
+  return {404, "text/plain; charset=utf-8",
+          "no export " + std::string(file) + " (there are scores.csv and report.json)"};
 }
 
 void ChoreographyService::RenderCandidate(const LiveSession& s, const session::Genome& genome,
-                                          double started, std::function<void(HttpReply)> done) {
+                                          renders::View view, bool highlight, double started,
+                                          std::function<void(HttpReply)> done) {
   const space::DanceSpace& ds = *s.space->space;
   space::Posture posture;
   posture.elements = genome;
@@ -415,13 +477,13 @@ void ChoreographyService::RenderCandidate(const LiveSession& s, const session::G
   job.robot_key = s.space_name;
   job.model = &s.space->robot->model;
   job.q = std::move(*q);
-  job.view.view = renders::ParseView(options_.image_view).value_or(renders::View::kThreeQuarter);
+  job.view.view = view;
   job.view.settings.width = options_.image_width;
   job.view.settings.height = options_.image_height;
   // Tint what evolution changed: the evolving limbs whose element differs from the base.
   const space::Posture* base = ds.FindPosture(s.engine->config().base);
   for (int l : s.engine->config().limbs)
-    if (base && base->elements[static_cast<std::size_t>(l)] != genome[static_cast<std::size_t>(l)])
+    if (highlight && base && base->elements[static_cast<std::size_t>(l)] != genome[static_cast<std::size_t>(l)])
       for (int j : ds.limbs()[static_cast<std::size_t>(l)].joints)
         job.view.scene.highlight_joints.insert(ds.joints()[static_cast<std::size_t>(j)].name);
   renders_->Submit(std::move(job), [this, done, started](Result<renders::RenderedImage> image) {
@@ -572,6 +634,7 @@ void ChoreographyService::Dispatch(const std::shared_ptr<ClientLink>& link,
   const bool operator_only = std::holds_alternative<protocol::SessionCreate>(message) ||
                              std::holds_alternative<protocol::SessionControl>(message) ||
                              std::holds_alternative<protocol::SessionList>(message) ||
+                             std::holds_alternative<protocol::SpaceList>(message) ||
                              std::holds_alternative<protocol::InviteCreate>(message) ||
                              std::holds_alternative<protocol::InviteRevoke>(message);
   if (operator_only && role != Role::kOperator)
@@ -584,6 +647,7 @@ void ChoreographyService::Dispatch(const std::shared_ptr<ClientLink>& link,
         if constexpr (std::is_same_v<T, protocol::SessionControl>) OnSessionControl(r, m);
         if constexpr (std::is_same_v<T, protocol::SessionGet>) OnSessionGet(r, m);
         if constexpr (std::is_same_v<T, protocol::SessionList>) OnSessionList(r);
+        if constexpr (std::is_same_v<T, protocol::SpaceList>) OnSpaceList(r);
         if constexpr (std::is_same_v<T, protocol::InviteCreate>) OnInviteCreate(r, m);
         if constexpr (std::is_same_v<T, protocol::InviteRevoke>) OnInviteRevoke(r, m);
         if constexpr (std::is_same_v<T, protocol::ScoreSubmit>) OnScoreSubmit(r, m);
@@ -656,6 +720,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.criteria = m.criteria;
   config.panel = m.panel;
   config.base = m.base;
+  config.practice = m.practice;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -743,6 +808,29 @@ void ChoreographyService::OnSessionGet(const std::shared_ptr<Request>& r,
   LiveSession* s = Find(m.session);
   if (!s) return r->Fail(ErrorCode::kNotFound, "session: no session " + m.session, "session");
   r->OkText(SessionJson(*s, who));
+}
+
+void ChoreographyService::OnSpaceList(const std::shared_ptr<Request>& r) {
+  auto names = read_spaces_->ListSpaces();
+  if (!names.ok()) return r->Fail(ErrorCode::kInternal, names.error().message);
+  json list = json::array();
+  for (const std::string& name : *names) {
+    auto loaded = SpaceNamed(name);
+    if (!loaded.ok()) return r->Fail(ErrorCode::kInternal, loaded.error().message);
+    const space::DanceSpace& ds = *(*loaded)->space;
+    json limbs = json::array();
+    for (std::size_t l = 0; l < ds.limbs().size(); ++l) {
+      const space::Limb& limb = ds.limbs()[l];
+      limbs.push_back({{"limb", limb.name},
+                       {"free", limb.constraint == space::Constraint::kFree},
+                       {"elements", ds.elements(static_cast<int>(l)).size()}});
+    }
+    json postures = json::array();
+    for (const space::Posture& p : ds.postures())
+      if (p.demonstration != 0) postures.push_back(p.id);
+    list.push_back({{"space", name}, {"limbs", limbs}, {"learned_postures", postures}});
+  }
+  r->Ok({{"spaces", list}});
 }
 
 void ChoreographyService::OnSessionList(const std::shared_ptr<Request>& r) {
@@ -889,6 +977,45 @@ std::vector<space::Posture> ChoreographyService::BestPostures(LiveSession& s) {
   return out;
 }
 
+// Each evaluator of the panel: its name, how far it is in this generation, its scores in all.
+json ChoreographyService::EvaluatorsJson(const LiveSession& s) const {
+  std::map<std::string, std::string> names;
+  for (const auto& [hash, invitation] : invitations_)
+    if (invitation.session == s.id) names[invitation.id] = invitation.name;
+  const session::SessionEngine& e = *s.engine;
+  json evaluators = json::array();
+  for (const std::string& evaluator : e.panel()) {
+    const auto order = e.OrderOf(evaluator);
+    const auto name = names.find(evaluator);
+    evaluators.push_back({{"evaluator", evaluator},
+                          {"name", name == names.end() ? "" : name->second},
+                          {"revoked", revoked_.count(evaluator) > 0},
+                          {"done", e.DoneBy(evaluator)},
+                          {"of", order ? order->size() : 0},
+                          {"scores", e.ScoresBy(evaluator)}});
+  }
+  return evaluators;
+}
+
+namespace {
+
+// The panel's agreement per generation and criterion: Krippendorff's alpha (interval), null
+// while it is undefined (fewer than two evaluators on a candidate, or no spread at all).
+json AgreementJson(const session::SessionEngine& e) {
+  json agreement = json::array();
+  for (int g = 0; g <= e.generation(); ++g) {
+    json criteria = json::object();
+    for (std::size_t c = 0; c < e.criteria().size(); ++c) {
+      const auto alpha = session::KrippendorffAlpha(e.Ratings(g, c), session::AlphaMetric::kInterval);
+      criteria[e.criteria()[c].name] = alpha ? json(*alpha) : json(nullptr);
+    }
+    agreement.push_back({{"generation", g}, {"alpha", criteria}});
+  }
+  return agreement;
+}
+
+}  // namespace
+
 std::string ChoreographyService::SessionJson(const LiveSession& s, const Principal& who) const {
   const session::SessionEngine& e = *s.engine;
   const space::DanceSpace& ds = *s.space->space;
@@ -907,7 +1034,13 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
            {"criteria", criteria},
            {"seed", e.config().seed},
            {"base", e.config().base},
+           {"views", {"three-quarter", "front", "side"}},
            {"last_seq", s.durable_seq}};
+  json practice = json::array();
+  int k = 0;
+  for (const space::Posture* p : PracticePostures(s))
+    practice.push_back({{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k))}});
+  out["practice"] = practice;
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
     // Its own candidates, in its own order, and which it has scored.
@@ -927,6 +1060,8 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
                         {"candidate", e.history()[g].front().candidate},
                         {"fitness", e.history()[g].front().fitness}});
     out["best"] = best;
+    out["evaluators"] = EvaluatorsJson(s);
+    out["agreement"] = AgreementJson(e);
   }
   out["candidates"] = candidates;
   return out.dump();
@@ -946,6 +1081,7 @@ Result<std::string> ChoreographyService::PrepareDemo(const std::string& evaluato
     config.population = 8;
     config.generations = 3;
     config.seed = 1;
+    config.practice = 2;
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0 && !config.base) config.base = p.id;
     config.below_id = ds.next_id();

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "common/result.h"
 #include "protocol/messages.h"
 #include "server/service/client_link.h"
@@ -22,6 +24,7 @@
 
 namespace odori::renders {
 class RenderService;
+enum class View;
 }
 
 namespace odori::service {
@@ -70,9 +73,15 @@ class ChoreographyService {
   void OnClose(const std::shared_ptr<ClientLink>& link);
 
   // HTTP (service thread).
-  /// GET /renders/<session>.<candidate>.png for `token` (operator, or an evaluator of that
-  /// session); `done` may run later, on the service thread.
-  void GetRender(std::string_view token, std::string_view id, std::function<void(HttpReply)> done);
+  /// GET /renders/<session>.<candidate>.png?view=<view> for `token` (operator, or an evaluator
+  /// of that session); <candidate> may also be practice-<k>, the session's k-th practice posture;
+  /// an empty view is the server's default. `done` may run later, on the service thread.
+  void GetRender(std::string_view token, std::string_view id, std::string_view view,
+                 std::function<void(HttpReply)> done);
+  /// GET /sessions/<session>/<file> for the operator: scores.csv (every raw score) or
+  /// report.json (configuration and every finished generation's results).
+  [[nodiscard]] HttpReply GetExport(std::string_view token, std::string_view session,
+                                    std::string_view file) const;
   [[nodiscard]] HttpReply Health() const;
   [[nodiscard]] HttpReply MetricsPage() const;
 
@@ -108,6 +117,7 @@ class ChoreographyService {
   void OnSessionControl(const std::shared_ptr<Request>& r, const protocol::SessionControl& m);
   void OnSessionGet(const std::shared_ptr<Request>& r, const protocol::SessionGet& m);
   void OnSessionList(const std::shared_ptr<Request>& r);
+  void OnSpaceList(const std::shared_ptr<Request>& r);
   void OnInviteCreate(const std::shared_ptr<Request>& r, const protocol::InviteCreate& m);
   void OnInviteRevoke(const std::shared_ptr<Request>& r, const protocol::InviteRevoke& m);
   void OnScoreSubmit(const std::shared_ptr<Request>& r, const protocol::ScoreSubmit& m);
@@ -125,8 +135,10 @@ class ChoreographyService {
   void Prerender(LiveSession& s);
   /// Draws one candidate (from the cache when it was drawn before); `done` runs on the service
   /// thread.
-  void RenderCandidate(const LiveSession& s, const session::Genome& genome, double started,
-                       std::function<void(HttpReply)> done);
+  void RenderCandidate(const LiveSession& s, const session::Genome& genome, renders::View view,
+                       bool highlight, double started, std::function<void(HttpReply)> done);
+  /// The learned postures a session's practice round shows, in order.
+  std::vector<const space::Posture*> PracticePostures(const LiveSession& s) const;
   /// From any thread: runs `task` on the service thread.
   void Complete(std::function<void()> task);
   void RunCompleted();
@@ -134,6 +146,7 @@ class ChoreographyService {
   Result<Principal> Authenticate(std::string_view token) const;
   LiveSession* Find(const std::string& id);
   std::string SessionJson(const LiveSession& s, const Principal& who) const;
+  nlohmann::json EvaluatorsJson(const LiveSession& s) const;
   std::vector<space::Posture> BestPostures(LiveSession& s);
 
   Options options_;

@@ -119,7 +119,7 @@ std::string ConfigToJson(const SessionConfig& c) {
     criteria.push_back({{"name", k.name}, {"min", k.min}, {"max", k.max}});
   return json{{"limbs", c.limbs}, {"population", c.population}, {"generations", c.generations},
               {"seed", c.seed},   {"criteria", criteria},       {"panel", c.panel},
-              {"base", c.base},   {"below_id", c.below_id}}
+              {"base", c.base},   {"below_id", c.below_id}, {"practice", c.practice}}
       .dump();
 }
 
@@ -138,6 +138,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
     c.panel = j.at("panel").get<int>();
     c.base = j.at("base").get<space::PostureId>();
     c.below_id = j.at("below_id").get<std::int64_t>();
+    c.practice = j.value("practice", 0);  // journals written before practice rounds existed
     return c;
   } catch (const json::exception& e) {
     return Error{"session config", std::string("is unreadable: ") + e.what()};

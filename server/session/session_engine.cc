@@ -321,3 +321,42 @@ std::uint64_t SessionEngine::Digest() const {
 }
 
 }  // namespace odori::session
+
+namespace odori::session {
+
+std::size_t SessionEngine::ScoresBy(const std::string& evaluator) const {
+  return static_cast<std::size_t>(std::count_if(
+      scores_.begin(), scores_.end(), [&](const auto& s) { return s.second.evaluator == evaluator; }));
+}
+
+RatingTable SessionEngine::Ratings(int generation, std::size_t criterion) const {
+  if (generation < 0 || criterion >= config_.criteria.size()) return {};
+  // Rows in creation order: the finished generations keep their results best first, so their
+  // candidates are put back in order by id number.
+  std::vector<std::string> rows;
+  if (generation == generation_ && static_cast<std::size_t>(generation) >= history_.size()) {
+    for (const auto& [c, genome] : candidates_) rows.push_back(c);
+  } else if (static_cast<std::size_t>(generation) < history_.size()) {
+    for (const CandidateResult& r : history_[static_cast<std::size_t>(generation)])
+      rows.push_back(r.candidate);
+    std::sort(rows.begin(), rows.end(), [](const std::string& a, const std::string& b) {
+      return a.size() != b.size() ? a.size() < b.size() : a < b;
+    });
+  }
+  std::unordered_map<std::string, std::size_t> row_of, column_of;
+  for (std::size_t i = 0; i < rows.size(); ++i) row_of[rows[i]] = i;
+  for (std::size_t i = 0; i < panel_.size(); ++i) column_of[panel_[i]] = i;
+  RatingTable table(rows.size(), std::vector<std::optional<double>>(panel_.size()));
+  const std::string& name = config_.criteria[criterion].name;
+  for (const auto& [score_id, s] : scores_) {
+    if (s.generation != generation) continue;
+    auto row = row_of.find(s.candidate);
+    auto column = column_of.find(s.evaluator);
+    if (row == row_of.end() || column == column_of.end()) continue;
+    for (const auto& [criterion_name, value] : s.scores)
+      if (criterion_name == name) table[row->second][column->second] = value;
+  }
+  return table;
+}
+
+}  // namespace odori::session

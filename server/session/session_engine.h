@@ -11,6 +11,7 @@
 #include "common/result.h"
 #include "protocol/messages.h"
 #include "server/session/evolution.h"
+#include "server/session/panel_agreement.h"
 #include "server/session/panel_score.h"
 #include "server/session/random.h"
 #include "server/space/dance_space.h"
@@ -29,6 +30,8 @@ struct SessionConfig {
   /// Elements with ids from this on are not used (0: all); a session records the space's next
   /// id when it is created, so that the space growing later does not change its replay.
   std::int64_t below_id = 0;
+  /// Practice items offered to evaluators before the real ones (scores not sent or counted).
+  int practice = 0;
 };
 
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
@@ -99,6 +102,16 @@ class SessionEngine {
   [[nodiscard]] bool HasScored(const std::string& evaluator, const std::string& candidate) const {
     return scored_.count(PairKey(evaluator, candidate)) > 0;
   }
+  /// How many of the current generation's candidates the evaluator has scored.
+  [[nodiscard]] std::size_t DoneBy(const std::string& evaluator) const {
+    auto it = done_.find(evaluator);
+    return it == done_.end() ? 0 : it->second;
+  }
+  /// Every score the evaluator has given in the session.
+  [[nodiscard]] std::size_t ScoresBy(const std::string& evaluator) const;
+  /// One generation's ratings on one criterion (by index): its candidates (rows, creation
+  /// order) by the panel's evaluators (columns, joining order), for the panel's agreement.
+  [[nodiscard]] RatingTable Ratings(int generation, std::size_t criterion) const;
   /// The evaluators in the panel, in joining order.
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }

@@ -16,6 +16,8 @@ inline std::vector<ClientMessage> ClientSamples() {
                        18446744073709551615ull,
                        {{"basic feature retention", 1, 10}, {"innovation", 1, 10}},
                        3};
+  create.base = 13;
+  create.practice = 2;
   return {Hello{"r1", kProtocolVersion, "op-token", "odori-cli 0.1"},
           create,
           SessionControl{"r3", "s1", SessionControl::Action::kPause},
@@ -29,7 +31,8 @@ inline std::vector<ClientMessage> ClientSamples() {
                       "k-1",
                       {{"innovation", 7}, {"basic feature retention", 9}},
                       "graceful arms"},
-          EventsResume{"r9", "s1", 41}};
+          EventsResume{"r9", "s1", 41},
+          SpaceList{"r10"}};
 }
 
 }  // namespace odori::protocol::testing

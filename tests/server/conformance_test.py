@@ -225,6 +225,52 @@ class Conformance(unittest.TestCase):
 
     # --- operator requests ----------------------------------------------------------------------
 
+    def test_what_the_dashboard_reads(self):
+        async def body():
+            op = await self.operator()
+            spaces = (await op.result({"type": "space.list"}))["spaces"]
+            space = next(s for s in spaces if s["space"] == self.space)
+            self.assertEqual([l["limb"] for l in space["limbs"] if l["free"]], self.limbs)
+            self.assertTrue(space["learned_postures"])
+            sid = await self.new_session(op, practice=2)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            judges = [await self.invite(op, sid, f"judge {i}") for i in range(2)]
+            clients = [await Client.open(self.server.ws, j["token"], "evaluator") for j in judges]
+            mine = await clients[0].result({"type": "session.get", "session": sid})
+            self.assertEqual(len(mine["practice"]), 2)
+            self.assertEqual(mine["views"][0], "three-quarter")
+            status, kind, png = self.server.http(mine["practice"][0]["image"], judges[0]["token"])
+            self.assertEqual((status, kind, png[:4]), (200, "image/png", b"\x89PNG"))
+            image = mine["candidates"][0]["image"]
+            self.assertEqual(self.server.http(image + "?view=side", judges[0]["token"])[0], 200)
+            status, _, body_text = self.server.http(image + "?view=under", judges[0]["token"])
+            self.assertEqual(status, 400)
+            self.assertIn(b"view", body_text)
+            # Both judges give every candidate the same scores: perfect interval agreement.
+            for judge, c in zip(judges, clients):
+                got = await c.result({"type": "session.get", "session": sid})
+                for k, cand in enumerate(got["candidates"]):
+                    value = 1 + int(cand["candidate"][-1]) * 2
+                    await c.result({"type": "score.submit", "session": sid, "candidate": cand["candidate"],
+                                    "score_id": f"{judge['invite']}-{k}",
+                                    "scores": {PAPER[0]: value, PAPER[1]: 11 - value}})
+            seen = await op.result({"type": "session.get", "session": sid})
+            self.assertEqual(sorted(e["name"] for e in seen["evaluators"]), ["judge 0", "judge 1"])
+            self.assertTrue(all(e["scores"] == 4 for e in seen["evaluators"]), seen["evaluators"])
+            self.assertEqual(seen["agreement"][0]["alpha"][PAPER[0]], 1.0)
+            status, kind, csv_text = self.server.http(f"/sessions/{sid}/scores.csv", OPERATOR)
+            self.assertEqual((status, kind), (200, "text/csv; charset=utf-8"))
+            self.assertEqual(len(csv_text.decode().strip().splitlines()), 1 + 8)
+            status, _, report = self.server.http(f"/sessions/{sid}/report.json", OPERATOR)
+            self.assertEqual((status, json.loads(report)["generations"][0]["generation"]), (200, 0))
+            self.assertEqual(self.server.http(f"/sessions/{sid}/scores.csv", judges[0]["token"])[0], 403)
+            self.assertEqual(self.server.http(f"/sessions/{sid}/secrets.txt", OPERATOR)[0], 404)
+            forbidden = await clients[0].request({"type": "space.list"})
+            self.assertEqual(forbidden["code"], "forbidden")
+            for c in clients + [op]:
+                await c.close()
+        run(body())
+
     def test_session_lifecycle_and_errors(self):
         async def body():
             op = await self.operator()

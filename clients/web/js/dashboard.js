@@ -1,0 +1,366 @@
+// The operator's dashboard: create and drive sessions, invite evaluators, watch scores arrive
+// live, read the panel's agreement and the scores over generations, export, and step through a
+// past session generation by generation.
+
+import { Connection, tokenFromLocation } from './connection.js';
+import { h, fill, withToken, showConnection } from './dom.js';
+import { lineChart, COLOURS } from './charts.js';
+
+const $ = (id) => document.getElementById(id);
+const token = tokenFromLocation() || sessionStorage.getItem('odori.operator') || '';
+
+const state = {
+  spaces: [],
+  sessions: [],
+  selected: location.hash.match(/session=([^&]+)/)?.[1] || '',
+  session: null, // session.get of the selected one
+  report: null, // report.json of the selected one
+  replay: null, // generation shown in replay, or null for live
+  invites: JSON.parse(sessionStorage.getItem('odori.invites') || '{}'), // session -> [{name, url, invite}]
+  log: [],
+};
+
+if (!token) showLogin();
+const connection = token
+  ? new Connection({
+      token,
+      onReady: ready,
+      onEvent,
+      onState: (s, detail) => {
+        showConnection($('connection'), s, detail);
+        document.body.dataset.connection = s;
+        if (s === 'closed') showLogin(detail);
+      },
+    })
+  : null;
+
+function showLogin(why) {
+  sessionStorage.removeItem('odori.operator');
+  fill($('main'),
+    h('section', { class: 'panel login' },
+      h('h2', {}, 'Operator sign-in'),
+      why ? h('p', { class: 'error' }, why) : null,
+      h('form', {
+        class: 'form',
+        onsubmit: (e) => {
+          e.preventDefault();
+          const value = e.target.querySelector('input').value.trim();
+          location.hash = `token=${encodeURIComponent(value)}`;
+          location.reload();
+        },
+      },
+      h('label', { for: 'login-token' }, 'Token'),
+      h('input', { id: 'login-token', type: 'password', required: true, autocomplete: 'off' }),
+      h('button', { class: 'primary wide', type: 'submit' }, 'Sign in'),
+      h('p', { class: 'hint wide' }, '`odori serve` prints the operator token and a dashboard link.'))));
+}
+
+async function ready(welcome) {
+  if (welcome.role !== 'operator') {
+    location.replace(`/?token=${encodeURIComponent(token)}`);
+    return;
+  }
+  sessionStorage.setItem('odori.operator', token);
+  // Keep the token out of the address bar (and out of screenshots and shared links).
+  history.replaceState(null, '', location.pathname + (state.selected ? `#session=${state.selected}` : ''));
+  const [spaces, sessions] = await Promise.all([
+    connection.request('space.list'), connection.request('session.list')]);
+  state.spaces = spaces.spaces;
+  state.sessions = sessions.sessions;
+  renderCreate();
+  renderSessions();
+  if (!state.selected && state.sessions.length) state.selected = state.sessions[state.sessions.length - 1].session;
+  if (state.selected) await select(state.selected);
+}
+
+function onEvent(e) {
+  state.log.unshift(`#${e.seq} ${e.session} ${e.name}${e.data.evaluator ? ` ${e.data.evaluator}` : ''}` +
+    `${e.data.candidate ? ` ${e.data.candidate}` : ''}`);
+  state.log.length = Math.min(state.log.length, 60);
+  if (e.session !== state.selected) return;
+  if (e.name === 'generation.completed' || e.name === 'session.finished') state.report = null;
+  refreshSoon();
+}
+
+let refreshTimer = null;
+function refreshSoon() {
+  if (refreshTimer) return;
+  refreshTimer = setTimeout(async () => {
+    refreshTimer = null;
+    try {
+      await loadSelected();
+    } catch (e) { /* offline: the reconnect refreshes */ }
+  }, 100);
+}
+
+async function select(id) {
+  state.selected = id;
+  state.replay = null;
+  state.report = null;
+  history.replaceState(null, '', `${location.pathname}#session=${id}`);
+  await connection.follow(id);
+  await loadSelected();
+}
+
+async function loadSelected() {
+  const [s, list] = await Promise.all([
+    connection.request('session.get', { session: state.selected }),
+    connection.request('session.list'),
+  ]);
+  state.session = s;
+  state.sessions = list.sessions;
+  if (!state.report || state.report.generations.length !== s.best.length) state.report = await fetchReport(s.session);
+  renderSessions();
+  renderDetail();
+}
+
+async function fetchExport(session, file) {
+  const response = await fetch(`/sessions/${encodeURIComponent(session)}/${file}`, {
+    headers: { Authorization: `Bearer ${token}` },
+  });
+  if (!response.ok) throw new Error(`${file}: ${response.status} ${await response.text()}`);
+  return response;
+}
+
+async function fetchReport(session) {
+  try {
+    return await (await fetchExport(session, 'report.json')).json();
+  } catch (e) {
+    return null;
+  }
+}
+
+async function download(file) {
+  const s = state.session;
+  const blob = await (await fetchExport(s.session, file)).blob();
+  const a = h('a', { href: URL.createObjectURL(blob), download: `${s.session}-${file}` });
+  document.body.append(a);
+  a.click();
+  a.remove();
+}
+
+// --- the session list and the creation form ---
+
+function renderSessions() {
+  $('summary').textContent = `${state.sessions.length} session${state.sessions.length === 1 ? '' : 's'}`;
+  fill($('sessions'), state.sessions.map((s) =>
+    h('li', {}, h('button', {
+      type: 'button', 'aria-current': String(s.session === state.selected),
+      onclick: () => select(s.session),
+    }, h('span', {}, `${s.session} · ${s.space}`), h('span', { class: `phase ${s.phase}` }, s.phase)))));
+}
+
+function renderCreate() {
+  const select = $('c-space');
+  fill(select, state.spaces.map((s) => h('option', { value: s.space }, s.space)));
+  const limbsFor = () => {
+    const space = state.spaces.find((s) => s.space === select.value);
+    fill($('c-limbs'), (space ? space.limbs : []).map((l) =>
+      h('label', {}, h('input', {
+        type: 'checkbox', name: 'limb', value: l.limb,
+        checked: l.free && l.elements > 1, disabled: l.elements < 2,
+      }), ` ${l.limb} (${l.elements})`)));
+  };
+  select.onchange = limbsFor;
+  limbsFor();
+}
+
+$('create').addEventListener('submit', async (e) => {
+  e.preventDefault();
+  const status = $('create-status');
+  const number = (id) => Number($(id).value);
+  const limbs = [...document.querySelectorAll('#c-limbs input:checked')].map((i) => i.value);
+  const fields = {
+    space: $('c-space').value, limbs,
+    population: number('c-population'), generations: number('c-generations'), seed: number('c-seed'),
+  };
+  if (number('c-panel')) fields.panel = number('c-panel');
+  if (number('c-practice')) fields.practice = number('c-practice');
+  try {
+    const s = await connection.request('session.create', fields);
+    status.className = 'wide';
+    status.textContent = `Created ${s.session}.`;
+    await select(s.session);
+  } catch (err) {
+    status.className = 'wide error';
+    status.textContent = err.message;
+  }
+});
+
+// --- the selected session ---
+
+function renderDetail() {
+  const s = state.session;
+  if (!s) return;
+  const detail = $('detail');
+  const scroll = window.scrollY;
+  fill(detail,
+    header(s),
+    invitations(s),
+    progress(s),
+    state.replay === null ? sheet(s) : replay(s),
+    charts(s),
+    agreement(s),
+    h('section', { class: 'panel' }, h('h2', {}, 'Events'),
+      h('ul', { class: 'log', 'aria-label': 'recent events' }, state.log.map((l) => h('li', {}, l)))));
+  window.scrollTo(0, scroll);
+}
+
+function header(s) {
+  const control = (action, label, enabled) =>
+    h('button', {
+      type: 'button', disabled: !enabled, 'data-action': action,
+      onclick: async () => {
+        try {
+          await connection.request('session.control', { session: s.session, action });
+        } catch (err) {
+          alert(err.message);
+        }
+      },
+    }, label);
+  return h('section', { class: 'panel' },
+    h('h2', {}, h('span', {}, `Session ${s.session} · ${s.space}`), h('span', { class: `phase ${s.phase}` }, s.phase)),
+    h('p', {}, `Generation ${Math.max(s.generation + 1, 0)} of ${s.generations} · population ${s.population} · ` +
+      `seed ${s.seed} · limbs ${s.limbs.join(', ')} · base posture ${s.base}` +
+      (s.practice.length ? ` · ${s.practice.length} practice postures` : '')),
+    h('div', { class: 'controls' },
+      control('start', 'Start', s.phase === 'created'),
+      control('pause', 'Pause', s.phase === 'running'),
+      control('resume', 'Resume', s.phase === 'paused'),
+      control('close', 'Close', s.phase === 'running' || s.phase === 'paused' || s.phase === 'created'),
+      h('button', { type: 'button', onclick: () => download('scores.csv') }, 'Export CSV'),
+      h('button', { type: 'button', onclick: () => download('report.json') }, 'Export JSON'),
+      h('button', {
+        type: 'button', disabled: !(state.report && state.report.generations.length),
+        onclick: () => { state.replay = state.replay === null ? 0 : null; renderDetail(); },
+      }, state.replay === null ? 'Replay generations' : 'Back to live')));
+}
+
+function invitations(s) {
+  const mine = state.invites[s.session] || [];
+  const input = h('input', { id: 'invite-name', placeholder: 'evaluator name', maxlength: 128, 'aria-label': 'evaluator name' });
+  return h('section', { class: 'panel' },
+    h('h2', {}, 'Evaluators'),
+    h('form', {
+      class: 'controls',
+      onsubmit: async (e) => {
+        e.preventDefault();
+        const name = input.value.trim();
+        if (!name) return;
+        try {
+          const r = await connection.request('invite.create', { session: s.session, name });
+          state.invites[s.session] = [...mine, { name, url: r.url, invite: r.invite }];
+          sessionStorage.setItem('odori.invites', JSON.stringify(state.invites));
+          renderDetail();
+        } catch (err) {
+          alert(err.message);
+        }
+      },
+    }, input, h('button', { type: 'submit', class: 'primary' }, 'Invite')),
+    h('ul', { class: 'invites' }, mine.map((i) => {
+      const link = h('input', { readonly: true, value: i.url, 'aria-label': `link for ${i.name}` });
+      return h('li', {}, h('strong', {}, i.name), link,
+        h('button', {
+          type: 'button',
+          onclick: async (e) => {
+            link.select();
+            try { await navigator.clipboard.writeText(i.url); } catch (err) { document.execCommand('copy'); }
+            e.target.textContent = 'Copied';
+          },
+        }, 'Copy link'),
+        h('button', {
+          type: 'button',
+          onclick: async () => {
+            await connection.request('invite.revoke', { session: s.session, invite: i.invite }).catch((err) => alert(err.message));
+            state.invites[s.session] = mine.filter((x) => x !== i);
+            sessionStorage.setItem('odori.invites', JSON.stringify(state.invites));
+            renderDetail();
+          },
+        }, 'Revoke'));
+    })),
+    h('p', { class: 'hint' }, 'Links are shown only here, once: the server keeps only their hashes.'));
+}
+
+function progress(s) {
+  const total = s.evaluators.reduce((n, e) => n + e.scores, 0);
+  return h('section', { class: 'panel' },
+    h('h2', {}, 'Progress', h('span', { class: 'hint', id: 'score-total' }, `${total} scores in all`)),
+    s.evaluators.length === 0
+      ? h('p', { class: 'hint' }, 'No evaluator has joined yet.')
+      : h('table', {},
+        h('thead', {}, h('tr', {}, h('th', {}, 'Evaluator'), h('th', {}, 'This generation'), h('th', {}, 'Scores in all'))),
+        h('tbody', {}, s.evaluators.map((e) =>
+          h('tr', { 'data-evaluator': e.evaluator },
+            h('td', {}, `${e.name || e.evaluator}${e.revoked ? ' (revoked)' : ''}`),
+            h('td', {}, `${e.done} of ${e.of}`), h('td', { class: 'scores' }, e.scores))))),
+    h('p', { class: 'hint' }, 'Machine evaluator: not used in this session; every candidate is scored by people.'));
+}
+
+function sheet(s) {
+  const best = s.best.length ? s.best[s.best.length - 1] : null;
+  return h('section', { class: 'panel' },
+    h('h2', {}, `Generation ${s.generation + 1}: candidates`),
+    h('div', { class: 'sheet' }, s.candidates.map((c) =>
+      h('figure', {},
+        h('img', { src: withToken(c.image, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
+        h('figcaption', {}, c.candidate)))),
+    best ? h('div', {},
+      h('h3', {}, 'Best so far'),
+      h('figure', { class: 'sheet' }, h('img', {
+        src: withToken(`/renders/${s.session}.${best.candidate}.png`, token), alt: `best candidate ${best.candidate}`, width: 160, height: 160,
+      }), h('figcaption', {}, `${best.candidate} · generation ${best.generation + 1} · fitness ${best.fitness.toFixed(2)}`)))
+      : null);
+}
+
+function replay(s) {
+  const report = state.report;
+  const g = Math.min(state.replay, report.generations.length - 1);
+  const generation = report.generations[g];
+  const ranked = [...generation.candidates].sort((a, b) => b.fitness - a.fitness);
+  const step = (d) => () => { state.replay = Math.max(0, Math.min(report.generations.length - 1, g + d)); renderDetail(); };
+  return h('section', { class: 'panel', id: 'replay' },
+    h('h2', {}, `Replay: generation ${g + 1} of ${report.generations.length}`,
+      h('span', { class: 'controls' },
+        h('button', { type: 'button', onclick: step(-1), disabled: g === 0 }, '◀ Previous'),
+        h('button', { type: 'button', onclick: step(1), disabled: g === report.generations.length - 1 }, 'Next ▶'))),
+    h('div', { class: 'sheet' }, ranked.map((c, i) =>
+      h('figure', { class: i === 0 ? 'best' : '' },
+        h('img', { src: withToken(`/renders/${s.session}.${c.candidate}.png`, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
+        h('figcaption', {}, `${i + 1}. ${c.candidate} · ${c.fitness.toFixed(2)}`,
+          ...Object.entries(c.criteria).map(([name, v]) => h('div', {}, `${name}: ${v.final.toFixed(2)} (${v.count})`)))))));
+}
+
+function charts(s) {
+  const report = state.report;
+  if (!report || report.generations.length === 0)
+    return h('section', { class: 'panel' }, h('h2', {}, 'Scores over generations'),
+      h('p', { class: 'hint' }, 'The chart appears when the first generation is complete.'));
+  const series = [];
+  for (const c of report.criteria) {
+    const finals = (gen) => gen.candidates.map((k) => k.criteria[c.name].final);
+    series.push({ name: `${c.name}, mean`, points: report.generations.map((gen) => [gen.generation, mean(finals(gen))]) });
+    series.push({ name: `${c.name}, best`, dashed: true, points: report.generations.map((gen) => [gen.generation, Math.max(...finals(gen))]) });
+  }
+  const lo = Math.min(...report.criteria.map((c) => c.min)), hi = Math.max(...report.criteria.map((c) => c.max));
+  return h('section', { class: 'panel' }, h('h2', {}, 'Scores over generations'),
+    lineChart(series, { yMin: lo, yMax: hi, xLabel: 'generation', title: 'final scores per criterion over generations' }),
+    h('div', { class: 'legend' }, series.map((x, i) =>
+      h('span', {}, h('span', { class: 'swatch', style: `background:${COLOURS[i % COLOURS.length]}` }), x.name))));
+}
+
+function agreement(s) {
+  const names = s.criteria.map((c) => c.name);
+  return h('section', { class: 'panel' },
+    h('h2', {}, 'Panel agreement'),
+    h('table', {},
+      h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), names.map((n) => h('th', {}, `${n} (α)`)))),
+      h('tbody', {}, s.agreement.map((a) => h('tr', {}, h('td', {}, a.generation + 1),
+        names.map((n) => h('td', {}, a.alpha[n] === null ? '—' : a.alpha[n].toFixed(2))))))),
+    h('p', { class: 'hint' }, 'Krippendorff’s alpha (interval) over the scores of each generation; — until two evaluators have scored the same candidates.'));
+}
+
+function mean(values) {
+  return values.reduce((a, b) => a + b, 0) / (values.length || 1);
+}
+
+window.odori = { state, connection };

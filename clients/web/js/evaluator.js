@@ -1,0 +1,352 @@
+// The evaluator's page: one candidate at a time, its criteria as buttons, scores kept in an
+// outbox (localStorage) until the server acknowledges them, so a lost connection or a reload
+// never loses a score and resending under the same score_id never counts one twice.
+
+import { Connection, tokenFromLocation } from './connection.js';
+import { h, fill, withToken, showConnection } from './dom.js';
+
+const $ = (id) => document.getElementById(id);
+const token = tokenFromLocation();
+const storageKey = (what) => `odori.${what}.${token.slice(-16)}`;
+
+const state = {
+  session: null, // session.get result
+  items: [], // this generation's candidates in this evaluator's order
+  current: null, // the candidate (or practice item) shown
+  practicing: false,
+  practiceIndex: 0,
+  view: 0,
+  active: 0, // index of the criterion digits go to
+  drafts: new Map(), // candidate -> {values: {name: n}, comment}
+  outbox: loadOutbox(), // score_id -> score.submit fields, not yet acknowledged
+  saved: new Set(), // candidates acknowledged in this generation
+  message: '',
+};
+
+function loadOutbox() {
+  try {
+    return new Map(Object.entries(JSON.parse(localStorage.getItem(storageKey('outbox')) || '{}')));
+  } catch (e) {
+    return new Map();
+  }
+}
+
+function saveOutbox() {
+  localStorage.setItem(storageKey('outbox'), JSON.stringify(Object.fromEntries(state.outbox)));
+}
+
+const connection = token
+  ? new Connection({
+      token,
+      onReady: ready,
+      onEvent: (e) => {
+        if (e.name === 'score.accepted') state.saved.add(e.data.candidate);
+        if (e.name !== 'panel.joined') refreshSoon();
+      },
+      onState: (s, detail) => {
+        showConnection($('connection'), s, detail);
+        document.body.dataset.connection = s;
+        if (s === 'closed') notice(`This link no longer works: ${detail}. Ask the session's operator for a new one.`);
+      },
+    })
+  : null;
+
+if (!token) notice('This page needs an invitation link. Ask the session’s operator for yours.');
+
+async function ready(welcome) {
+  if (welcome.role === 'operator') {
+    location.replace(`/operator.html#token=${encodeURIComponent(token)}`);
+    return;
+  }
+  await connection.follow(welcome.session);
+  await refresh();
+  await flushOutbox();
+}
+
+let refreshTimer = null;
+function refreshSoon() {
+  if (refreshTimer) return;
+  refreshTimer = setTimeout(() => {
+    refreshTimer = null;
+    refresh().catch(() => {});
+  }, 50);
+}
+
+async function refresh() {
+  const s = await connection.request('session.get', { session: connection.welcome.session });
+  if (!state.session || state.session.generation !== s.generation) state.saved.clear();
+  for (const c of s.candidates) if (c.scored) state.saved.add(c.candidate);
+  state.session = s;
+  state.items = s.candidates;
+  const practiceDone = localStorage.getItem(storageKey('practice')) === 'done';
+  if (!practiceDone && s.practice.length > 0 && !state.practicing && state.saved.size === 0) {
+    state.practicing = true;
+    state.practiceIndex = 0;
+  }
+  pickCurrent();
+  render();
+}
+
+// Sends every unacknowledged score again (same score_id: the server counts it once).
+async function flushOutbox() {
+  for (const fields of [...state.outbox.values()]) await send(fields);
+}
+
+async function send(fields) {
+  try {
+    await connection.request('score.submit', fields);
+    state.outbox.delete(fields.score_id);
+    saveOutbox();
+    state.saved.add(fields.candidate);
+    state.message = `Saved: the server has your score for ${fields.candidate}.`;
+  } catch (e) {
+    if (e.code === 'offline') {
+      state.message = 'Offline: your score is kept here and will be sent when the connection is back.';
+    } else if (e.code === 'conflict') {
+      state.message = `Not counted yet: ${e.message}. It will be sent again when the session resumes.`;
+    } else {
+      // Refused for good (the candidate is no longer given to you, a value is out of range).
+      state.outbox.delete(fields.score_id);
+      saveOutbox();
+      state.message = `Not counted: ${e.message}`;
+    }
+  }
+  render();
+}
+
+function pending(candidate) {
+  for (const f of state.outbox.values()) if (f.candidate === candidate) return true;
+  return false;
+}
+
+function pickCurrent() {
+  const before = state.current && state.current.candidate;
+  choose();
+  if ((state.current && state.current.candidate) !== before) state.active = 0;
+}
+
+function choose() {
+  if (state.practicing) {
+    const item = state.session.practice[state.practiceIndex];
+    state.current = item ? { candidate: `practice ${state.practiceIndex + 1}`, image: item.image, practice: true } : null;
+    return;
+  }
+  const open = state.items.find((c) => !state.saved.has(c.candidate) && !pending(c.candidate));
+  if (!state.current || state.current.practice || state.saved.has(state.current.candidate) ||
+      pending(state.current.candidate) || !state.items.some((c) => c.candidate === state.current.candidate))
+    state.current = open || null;
+}
+
+function notice(text, ...extra) {
+  const n = $('notice');
+  fill(n, h('p', {}, text), ...extra);
+  n.hidden = false;
+}
+
+function render() {
+  const s = state.session;
+  if (!s) return;
+  const done = state.items.filter((c) => state.saved.has(c.candidate)).length;
+  const waiting = state.outbox.size;
+  $('progress').textContent = state.practicing
+    ? `Practice ${state.practiceIndex + 1} of ${s.practice.length}`
+    : `${Math.min(done + (state.current ? 1 : 0), state.items.length)} of ${state.items.length}` +
+      ` · generation ${s.generation + 1} of ${s.generations}` +
+      (waiting ? ` · ${waiting} waiting for the server` : '');
+  renderStrip();
+
+  let why = '';
+  if (s.phase === 'created') why = 'The session has not started yet. This page will update by itself.';
+  else if (s.phase === 'paused') why = 'The operator has paused the session. Your place is kept.';
+  else if (s.phase === 'closed') why = 'The operator has closed this session. Thank you!';
+  else if (s.phase === 'finished') why = 'The session is finished. Thank you for your scores!';
+  else if (!state.current && state.items.length === 0) why = 'Waiting for the next generation…';
+  else if (!state.current)
+    why = waiting
+      ? 'Sending your last scores…'
+      : 'You have scored every candidate of this generation. The next one will appear here by itself.';
+  if (why && !(s.phase === 'paused' && state.practicing)) {
+    $('stage').hidden = true;
+    notice(why);
+    return;
+  }
+  $('notice').hidden = true;
+  $('stage').hidden = false;
+  renderItem();
+}
+
+function renderStrip() {
+  if (state.practicing) return fill($('strip'));
+  fill(
+    $('strip'),
+    state.items.map((c, i) => {
+      const mark = state.saved.has(c.candidate) ? 'saved' : pending(c.candidate) ? 'pending' : 'open';
+      const label = { saved: 'saved', pending: 'waiting for the server', open: 'not scored' }[mark];
+      return h('span', {
+        class: `dot ${mark}${state.current && state.current.candidate === c.candidate ? ' current' : ''}`,
+        title: `${i + 1}: ${c.candidate}, ${label}`,
+        'aria-label': `${i + 1}: ${label}`,
+        'data-candidate': c.candidate,
+      });
+    }),
+  );
+}
+
+function renderItem() {
+  const s = state.session;
+  const c = state.current;
+  const views = s.views;
+  const view = views[state.view % views.length];
+  const img = $('candidate');
+  const src = withToken(c.image, token, { view: view === views[0] ? '' : view });
+  if (img.dataset.src !== src) {
+    img.dataset.src = src;
+    img.src = src;
+  }
+  img.alt = `${c.practice ? 'Practice posture' : `Candidate ${c.candidate}`}, ${view} view`;
+  fill(
+    $('views'),
+    views.map((v, i) =>
+      h('button', {
+        type: 'button', role: 'tab', class: 'view',
+        'aria-selected': String(i === state.view % views.length),
+        onclick: () => { state.view = i; render(); },
+      }, v),
+    ),
+  );
+  const banner = $('banner');
+  banner.hidden = !c.practice;
+  banner.textContent = c.practice ? 'Practice — this score is not counted' : '';
+  $('item-title').textContent = c.practice ? 'Practice posture' : `Candidate ${c.candidate}`;
+
+  const draft = draftOf(c.candidate);
+  // Redrawing replaces the buttons: keep the keyboard focus on the same one.
+  const focused = document.activeElement && document.activeElement.dataset
+    ? { ...document.activeElement.dataset } : {};
+  fill(
+    $('criteria'),
+    s.criteria.map((k, ci) => {
+      const values = [];
+      for (let v = k.min; v <= k.max; ++v) values.push(v);
+      return h('fieldset', { class: `criterion${ci === state.active ? ' active' : ''}` },
+        h('legend', {}, k.name, h('span', { class: 'range' }, ` (${k.min} low – ${k.max} high)`)),
+        h('div', { class: 'values', role: 'radiogroup', 'aria-label': k.name },
+          values.map((v) =>
+            h('button', {
+              type: 'button', class: 'value', role: 'radio',
+              'aria-checked': String(draft.values[k.name] === v),
+              'aria-label': `${k.name}: ${v}`,
+              'data-criterion': k.name, 'data-value': v,
+              onclick: () => { draft.values[k.name] = v; state.active = Math.min(ci + 1, s.criteria.length - 1); render(); },
+            }, String(v)),
+          )));
+    }),
+  );
+  if (focused.criterion) {
+    const again = $('criteria').querySelector(
+      `[data-criterion="${CSS.escape(focused.criterion)}"][data-value="${focused.value}"]`);
+    if (again) again.focus();
+  }
+  const comment = $('comment');
+  if (document.activeElement !== comment) comment.value = draft.comment || '';
+  const complete = s.criteria.every((k) => draft.values[k.name] !== undefined);
+  $('submit').disabled = !complete || (s.phase !== 'running' && !c.practice);
+  $('submit').textContent = c.practice ? 'Next practice posture ' : 'Submit score ';
+  $('submit').append(h('kbd', {}, 'Enter'));
+  $('status').textContent = state.message;
+}
+
+function draftOf(candidate) {
+  if (!state.drafts.has(candidate)) state.drafts.set(candidate, { values: {}, comment: '' });
+  return state.drafts.get(candidate);
+}
+
+function submit() {
+  const s = state.session;
+  const c = state.current;
+  if (!s || !c) return;
+  const draft = draftOf(c.candidate);
+  if (!s.criteria.every((k) => draft.values[k.name] !== undefined)) {
+    state.message = 'Give every criterion a score first.';
+    return render();
+  }
+  if (c.practice) {
+    state.practiceIndex += 1;
+    if (state.practiceIndex >= s.practice.length) {
+      state.practicing = false;
+      localStorage.setItem(storageKey('practice'), 'done');
+      state.message = 'Practice done. The real candidates start now; these scores count.';
+    }
+    pickCurrent();
+    return render();
+  }
+  if (s.phase !== 'running') return;
+  const fields = {
+    session: s.session,
+    candidate: c.candidate,
+    score_id: `${c.candidate}-${crypto.getRandomValues(new Uint32Array(2)).join('')}`,
+    scores: { ...draft.values },
+  };
+  if (draft.comment) fields.comment = draft.comment;
+  state.outbox.set(fields.score_id, fields);
+  saveOutbox();
+  state.message = `Sending your score for ${c.candidate}…`;
+  state.view = 0;
+  pickCurrent();
+  render();
+  send(fields);
+}
+
+$('scoring').addEventListener('submit', (e) => {
+  e.preventDefault();
+  submit();
+});
+$('comment').addEventListener('input', (e) => {
+  if (state.current) draftOf(state.current.candidate).comment = e.target.value;
+});
+// A picture that failed (offline, server busy) is asked for again, a little later each time.
+let pictureRetries = 0;
+$('candidate').addEventListener('error', (e) => {
+  const img = e.target;
+  $('status').textContent = 'The picture did not load; trying again…';
+  const wanted = img.dataset.src;
+  const n = ++pictureRetries;
+  setTimeout(() => { if (img.dataset.src === wanted) img.src = `${wanted}&retry=${n}`; },
+    Math.min(500 * n, 5000));
+});
+$('candidate').addEventListener('load', () => { pictureRetries = 0; });
+
+document.addEventListener('keydown', (e) => {
+  if (!state.session || !state.current || $('stage').hidden) return;
+  if (e.target instanceof HTMLTextAreaElement) {
+    if (e.key === 'Escape') e.target.blur();
+    if (e.key === 'Enter' && (e.ctrlKey || e.metaKey)) { e.preventDefault(); submit(); }
+    return;
+  }
+  if (e.altKey || e.ctrlKey || e.metaKey) return;
+  const criteria = state.session.criteria;
+  const k = criteria[state.active];
+  if (/^[0-9]$/.test(e.key) && k) {
+    const v = e.key === '0' ? 10 : Number(e.key);
+    if (v < k.min || v > k.max) return;
+    draftOf(state.current.candidate).values[k.name] = v;
+    state.active = Math.min(state.active + 1, criteria.length - 1);
+    e.preventDefault();
+    render();
+  } else if (e.key === 'ArrowUp' || e.key === 'ArrowDown') {
+    state.active = (state.active + (e.key === 'ArrowDown' ? 1 : criteria.length - 1)) % criteria.length;
+    e.preventDefault();
+    render();
+  } else if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
+    const n = state.session.views.length;
+    state.view = (state.view + (e.key === 'ArrowRight' ? 1 : n - 1)) % n;
+    e.preventDefault();
+    render();
+  } else if (e.key === 'Enter') {
+    e.preventDefault();
+    submit();
+  }
+});
+
+// Tests and curious users can look at what the page holds.
+window.odori = { state, connection };

@@ -1,0 +1,336 @@
+// End-to-end tests of the web client: Debian's Chromium, driven by playwright-core, against a
+// real `odori serve` on loopback. Usage: node e2e.mjs ODORI SOURCE_DIR ARTEFACT_DIR
+//
+// - an evaluator opens the invitation link, does the practice round, scores a whole generation
+//   with the mouse and the keyboard, and the server holds exactly one score per candidate, even
+//   though the network is cut twice on the way (once with an acknowledgement lost after the
+//   server committed the score);
+// - an operator creates a session in the dashboard, invites an evaluator, starts it, and sees
+//   the scores arrive live, then the chart, the replay and the exports;
+// - both pages pass basic accessibility checks (names, contrast, focus) on a laptop and a tablet.
+// Screenshots of both pages are written to ARTEFACT_DIR.
+
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import readline from 'node:readline';
+import assert from 'node:assert/strict';
+import { createRequire } from 'node:module';
+import { CuttableProxy } from './cuttable_proxy.mjs';
+
+const require = createRequire(import.meta.url);
+const { chromium } = require('playwright-core');
+
+const [odori, source, artefacts] = process.argv.slice(2);
+if (!odori || !source || !artefacts) {
+  console.error('usage: node e2e.mjs ODORI SOURCE_DIR ARTEFACT_DIR');
+  process.exit(2);
+}
+fs.mkdirSync(artefacts, { recursive: true });
+const OPERATOR = 'e2e-operator-token-0123456789';
+const WAIT = { timeout: 60000 }; // a deadline for failure, not a measured time
+
+async function startServer() {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'odori-web-'));
+  const db = path.join(dir, 'odori.sqlite');
+  execFileSync(odori, ['space', 'demo', '--db', db], { stdio: 'ignore' });
+  const child = spawn(odori, ['serve', '--db', db, '--port', '0', '--demo', '--operator-token', OPERATOR,
+    '--web', path.join(source, 'clients', 'web')], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const lines = readline.createInterface({ input: child.stdout });
+  const info = {};
+  for await (const line of lines) {
+    const serving = line.match(/serving on (http:\/\/[^ ]+)/);
+    if (serving) info.base = serving[1];
+    const evaluator = line.match(/^evaluator URL: (.+)$/);
+    if (evaluator) info.evaluatorUrl = evaluator[1];
+    if (line.startsWith('health:')) break;
+  }
+  lines.on('line', () => {});
+  info.port = Number(new URL(info.base).port);
+  info.child = child;
+  info.dir = dir;
+  return info;
+}
+
+async function csvRows(base, session) {
+  const r = await fetch(`${base}/sessions/${session}/scores.csv`, { headers: { Authorization: `Bearer ${OPERATOR}` } });
+  assert.equal(r.status, 200, 'the operator can export the scores');
+  const [header, ...records] = parseCsv(await r.text());
+  return records.map((l) => Object.fromEntries(l.map((v, i) => [header[i], v])));
+}
+
+// RFC 4180: quoted fields may hold commas, quotes (doubled) and line breaks.
+function parseCsv(text) {
+  const rows = [];
+  let row = [], field = '', quoted = false;
+  for (let i = 0; i < text.length; ++i) {
+    const c = text[i];
+    if (quoted) {
+      if (c === '"' && text[i + 1] === '"') { field += '"'; ++i; }
+      else if (c === '"') quoted = false;
+      else field += c;
+    } else if (c === '"') quoted = true;
+    else if (c === ',') { row.push(field); field = ''; }
+    else if (c === '\n' || c === '\r') {
+      if (c === '\r' && text[i + 1] === '\n') ++i;
+      row.push(field); rows.push(row); row = []; field = '';
+    } else field += c;
+  }
+  if (field || row.length) { row.push(field); rows.push(row); }
+  return rows;
+}
+
+// Text against its effective background: WCAG's contrast ratio of every visible text element.
+async function lowestContrast(page) {
+  return page.evaluate(() => {
+    const rgb = (s) => (s.match(/[\d.]+/g) || []).map(Number);
+    const lum = ([r, g, b]) => {
+      const f = (c) => { c /= 255; return c <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4; };
+      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
+    };
+    const background = (e) => {
+      for (; e; e = e.parentElement) {
+        const c = rgb(getComputedStyle(e).backgroundColor);
+        if (c.length === 3 || c[3] > 0) return c.slice(0, 3);
+      }
+      return [255, 255, 255];
+    };
+    let worst = { ratio: 21, text: '' };
+    for (const e of document.querySelectorAll('body *')) {
+      const own = [...e.childNodes].some((n) => n.nodeType === 3 && n.textContent.trim());
+      if (!own || !e.getClientRects().length || getComputedStyle(e).visibility === 'hidden') continue;
+      if (e.closest('[hidden]') || e.closest('svg')) continue;
+      const a = lum(rgb(getComputedStyle(e).color)), b = lum(background(e));
+      const ratio = (Math.max(a, b) + 0.05) / (Math.min(a, b) + 0.05);
+      if (ratio < worst.ratio) worst = { ratio, text: e.textContent.trim().slice(0, 40) };
+    }
+    return worst;
+  });
+}
+
+async function unnamedControls(page) {
+  return page.evaluate(() => [...document.querySelectorAll('button, input, select, textarea')]
+    .filter((e) => e.getClientRects().length && e.type !== 'hidden')
+    .filter((e) => !(e.getAttribute('aria-label') || e.textContent.trim() || e.labels?.length || e.title || e.placeholder))
+    .map((e) => e.outerHTML.slice(0, 80)));
+}
+
+async function checkAccessibility(page, what) {
+  const contrast = await lowestContrast(page);
+  assert.ok(contrast.ratio >= 4.5, `${what}: text "${contrast.text}" has contrast ${contrast.ratio.toFixed(2)} < 4.5`);
+  assert.deepEqual(await unnamedControls(page), [], `${what}: every control has a name`);
+  await page.keyboard.press('Tab');
+  const outline = await page.evaluate(() => {
+    const s = getComputedStyle(document.activeElement);
+    return document.activeElement === document.body ? 'body' : `${s.outlineStyle} ${s.outlineWidth}`;
+  });
+  assert.ok(outline !== 'body' && !outline.startsWith('none'), `${what}: the focused control shows a focus ring (${outline})`);
+  const overflow = await page.evaluate(() => document.scrollingElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 1, `${what}: nothing sticks out sideways (${overflow}px)`);
+}
+
+async function until(condition, what) {
+  for (let i = 0; i < 600; ++i) {
+    if (await condition()) return;
+    await new Promise((resolve) => setTimeout(resolve, 100));
+  }
+  throw new Error(`never happened: ${what}`);
+}
+
+const dotsIn = (page, kind) => page.locator(`#strip .dot.${kind}`).count();
+
+async function evaluatorScoresAGeneration(browser, server) {
+  const proxy = new CuttableProxy(server.port);
+  const proxyPort = await proxy.listen();
+  const link = server.evaluatorUrl.replace(`:${server.port}/`, `:${proxyPort}/`);
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const page = await context.newPage();
+  await page.goto(link);
+  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
+
+  // The practice round: two learned postures, scored with the keyboard, not sent.
+  await page.locator('#banner:not([hidden])').waitFor(WAIT);
+  assert.match(await page.locator('#progress').textContent(), /Practice 1 of 2/);
+  for (let i = 0; i < 2; ++i) {
+    await page.keyboard.press('5');
+    await page.keyboard.press('6');
+    await page.keyboard.press('Enter');
+  }
+  await page.waitForFunction(() => !window.odori.state.practicing, null, WAIT);
+  const total = await page.locator('#strip .dot').count();
+  assert.equal(total, 8, 'the demo generation gives this evaluator 8 candidates');
+  assert.equal(await dotsIn(page, 'saved'), 0, 'practice scores are not counted');
+
+  // Views switch with the arrow keys.
+  const before = await page.locator('#candidate').getAttribute('src');
+  await page.keyboard.press('ArrowRight');
+  assert.notEqual(await page.locator('#candidate').getAttribute('src'), before, 'ArrowRight shows another view');
+  assert.equal(await page.locator('.view[aria-selected="true"]').textContent(), 'front');
+  await page.keyboard.press('ArrowLeft');
+
+  let scored = 0;
+  const byMouse = async (retention, innovation, comment) => {
+    await page.locator(`button.value[data-criterion="basic feature retention"][data-value="${retention}"]`).click();
+    await page.locator(`button.value[data-criterion="innovation"][data-value="${innovation}"]`).click();
+    if (comment) await page.locator('#comment').fill(comment);
+    await page.locator('#submit').click();
+    ++scored;
+  };
+  const byKeyboard = async (retention, innovation) => {
+    await page.keyboard.press(String(retention % 10));
+    await page.keyboard.press(String(innovation % 10));
+    await page.keyboard.press('Enter');
+    ++scored;
+  };
+  const savedCount = async (n) => page.waitForFunction((k) => document.querySelectorAll('#strip .dot.saved').length === k, n, WAIT);
+
+  await byMouse(8, 3, 'clean lines, a bit stiff');
+  await savedCount(1);
+  assert.match(await page.locator('#status').textContent(), /Saved/, 'the page says the server has the score');
+  await byKeyboard(7, 4);
+  await savedCount(2);
+  await byMouse(10, 2);
+  await savedCount(3);
+
+  // The network goes away: the page says so, and scores wait in its outbox.
+  proxy.cut();
+  await page.locator('#connection[data-state="offline"]').waitFor(WAIT);
+  assert.match(await page.locator('#connection').textContent(), /Offline/);
+  await byKeyboard(6, 6);
+  await byMouse(5, 9);
+  assert.equal(await dotsIn(page, 'pending'), 2, 'two scores wait for the server');
+  assert.equal(await dotsIn(page, 'saved'), 3);
+  await page.screenshot({ path: path.join(artefacts, 'evaluator-offline.png') });
+  proxy.restore();
+  await savedCount(5);
+  assert.equal(await dotsIn(page, 'pending'), 0);
+
+  // An acknowledgement lost after the commit: the page resends under the same score_id.
+  proxy.swallow();
+  await byKeyboard(9, 1);
+  await until(async () => (await csvRows(server.base, 's1')).length === 6, 'the server commits the sixth score');
+  assert.equal(await page.evaluate(() => window.odori.state.outbox.size), 1, 'the page has no acknowledgement yet');
+  proxy.cut();
+  await page.locator('#connection[data-state="offline"]').waitFor(WAIT);
+  proxy.restore();
+  await savedCount(6);
+
+  // A reload in the middle keeps the place.
+  await page.reload();
+  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
+  await savedCount(6);
+  await page.screenshot({ path: path.join(artefacts, 'evaluator.png') });
+  await byKeyboard(4, 8);
+  await byMouse(3, 10);
+  await savedCount(8);
+  await page.locator('#notice:not([hidden])').waitFor(WAIT);
+  assert.equal(scored, 8);
+
+  const rows = await csvRows(server.base, 's1');
+  assert.equal(rows.length, 8, 'the server has exactly one score per candidate');
+  assert.equal(new Set(rows.map((r) => r.candidate)).size, 8, 'no candidate is scored twice');
+  const first = rows.find((r) => r.comment && r.comment.includes('clean lines'));
+  assert.ok(first, 'the comment reached the server');
+
+  // A tablet: the same page, readable and usable.
+  const tablet = await browser.newContext({ viewport: { width: 820, height: 1180 }, hasTouch: true });
+  const tabletPage = await tablet.newPage();
+  await tabletPage.goto(link);
+  await tabletPage.locator('#connection[data-state="online"]').waitFor(WAIT);
+  await checkAccessibility(tabletPage, 'evaluator page on a tablet');
+  await tablet.close();
+  await context.close();
+  await proxy.close();
+}
+
+async function operatorWatchesLive(browser, server) {
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  const dashboard = await context.newPage();
+  await dashboard.goto(`${server.base}/operator.html#token=${OPERATOR}`);
+  await dashboard.locator('#connection[data-state="online"]').waitFor(WAIT);
+  assert.ok(!dashboard.url().includes(OPERATOR), 'the token leaves the address bar');
+  await checkAccessibility(dashboard, 'dashboard');
+
+  // Create a session in the form.
+  await dashboard.locator('#c-population').fill('4');
+  await dashboard.locator('#c-generations').fill('2');
+  await dashboard.locator('#c-seed').fill('7');
+  await dashboard.locator('#create button[type="submit"]').click();
+  await dashboard.locator('#create-status', { hasText: 'Created s2' }).waitFor(WAIT);
+  await dashboard.locator('#detail h2', { hasText: 'Session s2' }).waitFor(WAIT);
+
+  // Invite an evaluator and start.
+  await dashboard.locator('#invite-name').fill('Ms. Tanaka');
+  await dashboard.locator('#invite-name').press('Enter');
+  const linkInput = dashboard.locator('.invites input');
+  await linkInput.waitFor(WAIT);
+  const link = await linkInput.inputValue();
+  assert.match(link, /\/\?token=/);
+  await dashboard.locator('button[data-action="start"]').click();
+  await dashboard.locator('#detail .phase.running').waitFor(WAIT);
+
+  // The evaluator scores; the dashboard shows each score as it arrives.
+  const evaluator = await (await browser.newContext()).newPage();
+  await evaluator.goto(link);
+  await evaluator.locator('#connection[data-state="online"]').waitFor(WAIT);
+  await dashboard.locator('tr[data-evaluator] td', { hasText: 'Ms. Tanaka' }).waitFor(WAIT);
+  for (let generation = 0; generation < 2; ++generation) {
+    for (let i = 1; i <= 4; ++i) {
+      await evaluator.locator('#stage:not([hidden]) #submit').waitFor(WAIT);
+      await evaluator.keyboard.press(String(2 + i));
+      await evaluator.keyboard.press(String(9 - i - generation));
+      await evaluator.keyboard.press('Enter');
+      const n = generation * 4 + i;
+      await dashboard.locator('#score-total', { hasText: `${n} scores in all` }).waitFor(WAIT);
+      if (generation === 0 && i === 2) {
+        await dashboard.locator('tr[data-evaluator] td', { hasText: '2 of 4' }).waitFor(WAIT);
+        await dashboard.screenshot({ path: path.join(artefacts, 'dashboard.png'), fullPage: true });
+      }
+    }
+  }
+  await dashboard.locator('#detail .phase.finished').waitFor(WAIT);
+  await dashboard.locator('svg.chart').waitFor(WAIT);
+
+  // Replay the finished session generation by generation.
+  await dashboard.locator('button', { hasText: 'Replay generations' }).click();
+  await dashboard.locator('#replay h2', { hasText: 'generation 1 of 2' }).waitFor(WAIT);
+  await dashboard.locator('#replay button', { hasText: 'Next' }).click();
+  await dashboard.locator('#replay h2', { hasText: 'generation 2 of 2' }).waitFor(WAIT);
+  assert.equal(await dashboard.locator('#replay figure').count(), 4);
+  await dashboard.screenshot({ path: path.join(artefacts, 'dashboard-replay.png'), fullPage: true });
+
+  // Exports download.
+  const [download] = await Promise.all([
+    dashboard.waitForEvent('download', WAIT),
+    dashboard.locator('button', { hasText: 'Export CSV' }).click(),
+  ]);
+  const csv = parseCsv(fs.readFileSync(await download.path(), 'utf8'));
+  assert.equal(csv.length, 1 + 8, 'the CSV export holds the 8 scores');
+  await context.close();
+}
+
+const server = await startServer();
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu'],
+});
+let failed = false;
+for (const [name, test] of [
+  ['an evaluator scores a whole generation through two network cuts', evaluatorScoresAGeneration],
+  ['an operator creates a session and watches the scores arrive', operatorWatchesLive],
+]) {
+  try {
+    await test(browser, server);
+    console.log(`ok - ${name}`);
+  } catch (e) {
+    failed = true;
+    console.log(`not ok - ${name}\n${e.stack}`);
+  }
+}
+await browser.close();
+server.child.kill('SIGTERM');
+await new Promise((resolve) => server.child.on('exit', resolve));
+fs.rmSync(server.dir, { recursive: true, force: true });
+console.log(`screenshots in ${artefacts}`);
+process.exit(failed ? 1 : 0);
