@@ -42,6 +42,8 @@ add_subdirectory(server/observe)
 add_subdirectory(renders)
 add_subdirectory(server/service)
 add_subdirectory(server/net)
+add_subdirectory(clients/cli)
+add_subdirectory(clients/bots)
 add_subdirectory(server/app)
 
 if(ODORI_BUILD_TESTS)

@@ -44,6 +44,15 @@ add_test(NAME server_conformance_test
     $<TARGET_FILE:odori> ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_conformance_test PROPERTIES TIMEOUT 1200)
 
+odori_test_binary(client_tests
+  SOURCES clients/simulated_evaluator_test.cc
+  DEPS odori_bots odori_client)
+
+# `odori client` and `odori bots` against a real server.
+add_test(NAME cli_client_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/cli_test.py $<TARGET_FILE:odori>)
+set_tests_properties(cli_client_test PROPERTIES TIMEOUT 900)
+
 # The web client in a real browser (Debian's Chromium, driven by playwright-core from npm,
 # installed by scripts/bootstrap.sh) against a real server; screenshots land in artefacts/web.
 add_test(NAME web_e2e_test

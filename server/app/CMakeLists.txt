@@ -6,7 +6,7 @@ odori_library(odori_app_commands
 target_compile_definitions(odori_app_commands PRIVATE ODORI_SOURCE_DATA_DIR="${ODORI_SOURCE_DATA_DIR}")
 
 add_executable(odori main.cc)
-target_link_libraries(odori PRIVATE odori_app_commands)
+target_link_libraries(odori PRIVATE odori_app_commands odori_cli_commands)
 odori_target_defaults(odori)
 install(TARGETS odori RUNTIME DESTINATION bin)
 install(DIRECTORY ${ODORI_SOURCE_DATA_DIR}/ DESTINATION share/odori)

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "clients/cli/commands.h"
 #include "server/app/commands.h"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,8 @@ int main(int argc, char** argv) {
   odori::app::AddRobotCommands(app, &action);
   odori::app::AddServeCommands(app, &action);
   odori::app::AddSessionCommands(app, &action);
+  odori::client::AddClientCommands(app, &action);
+  odori::client::AddBotCommands(app, &action);
   // CLI11 would only say "a subcommand is required" for a misspelt command; name it instead.
   auto is_command = [&](const char* name) {
     for (const CLI::App* sub : app.get_subcommands({}))
@@ -24,7 +27,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
     std::fprintf(stderr,
                  "odori: error: unknown command '%s' (commands: space, render, play, robot, serve, "
-                 "session; see --help)\n",
+                 "session, client, bots; see --help)\n",
                  argv[1]);
     return 2;
   }

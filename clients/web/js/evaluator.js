@@ -78,6 +78,7 @@ async function refresh() {
   for (const c of s.candidates) if (c.scored) state.saved.add(c.candidate);
   state.session = s;
   state.items = s.candidates;
+  preload(s);
   const practiceDone = localStorage.getItem(storageKey('practice')) === 'done';
   if (!practiceDone && s.practice.length > 0 && !state.practicing && state.saved.size === 0) {
     state.practicing = true;
@@ -85,6 +86,18 @@ async function refresh() {
   }
   pickCurrent();
   render();
+}
+
+// Fetches the generation's pictures ahead (the server lets the browser cache them), so that
+// scoring goes on with pictures through a short loss of the network.
+const preloaded = new Set();
+function preload(s) {
+  for (const item of [...s.practice, ...s.candidates]) {
+    const src = withToken(item.image, token);
+    if (preloaded.has(src)) continue;
+    preloaded.add(src);
+    new Image().src = src;
+  }
 }
 
 // Sends every unacknowledged score again (same score_id: the server counts it once).
@@ -254,6 +267,7 @@ function renderItem() {
   $('submit').textContent = c.practice ? 'Next practice posture ' : 'Submit score ';
   $('submit').append(h('kbd', {}, 'Enter'));
   $('status').textContent = state.message;
+  $('status').dataset.tone = /^(Saved|Practice done)/.test(state.message) ? 'ok' : 'warn';
 }
 
 function draftOf(candidate) {
@@ -309,6 +323,7 @@ let pictureRetries = 0;
 $('candidate').addEventListener('error', (e) => {
   const img = e.target;
   $('status').textContent = 'The picture did not load; trying again…';
+  $('status').dataset.tone = 'warn';
   const wanted = img.dataset.src;
   const n = ++pictureRetries;
   setTimeout(() => { if (img.dataset.src === wanted) img.src = `${wanted}&retry=${n}`; },

@@ -1,0 +1,5 @@
+# clients/bots: simulated evaluators (pseudo-IEC users) that score sessions over the protocol.
+odori_library(odori_bots
+  SOURCES simulated_evaluator.cc bot_panel.cc
+  PUBLIC_DEPS odori_common
+  PRIVATE_DEPS odori_client nlohmann_json::nlohmann_json Threads::Threads)

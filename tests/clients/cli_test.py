@@ -1,0 +1,131 @@
+"""`odori client` and `odori bots` against a real `odori serve` on loopback.
+
+Usage: cli_test.py <odori binary>"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ODORI = os.path.abspath(sys.argv[1])
+OPERATOR = "cli-test-operator-token-0123456789"
+
+
+class Cli(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        db = os.path.join(cls.tmp.name, "odori.sqlite")
+        subprocess.run([ODORI, "space", "demo", "--db", db], check=True, capture_output=True)
+        cls.server = subprocess.Popen(
+            [ODORI, "serve", "--db", db, "--port", "0", "--render-workers", "0",
+             "--operator-token", OPERATOR], stdout=subprocess.PIPE, text=True)
+        for line in cls.server.stdout:
+            if line.startswith("odori: serving on http://"):
+                cls.url = "ws://" + line.split("http://")[1].split()[0] + "/ws"
+            if line.startswith("health:"):
+                break
+        cls.env = dict(os.environ, ODORI_URL=cls.url, ODORI_OPERATOR_TOKEN=OPERATOR)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.terminate()
+        assert cls.server.wait(timeout=60) == 0
+        cls.tmp.cleanup()
+
+    def odori(self, *args, stdin=None, env=None):
+        return subprocess.run([ODORI, *args], input=stdin, capture_output=True, text=True,
+                              env=env or self.env, timeout=300)
+
+    def call(self, kind, fields=None):
+        r = self.odori("client", "call", kind, json.dumps(fields or {}))
+        return r.returncode, json.loads(r.stdout) if r.stdout else None, r.stderr
+
+    def new_session(self, **extra):
+        spaces = self.call("space.list")[1]["result"]["spaces"]
+        limbs = [l["limb"] for l in spaces[0]["limbs"] if l["free"]]
+        code, reply, _ = self.call("session.create", {
+            "space": spaces[0]["space"], "limbs": limbs, "population": 5, "generations": 2,
+            "seed": 3, **extra})
+        self.assertEqual(code, 0)
+        return reply["result"]["session"]
+
+    def test_call_prints_the_reply_and_exits_by_its_type(self):
+        code, reply, _ = self.call("session.list")
+        self.assertEqual((code, reply["type"]), (0, "result"))
+        code, reply, err = self.call("session.get", {"session": "nope"})
+        self.assertEqual((code, reply["code"]), (3, "not_found"))
+        self.assertIn("no session nope", err)
+        r = self.odori("client", "call", "session.get", "[1]")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("must be a JSON object", r.stderr)
+
+    def test_a_bad_token_or_address_is_named(self):
+        r = self.odori("client", "--token", "not-a-real-token", "call", "session.list")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("unauthorized", r.stderr)
+        r = self.odori("client", "--url", "ws://127.0.0.1:1/ws", "call", "session.list")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("127.0.0.1:1", r.stderr)
+        env = {k: v for k, v in self.env.items() if k != "ODORI_OPERATOR_TOKEN"}
+        r = self.odori("client", "call", "session.list", env=env)
+        self.assertIn("--token", r.stderr)
+
+    def test_script_runs_one_request_per_line(self):
+        session = self.new_session()
+        script = "\n".join([
+            "# start, then look",
+            json.dumps({"type": "session.control", "session": session, "action": "start"}),
+            "",
+            json.dumps({"type": "session.get", "session": session}),
+            json.dumps({"type": "session.control", "session": session, "action": "start"}),
+        ])
+        r = self.odori("client", "script", stdin=script)
+        self.assertEqual(r.returncode, 3, r.stderr)  # the second start is a conflict
+        lines = [json.loads(l) for l in r.stdout.splitlines()]
+        replies = [m for m in lines if m["type"] != "event"]
+        self.assertEqual([m["type"] for m in replies], ["result", "result", "error"])
+        self.assertEqual(replies[1]["result"]["phase"], "running")
+        self.assertEqual(replies[2]["code"], "conflict")
+
+    def test_bots_score_a_session_to_the_end_while_watch_sees_it(self):
+        session = self.new_session()
+        self.assertEqual(self.call("session.control", {"session": session, "action": "start"})[0], 0)
+        watch = subprocess.Popen([ODORI, "client", "watch", session, "--until-over"],
+                                 stdout=subprocess.PIPE, text=True, env=self.env)
+        r = self.odori("bots", "--session", session, "--count", "3", "--seed", "4")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        report = json.loads(r.stdout)
+        self.assertEqual(report["scores"], 3 * 5 * 2)
+        self.assertTrue(all(b["error"] is None and b["generations"] == 2 for b in report["bots"]))
+        out, _ = watch.communicate(timeout=120)
+        names = [json.loads(l)["name"] for l in out.splitlines()]
+        self.assertEqual(names[0], "session.started")
+        self.assertEqual(names[-1], "session.finished")
+        self.assertEqual(names.count("score.accepted"), 30)
+        got = self.call("session.get", {"session": session})[1]["result"]
+        self.assertEqual(got["phase"], "finished")
+        self.assertEqual(sorted(e["scores"] for e in got["evaluators"]), [10, 10, 10])
+
+    def test_bots_are_deterministic_by_seed(self):
+        finals = []
+        for _ in range(2):
+            session = self.new_session()
+            self.call("session.control", {"session": session, "action": "start"})
+            self.assertEqual(self.odori("bots", "--session", session, "--count", "3", "--seed", "9").returncode, 0)
+            got = self.call("session.get", {"session": session})[1]["result"]
+            finals.append([(b["candidate"], b["fitness"]) for b in got["best"]])
+        self.assertEqual(finals[0], finals[1])
+
+    def test_bots_need_a_session(self):
+        r = self.odori("bots", "--count", "2")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--session", r.stderr)
+        r = self.odori("bots", "--session", "s999", "--count", "2")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("not_found", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1], verbosity=2)
