@@ -12,6 +12,7 @@
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
 #include "sim/motion/retime.h"
+#include "sim/playback/plan_and_play.h"
 #include "sim/playback/playback.h"
 #include "sim/playback/playback_json.h"
 #include "sim/playback/routine_plan.h"
@@ -123,17 +124,11 @@ int RunPlay(const PlayArgs& a) {
   if (!retimed.ok()) return ReportError(retimed.error());
   for (std::size_t k = 0; k < keyposes->size(); ++k) (*keyposes)[k].time = (*retimed)[k];
 
-  auto feet = balance::FindFeet(model);
-  if (!feet.ok()) return ReportError(feet.error());
-  const balance::LegIk ik(model, *feet);
   playback::RoutinePlanOptions plan_options;
   plan_options.static_compensation = !a.no_static;
   plan_options.dynamic_compensation = !a.no_dynamic;
   plan_options.static_margin = a.margin_mm / 1000.0;
   plan_options.zmp.margin = a.margin_mm / 1000.0;
-  auto plan = playback::PlanRoutine(ik, std::move(*keyposes), plan_options);
-  if (!plan.ok()) return ReportError(plan.error());
-
   playback::PlaybackOptions options;
   options.physics.time_step = 1.0 / a.rate;
   options.physics.solver_iterations = a.iterations;
@@ -144,8 +139,10 @@ int RunPlay(const PlayArgs& a) {
   // Recorded states become video frames; without a video every 10 ms is enough for the plot.
   options.record_period =
       std::max(options.physics.time_step, a.video.out.empty() ? 0.01 : 1.0 / a.fps);
-  auto report = playback::Play(model, *feet, plan->trajectory, options);
-  if (!report.ok()) return ReportError(report.error());
+  auto played = playback::PlanAndPlay(model, std::move(*keyposes), plan_options, options);
+  if (!played.ok()) return ReportError(played.error());
+  const playback::RoutinePlan* plan = &played->plan;
+  const playback::PlaybackReport* report = &played->report;
 
   const std::string json = playback::ReportJson({r->name, o->space->name(), model.name()}, model,
                                                 *plan, options, *report);

@@ -237,6 +237,21 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       auto reply = server_->service->GetExport(token, rest.substr(0, slash), rest.substr(slash + 1));
       return Reply(request, std::move(reply));
     }
+    const std::string routines = "/routines/";
+    if (path.rfind(routines, 0) == 0) {
+      // /routines/<space>/<routine>.<webp|json>
+      const std::string rest = path.substr(routines.size());
+      const std::size_t slash = rest.find('/'), dot = rest.rfind('.');
+      if (slash == std::string::npos || dot == std::string::npos || dot < slash)
+        return Reply(request, {404, "text/plain; charset=utf-8", "not found: " + path + "\n"});
+      server_->service->GetRoutine(
+          token, rest.substr(0, slash), rest.substr(slash + 1, dot - slash - 1),
+          rest.substr(dot + 1),
+          [self = shared_from_this(), request = std::move(request)](service::HttpReply reply) {
+            self->Reply(request, std::move(reply), "private, max-age=600");
+          });
+      return;
+    }
     const std::string renders = "/renders/";
     if (path.rfind(renders, 0) == 0 && path.size() > renders.size() + 4 &&
         path.substr(path.size() - 4) == ".png") {

@@ -8,7 +8,9 @@
 
 #include "protocol/codec.h"
 #include "renders/render_service.h"
+#include "server/service/routine_showcase.h"
 #include "server/service/tokens.h"
+#include "server/space/robot_pose.h"
 #include "server/session/session_command.h"
 #include "server/session/session_export.h"
 #include "server/session/session_replay.h"
@@ -159,6 +161,7 @@ ChoreographyService::ChoreographyService(Options options, Post post)
 
 ChoreographyService::~ChoreographyService() {
   commits_.reset();  // everything submitted is written first
+  showcase_.reset();  // it draws through the renderers
   renders_.reset();
 }
 
@@ -183,6 +186,7 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
     auto renders = renders::RenderService::Start({s->options_.render_workers, 128u << 20});
     if (!renders.ok()) return renders.error();
     s->renders_ = std::move(*renders);
+    s->showcase_ = std::make_unique<RoutineShowcase>(s->renders_.get(), 360, 360, 12.0);
   }
   return s;
 }
@@ -435,6 +439,46 @@ std::vector<const space::Posture*> ChoreographyService::PracticePostures(
       items.push_back(&p);
   }
   return items;
+}
+
+void ChoreographyService::GetRoutine(std::string_view token, std::string_view space_name,
+                                     std::string_view routine_name, std::string_view file,
+                                     std::function<void(HttpReply)> done) {
+  auto who = Authenticate(token);
+  if (!who.ok()) return done({401, "text/plain; charset=utf-8", "token: " + who.error().message});
+  if (who->role != Role::kOperator)
+    return done({403, "text/plain; charset=utf-8", "routine playback is for operators"});
+  if (file != "webp" && file != "json")
+    return done({404, "text/plain; charset=utf-8",
+                 "a routine is shown as <name>.webp (video) or <name>.json (balance report)"});
+  auto loaded = SpaceNamed(std::string(space_name));
+  if (!loaded.ok()) return done({404, "text/plain; charset=utf-8", loaded.error().message});
+  const space::DanceSpace& ds = *(*loaded)->space;
+  const space::Routine* routine = ds.FindRoutine(std::string(routine_name));
+  if (!routine)
+    return done({404, "text/plain; charset=utf-8",
+                 "space " + ds.name() + " has no routine " + std::string(routine_name)});
+  if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
+  const robot::RobotModel& model = (*loaded)->robot->model;
+  auto keyposes = space::RoutineKeyposes(ds, model, *routine);
+  if (!keyposes.ok()) return done({422, "text/plain; charset=utf-8", keyposes.error().ToString()});
+  RoutineShowcase::Job job;
+  job.key = ds.name() + "/" + routine->name + "/" + std::to_string(routine->id);
+  job.title = routine->name;
+  job.space = ds.name();
+  job.model = &model;
+  job.keyposes = std::move(*keyposes);
+  const bool video = file == "webp";
+  showcase_->Submit(std::move(job), [this, done, video](const Result<RoutineShowing>& shown) {
+    HttpReply reply;
+    if (!shown.ok())
+      reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
+    else if (video)
+      reply = {200, "image/webp", shown->webp};
+    else
+      reply = {200, "application/json", shown->report_json};
+    Complete([done, reply = std::move(reply)] { done(reply); });
+  });
 }
 
 HttpReply ChoreographyService::GetExport(std::string_view token, std::string_view session,
@@ -828,7 +872,15 @@ void ChoreographyService::OnSpaceList(const std::shared_ptr<Request>& r) {
     json postures = json::array();
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) postures.push_back(p.id);
-    list.push_back({{"space", name}, {"limbs", limbs}, {"learned_postures", postures}});
+    json routines = json::array();
+    for (const space::Routine& routine : ds.routines())
+      routines.push_back({{"routine", routine.name},
+                          {"steps", routine.steps.size()},
+                          {"seconds", routine.steps.empty() ? 0.0 : routine.steps.back().time}});
+    list.push_back({{"space", name},
+                    {"limbs", limbs},
+                    {"learned_postures", postures},
+                    {"routines", routines}});
   }
   r->Ok({{"spaces", list}});
 }

@@ -29,6 +29,8 @@ enum class View;
 
 namespace odori::service {
 
+class RoutineShowcase;
+
 /// An answer to an HTTP request the service handles (images, health, metrics).
 struct HttpReply {
   int status = 200;
@@ -78,6 +80,11 @@ class ChoreographyService {
   /// an empty view is the server's default. `done` may run later, on the service thread.
   void GetRender(std::string_view token, std::string_view id, std::string_view view,
                  std::function<void(HttpReply)> done);
+  /// GET /routines/<space>/<routine>.webp|.json for the operator: the routine planned, danced
+  /// in Bullet and rendered (once, then kept): its video, or its balance report. `done` runs
+  /// later, on the service thread.
+  void GetRoutine(std::string_view token, std::string_view space, std::string_view routine,
+                  std::string_view file, std::function<void(HttpReply)> done);
   /// GET /sessions/<session>/<file> for the operator: scores.csv (every raw score) or
   /// report.json (configuration and every finished generation's results).
   [[nodiscard]] HttpReply GetExport(std::string_view token, std::string_view session,
@@ -159,6 +166,7 @@ class ChoreographyService {
   std::unique_ptr<space::SpaceStore> write_spaces_;         ///< writer thread only
   std::unique_ptr<session::SessionJournal> write_journal_;  ///< writer thread only
   std::unique_ptr<renders::RenderService> renders_;
+  std::unique_ptr<RoutineShowcase> showcase_;  ///< after renders_: it draws through them
   std::map<std::string, LoadedSpace> spaces_;
   std::map<std::string, std::unique_ptr<LiveSession>> sessions_;
   std::map<std::string, session::Invitation> invitations_;  ///< by token hash, not revoked

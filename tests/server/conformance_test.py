@@ -265,6 +265,15 @@ class Conformance(unittest.TestCase):
             self.assertEqual((status, json.loads(report)["generations"][0]["generation"]), (200, 0))
             self.assertEqual(self.server.http(f"/sessions/{sid}/scores.csv", judges[0]["token"])[0], 403)
             self.assertEqual(self.server.http(f"/sessions/{sid}/secrets.txt", OPERATOR)[0], 404)
+            routine = space["routines"][0]["routine"]
+            status, kind, video = self.server.http(f"/routines/{self.space}/{routine}.webp", OPERATOR)
+            self.assertEqual((status, kind, video[:4], video[8:12]), (200, "image/webp", b"RIFF", b"WEBP"))
+            status, _, report = self.server.http(f"/routines/{self.space}/{routine}.json", OPERATOR)
+            self.assertEqual(status, 200)
+            self.assertIn("fell", json.loads(report)["result"])
+            self.assertEqual(self.server.http(f"/routines/{self.space}/{routine}.json", judges[0]["token"])[0], 403)
+            self.assertEqual(self.server.http(f"/routines/{self.space}/no-such.json", OPERATOR)[0], 404)
+            self.assertEqual(self.server.http(f"/routines/{self.space}/{routine}.gif", OPERATOR)[0], 404)
             forbidden = await clients[0].request({"type": "space.list"})
             self.assertEqual(forbidden["code"], "forbidden")
             for c in clients + [op]:

@@ -300,6 +300,15 @@ async function operatorWatchesLive(browser, server) {
   assert.equal(await dashboard.locator('#replay figure').count(), 4);
   await dashboard.screenshot({ path: path.join(artefacts, 'dashboard-replay.png'), fullPage: true });
 
+  // A routine danced in physics: its video and balance report.
+  await dashboard.locator('#routines button[data-routine="tap_phrase_b"]').click();
+  await dashboard.locator('#balance-verdict').waitFor(WAIT);
+  assert.match(await dashboard.locator('#balance-verdict').textContent(), /Stayed balanced|Fell at/);
+  await dashboard.waitForFunction(() => {
+    const img = document.querySelector('#routine-shown img');
+    return img && img.complete && img.naturalWidth === 360;
+  }, null, WAIT);
+
   // Exports download.
   const [download] = await Promise.all([
     dashboard.waitForEvent('download', WAIT),

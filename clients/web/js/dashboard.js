@@ -68,6 +68,7 @@ async function ready(welcome) {
   state.spaces = spaces.spaces;
   state.sessions = sessions.sessions;
   renderCreate();
+  renderRoutines();
   renderSessions();
   if (!state.selected && state.sessions.length) state.selected = state.sessions[state.sessions.length - 1].session;
   if (state.selected) await select(state.selected);
@@ -186,6 +187,47 @@ $('create').addEventListener('submit', async (e) => {
     status.textContent = err.message;
   }
 });
+
+// --- routines, danced in physics ---
+
+function renderRoutines() {
+  const items = state.spaces.flatMap((s) => (s.routines || []).map((r) => ({ space: s.space, ...r })));
+  if (!items.length) return fill($('routines'), h('p', { class: 'hint' }, 'The spaces hold no routine yet.'));
+  const shown = h('div', { id: 'routine-shown', 'aria-live': 'polite' });
+  fill($('routines'),
+    h('ul', { class: 'sessions' }, items.map((r) => h('li', {},
+      h('button', { type: 'button', 'data-routine': r.routine, onclick: () => playRoutine(r, shown) },
+        h('span', {}, r.routine), h('span', { class: 'hint' }, `${r.steps} steps · ${r.seconds} s`))))),
+    shown);
+}
+
+// The server plans the routine, dances it in Bullet and renders it (once; then it is kept).
+async function playRoutine(r, shown) {
+  const base = `/routines/${encodeURIComponent(r.space)}/${encodeURIComponent(r.routine)}`;
+  fill(shown, h('p', { class: 'hint' }, `Dancing ${r.routine} in physics…`));
+  try {
+    const report = await (await checked(fetch(`${base}.json`, { headers: { Authorization: `Bearer ${token}` } }))).json();
+    const x = report.result;
+    const mm = (m) => (m === null || m === undefined ? '—' : `${(m * 1000).toFixed(1)} mm`);
+    fill(shown,
+      h('img', { src: withToken(`${base}.webp`, token), alt: `${r.routine} danced in simulation`, class: 'routine-video', width: 360, height: 360 }),
+      h('p', { class: x.fell || x.exploded ? 'error' : 'status', id: 'balance-verdict' },
+        x.fell ? `Fell at ${x.fall.time_s.toFixed(2)} s (${x.fall.reason})` : x.exploded ? 'The simulation became unstable' : 'Stayed balanced'),
+      h('table', { class: 'balance' }, h('tbody', {},
+        h('tr', {}, h('th', {}, 'Simulated'), h('td', {}, `${x.simulated_s} s`)),
+        h('tr', {}, h('th', {}, 'Least ZMP margin'), h('td', {}, mm(x.min_zmp_margin_m))),
+        h('tr', {}, h('th', {}, 'Least COM margin'), h('td', {}, mm(x.min_com_margin_m))),
+        h('tr', {}, h('th', {}, 'Worst tracking'), h('td', {}, `${(x.max_tracking_error_rad * 180 / Math.PI).toFixed(1)}° (${x.max_tracking_joint})`)))));
+  } catch (e) {
+    fill(shown, h('p', { class: 'error' }, e.message));
+  }
+}
+
+async function checked(responsePromise) {
+  const response = await responsePromise;
+  if (!response.ok) throw new Error(`${response.status}: ${await response.text()}`);
+  return response;
+}
 
 // --- the selected session ---
 

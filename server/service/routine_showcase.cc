@@ -1,0 +1,107 @@
+#include "server/service/routine_showcase.h"
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "renders/routine_render.h"
+#include "sim/playback/plan_and_play.h"
+#include "sim/playback/playback_json.h"
+
+namespace odori::service {
+
+RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int height, double fps)
+    : renders_(renders), width_(width), height_(height), fps_(fps), worker_([this] { Work(); }) {}
+
+RoutineShowcase::~RoutineShowcase() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  worker_.join();
+}
+
+void RoutineShowcase::Submit(Job job, Done done) {
+  std::unique_lock lock(mutex_);
+  if (auto it = shown_.find(job.key); it != shown_.end()) {
+    const Result<RoutineShowing> result = it->second;
+    lock.unlock();
+    return done(result);
+  }
+  auto& waiting = waiting_[job.key];
+  waiting.push_back(std::move(done));
+  if (waiting.size() == 1) queue_.push_back(std::move(job));
+  wake_.notify_one();
+}
+
+void RoutineShowcase::Work() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) break;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    Result<RoutineShowing> result = Show(job);
+    std::vector<Done> waiting;
+    {
+      std::lock_guard lock(mutex_);
+      shown_.insert_or_assign(job.key, result);
+      waiting = std::move(waiting_[job.key]);
+      waiting_.erase(job.key);
+    }
+    for (const Done& done : waiting) done(result);
+  }
+  // Whoever still waits hears that the server stopped.
+  const Result<RoutineShowing> stopped = Error{"routine", "the server is stopping"};
+  for (auto& [key, waiting] : waiting_)
+    for (const Done& done : waiting) done(stopped);
+}
+
+Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
+  if (!renders_) return Error{"routine", "rendering is off on this server"};
+  playback::PlaybackOptions options;
+  options.record_states = true;
+  options.record_period = 1.0 / fps_;
+  ODORI_ASSIGN_OR_RETURN(played,
+                         playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
+  RoutineShowing showing;
+  showing.report_json = playback::ReportJson({job.title, job.space, job.model->name()}, *job.model,
+                                             played.plan, options, played.report);
+  std::vector<renders::VideoFrame> frames;
+  for (const physics::RobotState& s : played.report.states) {
+    Eigen::VectorXd q = s.q;
+    job.model->ClampToLimits(&q);  // limit constraints are soft: a joint may sit a hair past
+    frames.push_back({std::move(q), s.X_WR});
+  }
+  renders::RoutineVideo video;
+  video.settings.width = width_;
+  video.settings.height = height_;
+  video.fps = fps_;
+  video.caption = "simulated " + job.title;
+  // The writer wants a file: a private temporary one, read back and removed.
+  static std::atomic<int> serial{0};
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("odori-routine-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".webp");
+  {
+    ODORI_ASSIGN_OR_RETURN(writer, renders::VideoWriter::Open(file, renders::VideoFormat::kAnimatedWebp,
+                                                              width_, height_, fps_));
+    ODORI_TRY(renders::RenderVideo(*renders_, job.space, *job.model, frames, video, writer.get()));
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  std::error_code ignored;
+  std::filesystem::remove(file, ignored);
+  showing.webp = bytes.str();
+  if (showing.webp.empty()) return Error{"routine", "the video came out empty"};
+  return showing;
+}
+
+}  // namespace odori::service
