@@ -90,11 +90,18 @@ target_include_directories(renders_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # libFuzzer targets (clang, AddressSanitizer + UBSan) run a fixed number of inputs from a fixed
 # seed in the sanitizer build, starting from their corpus of seeds and past crashes.
 if(ODORI_SANITIZE MATCHES "address")
-  add_test(NAME codec_fuzz
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR}/fuzz codec_fuzz 100000)
-  add_test(NAME bvh_fuzz
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh ${CMAKE_BINARY_DIR}/fuzz bvh_fuzz 200000)
-  set_tests_properties(codec_fuzz bvh_fuzz PROPERTIES TIMEOUT 900)
+  set(fuzz_run ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run.sh)
+  add_test(NAME fuzz_targets_build COMMAND bash ${fuzz_run} build ${CMAKE_BINARY_DIR}/fuzz)
+  set_tests_properties(fuzz_targets_build PROPERTIES FIXTURES_SETUP fuzz_targets TIMEOUT 900)
+  # Runs sized to take well under a minute each here.
+  foreach(target_runs codec:100000 bvh:200000 urdf:30000 demonstration:100000 space_json:30000)
+    string(REPLACE ":" ";" pair ${target_runs})
+    list(GET pair 0 target)
+    list(GET pair 1 runs)
+    add_test(NAME ${target}_fuzz
+      COMMAND bash ${fuzz_run} ${CMAKE_BINARY_DIR}/fuzz ${target}_fuzz ${runs})
+    set_tests_properties(${target}_fuzz PROPERTIES FIXTURES_REQUIRED fuzz_targets TIMEOUT 900)
+  endforeach()
 endif()
 
 # The command line as a user meets it: the real binary, real files.

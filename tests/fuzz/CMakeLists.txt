@@ -1,4 +1,5 @@
-# libFuzzer targets for what reads untrusted bytes: the protocol codec and the BVH importer.
+# libFuzzer targets for what reads untrusted bytes: the protocol codec, and the importers of
+# BVH motion capture, URDF robots, demonstrations and space exports.
 # A project of its own because libFuzzer needs clang while the rest of odori builds with gcc;
 # it compiles only the few sources each target reads, with AddressSanitizer and UBSan.
 #   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz
@@ -25,3 +26,22 @@ odori_fuzzer(codec_fuzz codec_fuzz.cc ${ODORI_ROOT}/protocol/codec.cc)
 target_link_libraries(codec_fuzz PRIVATE nlohmann_json::nlohmann_json)
 odori_fuzzer(bvh_fuzz bvh_fuzz.cc ${ODORI_ROOT}/server/observe/bvh.cc)
 target_link_libraries(bvh_fuzz PRIVATE Eigen3::Eigen)
+
+# The importers of files people bring: URDF robots, demonstrations, space exports.
+find_package(urdfdom REQUIRED)
+find_package(console_bridge REQUIRED)
+set(ROBOT_SOURCES ${ODORI_ROOT}/sim/robot/robot_model.cc ${ODORI_ROOT}/sim/robot/urdf_loader.cc
+  ${ODORI_ROOT}/sim/robot/kinematics.cc ${ODORI_ROOT}/sim/robot/coupling_limits.cc)
+set(ROBOT_LIBS Eigen3::Eigen urdfdom::urdfdom_model console_bridge::console_bridge
+  nlohmann_json::nlohmann_json)
+odori_fuzzer(urdf_fuzz urdf_fuzz.cc ${ROBOT_SOURCES})
+target_link_libraries(urdf_fuzz PRIVATE ${ROBOT_LIBS})
+set(SPACE_SOURCES ${ODORI_ROOT}/server/space/units.cc ${ODORI_ROOT}/server/space/element_table.cc
+  ${ODORI_ROOT}/server/space/dance_space.cc ${ODORI_ROOT}/server/space/space_config.cc)
+odori_fuzzer(demonstration_fuzz demonstration_fuzz.cc ${ODORI_ROOT}/server/space/demonstration.cc
+  ${SPACE_SOURCES} ${ROBOT_SOURCES})
+target_link_libraries(demonstration_fuzz PRIVATE ${ROBOT_LIBS})
+target_compile_definitions(demonstration_fuzz PRIVATE ODORI_DATA_DIR="${ODORI_ROOT}/data")
+odori_fuzzer(space_json_fuzz space_json_fuzz.cc ${ODORI_ROOT}/server/space/space_json.cc
+  ${SPACE_SOURCES} ${ROBOT_SOURCES})
+target_link_libraries(space_json_fuzz PRIVATE ${ROBOT_LIBS})

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (once) and runs one for a fixed number of inputs from
-# a fixed seed, starting from its committed corpus (seeds and past crashes), which it leaves
+# Builds the libFuzzer targets with clang, or runs one for a fixed number of inputs from a
+# fixed seed, starting from its committed corpus (seeds and past crashes), which it leaves
 # untouched. A crash fails the test; add the input it writes to tests/fuzz/corpus/<target>/ so
 # that it stays a regression test.
+#   run.sh build <build dir>              (once, before the runs: they share the build)
 #   run.sh <build dir> <target> <runs>
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-build=$1 target=$2 runs=$3
-if [[ ! -x "$build/$target" ]]; then
-  cmake -S "$here" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+if [[ $1 == build ]]; then
+  [[ -f "$2/build.ninja" ]] || cmake -S "$here" -B "$2" -G Ninja -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+  exec cmake --build "$2" >/dev/null
 fi
-cmake --build "$build" --target "$target" >/dev/null
+build=$1 target=$2 runs=$3
 work=$(mktemp -d) crashes=$(mktemp -d) log=$(mktemp)
 trap 'rm -rf "$work" "$crashes" "$log"' EXIT
 cp -r "$here/corpus/${target%_fuzz}/." "$work/"

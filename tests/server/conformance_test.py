@@ -526,6 +526,38 @@ class Conformance(unittest.TestCase):
             await op.close()
         run(body())
 
+    def test_a_write_the_database_refuses_is_internal_and_changes_nothing(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            judge = await self.invite(op, sid)
+            ev = await Client.open(self.server.ws, judge["token"], "evaluator")
+            first = (await ev.result({"type": "session.get", "session": sid}))["candidates"][0]["candidate"]
+            score = {"type": "score.submit", "session": sid, "candidate": first, "score_id": "locked-1",
+                     "scores": {PAPER[0]: 6, PAPER[1]: 5}}
+            # Another program holds the database's write lock past the server's busy timeout.
+            lock = sqlite3.connect(self.db, timeout=0, isolation_level=None)
+            lock.execute("BEGIN EXCLUSIVE")
+            try:
+                refused = await ev.request(score)
+            finally:
+                lock.execute("ROLLBACK")
+                lock.close()
+            self.assertEqual(refused["code"], "internal", refused)
+            self.assertIn("nothing was changed", refused["message"])
+            got = await ev.result({"type": "session.get", "session": sid})
+            self.assertFalse(next(c for c in got["candidates"] if c["candidate"] == first)["scored"])
+            # The same score again, once the database takes writes: stored, and only once.
+            self.assertEqual((await ev.result(score))["score_id"], "locked-1")
+            got = await ev.result({"type": "session.get", "session": sid})
+            self.assertTrue(next(c for c in got["candidates"] if c["candidate"] == first)["scored"])
+            status, _, csv_text = self.server.http(f"/sessions/{sid}/scores.csv", OPERATOR)
+            self.assertEqual(len(csv_text.decode().strip().splitlines()), 2)
+            await ev.close()
+            await op.close()
+        run(body())
+
     def test_health_metrics_and_static_pages(self):
         status, ctype, body = self.server.http("/healthz")
         self.assertEqual((status, json.loads(body)["status"]), (200, "ok"))

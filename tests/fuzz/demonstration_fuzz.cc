@@ -1,0 +1,50 @@
+// Any bytes as a demonstration, in both formats (odori JSON and Webots .motion), read against
+// the bundled NAO space: the parsers never crash, and what they accept has one value per joint
+// in every pose and times that never go back.
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <string_view>
+
+#include "server/space/demonstration.h"
+#include "server/space/space_config.h"
+
+namespace {
+
+struct Nao {
+  odori::space::SpaceDefinition definition;
+  odori::robot::RobotModel model;
+};
+std::unique_ptr<Nao> nao;
+
+}  // namespace
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  auto loaded = odori::space::LoadSpaceConfig(ODORI_DATA_DIR "/spaces/nao_tibetan_tap.json");
+  if (!loaded.ok()) std::abort();
+  auto robot = odori::space::LoadRobotContext(loaded->definition.robot);
+  if (!robot.ok()) std::abort();
+  nao = std::make_unique<Nao>(Nao{loaded->definition, robot->model});
+  return 0;
+}
+
+static void Check(const odori::Result<odori::space::Demonstration>& d) {
+  if (!d.ok()) {
+    if (d.error().message.empty()) std::abort();
+    return;
+  }
+  double last = -1e300;
+  for (const odori::space::DemoPose& pose : d->poses) {
+    if (pose.values.size() != d->joints.size()) std::abort();
+    if (pose.time < last) std::abort();
+    last = pose.time;
+  }
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > (1u << 16)) return 0;
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  Check(odori::space::ParseDemonstrationJson(text, "fuzz.json", nao->model, nao->definition));
+  Check(odori::space::ParseWebotsMotion(text, "fuzz.motion", nao->model));
+  return 0;
+}
