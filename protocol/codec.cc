@@ -57,6 +57,13 @@ class Fields {
     return s;
   }
 
+  bool Boolean(const std::string& name, bool fallback) {
+    const json* v = Get(name, true);
+    if (!v) return fallback;
+    if (!v->is_boolean()) Fail(Path(name), "must be true or false");
+    return v->get<bool>();
+  }
+
   std::int64_t Integer(const std::string& name, std::int64_t min, std::int64_t max,
                        bool optional = false, std::int64_t fallback = 0) {
     const json* v = Get(name, optional);
@@ -171,6 +178,7 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
   m.panel = static_cast<int>(f.Integer("panel", 0, 100, true, 0));
   m.base = f.Integer("base", 1, std::numeric_limits<std::int64_t>::max(), true, 0);
   m.practice = static_cast<int>(f.Integer("practice", 0, 10, true, 0));
+  m.balance_check = f.Boolean("balance_check", true);
   f.NoOthers();
   return m;
 }
@@ -417,6 +425,7 @@ std::string Serialize(const ClientMessage& message) {
       if (m.panel) j["panel"] = m.panel;
       if (m.base) j["base"] = m.base;
       if (m.practice) j["practice"] = m.practice;
+      if (!m.balance_check) j["balance_check"] = false;
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

@@ -60,6 +60,8 @@ struct SessionCreate {
   std::int64_t base = 0;
   /// Learned postures an evaluator may score for practice before the real items (not counted).
   int practice = 0;
+  /// Candidates that cannot stand (even with the legs compensated) are never shown.
+  bool balance_check = true;
 };
 
 /// Operator: drive a session.

@@ -7,6 +7,7 @@
 #include "renders/chart.h"
 #include "server/app/commands.h"
 #include "server/app/picture_options.h"
+#include "server/evolve/balance_screen.h"
 #include "server/session/session_export.h"
 #include "server/session/session_replay.h"
 #include "server/space/robot_pose.h"
@@ -101,7 +102,18 @@ int Replay(const ReplayArgs& a, bool verbose) {
   if (!spaces.ok()) return ReportError(spaces.error());
   auto space = (*spaces)->LoadSpace((*stored)->space);
   if (!space.ok()) return ReportError(space.error());
-  auto replayed = session::Replay(**stored, *space);
+  // A session run with the balance screen replays with the same screen on the same robot.
+  std::unique_ptr<space::RobotContext> robot;
+  session::CandidateScreen screen;
+  if ((*stored)->config.balance_check) {
+    auto context = space::LoadRobotContext(space->definition().robot);
+    if (!context.ok()) return ReportError(context.error());
+    robot = std::make_unique<space::RobotContext>(std::move(*context));
+    auto made = evolve::StaticBalanceScreen(*space, robot->model);
+    if (!made.ok()) return ReportError(made.error());
+    screen = std::move(*made);
+  }
+  auto replayed = session::Replay(**stored, *space, std::move(screen));
   if (!replayed.ok()) {
     std::fprintf(stderr, "odori: replay of %s FAILED: %s\n", a.session.c_str(),
                  replayed.error().ToString().c_str());

@@ -8,6 +8,7 @@
 
 #include "protocol/codec.h"
 #include "renders/render_service.h"
+#include "server/evolve/balance_screen.h"
 #include "server/service/routine_showcase.h"
 #include "server/service/tokens.h"
 #include "server/space/robot_pose.h"
@@ -204,12 +205,23 @@ Result<ChoreographyService::LoadedSpace*> ChoreographyService::SpaceNamed(const 
   return &spaces_.emplace(name, std::move(entry)).first->second;
 }
 
+Result<session::CandidateScreen> ChoreographyService::ScreenFor(
+    LoadedSpace& space, const session::SessionConfig& config) {
+  if (!config.balance_check) return session::CandidateScreen{};
+  if (!space.balance_screen) {
+    ODORI_ASSIGN_OR_RETURN(screen, evolve::StaticBalanceScreen(*space.space, space.robot->model));
+    space.balance_screen = std::move(screen);
+  }
+  return space.balance_screen;
+}
+
 Result<std::unique_ptr<ChoreographyService::LiveSession>> ChoreographyService::Rebuild(
     const session::StoredSession& stored) {
   const std::string where = "session " + stored.id;
   auto space = SpaceNamed(stored.space);
   if (!space.ok()) return Fail(where, space.error().message);
-  ODORI_ASSIGN_OR_RETURN(replayed, session::Replay(stored, *(*space)->space));
+  ODORI_ASSIGN_OR_RETURN(screen, ScreenFor(**space, stored.config));
+  ODORI_ASSIGN_OR_RETURN(replayed, session::Replay(stored, *(*space)->space, std::move(screen)));
   auto s = std::make_unique<LiveSession>();
   s->id = stored.id;
   s->space_name = stored.space;
@@ -765,6 +777,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.panel = m.panel;
   config.base = m.base;
   config.practice = m.practice;
+  config.balance_check = m.balance_check;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -780,7 +793,9 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   std::string id;
   do id = "s" + std::to_string(next_session_++);
   while (sessions_.count(id));
-  auto engine = session::SessionEngine::Create(id, ds, config);
+  auto screen = ScreenFor(**loaded, config);
+  if (!screen.ok()) return r->Fail(ErrorCode::kInternal, screen.error().ToString());
+  auto engine = session::SessionEngine::Create(id, ds, config, std::move(*screen));
   if (!engine.ok()) {
     const std::string field = FieldOf(engine.error());
     return r->Fail(ErrorCode::kBadRequest, engine.error().where + ": " + engine.error().message,
@@ -1134,11 +1149,13 @@ Result<std::string> ChoreographyService::PrepareDemo(const std::string& evaluato
     config.generations = 3;
     config.seed = 1;
     config.practice = 2;
+    config.balance_check = true;
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0 && !config.base) config.base = p.id;
     config.below_id = ds.next_id();
     const std::string id = "s" + std::to_string(next_session_++);
-    ODORI_ASSIGN_OR_RETURN(engine, session::SessionEngine::Create(id, ds, config));
+    ODORI_ASSIGN_OR_RETURN(screen, ScreenFor(*loaded, config));
+    ODORI_ASSIGN_OR_RETURN(engine, session::SessionEngine::Create(id, ds, config, std::move(screen)));
     auto started = session::Apply(engine, session::StartCommand{});
     if (!std::holds_alternative<std::vector<SessionEvent>>(started))
       return Error{"demo", "the demo session does not start"};

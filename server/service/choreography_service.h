@@ -108,6 +108,7 @@ class ChoreographyService {
   struct LoadedSpace {
     std::unique_ptr<space::DanceSpace> space;
     std::unique_ptr<space::RobotContext> robot;
+    session::CandidateScreen balance_screen;  ///< made when a session first needs it
   };
   struct LiveSession;
   class Request;
@@ -115,6 +116,8 @@ class ChoreographyService {
   ChoreographyService(Options options, Post post);
   Result<void> Recover();
   Result<LoadedSpace*> SpaceNamed(const std::string& name);
+  /// The space's balance screen when `config` asks for one (empty otherwise).
+  Result<session::CandidateScreen> ScreenFor(LoadedSpace& space, const session::SessionConfig& config);
   Result<std::unique_ptr<LiveSession>> Rebuild(const session::StoredSession& stored);
 
   void Dispatch(const std::shared_ptr<ClientLink>& link, const protocol::ClientMessage& message,

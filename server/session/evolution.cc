@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -29,11 +30,20 @@ std::vector<std::size_t> EligibleRows(const space::DanceSpace& space, int limb,
   return rows;
 }
 
-// Draws a genome up to `tries` times until it is new to `seen`; keeps the last draw otherwise.
+// Draws until a genome is new and admissible, `tries` times at most; then takes the last
+// admissible draw even if it repeats one, or `fallback` (admissible) when none was.
 template <class Draw>
-Genome Distinct(std::set<Genome>* seen, int tries, Draw draw) {
-  Genome g = draw();
-  for (int t = 1; t < tries && seen->count(g); ++t) g = draw();
+Genome Distinct(std::set<Genome>* seen, int tries, const CandidateScreen& admissible,
+                const Genome& fallback, Draw draw) {
+  std::optional<Genome> last;
+  for (int t = 0; t < tries; ++t) {
+    Genome g = draw();
+    if (admissible && !admissible(g)) continue;
+    const bool fresh = !seen->count(g);
+    last = std::move(g);
+    if (fresh) break;
+  }
+  Genome g = last ? std::move(*last) : fallback;
   seen->insert(g);
   return g;
 }
@@ -86,7 +96,7 @@ std::vector<Genome> InitialPopulation(const space::DanceSpace& space, const spac
   out.push_back(base.elements);
   seen.insert(base.elements);
   while (static_cast<int>(out.size()) < s.population) {
-    out.push_back(Distinct(&seen, kTries, [&] {
+    out.push_back(Distinct(&seen, kTries, s.admissible, base.elements, [&] {
       Genome g = base.elements;
       for (int l : s.evolving) {
         const auto& rows = eligible[l];
@@ -147,7 +157,7 @@ std::vector<Genome> NextGeneration(const space::DanceSpace& space,
     return scored[best].genome;
   };
   while (static_cast<int>(out.size()) < s.population) {
-    out.push_back(Distinct(&seen, kTries, [&] {
+    out.push_back(Distinct(&seen, kTries, s.admissible, scored[rank.front()].genome, [&] {
       Genome child = tournament();
       if (random->Unit() < s.crossover) {
         const Genome& other = tournament();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "common/result.h"
@@ -11,6 +12,9 @@ namespace odori::session {
 
 /// A candidate posture: one element id per limb, in the space's limb order.
 using Genome = std::vector<space::ElementId>;
+
+/// Whether a genome may become a candidate (e.g. whether its posture can stand).
+using CandidateScreen = std::function<bool(const Genome&)>;
 
 /// A genome with its fitness (the final panel score, higher is better).
 struct Scored {
@@ -30,6 +34,8 @@ struct EvolutionSettings {
   /// Only elements with ids below this take part (0: all): the space as it was when a session
   /// began, so that elements added later do not change what its seed gives.
   std::int64_t below_id = 0;
+  /// Genomes it refuses are drawn again (empty: every genome may be a candidate).
+  CandidateScreen admissible;
 };
 
 /// Checks the settings against the space and the base posture, naming what is wrong: limbs out

@@ -119,7 +119,8 @@ std::string ConfigToJson(const SessionConfig& c) {
     criteria.push_back({{"name", k.name}, {"min", k.min}, {"max", k.max}});
   return json{{"limbs", c.limbs}, {"population", c.population}, {"generations", c.generations},
               {"seed", c.seed},   {"criteria", criteria},       {"panel", c.panel},
-              {"base", c.base},   {"below_id", c.below_id}, {"practice", c.practice}}
+              {"base", c.base},   {"below_id", c.below_id}, {"practice", c.practice},
+              {"balance_check", c.balance_check}}
       .dump();
 }
 
@@ -139,6 +140,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
     c.base = j.at("base").get<space::PostureId>();
     c.below_id = j.at("below_id").get<std::int64_t>();
     c.practice = j.value("practice", 0);  // journals written before practice rounds existed
+    c.balance_check = j.value("balance_check", false);  // or before the balance screen
     return c;
   } catch (const json::exception& e) {
     return Error{"session config", std::string("is unreadable: ") + e.what()};

@@ -58,7 +58,7 @@ SessionEngine::SessionEngine(std::string id, const space::DanceSpace& space, Ses
       random_(config_.seed) {}
 
 Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSpace& space,
-                                            SessionConfig config) {
+                                            SessionConfig config, CandidateScreen screen) {
   if (config.generations < 1 || config.generations > 1000)
     return Error{"generations", "must be from 1 to 1000"};
   if (config.criteria.empty()) config.criteria = PaperCriteria();
@@ -78,7 +78,21 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
   settings.elite = std::max(1, config.population / 10);
   if (settings.elite >= settings.population) settings.elite = settings.population - 1;
   ODORI_TRY(ValidateSettings(space, *base, settings));
-  return SessionEngine(std::move(id), space, std::move(config), std::move(settings), *base);
+  auto rejected = std::make_shared<int>(0);
+  if (config.balance_check) {
+    if (!screen) return Error{"balance check", "needs the robot's balance screen"};
+    if (!screen(base->elements))
+      return Error{"base posture", "posture " + std::to_string(base->id) +
+                                       " cannot stand, even with its legs compensated"};
+    settings.admissible = [screen = std::move(screen), rejected](const Genome& g) {
+      const bool ok = screen(g);
+      if (!ok) ++*rejected;
+      return ok;
+    };
+  }
+  SessionEngine engine(std::move(id), space, std::move(config), std::move(settings), *base);
+  engine.rejected_ = std::move(rejected);
+  return engine;
 }
 
 void SessionEngine::Fold(std::string_view text) {
@@ -165,8 +179,10 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
     candidate_index_[cid] = i;
     candidates_.emplace_back(cid, std::move(genomes[i]));
   }
-  events->push_back(
-      Emit("generation.started", json({{"generation", generation_}, {"candidates", ids}}).dump()));
+  json data{{"generation", generation_}, {"candidates", ids}};
+  if (config_.balance_check) data["unbalanced_redrawn"] = *rejected_;
+  *rejected_ = 0;
+  events->push_back(Emit("generation.started", data.dump()));
   for (const std::string& evaluator : panel_) Assign(evaluator, events);
 }
 

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,6 +33,9 @@ struct SessionConfig {
   std::int64_t below_id = 0;
   /// Practice items offered to evaluators before the real ones (scores not sent or counted).
   int practice = 0;
+  /// Candidates go through the balance screen given to Create (sessions journaled before it
+  /// existed have none).
+  bool balance_check = false;
 };
 
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
@@ -68,8 +72,10 @@ class SessionEngine {
  public:
   /// Error naming the field for limbs, population, generations, criteria or base posture that
   /// the space or the evolution rules do not allow.
+  /// `screen` decides which genomes may become candidates when config.balance_check is set
+  /// (then it is required, and the base posture must pass it); it must be deterministic.
   static Result<SessionEngine> Create(std::string id, const space::DanceSpace& space,
-                                      SessionConfig config);
+                                      SessionConfig config, CandidateScreen screen = {});
 
   // Commands. Each either changes the state and returns the events it caused, or changes
   // nothing and returns why not.
@@ -161,6 +167,9 @@ class SessionEngine {
   std::unordered_map<std::string, std::size_t> candidate_index_;  ///< this generation's
   std::size_t unscored_ = 0;  ///< (evaluator, candidate) pairs given and not yet scored
   std::uint64_t history_hash_ = 0xcbf29ce484222325ull;
+  /// Genomes the screen turned away since the last generation began (shared with the screen
+  /// wrapper in settings_, so it survives the engine being moved).
+  std::shared_ptr<int> rejected_ = std::make_shared<int>(0);
 };
 
 }  // namespace odori::session

@@ -12,9 +12,10 @@ std::string Describe(const Command& command) {
   return "score " + s.evaluator + "/" + s.score.candidate + " (" + s.score.score_id + ")";
 }
 
-Result<Replayed> Replay(const StoredSession& stored, const space::DanceSpace& space) {
+Result<Replayed> Replay(const StoredSession& stored, const space::DanceSpace& space,
+                        CandidateScreen screen) {
   const std::string where = "session " + stored.id;
-  auto engine = SessionEngine::Create(stored.id, space, stored.config);
+  auto engine = SessionEngine::Create(stored.id, space, stored.config, std::move(screen));
   if (!engine.ok())
     return Fail(where,
                 "cannot be re-created: " + engine.error().where + ": " + engine.error().message);

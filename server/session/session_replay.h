@@ -18,7 +18,9 @@ struct Replayed {
 /// Re-runs a stored session: its configuration and seed, then every journaled command in order,
 /// checking after each that the state digest and the last event seq equal the recorded ones.
 /// The Error names the first command that is refused or diverges, and how.
-Result<Replayed> Replay(const StoredSession& stored, const space::DanceSpace& space);
+/// `screen` is the balance screen, needed when the session was run with one.
+Result<Replayed> Replay(const StoredSession& stored, const space::DanceSpace& space,
+                        CandidateScreen screen = {});
 
 /// The journal's name for a command ("score e1a2b3/g0c4", "start", ...), for messages.
 std::string Describe(const Command& command);

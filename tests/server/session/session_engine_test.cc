@@ -245,3 +245,50 @@ TEST(SessionEngineTest, BadConfigurationsAreNamed) {
 
 }  // namespace
 }  // namespace odori::session
+
+namespace odori::session {
+namespace {
+
+// A screen that refuses every genome whose head element id is odd: evaluators must never be
+// given such a candidate, however the evolution draws.
+bool EvenHead(const Genome& g) { return g[0] % 2 == 0; }
+
+TEST(SessionEngineTest, ABalanceFailingCandidateNeverReachesAnEvaluator) {
+  SessionConfig c = Config(5);
+  c.balance_check = true;
+  c.generations = 4;
+  ASSERT_FALSE(SessionEngine::Create("s1", Space(), c).ok()) << "the screen is required";
+  if (!EvenHead(Space().FindPosture(c.base)->elements)) GTEST_SKIP() << "the base's head id is odd";
+  auto engine = SessionEngine::Create("s1", Space(), c, EvenHead);
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  const auto [events, digests] = PlaySession(&*engine);
+  EXPECT_EQ(engine->phase(), Phase::kFinished);
+  int redrawn = 0, candidates = 0;
+  for (const SessionEvent& e : events) {
+    if (e.name != "generation.started") continue;
+    const json data = json::parse(e.data_json);
+    redrawn += data["unbalanced_redrawn"].get<int>();
+    for (const json& candidate : data["candidates"]) {
+      ++candidates;
+      EXPECT_EQ(candidate["elements"][0].get<space::ElementId>() % 2, 0) << candidate.dump();
+    }
+  }
+  EXPECT_EQ(candidates, 4 * c.population);
+  EXPECT_GT(redrawn, 0) << "the screen had something to refuse";
+  // Only what was shown was scored.
+  for (const auto& generation : engine->history())
+    for (const CandidateResult& r : generation) EXPECT_TRUE(EvenHead(r.genome));
+
+  // The same seed and screen replay to the same state.
+  auto again = SessionEngine::Create("s1", Space(), c, EvenHead);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(PlaySession(&*again).second, digests);
+
+  // A base posture that cannot stand is refused at creation, naming it.
+  auto refused = SessionEngine::Create("s1", Space(), c, [](const Genome&) { return false; });
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().where, "base posture");
+}
+
+}  // namespace
+}  // namespace odori::session
