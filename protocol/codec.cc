@@ -179,6 +179,8 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
   m.base = f.Integer("base", 1, std::numeric_limits<std::int64_t>::max(), true, 0);
   m.practice = static_cast<int>(f.Integer("practice", 0, 10, true, 0));
   m.balance_check = f.Boolean("balance_check", true);
+  m.reference = f.Boolean("reference", false);
+  m.repeats = static_cast<int>(f.Integer("repeats", 0, 5, true, 0));
   f.NoOthers();
   return m;
 }
@@ -426,6 +428,8 @@ std::string Serialize(const ClientMessage& message) {
       if (m.base) j["base"] = m.base;
       if (m.practice) j["practice"] = m.practice;
       if (!m.balance_check) j["balance_check"] = false;
+      if (m.reference) j["reference"] = true;
+      if (m.repeats) j["repeats"] = m.repeats;
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

@@ -62,6 +62,10 @@ struct SessionCreate {
   int practice = 0;
   /// Candidates that cannot stand (even with the legs compensated) are never shown.
   bool balance_check = true;
+  /// Hidden among each evaluator's candidates: the base posture, and repeats of candidates it
+  /// scored before, to check its scoring; those scores never count towards fitness.
+  bool reference = false;
+  int repeats = 0;
 };
 
 /// Operator: drive a session.

@@ -70,6 +70,11 @@ class Bot {
     if (name == "generation.started") {
       for (const json& c : data["candidates"])
         genomes_[c["candidate"].get<std::string>()] = c["elements"].get<std::vector<std::int64_t>>();
+    } else if (name == "candidates.assigned" && data.contains("elements")) {
+      // Hidden items (references, repeats) come with their genomes here.
+      for (std::size_t i = 0; i < data["order"].size(); ++i)
+        genomes_[data["order"][i].get<std::string>()] =
+            data["elements"][i].get<std::vector<std::int64_t>>();
     } else if (name == "session.finished" || name == "session.closed") {
       over_ = true;
     }

@@ -428,11 +428,7 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
     if (n >= 1 && n <= items.size()) genome = &items[n - 1]->elements;
     practice = true;
   }
-  for (const auto& [c, g] : s->engine->candidates())
-    if (c == cid) genome = &g;
-  for (const auto& generation : s->engine->history())
-    for (const session::CandidateResult& r : generation)
-      if (!genome && r.candidate == cid) genome = &r.genome;
+  if (!genome) genome = s->engine->GenomeOf(cid);
   if (!genome)
     return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
   if (!renders_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
@@ -778,6 +774,8 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.base = m.base;
   config.practice = m.practice;
   config.balance_check = m.balance_check;
+  config.reference = m.reference;
+  config.repeats = m.repeats;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -1060,6 +1058,14 @@ json ChoreographyService::EvaluatorsJson(const LiveSession& s) const {
                           {"done", e.DoneBy(evaluator)},
                           {"of", order ? order->size() : 0},
                           {"scores", e.ScoresBy(evaluator)}});
+    if (e.config().reference || e.config().repeats > 0) {
+      const session::EvaluatorChecks c = e.ChecksOf(evaluator);
+      evaluators.back()["checks"] = {{"reference_shown", c.reference_shown},
+                                     {"reference_low", c.reference_low},
+                                     {"repeats", c.repeats},
+                                     {"repeat_difference", c.repeat_difference},
+                                     {"flags", c.flags}};
+    }
   }
   return evaluators;
 }

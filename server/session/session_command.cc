@@ -120,7 +120,9 @@ std::string ConfigToJson(const SessionConfig& c) {
   return json{{"limbs", c.limbs}, {"population", c.population}, {"generations", c.generations},
               {"seed", c.seed},   {"criteria", criteria},       {"panel", c.panel},
               {"base", c.base},   {"below_id", c.below_id}, {"practice", c.practice},
-              {"balance_check", c.balance_check}}
+              {"balance_check", c.balance_check},
+              {"reference", c.reference},
+              {"repeats", c.repeats}}
       .dump();
 }
 
@@ -141,6 +143,8 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
     c.below_id = j.at("below_id").get<std::int64_t>();
     c.practice = j.value("practice", 0);  // journals written before practice rounds existed
     c.balance_check = j.value("balance_check", false);  // or before the balance screen
+    c.reference = j.value("reference", false);          // or before hidden items
+    c.repeats = j.value("repeats", 0);
     return c;
   } catch (const json::exception& e) {
     return Error{"session config", std::string("is unreadable: ") + e.what()};

@@ -1,6 +1,7 @@
 #include "server/session/session_engine.h"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -61,6 +62,7 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
                                             SessionConfig config, CandidateScreen screen) {
   if (config.generations < 1 || config.generations > 1000)
     return Error{"generations", "must be from 1 to 1000"};
+  if (config.repeats < 0 || config.repeats > 5) return Error{"repeats", "must be from 0 to 5"};
   if (config.criteria.empty()) config.criteria = PaperCriteria();
   std::set<std::string> names;
   for (const protocol::Criterion& c : config.criteria) {
@@ -169,6 +171,7 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   scored_.clear();
   done_.clear();
   candidate_index_.clear();
+  hidden_count_ = 0;
   unscored_ = 0;
   json ids = json::array();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
@@ -190,12 +193,95 @@ void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEven
   std::vector<std::string> order;
   for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
     order.push_back(candidates_[i].first);
-  events->push_back(
-      Emit("candidates.assigned",
-           json({{"evaluator", evaluator}, {"generation", generation_}, {"order", order}}).dump(),
-           evaluator));
+  json data{{"evaluator", evaluator}, {"generation", generation_}};
+  if (config_.reference || config_.repeats > 0) {
+    AddHiddenItems(evaluator, &order);
+    // Hidden items are not in generation.started: the evaluator learns what each item is here.
+    json elements = json::array();
+    for (const std::string& c : order) elements.push_back(*GenomeOf(c));
+    data["elements"] = elements;
+  }
+  data["order"] = order;
+  events->push_back(Emit("candidates.assigned", data.dump(), evaluator));
   unscored_ += order.size();
   orders_[evaluator] = std::move(order);
+}
+
+void SessionEngine::AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order) {
+  // Hidden items are numbered on from the generation's candidates, so nothing tells them apart.
+  auto hide = [&](Genome genome, std::string original) {
+    const std::string id = "g" + std::to_string(generation_) + "c" +
+                           std::to_string(candidates_.size() + static_cast<std::size_t>(hidden_count_++));
+    hidden_[id] = HiddenItem{evaluator, std::move(genome), generation_, std::move(original)};
+    order->insert(order->begin() + static_cast<std::ptrdiff_t>(random_.Below(order->size() + 1)), id);
+  };
+  if (config_.reference) hide(base_.elements, "");
+  if (config_.repeats <= 0) return;
+  // What this evaluator scored in earlier generations, in an order that does not depend on
+  // how the scores are stored.
+  std::vector<std::pair<int, std::string>> earlier;
+  for (const auto& [score_id, s] : scores_)
+    if (s.evaluator == evaluator && s.generation < generation_ && !hidden_.count(s.candidate))
+      earlier.emplace_back(s.generation, s.candidate);
+  std::sort(earlier.begin(), earlier.end());
+  for (int k = 0; k < config_.repeats && !earlier.empty(); ++k) {
+    const std::size_t pick = random_.Below(earlier.size());
+    const std::string original = earlier[pick].second;
+    earlier.erase(earlier.begin() + static_cast<std::ptrdiff_t>(pick));
+    hide(*GenomeOf(original), original);
+  }
+}
+
+const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
+  if (auto it = candidate_index_.find(candidate); it != candidate_index_.end())
+    return &candidates_[it->second].second;
+  if (auto it = hidden_.find(candidate); it != hidden_.end()) return &it->second.genome;
+  for (const auto& generation : history_)
+    for (const CandidateResult& r : generation)
+      if (r.candidate == candidate) return &r.genome;
+  return nullptr;
+}
+
+EvaluatorChecks SessionEngine::ChecksOf(const std::string& evaluator) const {
+  EvaluatorChecks checks;
+  std::size_t retention = 0;  // the paper's retention criterion, else the first
+  for (std::size_t c = 0; c < config_.criteria.size(); ++c)
+    if (config_.criteria[c].name == "basic feature retention") retention = c;
+  const protocol::Criterion& r = config_.criteria[retention];
+  std::unordered_map<std::string, const StoredScore*> mine;
+  for (const auto& [score_id, s] : scores_)
+    if (s.evaluator == evaluator) mine[s.candidate] = &s;
+  auto value = [](const StoredScore& s, const std::string& name) {
+    for (const auto& [n, v] : s.scores)
+      if (n == name) return v;
+    return 0;
+  };
+  double difference = 0.0;
+  for (const auto& [candidate, s] : mine) {
+    const auto hidden = hidden_.find(candidate);
+    if (hidden == hidden_.end()) continue;
+    if (hidden->second.original.empty()) {
+      ++checks.reference_shown;
+      if (2 * value(*s, r.name) < r.min + r.max) ++checks.reference_low;
+      continue;
+    }
+    const auto first = mine.find(hidden->second.original);
+    if (first == mine.end()) continue;
+    ++checks.repeats;
+    for (const protocol::Criterion& c : config_.criteria)
+      difference += std::abs(value(*s, c.name) - value(*first->second, c.name)) /
+                    static_cast<double>(config_.criteria.size());
+  }
+  if (checks.repeats > 0) checks.repeat_difference = difference / checks.repeats;
+  if (checks.reference_shown > 0 && checks.reference_low * 100 > 15 * checks.reference_shown)
+    checks.flags.push_back("scored the hidden reference low on retention in " +
+                           std::to_string(checks.reference_low) + " of " +
+                           std::to_string(checks.reference_shown) + " showings (over 15%)");
+  if (checks.repeats >= 2 && checks.repeat_difference > 2.0)
+    checks.flags.push_back("scores a repeated candidate " +
+                           std::to_string(checks.repeat_difference).substr(0, 4) +
+                           " points apart on average (over 2)");
+  return checks;
 }
 
 std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string& evaluator) const {
@@ -219,7 +305,12 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
   const auto order = orders_.find(evaluator);
   if (order == orders_.end())
     return Refuse(ErrorCode::kForbidden, "this evaluator has no candidates in this generation");
-  if (!candidate_index_.count(s.candidate))
+  const auto hidden = hidden_.find(s.candidate);
+  const bool is_hidden = hidden != hidden_.end() && hidden->second.generation == generation_;
+  if (is_hidden && hidden->second.evaluator != evaluator)
+    return Refuse(ErrorCode::kForbidden,
+                  "candidate " + s.candidate + " was not given to this evaluator", "candidate");
+  if (!is_hidden && !candidate_index_.count(s.candidate))
     return Refuse(
         ErrorCode::kNotFound,
         "candidate " + s.candidate + " is not in generation " + std::to_string(generation_),

@@ -36,6 +36,22 @@ struct SessionConfig {
   /// Candidates go through the balance screen given to Create (sessions journaled before it
   /// existed have none).
   bool balance_check = false;
+  /// Each evaluator is also given, hidden among a generation's candidates, the base posture
+  /// (which should score high on retention and low on innovation) ...
+  bool reference = false;
+  /// ... and this many candidates it scored in earlier generations again, to measure its
+  /// consistency. These scores never count towards a candidate's fitness.
+  int repeats = 0;
+};
+
+/// What the hidden items say about one evaluator (whole session).
+struct EvaluatorChecks {
+  int reference_shown = 0;  ///< hidden references scored
+  int reference_low = 0;    ///< of which scored below the middle of the retention scale
+  int repeats = 0;          ///< repeats scored
+  double repeat_difference = 0.0;  ///< mean |repeat - first score| over criteria and repeats
+  /// Screening rules the evaluator trips, for the operator to judge (never applied silently).
+  std::vector<std::string> flags;
 };
 
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
@@ -118,6 +134,11 @@ class SessionEngine {
   /// One generation's ratings on one criterion (by index): its candidates (rows, creation
   /// order) by the panel's evaluators (columns, joining order), for the panel's agreement.
   [[nodiscard]] RatingTable Ratings(int generation, std::size_t criterion) const;
+  /// The genome behind any candidate id of the session: this or an earlier generation's, or a
+  /// hidden reference or repeat given to an evaluator.
+  [[nodiscard]] const Genome* GenomeOf(const std::string& candidate) const;
+  /// The hidden-item statistics and screening flags of one evaluator.
+  [[nodiscard]] EvaluatorChecks ChecksOf(const std::string& evaluator) const;
   /// The evaluators in the panel, in joining order.
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
@@ -145,6 +166,14 @@ class SessionEngine {
     std::string comment;
     int generation = 0;
   };
+  /// A hidden item given to one evaluator: the reference, or a repeat of `original`.
+  struct HiddenItem {
+    std::string evaluator;
+    Genome genome;
+    int generation = 0;
+    std::string original;  ///< empty for the reference
+  };
+  void AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order);
 
   std::string id_;
   const space::DanceSpace* space_;
@@ -165,6 +194,8 @@ class SessionEngine {
   std::vector<std::vector<CandidateResult>> history_;
   std::map<std::string, std::size_t> done_;  ///< evaluator -> candidates scored, this generation
   std::unordered_map<std::string, std::size_t> candidate_index_;  ///< this generation's
+  std::map<std::string, HiddenItem> hidden_;  ///< every hidden item of the session, by id
+  int hidden_count_ = 0;                      ///< hidden items made this generation
   std::size_t unscored_ = 0;  ///< (evaluator, candidate) pairs given and not yet scored
   std::uint64_t history_hash_ = 0xcbf29ce484222325ull;
   /// Genomes the screen turned away since the last generation began (shared with the screen

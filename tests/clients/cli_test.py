@@ -108,6 +108,18 @@ class Cli(unittest.TestCase):
         self.assertEqual(got["phase"], "finished")
         self.assertEqual(sorted(e["scores"] for e in got["evaluators"]), [10, 10, 10])
 
+    def test_bots_score_hidden_references_and_repeats_too(self):
+        session = self.new_session(reference=True, repeats=1)
+        self.call("session.control", {"session": session, "action": "start"})
+        r = self.odori("bots", "--session", session, "--count", "3", "--seed", "5")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        # Per bot: 5 candidates and the reference, then 5, the reference and one repeat.
+        self.assertEqual(json.loads(r.stdout)["scores"], 3 * (6 + 7))
+        got = self.call("session.get", {"session": session})[1]["result"]
+        self.assertEqual(got["phase"], "finished")
+        for e in got["evaluators"]:
+            self.assertEqual((e["checks"]["reference_shown"], e["checks"]["repeats"]), (2, 1))
+
     def test_bots_are_deterministic_by_seed(self):
         finals = []
         for _ in range(2):

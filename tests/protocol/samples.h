@@ -18,6 +18,8 @@ inline std::vector<ClientMessage> ClientSamples() {
                        3};
   create.base = 13;
   create.practice = 2;
+  create.reference = true;
+  create.repeats = 1;
   return {Hello{"r1", kProtocolVersion, "op-token", "odori-cli 0.1"},
           create,
           SessionControl{"r3", "s1", SessionControl::Action::kPause},

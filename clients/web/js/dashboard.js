@@ -177,6 +177,8 @@ $('create').addEventListener('submit', async (e) => {
   };
   if (number('c-panel')) fields.panel = number('c-panel');
   if (number('c-practice')) fields.practice = number('c-practice');
+  if (number('c-repeats')) fields.repeats = number('c-repeats');
+  if ($('c-reference').checked) fields.reference = true;
   try {
     const s = await connection.request('session.create', fields);
     status.className = 'wide';
@@ -330,11 +332,16 @@ function progress(s) {
     s.evaluators.length === 0
       ? h('p', { class: 'hint' }, 'No evaluator has joined yet.')
       : h('table', {},
-        h('thead', {}, h('tr', {}, h('th', {}, 'Evaluator'), h('th', {}, 'This generation'), h('th', {}, 'Scores in all'))),
+        h('thead', {}, h('tr', {}, h('th', {}, 'Evaluator'), h('th', {}, 'This generation'), h('th', {}, 'Scores in all'),
+          s.evaluators.some((e) => e.checks) ? h('th', {}, 'Checks') : null)),
         h('tbody', {}, s.evaluators.map((e) =>
           h('tr', { 'data-evaluator': e.evaluator },
             h('td', {}, `${e.name || e.evaluator}${e.revoked ? ' (revoked)' : ''}`),
-            h('td', {}, `${e.done} of ${e.of}`), h('td', { class: 'scores' }, e.scores))))),
+            h('td', {}, `${e.done} of ${e.of}`), h('td', { class: 'scores' }, e.scores),
+            e.checks ? h('td', { class: 'checks' },
+              `reference low ${e.checks.reference_low} of ${e.checks.reference_shown}` +
+                (e.checks.repeats ? ` · repeats ±${e.checks.repeat_difference.toFixed(1)}` : ''),
+              e.checks.flags.map((f) => h('div', { class: 'error' }, `⚑ ${f}`))) : null)))),
     h('p', { class: 'hint' }, 'Machine evaluator: not used in this session; every candidate is scored by people.'));
 }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <climits>
+#include <map>
+
 #include <nlohmann/json.hpp>
 
 #include "server/space/imagination.h"
@@ -83,12 +86,10 @@ std::pair<Events, std::vector<std::uint64_t>> PlaySession(SessionEngine* engine)
     for (std::size_t e = 0; e < panel.size(); ++e) {
       const std::vector<std::string> order = *engine->OrderOf(panel[e]);
       for (const std::string& cid : order) {
-        const auto& candidates = engine->candidates();
-        const auto it = std::find_if(candidates.begin(), candidates.end(),
-                                     [&](const auto& c) { return c.first == cid; });
+        const Genome& genome = *engine->GenomeOf(cid);
         take(Ok(engine->Score(panel[e], ScoreFor(cid, "k" + std::to_string(n++),
-                                                 Taste(it->second, static_cast<int>(e), 1),
-                                                 Taste(it->second, static_cast<int>(e), 2)))));
+                                                 Taste(genome, static_cast<int>(e), 1),
+                                                 Taste(genome, static_cast<int>(e), 2)))));
         if (engine->generation() != generation) break;
       }
       if (engine->generation() != generation) break;
@@ -288,6 +289,98 @@ TEST(SessionEngineTest, ABalanceFailingCandidateNeverReachesAnEvaluator) {
   auto refused = SessionEngine::Create("s1", Space(), c, [](const Genome&) { return false; });
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.error().where, "base posture");
+}
+
+}  // namespace
+}  // namespace odori::session
+
+namespace odori::session {
+namespace {
+
+// Hidden items: a reference (the base posture) and repeats, given to each evaluator among its
+// candidates. ana scores the reference low on retention, ben high; chie scores repeats far from
+// its first scores.
+std::pair<SessionEngine, std::vector<std::uint64_t>> PlayWithHiddenItems() {
+  SessionConfig c = Config(3);
+  c.reference = true;
+  c.repeats = 1;
+  auto created = SessionEngine::Create("s1", Space(), c);
+  EXPECT_TRUE(created.ok());
+  SessionEngine engine = std::move(*created);
+  std::vector<std::uint64_t> digests;
+  const std::vector<std::string> panel = {"ana", "ben", "chie"};
+  for (const std::string& e : panel) Ok(engine.Join(e));
+  Ok(engine.Start());
+  std::map<std::string, std::map<Genome, int>> first;  // evaluator -> genome -> retention given
+  int n = 0;
+  while (engine.phase() == Phase::kRunning) {
+    const int generation = engine.generation();
+    const std::size_t population = engine.candidates().size();
+    for (const std::string& e : panel) {
+      const std::vector<std::string> order = *engine.OrderOf(e);
+      EXPECT_EQ(order.size(), population + (generation == 0 ? 1 : 2)) << e;
+      // An evaluator's hidden items are numbered in the order they were made: reference first.
+      auto number = [](const std::string& cid) { return std::stoul(cid.substr(cid.find('c') + 1)); };
+      std::size_t reference = SIZE_MAX;
+      for (const std::string& cid : order)
+        if (number(cid) >= population) reference = std::min(reference, number(cid));
+      for (const std::string& cid : order) {
+        const bool hidden = number(cid) >= population;
+        const bool is_reference = hidden && number(cid) == reference;
+        const Genome& g = *engine.GenomeOf(cid);
+        int retention = Taste(g, 0, 1);
+        if (is_reference) retention = e == "ana" ? 2 : 9;
+        if (hidden && !is_reference)
+          retention = e == "chie" ? (first[e].at(g) > 5 ? 1 : 10) : first[e].at(g);
+        if (!hidden) first[e][g] = retention;
+        Ok(engine.Score(e, ScoreFor(cid, "k" + std::to_string(n++), retention, Taste(g, 0, 2))));
+        digests.push_back(engine.Digest());
+        if (engine.generation() != generation) break;
+      }
+      if (engine.generation() != generation) break;
+    }
+  }
+  return {std::move(engine), digests};
+}
+
+TEST(SessionEngineTest, HiddenReferencesAndRepeatsScreenEvaluatorsWithoutCountingTowardsFitness) {
+  auto [engine, digests] = PlayWithHiddenItems();
+  EXPECT_EQ(engine.phase(), Phase::kFinished);
+  for (const auto& generation : engine.history()) {
+    ASSERT_EQ(generation.size(), 6u) << "only the generation's candidates have results";
+    for (const CandidateResult& r : generation) EXPECT_EQ(r.criteria[0].count, 3);
+  }
+  const EvaluatorChecks ana = engine.ChecksOf("ana"), ben = engine.ChecksOf("ben"),
+                        chie = engine.ChecksOf("chie");
+  EXPECT_EQ(ana.reference_shown, 3);
+  EXPECT_EQ(ana.reference_low, 3);
+  ASSERT_FALSE(ana.flags.empty());
+  EXPECT_NE(ana.flags[0].find("hidden reference"), std::string::npos);
+  EXPECT_EQ(ben.reference_low, 0);
+  EXPECT_TRUE(ben.flags.empty()) << ben.flags[0];
+  EXPECT_EQ(chie.repeats, 2);
+  EXPECT_GT(chie.repeat_difference, 2.0);
+  EXPECT_NE(chie.flags.back().find("repeated"), std::string::npos);
+  EXPECT_EQ(ben.repeats, 2);
+
+  // A hidden item is its evaluator's alone.
+  SessionConfig c = Config(3);
+  c.reference = true;
+  auto other = SessionEngine::Create("s1", Space(), c);
+  ASSERT_TRUE(other.ok());
+  Ok(other->Join("ana"));
+  Ok(other->Join("ben"));
+  Ok(other->Start());
+  std::string anas_hidden;
+  const std::vector<std::string> anas = *other->OrderOf("ana");
+  for (const std::string& cid : anas)
+    if (std::stoul(cid.substr(cid.find('c') + 1)) >= other->candidates().size()) anas_hidden = cid;
+  ASSERT_FALSE(anas_hidden.empty());
+  EXPECT_EQ(Refused(other->Score("ben", ScoreFor(anas_hidden, "x1", 5, 5))).code,
+            protocol::ErrorCode::kForbidden);
+
+  // Everything follows from the seed and the commands.
+  EXPECT_EQ(PlayWithHiddenItems().second, digests);
 }
 
 }  // namespace
