@@ -33,7 +33,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "bench/child_process.h"
 
 namespace {
 
@@ -94,56 +94,9 @@ int RunEchoServer() {
 
 // --- child processes -----------------------------------------------------------------------------
 
-struct Child {
-  pid_t pid = -1;
-  int port = 0;
-};
-
-// Starts a program and reads its stdout until a line gives the port after `marker`.
-Child Spawn(const std::vector<std::string>& args, const std::string& marker) {
-  int out[2];
-  if (pipe(out) != 0) std::abort();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, out[0]);
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  Child c;
-  if (posix_spawn(&c.pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
-    std::fprintf(stderr, "server_bench: cannot start %s\n", argv[0]);
-    std::exit(1);
-  }
-  close(out[1]);
-  FILE* f = fdopen(out[0], "r");
-  char line[512];
-  while (std::fgets(line, sizeof line, f)) {
-    const char* at = std::strstr(line, marker.c_str());
-    if (at) {
-      c.port = std::atoi(at + marker.size());
-      break;
-    }
-  }
-  // Keep draining the child's output so that it never blocks on a full pipe.
-  std::thread([f] {
-    char sink[512];
-    while (std::fgets(sink, sizeof sink, f)) {
-    }
-    std::fclose(f);
-  }).detach();
-  if (c.port == 0) {
-    std::fprintf(stderr, "server_bench: %s did not report its port\n", argv[0]);
-    std::exit(1);
-  }
-  return c;
-}
-
-void Stop(const Child& c) {
-  kill(c.pid, SIGTERM);
-  int status = 0;
-  waitpid(c.pid, &status, 0);
-}
+using odori::bench::Child;
+using odori::bench::Spawn;
+using odori::bench::Stop;
 
 double RssMiB(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");

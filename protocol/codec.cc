@@ -4,6 +4,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "common/check.h"
 
@@ -27,6 +28,13 @@ struct Reject {
 bool IdChar(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
          c == '_' || c == '.' || c == ':';
+}
+
+// A number as people write it (0.01, not 0.010000).
+std::string Decimal(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
 }
 
 // Typed access to one JSON object's fields, remembering which were read so that the rest can
@@ -77,6 +85,16 @@ class Fields {
     return i;
   }
 
+  double Number(const std::string& name, double min, double max, double fallback) {
+    const json* v = Get(name, true);
+    if (!v) return fallback;
+    if (!v->is_number()) Fail(Path(name), "must be a number");
+    const double x = v->get<double>();
+    if (!(x >= min && x <= max))
+      Fail(Path(name), "must be from " + Decimal(min) + " to " + Decimal(max));
+    return x;
+  }
+
   std::uint64_t Unsigned(const std::string& name) {
     const json* v = Get(name, false);
     if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<std::int64_t>() >= 0))
@@ -96,8 +114,10 @@ class Fields {
     return *v;
   }
 
-  const json& Object(const std::string& name) {
-    const json* v = Get(name, false);
+  const json& Object(const std::string& name, bool optional = false) {
+    static const json kNone = nullptr;
+    const json* v = Get(name, optional);
+    if (!v) return kNone;
     if (!v->is_object()) Fail(Path(name), "must be an object");
     return *v;
   }
@@ -181,6 +201,13 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
   m.balance_check = f.Boolean("balance_check", true);
   m.reference = f.Boolean("reference", false);
   m.repeats = static_cast<int>(f.Integer("repeats", 0, 5, true, 0));
+  if (const json& machine = f.Object("machine", true); machine.is_object()) {
+    Fields g(machine, f.Path("machine"));
+    m.machine.enabled = g.Boolean("enabled", true);
+    m.machine.threshold = g.Number("threshold", 0.01, 1.0, m.machine.threshold);
+    m.machine.min_share = g.Number("min_share", 0.0, 1.0, m.machine.min_share);
+    g.NoOthers();
+  }
   f.NoOthers();
   return m;
 }
@@ -430,6 +457,8 @@ std::string Serialize(const ClientMessage& message) {
       if (!m.balance_check) j["balance_check"] = false;
       if (m.reference) j["reference"] = true;
       if (m.repeats) j["repeats"] = m.repeats;
+      if (m.machine.enabled)
+        j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share}};
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

@@ -66,6 +66,15 @@ struct SessionCreate {
   /// scored before, to check its scoring; those scores never count towards fitness.
   bool reference = false;
   int repeats = 0;
+  /// Semi-interactive evolution: a machine evaluator learns the panel's scores and, once its
+  /// agreement with the panel reaches `threshold`, scores all but `min_share` (at least) of
+  /// each generation alone.
+  struct Machine {
+    bool enabled = false;
+    double threshold = 0.6;
+    double min_share = 0.2;
+  };
+  Machine machine{};
 };
 
 /// Operator: drive a session.

@@ -81,8 +81,22 @@ class Bot {
   }
 
   // Scores the candidates of this generation it has not scored; returns whether it did any.
+  // A request, sent again after a pause while the server says the bot is too quick (a bot
+  // scores far faster than the per-connection limit meant for people).
+  static Result<json> Polite(ProtocolClient& c, const std::string& type, json fields) {
+    for (;;) {
+      ODORI_ASSIGN_OR_RETURN(reply, c.Call(type, fields));
+      if (reply.value("type", "") != "error" || reply.value("code", "") != "rate_limited")
+        return reply;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }
+
   Result<bool> ScoreWhatIsOpen(ProtocolClient& c) {
-    ODORI_ASSIGN_OR_RETURN(s, c.Request("session.get", {{"session", session_}}));
+    ODORI_ASSIGN_OR_RETURN(got, Polite(c, "session.get", {{"session", session_}}));
+    if (got.value("type", "") == "error")
+      return Error{"session.get", got.value("code", "") + ": " + got.value("message", "")};
+    const json& s = got["result"];
     const std::string phase = s.value("phase", "");
     if (phase == "finished" || phase == "closed") {
       over_ = true;
@@ -104,7 +118,7 @@ class Bot {
         scores[criterion["name"].get<std::string>()] =
             evaluator_.Score(k++, criterion["min"].get<int>(), criterion["max"].get<int>(), genome->second);
       if (options_.think.count() > 0) std::this_thread::sleep_for(options_.think);
-      ODORI_ASSIGN_OR_RETURN(reply, c.Call("score.submit", {{"session", session_},
+      ODORI_ASSIGN_OR_RETURN(reply, Polite(c, "score.submit", {{"session", session_},
                                                            {"candidate", candidate},
                                                            {"score_id", ScoreId(candidate)},
                                                            {"scores", scores}}));
@@ -173,7 +187,8 @@ Result<std::vector<BotReport>> RunBots(const BotOptions& options) {
     }
   }
   std::vector<SimulatedEvaluator> panel = SimulatedPanel(
-      static_cast<int>(tokens.size()), options.seed, options.profile, options.bias_spread);
+      static_cast<int>(tokens.size()), options.seed, options.profile, options.bias_spread,
+      options.coordinates);
   std::vector<std::thread> threads;
   std::vector<std::unique_ptr<Bot>> bots;
   for (std::size_t i = 0; i < tokens.size(); ++i)

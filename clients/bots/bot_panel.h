@@ -21,6 +21,9 @@ struct BotOptions {
   std::uint64_t seed = 1;
   EvaluatorProfile profile;
   double bias_spread = 0.1;
+  /// The space's element coordinates, for a taste that is smooth in the joint values (the
+  /// bots then judge postures as people do: by how they look, not by their ids).
+  std::shared_ptr<const ElementCoordinates> coordinates;
   std::chrono::milliseconds think{0};       ///< pause before each score
   std::chrono::milliseconds timeout{600000};  ///< the longest silence a bot waits through
 };

@@ -17,20 +17,74 @@ double Uniform(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x
 
 }  // namespace
 
+Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates,
+             double width)
+    : seed_(seed), coordinates_(std::move(coordinates)) {
+  if (!coordinates_) return;
+  for (const std::vector<std::int64_t>& ids : coordinates_->limbs) {
+    // The RMS distance of the limb's elements from their mean, per joint.
+    std::vector<double> mean;
+    std::size_t n = 0;
+    for (std::int64_t id : ids)
+      if (auto it = coordinates_->at.find(id); it != coordinates_->at.end()) {
+        if (mean.empty()) mean.assign(it->second.size(), 0.0);
+        if (it->second.size() != mean.size()) continue;
+        for (std::size_t j = 0; j < mean.size(); ++j) mean[j] += it->second[j];
+        ++n;
+      }
+    double variance = 0.0;
+    if (n > 0 && !mean.empty()) {
+      for (double& m : mean) m /= static_cast<double>(n);
+      for (std::int64_t id : ids)
+        if (auto it = coordinates_->at.find(id);
+            it != coordinates_->at.end() && it->second.size() == mean.size())
+          for (std::size_t j = 0; j < mean.size(); ++j)
+            variance += (it->second[j] - mean[j]) * (it->second[j] - mean[j]);
+      variance /= static_cast<double>(n * mean.size());
+    }
+    widths_.push_back(width * std::max(std::sqrt(variance), 1e-6));
+  }
+}
+
+const std::vector<double>* Taste::Ideal(std::size_t criterion, std::size_t limb) const {
+  if (!coordinates_ || limb >= coordinates_->limbs.size() || coordinates_->limbs[limb].empty())
+    return nullptr;
+  const std::vector<std::int64_t>& ids = coordinates_->limbs[limb];
+  const std::uint64_t h = SplitMix(seed_ ^ SplitMix(0x6964656131ull + criterion * 131 + limb));
+  auto it = coordinates_->at.find(ids[h % ids.size()]);
+  return it == coordinates_->at.end() ? nullptr : &it->second;
+}
+
+double Taste::Liking(std::size_t criterion, std::size_t limb, std::int64_t element) const {
+  if (const std::vector<double>* ideal = Ideal(criterion, limb)) {
+    auto it = coordinates_->at.find(element);
+    if (it != coordinates_->at.end() && it->second.size() == ideal->size() && !ideal->empty()) {
+      double d2 = 0.0;
+      for (std::size_t j = 0; j < ideal->size(); ++j)
+        d2 += (it->second[j] - (*ideal)[j]) * (it->second[j] - (*ideal)[j]);
+      d2 /= static_cast<double>(ideal->size());
+      const double w = widths_[limb];
+      return std::min(std::exp(-d2 / (2.0 * w * w)), 1.0 - 1e-12);
+    }
+  }
+  const std::uint64_t key = SplitMix(seed_ ^ SplitMix(criterion * 0x100000001b3ull + limb));
+  return Uniform(SplitMix(key ^ static_cast<std::uint64_t>(element)));
+}
+
 double Taste::True(std::size_t criterion, const std::vector<std::int64_t>& elements) const {
   if (elements.empty()) return 0.5;
   double sum = 0.0;
-  for (std::size_t limb = 0; limb < elements.size(); ++limb) {
-    std::uint64_t h = SplitMix(seed_ ^ SplitMix(criterion * 0x100000001b3ull + limb));
-    h = SplitMix(h ^ static_cast<std::uint64_t>(elements[limb]));
-    sum += Uniform(h);
-  }
+  for (std::size_t limb = 0; limb < elements.size(); ++limb)
+    sum += Liking(criterion, limb, elements[limb]);
   return sum / static_cast<double>(elements.size());
 }
 
 SimulatedEvaluator::SimulatedEvaluator(const Taste& panel, EvaluatorProfile profile,
                                        std::uint64_t seed)
-    : panel_(panel), own_(SplitMix(seed ^ 0x6f776e7461737465ull)), profile_(profile), random_(seed) {}
+    : panel_(panel),
+      own_(SplitMix(seed ^ 0x6f776e7461737465ull), panel.coordinates()),
+      profile_(profile),
+      random_(seed) {}
 
 double SimulatedEvaluator::Normal() {
   // Box-Muller on the engine's bits: the same numbers on every standard library.
@@ -49,9 +103,14 @@ int SimulatedEvaluator::Score(std::size_t criterion, int min, int max,
   return min + static_cast<int>(std::lround(x * (max - min)));
 }
 
-std::vector<SimulatedEvaluator> SimulatedPanel(int count, std::uint64_t seed,
-                                               EvaluatorProfile base, double bias_spread) {
-  const Taste taste(SplitMix(seed));
+Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates) {
+  return Taste(SplitMix(seed), std::move(coordinates));
+}
+
+std::vector<SimulatedEvaluator> SimulatedPanel(
+    int count, std::uint64_t seed, EvaluatorProfile base, double bias_spread,
+    std::shared_ptr<const ElementCoordinates> coordinates) {
+  const Taste taste = PanelTaste(seed, std::move(coordinates));
   std::vector<SimulatedEvaluator> panel;
   for (int i = 0; i < count; ++i) {
     EvaluatorProfile p = base;

@@ -1,22 +1,45 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <random>
+#include <unordered_map>
 #include <vector>
 
 namespace odori::bots {
 
-/// What a simulated panel holds "good" on each criterion: a hidden preference in [0, 1) for
-/// every (criterion, limb, element), and a posture's true score is the mean over its limbs
-/// (the pseudo-IEC user of the interactive-evolution literature). Deterministic by seed.
+/// Where each element of a space lies: its joint values scaled to [0, 1] by their domains.
+struct ElementCoordinates {
+  std::vector<std::vector<std::int64_t>> limbs;  ///< each limb's elements (ids)
+  std::unordered_map<std::int64_t, std::vector<double>> at;
+};
+
+/// What a simulated panel holds "good" on each criterion (the pseudo-IEC user of the
+/// interactive-evolution literature); a posture's true score is the mean over its limbs of how
+/// much the taste likes that limb's element. Without coordinates the liking is a hidden
+/// preference in [0, 1) per (criterion, limb, element); with them it is smooth in the joint
+/// values, exp(-d^2 / 2 w^2) with d the RMS distance to a hidden ideal element of the limb and
+/// w `width` times the RMS spread of the limb's elements (so that the taste tells a limb's
+/// elements apart however closely they lie), so that similar postures score alike, as they do
+/// for people. Deterministic by seed.
 class Taste {
  public:
-  explicit Taste(std::uint64_t seed) : seed_(seed) {}
+  explicit Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {},
+                 double width = 0.8);
   /// The true score in [0, 1) of a posture given by its element per limb.
   [[nodiscard]] double True(std::size_t criterion, const std::vector<std::int64_t>& elements) const;
+  /// How much the taste likes one limb's element on a criterion, in [0, 1).
+  [[nodiscard]] double Liking(std::size_t criterion, std::size_t limb, std::int64_t element) const;
+  [[nodiscard]] const std::shared_ptr<const ElementCoordinates>& coordinates() const {
+    return coordinates_;
+  }
 
  private:
+  [[nodiscard]] const std::vector<double>* Ideal(std::size_t criterion, std::size_t limb) const;
+
   std::uint64_t seed_;
+  std::shared_ptr<const ElementCoordinates> coordinates_;
+  std::vector<double> widths_;  ///< per limb, in coordinate units
 };
 
 /// How one simulated evaluator departs from the panel's taste.
@@ -45,9 +68,13 @@ class SimulatedEvaluator {
   int rated_ = 0;
 };
 
+/// The taste a panel seeded with `seed` shares.
+Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {});
+
 /// A panel of `count` evaluators whose biases spread evenly over [-spread, spread], seeded from
-/// `seed`, sharing one taste.
-std::vector<SimulatedEvaluator> SimulatedPanel(int count, std::uint64_t seed,
-                                               EvaluatorProfile base, double bias_spread);
+/// `seed`, sharing one taste (smooth over `coordinates` when given).
+std::vector<SimulatedEvaluator> SimulatedPanel(
+    int count, std::uint64_t seed, EvaluatorProfile base, double bias_spread,
+    std::shared_ptr<const ElementCoordinates> coordinates = {});
 
 }  // namespace odori::bots

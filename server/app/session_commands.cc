@@ -8,6 +8,7 @@
 #include "server/app/commands.h"
 #include "server/app/picture_options.h"
 #include "server/evolve/balance_screen.h"
+#include "server/evolve/network_scorer.h"
 #include "server/session/session_export.h"
 #include "server/session/session_replay.h"
 #include "server/space/robot_pose.h"
@@ -103,17 +104,27 @@ int Replay(const ReplayArgs& a, bool verbose) {
   auto space = (*spaces)->LoadSpace((*stored)->space);
   if (!space.ok()) return ReportError(space.error());
   // A session run with the balance screen replays with the same screen on the same robot.
+  // So does one run with a machine evaluator, which learns again as it goes.
   std::unique_ptr<space::RobotContext> robot;
   session::CandidateScreen screen;
-  if ((*stored)->config.balance_check) {
+  std::shared_ptr<session::MachineScorer> scorer;
+  const session::SessionConfig& config = (*stored)->config;
+  if (config.balance_check || config.machine.enabled) {
     auto context = space::LoadRobotContext(space->definition().robot);
     if (!context.ok()) return ReportError(context.error());
     robot = std::make_unique<space::RobotContext>(std::move(*context));
+  }
+  if (config.balance_check) {
     auto made = evolve::StaticBalanceScreen(*space, robot->model);
     if (!made.ok()) return ReportError(made.error());
     screen = std::move(*made);
   }
-  auto replayed = session::Replay(**stored, *space, std::move(screen));
+  if (config.machine.enabled) {
+    auto made = evolve::ScorerForSession(*space, robot->model, config);
+    if (!made.ok()) return ReportError(made.error());
+    scorer = std::move(*made);
+  }
+  auto replayed = session::Replay(**stored, *space, std::move(screen), std::move(scorer));
   if (!replayed.ok()) {
     std::fprintf(stderr, "odori: replay of %s FAILED: %s\n", a.session.c_str(),
                  replayed.error().ToString().c_str());

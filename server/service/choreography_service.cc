@@ -9,6 +9,7 @@
 #include "protocol/codec.h"
 #include "renders/render_service.h"
 #include "server/evolve/balance_screen.h"
+#include "server/evolve/network_scorer.h"
 #include "server/service/routine_showcase.h"
 #include "server/service/tokens.h"
 #include "server/space/robot_pose.h"
@@ -221,7 +222,10 @@ Result<std::unique_ptr<ChoreographyService::LiveSession>> ChoreographyService::R
   auto space = SpaceNamed(stored.space);
   if (!space.ok()) return Fail(where, space.error().message);
   ODORI_ASSIGN_OR_RETURN(screen, ScreenFor(**space, stored.config));
-  ODORI_ASSIGN_OR_RETURN(replayed, session::Replay(stored, *(*space)->space, std::move(screen)));
+  ODORI_ASSIGN_OR_RETURN(
+      scorer, evolve::ScorerForSession(*(*space)->space, (*space)->robot->model, stored.config));
+  ODORI_ASSIGN_OR_RETURN(replayed, session::Replay(stored, *(*space)->space, std::move(screen),
+                                                   std::move(scorer)));
   auto s = std::make_unique<LiveSession>();
   s->id = stored.id;
   s->space_name = stored.space;
@@ -776,6 +780,9 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.balance_check = m.balance_check;
   config.reference = m.reference;
   config.repeats = m.repeats;
+  config.machine.enabled = m.machine.enabled;
+  config.machine.threshold = m.machine.threshold;
+  config.machine.min_share = m.machine.min_share;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -793,7 +800,10 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   while (sessions_.count(id));
   auto screen = ScreenFor(**loaded, config);
   if (!screen.ok()) return r->Fail(ErrorCode::kInternal, screen.error().ToString());
-  auto engine = session::SessionEngine::Create(id, ds, config, std::move(*screen));
+  auto scorer = evolve::ScorerForSession(ds, (*loaded)->robot->model, config);
+  if (!scorer.ok()) return r->Fail(ErrorCode::kInternal, scorer.error().ToString());
+  auto engine =
+      session::SessionEngine::Create(id, ds, config, std::move(*screen), std::move(*scorer));
   if (!engine.ok()) {
     const std::string field = FieldOf(engine.error());
     return r->Fail(ErrorCode::kBadRequest, engine.error().where + ": " + engine.error().message,
@@ -1087,6 +1097,28 @@ json AgreementJson(const session::SessionEngine& e) {
   return agreement;
 }
 
+// What the machine evaluator did, generation by generation: whether it was trusted to score
+// alone, how the candidates were shared out, and how well it predicted the panel.
+json MachineJson(const session::SessionEngine& e) {
+  auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+  json generations = json::array();
+  for (const session::MachineGeneration& m : e.machine_log())
+    generations.push_back({{"generation", m.generation},
+                           {"trusted", m.trusted},
+                           {"share", m.share},
+                           {"human", m.human},
+                           {"machine", m.machine},
+                           {"agreement", maybe(m.agreement)},
+                           {"rmse", maybe(m.rmse)},
+                           {"held_out", m.held_out}});
+  std::size_t ratings = 0;
+  for (const std::string& evaluator : e.panel()) ratings += e.ScoresBy(evaluator);
+  return {{"threshold", e.config().machine.threshold},
+          {"min_share", e.config().machine.min_share},
+          {"human_ratings", ratings},
+          {"generations", generations}};
+}
+
 }  // namespace
 
 std::string ChoreographyService::SessionJson(const LiveSession& s, const Principal& who) const {
@@ -1123,9 +1155,13 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
                               {"image", ImageUrl(s.id, c)},
                               {"scored", e.HasScored(who.evaluator, c)}});
   } else {
-    for (const auto& [c, genome] : e.candidates())
+    for (const auto& [c, genome] : e.candidates()) {
       candidates.push_back({{"candidate", c}, {"elements", genome}, {"image", ImageUrl(s.id, c)}});
+      if (e.config().machine.enabled)
+        candidates.back()["scored_by"] = e.MachineScores(c) ? "machine" : "panel";
+    }
     out["panel"] = e.panel();
+    if (e.config().machine.enabled) out["machine"] = MachineJson(e);
     json best = json::array();
     for (std::size_t g = 0; g < e.history().size(); ++g)
       if (!e.history()[g].empty())

@@ -122,7 +122,10 @@ std::string ConfigToJson(const SessionConfig& c) {
               {"base", c.base},   {"below_id", c.below_id}, {"practice", c.practice},
               {"balance_check", c.balance_check},
               {"reference", c.reference},
-              {"repeats", c.repeats}}
+              {"repeats", c.repeats},
+              {"machine", {{"enabled", c.machine.enabled},
+                           {"threshold", c.machine.threshold},
+                           {"min_share", c.machine.min_share}}}}
       .dump();
 }
 
@@ -145,6 +148,12 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
     c.balance_check = j.value("balance_check", false);  // or before the balance screen
     c.reference = j.value("reference", false);          // or before hidden items
     c.repeats = j.value("repeats", 0);
+    if (j.contains("machine")) {  // or before the machine evaluator
+      const json& m = j.at("machine");
+      c.machine.enabled = m.at("enabled").get<bool>();
+      c.machine.threshold = m.at("threshold").get<double>();
+      c.machine.min_share = m.at("min_share").get<double>();
+    }
     return c;
   } catch (const json::exception& e) {
     return Error{"session config", std::string("is unreadable: ") + e.what()};

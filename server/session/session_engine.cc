@@ -59,11 +59,19 @@ SessionEngine::SessionEngine(std::string id, const space::DanceSpace& space, Ses
       random_(config_.seed) {}
 
 Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSpace& space,
-                                            SessionConfig config, CandidateScreen screen) {
+                                            SessionConfig config, CandidateScreen screen,
+                                            std::shared_ptr<MachineScorer> scorer) {
   if (config.generations < 1 || config.generations > 1000)
     return Error{"generations", "must be from 1 to 1000"};
   if (config.repeats < 0 || config.repeats > 5) return Error{"repeats", "must be from 0 to 5"};
   if (config.criteria.empty()) config.criteria = PaperCriteria();
+  if (config.machine.enabled) {
+    if (!scorer) return Error{"machine", "needs a machine evaluator"};
+    if (!(config.machine.threshold > 0.0 && config.machine.threshold <= 1.0))
+      return Error{"machine.threshold", "must be above 0 and at most 1"};
+    if (!(config.machine.min_share >= 0.0 && config.machine.min_share <= 1.0))
+      return Error{"machine.min_share", "must be from 0 to 1"};
+  }
   std::set<std::string> names;
   for (const protocol::Criterion& c : config.criteria) {
     if (c.name.empty() || !names.insert(c.name).second)
@@ -94,6 +102,7 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
   }
   SessionEngine engine(std::move(id), space, std::move(config), std::move(settings), *base);
   engine.rejected_ = std::move(rejected);
+  if (engine.config_.machine.enabled) engine.scorer_ = std::move(scorer);
   return engine;
 }
 
@@ -173,17 +182,32 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   candidate_index_.clear();
   hidden_count_ = 0;
   unscored_ = 0;
-  json ids = json::array();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
     const std::string cid = "g" + std::to_string(generation_) + "c" + std::to_string(i);
-    json genome = json::array();
-    for (space::ElementId e : genomes[i]) genome.push_back(e);
-    ids.push_back({{"candidate", cid}, {"elements", genome}});
     candidate_index_[cid] = i;
     candidates_.emplace_back(cid, std::move(genomes[i]));
   }
+  if (scorer_) RouteGeneration();
+  json ids = json::array();
+  for (const auto& [cid, genome] : candidates_) {
+    json item{{"candidate", cid}, {"elements", genome}};
+    if (scorer_) {
+      item["scored_by"] = machine_scored_.count(cid) ? "machine" : "panel";
+      if (auto e = estimates_.find(cid); e != estimates_.end())
+        item["predicted"] = {{"mean", e->second.mean}, {"spread", e->second.spread}};
+    }
+    ids.push_back(std::move(item));
+  }
   json data{{"generation", generation_}, {"candidates", ids}};
   if (config_.balance_check) data["unbalanced_redrawn"] = *rejected_;
+  if (scorer_) {
+    const MachineGeneration& m = machine_log_.back();
+    data["machine"] = {{"trusted", m.trusted},
+                       {"share", m.share},
+                       {"human", m.human},
+                       {"machine", m.machine},
+                       {"agreement", agreement_ ? json(*agreement_) : json(nullptr)}};
+  }
   *rejected_ = 0;
   events->push_back(Emit("generation.started", data.dump()));
   for (const std::string& evaluator : panel_) Assign(evaluator, events);
@@ -191,8 +215,15 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
 
 void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEvent>* events) {
   std::vector<std::string> order;
-  for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
-    order.push_back(candidates_[i].first);
+  if (machine_scored_.empty()) {
+    for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
+      order.push_back(candidates_[i].first);
+  } else {
+    std::vector<std::string> human;
+    for (const auto& [cid, genome] : candidates_)
+      if (!machine_scored_.count(cid)) human.push_back(cid);
+    for (std::size_t i : ShuffledOrder(human.size(), &random_)) order.push_back(human[i]);
+  }
   json data{{"evaluator", evaluator}, {"generation", generation_}};
   if (config_.reference || config_.repeats > 0) {
     AddHiddenItems(evaluator, &order);
@@ -230,6 +261,108 @@ void SessionEngine::AddHiddenItems(const std::string& evaluator, std::vector<std
     earlier.erase(earlier.begin() + static_cast<std::ptrdiff_t>(pick));
     hide(*GenomeOf(original), original);
   }
+}
+
+void SessionEngine::RouteGeneration() {
+  estimates_.clear();
+  machine_scored_.clear();
+  MachineGeneration m;
+  m.generation = generation_;
+  for (const auto& [cid, genome] : candidates_)
+    if (auto e = scorer_->Estimate(genome)) estimates_[cid] = std::move(*e);
+  const std::size_t n = candidates_.size();
+  m.trusted = agreement_ && *agreement_ >= config_.machine.threshold && estimates_.size() == n;
+  if (m.trusted) {
+    // The better the machine agrees, the fewer candidates humans need to see: half of them the
+    // machine's best, half those it is least sure of, so that its errors are where they
+    // matter and where it can learn most.
+    m.share = std::max(config_.machine.min_share, 1.0 - *agreement_);
+    const std::size_t human = std::clamp<std::size_t>(
+        static_cast<std::size_t>(std::ceil(m.share * static_cast<double>(n) - 1e-9)), 2, n);
+    auto average = [](const std::vector<double>& v) {
+      double sum = 0.0;
+      for (double x : v) sum += x;
+      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+    };
+    std::vector<std::size_t> rest(n);
+    for (std::size_t i = 0; i < n; ++i) rest[i] = i;
+    auto take_best = [&](std::size_t count, auto key) {
+      std::stable_sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
+        return key(a) > key(b);
+      });
+      rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(count));
+    };
+    auto estimate = [&](std::size_t i) -> const MachineEstimate& {
+      return estimates_.at(candidates_[i].first);
+    };
+    take_best((human + 1) / 2, [&](std::size_t i) { return average(estimate(i).mean); });
+    take_best(human / 2, [&](std::size_t i) { return average(estimate(i).spread); });
+    for (std::size_t i : rest) machine_scored_.insert(candidates_[i].first);
+  }
+  m.machine = static_cast<int>(machine_scored_.size());
+  m.human = static_cast<int>(n) - m.machine;
+  if (!m.trusted) m.share = 1.0;
+  machine_log_.push_back(m);
+}
+
+void SessionEngine::LearnGeneration(const std::vector<CandidateResult>& results) {
+  MachineGeneration& m = machine_log_.back();
+  // Held out: human-scored candidates the machine predicted before seeing their scores, and
+  // whose genome it had not learned from in an earlier generation.
+  const std::size_t criteria = config_.criteria.size();
+  std::vector<std::vector<std::pair<double, double>>> pairs;  // per candidate: (panel, machine)
+  double squared = 0.0;
+  for (const CandidateResult& r : results) {
+    if (r.machine || learned_.count(r.genome)) continue;
+    auto e = estimates_.find(r.candidate);
+    if (e == estimates_.end()) continue;
+    ++m.held_out;
+    pairs.emplace_back();
+    for (std::size_t c = 0; c < criteria; ++c) {
+      pairs.back().emplace_back(r.criteria[c].final, e->second.mean[c]);
+      squared += std::pow(r.criteria[c].final - e->second.mean[c], 2);
+    }
+  }
+  if (m.held_out > 0) m.rmse = std::sqrt(squared / static_cast<double>(m.held_out * criteria));
+  // Agreement pools the held-out candidates of the last few generations: once the machine
+  // scores most of a generation, humans see only its best and its least sure, too few and too
+  // alike to judge it by alone.
+  held_out_.push_back(std::move(pairs));
+  while (held_out_.size() > kAgreementGenerations) held_out_.pop_front();
+  std::vector<RatingTable> tables(criteria);
+  for (const auto& generation : held_out_)
+    for (const auto& candidate : generation)
+      for (std::size_t c = 0; c < criteria; ++c)
+        tables[c].push_back({candidate[c].first, candidate[c].second});
+  if (tables.front().size() >= 3) {
+    std::optional<double> lowest;
+    for (const RatingTable& t : tables) {
+      const auto alpha = KrippendorffAlpha(t, AlphaMetric::kInterval);
+      if (!alpha) {
+        lowest.reset();
+        break;
+      }
+      lowest = lowest ? std::min(*lowest, *alpha) : *alpha;
+    }
+    m.agreement = lowest;
+    if (lowest) agreement_ = lowest;
+  }
+  // Every human score so far: a genome scored again keeps its latest panel score.
+  bool changed = false;
+  for (const CandidateResult& r : results) {
+    if (r.machine) continue;
+    std::vector<double> target;
+    for (const PanelScore& p : r.criteria) target.push_back(p.final);
+    auto [it, added] = learned_.emplace(r.genome, sample_genomes_.size());
+    if (added) {
+      sample_genomes_.push_back(r.genome);
+      sample_targets_.push_back(std::move(target));
+    } else {
+      sample_targets_[it->second] = std::move(target);
+    }
+    changed = true;
+  }
+  if (changed && sample_genomes_.size() >= 2) scorer_->Learn(sample_genomes_, sample_targets_);
 }
 
 const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
@@ -371,7 +504,22 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   std::vector<CandidateResult> results;
   std::vector<Scored> scored;
   for (const auto& [cid, genome] : candidates_) {
-    CandidateResult r{cid, genome, {}, 0.0};
+    CandidateResult r{cid, genome, {}, 0.0, machine_scored_.count(cid) > 0};
+    if (r.machine) {
+      const MachineEstimate& e = estimates_.at(cid);
+      for (std::size_t c = 0; c < config_.criteria.size(); ++c) {
+        PanelScore p;
+        p.final = std::clamp(e.mean[c], static_cast<double>(config_.criteria[c].min),
+                             static_cast<double>(config_.criteria[c].max));
+        p.mean = p.final;
+        p.spread = e.spread[c];
+        r.criteria.push_back(p);
+        r.fitness += p.final / static_cast<double>(config_.criteria.size());
+      }
+      scored.push_back({genome, r.fitness});
+      results.push_back(std::move(r));
+      continue;
+    }
     for (const protocol::Criterion& c : config_.criteria) {
       std::vector<int> values;
       for (const auto& [evaluator, order] : orders_) {
@@ -397,10 +545,20 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
                                             {"count", r.criteria[c].count},
                                             {"spread", r.criteria[c].spread}};
     out.push_back({{"candidate", r.candidate}, {"fitness", r.fitness}, {"criteria", criteria}});
+    if (scorer_) out.back()["scored_by"] = r.machine ? "machine" : "panel";
+  }
+  json completed{{"generation", generation_}, {"results", out}};
+  if (scorer_) {
+    LearnGeneration(results);
+    const MachineGeneration& m = machine_log_.back();
+    auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+    completed["machine"] = {{"agreement", maybe(m.agreement)},
+                            {"rmse", maybe(m.rmse)},
+                            {"held_out", m.held_out},
+                            {"samples", sample_genomes_.size()}};
   }
   history_.push_back(results);
-  events->push_back(
-      Emit("generation.completed", json({{"generation", generation_}, {"results", out}}).dump()));
+  events->push_back(Emit("generation.completed", completed.dump()));
   if (generation_ + 1 < config_.generations) {
     BeginGeneration(NextGeneration(*space_, scored, settings_, &random_), events);
     return;

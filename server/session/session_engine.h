@@ -1,9 +1,11 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -12,6 +14,7 @@
 #include "common/result.h"
 #include "protocol/messages.h"
 #include "server/session/evolution.h"
+#include "server/session/machine_scorer.h"
 #include "server/session/panel_agreement.h"
 #include "server/session/panel_score.h"
 #include "server/session/random.h"
@@ -42,6 +45,9 @@ struct SessionConfig {
   /// ... and this many candidates it scored in earlier generations again, to measure its
   /// consistency. These scores never count towards a candidate's fitness.
   int repeats = 0;
+  /// Semi-interactive evolution: a machine evaluator learns the panel's scores and, once it
+  /// agrees with the panel, scores part of each generation alone.
+  MachineConfig machine;
 };
 
 /// What the hidden items say about one evaluator (whole session).
@@ -79,6 +85,9 @@ struct CandidateResult {
   Genome genome;
   std::vector<PanelScore> criteria;  ///< in the session's criteria order
   double fitness = 0.0;              ///< mean of the criteria's final scores
+  /// Scored by the machine evaluator alone: each criterion's final is its prediction (count 0,
+  /// spread its uncertainty).
+  bool machine = false;
 };
 
 /// A scoring session as a deterministic state machine: commands in, events out. Everything it
@@ -90,8 +99,11 @@ class SessionEngine {
   /// the space or the evolution rules do not allow.
   /// `screen` decides which genomes may become candidates when config.balance_check is set
   /// (then it is required, and the base posture must pass it); it must be deterministic.
+  /// `scorer` is the machine evaluator, required when config.machine is enabled; it is the
+  /// session's own (it learns from this session only).
   static Result<SessionEngine> Create(std::string id, const space::DanceSpace& space,
-                                      SessionConfig config, CandidateScreen screen = {});
+                                      SessionConfig config, CandidateScreen screen = {},
+                                      std::shared_ptr<MachineScorer> scorer = nullptr);
 
   // Commands. Each either changes the state and returns the events it caused, or changes
   // nothing and returns why not.
@@ -139,6 +151,12 @@ class SessionEngine {
   [[nodiscard]] const Genome* GenomeOf(const std::string& candidate) const;
   /// The hidden-item statistics and screening flags of one evaluator.
   [[nodiscard]] EvaluatorChecks ChecksOf(const std::string& evaluator) const;
+  /// What the machine evaluator did in every generation begun (empty without one).
+  [[nodiscard]] const std::vector<MachineGeneration>& machine_log() const { return machine_log_; }
+  /// Whether the machine evaluator scores the candidate of the current generation alone.
+  [[nodiscard]] bool MachineScores(const std::string& candidate) const {
+    return machine_scored_.count(candidate) > 0;
+  }
   /// The evaluators in the panel, in joining order.
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
@@ -174,6 +192,11 @@ class SessionEngine {
     std::string original;  ///< empty for the reference
   };
   void AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order);
+  /// Predicts the new generation's candidates and decides which of them humans see.
+  void RouteGeneration();
+  /// Measures the machine on the generation's held-out human scores (into the generation's
+  /// machine_log_ entry), then has it learn every human score so far.
+  void LearnGeneration(const std::vector<CandidateResult>& results);
 
   std::string id_;
   const space::DanceSpace* space_;
@@ -201,6 +224,20 @@ class SessionEngine {
   /// Genomes the screen turned away since the last generation began (shared with the screen
   /// wrapper in settings_, so it survives the engine being moved).
   std::shared_ptr<int> rejected_ = std::make_shared<int>(0);
+
+  // The machine evaluator (semi-interactive evolution), when the session has one.
+  std::shared_ptr<MachineScorer> scorer_;
+  std::vector<MachineGeneration> machine_log_;
+  std::map<std::string, MachineEstimate> estimates_;  ///< this generation's, by candidate
+  std::set<std::string> machine_scored_;              ///< this generation's, by the machine alone
+  std::map<Genome, std::size_t> learned_;  ///< genome -> its sample (the latest panel score)
+  std::vector<Genome> sample_genomes_;
+  std::vector<std::vector<double>> sample_targets_;
+  std::optional<double> agreement_;  ///< the machine's last measured agreement with the panel
+  /// (panel, machine) final scores per criterion of each held-out candidate, for the last
+  /// kAgreementGenerations generations.
+  static constexpr std::size_t kAgreementGenerations = 3;
+  std::deque<std::vector<std::vector<std::pair<double, double>>>> held_out_;
 };
 
 }  // namespace odori::session

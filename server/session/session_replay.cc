@@ -13,9 +13,10 @@ std::string Describe(const Command& command) {
 }
 
 Result<Replayed> Replay(const StoredSession& stored, const space::DanceSpace& space,
-                        CandidateScreen screen) {
+                        CandidateScreen screen, std::shared_ptr<MachineScorer> scorer) {
   const std::string where = "session " + stored.id;
-  auto engine = SessionEngine::Create(stored.id, space, stored.config, std::move(screen));
+  auto engine =
+      SessionEngine::Create(stored.id, space, stored.config, std::move(screen), std::move(scorer));
   if (!engine.ok())
     return Fail(where,
                 "cannot be re-created: " + engine.error().where + ": " + engine.error().message);

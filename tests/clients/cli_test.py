@@ -16,7 +16,7 @@ class Cli(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
-        db = os.path.join(cls.tmp.name, "odori.sqlite")
+        cls.db = db = os.path.join(cls.tmp.name, "odori.sqlite")
         subprocess.run([ODORI, "space", "demo", "--db", db], check=True, capture_output=True)
         cls.server = subprocess.Popen(
             [ODORI, "serve", "--db", db, "--port", "0", "--render-workers", "0",
@@ -119,6 +119,36 @@ class Cli(unittest.TestCase):
         self.assertEqual(got["phase"], "finished")
         for e in got["evaluators"]:
             self.assertEqual((e["checks"]["reference_shown"], e["checks"]["repeats"]), (2, 1))
+
+    def test_a_machine_evaluator_learns_from_the_bots_and_replays_the_same(self):
+        session = self.new_session(machine={"threshold": 0.6, "min_share": 0.2}, generations=3)
+        self.call("session.control", {"session": session, "action": "start"})
+        r = self.odori("bots", "--session", session, "--count", "3", "--seed", "6")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        got = self.call("session.get", {"session": session})[1]["result"]
+        self.assertEqual(got["phase"], "finished")
+        machine = got["machine"]
+        self.assertEqual([m["generation"] for m in machine["generations"]], [0, 1, 2])
+        first = machine["generations"][0]
+        # Nothing to learn from before the first generation: people see all of it.
+        self.assertEqual((first["trusted"], first["human"], first["machine"]), (False, 5, 0))
+        self.assertIsNone(first["agreement"])
+        # Measured on the second generation, which it had not learned from.
+        self.assertGreater(machine["generations"][1]["held_out"], 0)
+        self.assertIsNotNone(machine["generations"][1]["rmse"])
+        self.assertEqual(machine["human_ratings"], sum(e["scores"] for e in got["evaluators"]))
+        self.assertTrue(all(c["scored_by"] in ("panel", "machine") for c in got["candidates"]))
+        # Replay learns again from the journal and routes every generation the same way.
+        r = subprocess.run([ODORI, "replay", "--db", self.db, session], capture_output=True,
+                           text=True, timeout=300)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("every digest matches", r.stdout)
+
+    def test_bad_machine_settings_are_named(self):
+        code, reply, _ = self.call("session.create", {
+            "space": "x", "limbs": ["L1"], "population": 5, "generations": 2, "seed": 1,
+            "machine": {"threshold": 2}})
+        self.assertEqual((code, reply["code"], reply["field"]), (3, "bad_request", "machine.threshold"))
 
     def test_bots_are_deterministic_by_seed(self):
         finals = []

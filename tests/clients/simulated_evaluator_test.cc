@@ -66,6 +66,39 @@ TEST(SimulatedEvaluatorTest, BiasShiftsTheMeanAndFatigueWidensTheNoise) {
   EXPECT_GT(spread(0.002), 1.5 * spread(0.0));
 }
 
+TEST(SimulatedEvaluatorTest, GivenCoordinatesTheTasteIsSmoothInTheJointValues) {
+  // One limb of 101 elements along a line: element k at k / 100 on both joints.
+  auto coordinates = std::make_shared<ElementCoordinates>();
+  coordinates->limbs.emplace_back();
+  for (std::int64_t k = 0; k <= 100; ++k) {
+    coordinates->limbs[0].push_back(k);
+    coordinates->at[k] = {k / 100.0, k / 100.0};
+  }
+  const Taste taste = PanelTaste(3, coordinates);
+  // Its ideal element scores (almost) 1; the liking falls away smoothly on either side.
+  std::int64_t ideal = 0;
+  for (std::int64_t k = 0; k <= 100; ++k)
+    if (taste.Liking(0, 0, k) > taste.Liking(0, 0, ideal)) ideal = k;
+  EXPECT_GT(taste.Liking(0, 0, ideal), 0.999);
+  for (std::int64_t k = 1; k <= 100; ++k) {
+    const double step = std::abs(taste.Liking(0, 0, k) - taste.Liking(0, 0, k - 1));
+    EXPECT_LT(step, 0.1) << "neighbours score alike";
+    if (k <= ideal) {
+      EXPECT_GE(taste.Liking(0, 0, k), taste.Liking(0, 0, k - 1));
+    } else {
+      EXPECT_LE(taste.Liking(0, 0, k), taste.Liking(0, 0, k - 1));
+    }
+  }
+  // The same seed, the same taste; criteria like different things; unknown ids fall back.
+  EXPECT_EQ(PanelTaste(3, coordinates).Liking(1, 0, 40), taste.Liking(1, 0, 40));
+  double differs = 0;
+  for (std::int64_t k = 0; k <= 100; ++k)
+    differs += std::abs(taste.Liking(0, 0, k) - taste.Liking(1, 0, k));
+  EXPECT_GT(differs, 1.0);
+  EXPECT_GE(taste.Liking(0, 0, 5000), 0.0);
+  EXPECT_LT(taste.Liking(0, 0, 5000), 1.0);
+}
+
 TEST(WsUrlTest, ParsesHostPortAndPath) {
   auto a = client::ParseWsUrl("ws://127.0.0.1:8080/ws");
   ASSERT_TRUE(a.ok());

@@ -256,6 +256,7 @@ async function operatorWatchesLive(browser, server) {
   await dashboard.locator('#c-population').fill('4');
   await dashboard.locator('#c-generations').fill('2');
   await dashboard.locator('#c-seed').fill('7');
+  await dashboard.locator('#c-machine').check();
   await dashboard.locator('#create button[type="submit"]').click();
   await dashboard.locator('#create-status', { hasText: 'Created s2' }).waitFor(WAIT);
   await dashboard.locator('#detail h2', { hasText: 'Session s2' }).waitFor(WAIT);
@@ -291,6 +292,11 @@ async function operatorWatchesLive(browser, server) {
   }
   await dashboard.locator('#detail .phase.finished').waitFor(WAIT);
   await dashboard.locator('svg.chart').waitFor(WAIT);
+  // The machine evaluator learned from the first generation and was measured on the second.
+  await dashboard.locator('.machine tr[data-generation="1"]').waitFor(WAIT);
+  assert.match(await dashboard.locator('.machine tr[data-generation="0"]').innerText(), /4 \/ — \(learning\)/);
+  assert.match(await dashboard.locator('.machine tr[data-generation="1"]').innerText(), /\d\.\d\d/,
+    'its error on the second generation is shown');
 
   // Replay the finished session generation by generation.
   await dashboard.locator('button', { hasText: 'Replay generations' }).click();

@@ -179,6 +179,7 @@ $('create').addEventListener('submit', async (e) => {
   if (number('c-practice')) fields.practice = number('c-practice');
   if (number('c-repeats')) fields.repeats = number('c-repeats');
   if ($('c-reference').checked) fields.reference = true;
+  if ($('c-machine').checked) fields.machine = {};
   try {
     const s = await connection.request('session.create', fields);
     status.className = 'wide';
@@ -342,7 +343,26 @@ function progress(s) {
               `reference low ${e.checks.reference_low} of ${e.checks.reference_shown}` +
                 (e.checks.repeats ? ` · repeats ±${e.checks.repeat_difference.toFixed(1)}` : ''),
               e.checks.flags.map((f) => h('div', { class: 'error' }, `⚑ ${f}`))) : null)))),
-    h('p', { class: 'hint' }, 'Machine evaluator: not used in this session; every candidate is scored by people.'));
+    machine(s));
+}
+
+// What the machine evaluator did in each generation: how the candidates were shared out and
+// how well it predicted the panel on candidates it had not learned from.
+function machine(s) {
+  if (!s.machine)
+    return h('p', { class: 'hint' }, 'Machine evaluator: not used in this session; every candidate is scored by people.');
+  const fixed = (x, n = 2) => (x === null || x === undefined ? '—' : x.toFixed(n));
+  return h('div', { class: 'machine' },
+    h('h3', {}, 'Machine evaluator', h('span', { class: 'hint' },
+      ` ${s.machine.human_ratings} human ratings · scores alone once α ≥ ${fixed(s.machine.threshold)}`)),
+    h('table', {},
+      h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
+        h('th', {}, 'Agreement (α)'), h('th', {}, 'Error (RMSE)'))),
+      h('tbody', {}, s.machine.generations.map((m) => h('tr', { 'data-generation': m.generation },
+        h('td', {}, m.generation + 1),
+        h('td', {}, m.trusted ? `${m.human} / ${m.machine}` : `${m.human} / — (learning)`),
+        h('td', {}, fixed(m.agreement)), h('td', {}, fixed(m.rmse)))))),
+    h('p', { class: 'hint' }, 'Agreement and error are measured at the end of each generation on the candidates people scored that the machine had not learned from.'));
 }
 
 function sheet(s) {
@@ -352,7 +372,7 @@ function sheet(s) {
     h('div', { class: 'sheet' }, s.candidates.map((c) =>
       h('figure', {},
         h('img', { src: withToken(c.image, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
-        h('figcaption', {}, c.candidate)))),
+        h('figcaption', {}, c.scored_by === 'machine' ? `${c.candidate} · machine` : c.candidate)))),
     best ? h('div', {},
       h('h3', {}, 'Best so far'),
       h('figure', { class: 'sheet' }, h('img', {

@@ -1,0 +1,314 @@
+// Human load of interactive evolution: how many human ratings it takes until the best posture
+// found reaches a target true score, for plain interactive evolution (humans score every
+// candidate) and for the semi-interactive mode (the machine evaluator scores what it can), on
+// the same seeds. The target is, per seed, `progress` of the way from the base posture's true
+// score to the best plain evolution found in its generations; the semi-interactive session may
+// run up to twice as many generations to get there (they cost humans less). The humans are simulated evaluators (pseudo-IEC users: a hidden taste that
+// is smooth in the joint values, personal bias, noise, fatigue) that score over the real
+// protocol against the real `odori serve`. Target: at least 8x fewer human ratings for the
+// same final quality. Also the machine's prediction error (RMSE) against the panel's trimmed
+// mean, by generation.
+//
+//   human_load_bench [--seeds N] [--population N] [--generations N] [--panel N]
+//                    [--min-share X] [--threshold X] [--progress X]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/child_process.h"
+#include "clients/bots/bot_panel.h"
+#include "clients/cli/protocol_client.h"
+#include "server/space/sqlite_store.h"
+
+namespace {
+
+using nlohmann::json;
+using odori::bots::ElementCoordinates;
+using odori::bots::Taste;
+
+constexpr const char* kOperatorToken = "bench-operator-token-0123456789abcdef";
+
+struct Settings {
+  int seeds = 10;
+  int population = 20;
+  int generations = 12;
+  int panel = 3;
+  double min_share = 0.1;
+  double threshold = 0.6;
+  /// The target: this share of the way from the base posture's true score to the best plain
+  /// evolution found.
+  double progress = 0.9;
+};
+
+// Every element's joint values scaled to [0, 1] by their domains: what the simulated taste
+// looks at.
+std::shared_ptr<const ElementCoordinates> CoordinatesOf(const odori::space::DanceSpace& s) {
+  auto out = std::make_shared<ElementCoordinates>();
+  for (std::size_t l = 0; l < s.limbs().size(); ++l) {
+    const odori::space::ElementTable& t = s.elements(static_cast<int>(l));
+    const odori::space::Limb& limb = s.limbs()[l];
+    out->limbs.emplace_back();
+    for (std::size_t r = 0; r < t.size(); ++r) {
+      out->limbs.back().push_back(t.id(r));
+      std::vector<double> x;
+      const auto v = t.values(r);
+      for (std::size_t j = 0; j < limb.joints.size(); ++j) {
+        const odori::space::JointDomain& d = s.joints()[static_cast<std::size_t>(limb.joints[j])];
+        x.push_back(d.upper > d.lower ? (v[j] - d.lower) / (d.upper - d.lower) : 0.5);
+      }
+      out->at[t.id(r)] = std::move(x);
+    }
+  }
+  return out;
+}
+
+double TrueScore(const Taste& taste, const std::vector<std::int64_t>& elements) {
+  return 0.5 * (taste.True(0, elements) + taste.True(1, elements));
+}
+
+// What one session showed.
+struct Run {
+  std::vector<int> ratings;  ///< human ratings in each generation
+  std::vector<double> best;  ///< best true score among each generation's candidates
+  std::vector<std::optional<double>> rmse;  ///< the machine's, on held-out candidates
+  std::optional<int> to_target;             ///< human ratings until the target was reached
+  int total = 0;
+  double final_best = 0.0;
+};
+
+// Runs one session to its end; `target` (if given) is the true score whose reaching counts.
+std::optional<Run> RunSession(const std::string& url, const std::string& space,
+                              const std::vector<std::string>& limbs, const Settings& s,
+                              std::uint64_t seed, bool machine, int generations,
+                              const Taste& taste, std::optional<double> target,
+                              const std::shared_ptr<const ElementCoordinates>& coordinates) {
+  odori::client::ProtocolClient::Options o;
+  o.url = url;
+  o.token = kOperatorToken;
+  o.client_name = "human_load_bench";
+  auto op = odori::client::ProtocolClient::Connect(o);
+  if (!op.ok()) {
+    std::fprintf(stderr, "human_load_bench: %s\n", op.error().ToString().c_str());
+    return std::nullopt;
+  }
+  json create{{"space", space},         {"limbs", limbs}, {"population", s.population},
+              {"generations", generations}, {"seed", seed}, {"panel", s.panel}};
+  if (machine) create["machine"] = {{"threshold", s.threshold}, {"min_share", s.min_share}};
+  auto created = (*op)->Request("session.create", create);
+  if (!created.ok()) {
+    std::fprintf(stderr, "human_load_bench: %s\n", created.error().ToString().c_str());
+    return std::nullopt;
+  }
+  const std::string session = (*created)["session"].get<std::string>();
+  if (auto started = (*op)->Request("session.control", {{"session", session}, {"action", "start"}});
+      !started.ok()) {
+    std::fprintf(stderr, "human_load_bench: %s\n", started.error().ToString().c_str());
+    return std::nullopt;
+  }
+  odori::bots::BotOptions b;
+  b.url = url;
+  b.session = session;
+  b.operator_token = kOperatorToken;
+  b.count = s.panel;
+  b.seed = seed;
+  b.coordinates = coordinates;
+  auto reports = odori::bots::RunBots(b);
+  if (!reports.ok()) {
+    std::fprintf(stderr, "human_load_bench: %s\n", reports.error().ToString().c_str());
+    return std::nullopt;
+  }
+  for (const auto& r : *reports)
+    if (!r.error.empty()) {
+      std::fprintf(stderr, "human_load_bench: %s stopped: %s\n", r.name.c_str(), r.error.c_str());
+      return std::nullopt;
+    }
+  // Everything that happened, from the journal's events.
+  if (auto followed = (*op)->Follow(session, 0); !followed.ok()) return std::nullopt;
+  Run run;
+  int cumulative = 0;
+  double best_so_far = 0.0;
+  for (;;) {
+    auto event = (*op)->NextEvent(std::chrono::seconds(30));
+    if (!event.ok()) return std::nullopt;
+    const std::string name = (*event)["name"].get<std::string>();
+    const json& data = (*event)["data"];
+    if (name == "generation.started") {
+      double best = 0.0;
+      for (const json& c : data["candidates"])
+        best = std::max(best, TrueScore(taste, c["elements"].get<std::vector<std::int64_t>>()));
+      run.best.push_back(best);
+      run.ratings.push_back(0);
+      run.rmse.emplace_back();
+    } else if (name == "score.accepted") {
+      ++run.ratings.back();
+    } else if (name == "generation.completed") {
+      cumulative += run.ratings.back();
+      best_so_far = std::max(best_so_far, run.best.back());
+      if (target && !run.to_target && best_so_far >= *target) run.to_target = cumulative;
+      if (data.contains("machine") && data["machine"]["rmse"].is_number())
+        run.rmse.back() = data["machine"]["rmse"].get<double>();
+    } else if (name == "session.finished" || name == "session.closed") {
+      break;
+    }
+  }
+  run.total = cumulative;
+  run.final_best = best_so_far;
+  (*op)->Close();
+  return run;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return 0.0;
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+int Bench(const Settings& s) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() /
+                       ("odori-human-load-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string db = (dir / "odori.sqlite").string();
+  if (std::system((std::string(ODORI_BENCH_ODORI) + " space demo --db " + db + " >/dev/null")
+                      .c_str()) != 0) {
+    std::fprintf(stderr, "human_load_bench: odori space demo failed\n");
+    return 1;
+  }
+  auto store = odori::space::OpenSqliteStore(fs::path(db));
+  if (!store.ok()) {
+    std::fprintf(stderr, "human_load_bench: %s\n", store.error().ToString().c_str());
+    return 1;
+  }
+  auto names = (*store)->ListSpaces();
+  if (!names.ok() || names->empty()) return 1;
+  auto space = (*store)->LoadSpace(names->front());
+  if (!space.ok()) return 1;
+  const odori::space::DanceSpace& ds = *space;
+  std::vector<std::string> limbs;
+  for (std::size_t l = 0; l < ds.limbs().size(); ++l)
+    if (ds.limbs()[l].constraint == odori::space::Constraint::kFree &&
+        ds.elements(static_cast<int>(l)).size() > 1) {
+      limbs.push_back(ds.limbs()[l].name);
+    }
+  const odori::space::Posture* base = nullptr;
+  for (const odori::space::Posture& p : ds.postures())
+    if (p.demonstration != 0 && !base) base = &p;
+  if (!base) base = &ds.postures().front();
+  const auto coordinates = CoordinatesOf(ds);
+
+  const odori::bench::Child server = odori::bench::Spawn(
+      {ODORI_BENCH_ODORI, "serve", "--db", db, "--port", "0", "--render-workers", "0",
+       "--operator-token", kOperatorToken},
+      "odori: serving on http://127.0.0.1:");
+  const std::string url = "ws://127.0.0.1:" + std::to_string(server.port) + "/ws";
+
+  std::printf("human load: %d seeds, population %d, up to %d generations, %d simulated evaluators "
+              "over the protocol; semi-interactive: threshold alpha >= %.2f, humans see >= %.0f%%\n",
+              s.seeds, s.population, s.generations, s.panel, s.threshold, 100 * s.min_share);
+  std::printf("%4s %8s %8s | %14s %14s | %9s %9s\n", "seed", "base", "target", "plain ratings",
+              "semi ratings", "plain end", "semi end");
+  std::vector<double> plain_needed, semi_needed, plain_end, semi_end;
+  int plain_missed = 0, semi_missed = 0;
+  std::map<int, std::vector<double>> rmse_by_generation;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 1; k <= s.seeds; ++k) {
+    const auto seed = static_cast<std::uint64_t>(k);
+    const Taste taste = odori::bots::PanelTaste(seed, coordinates);
+    const double from = TrueScore(taste, base->elements);
+    auto plain = RunSession(url, ds.name(), limbs, s, seed, false, s.generations, taste,
+                            std::nullopt, coordinates);
+    if (!plain) {
+      odori::bench::Stop(server);
+      return 1;
+    }
+    // Where plain evolution got to sets the quality both must reach.
+    const double target = from + s.progress * (plain->final_best - from);
+    {
+      int cumulative = 0;
+      double best = 0.0;
+      for (std::size_t g = 0; g < plain->best.size() && !plain->to_target; ++g) {
+        cumulative += plain->ratings[g];
+        best = std::max(best, plain->best[g]);
+        if (best >= target) plain->to_target = cumulative;
+      }
+    }
+    const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, 2 * s.generations, taste,
+                                 target, coordinates);
+    if (!semi) {
+      odori::bench::Stop(server);
+      return 1;
+    }
+    auto cell = [](const Run& r) {
+      return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
+    };
+    std::printf("%4d %8.3f %8.3f | %14s %14s | %9.3f %9.3f\n", k, from, target,
+                cell(*plain).c_str(), cell(*semi).c_str(), plain->final_best, semi->final_best);
+    std::fflush(stdout);
+    if (std::getenv("ODORI_BENCH_TRACE"))
+      for (std::size_t g = 0; g < semi->best.size(); ++g)
+        std::fprintf(stderr, "  semi g%zu: %d ratings, best %.3f\n", g, semi->ratings[g], semi->best[g]);
+    // A seed that does not reach the target counts with every rating it used (a lower bound).
+    plain_needed.push_back(plain->to_target ? *plain->to_target : plain->total);
+    semi_needed.push_back(semi->to_target ? *semi->to_target : semi->total);
+    plain_missed += !plain->to_target;
+    semi_missed += !semi->to_target;
+    plain_end.push_back(plain->final_best);
+    semi_end.push_back(semi->final_best);
+    for (std::size_t g = 0; g < semi->rmse.size(); ++g)
+      if (semi->rmse[g]) rmse_by_generation[static_cast<int>(g)].push_back(*semi->rmse[g]);
+  }
+  odori::bench::Stop(server);
+  fs::remove_all(dir);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::printf("machine evaluator RMSE against the panel's trimmed mean (held-out candidates), "
+              "by generation, median over seeds:\n ");
+  for (const auto& [g, v] : rmse_by_generation) std::printf(" g%d %.2f", g, Median(v));
+  std::printf("\n");
+  const double plain_median = Median(plain_needed), semi_median = Median(semi_needed);
+  std::printf("BM_HumanRatingsToTarget/plain  median %.0f ratings (%d of %d seeds missed the "
+              "target)\n",
+              plain_median, plain_missed, s.seeds);
+  std::printf("BM_HumanRatingsToTarget/semi   median %.0f ratings (%d of %d seeds missed the "
+              "target)\n",
+              semi_median, semi_missed, s.seeds);
+  std::printf("BM_HumanRatingsRatio           %.1fx fewer   target >= 8x\n",
+              semi_median > 0 ? plain_median / semi_median : 0.0);
+  std::printf("BM_FinalBestTrueScore          plain %.3f  semi %.3f (medians)\n", Median(plain_end),
+              Median(semi_end));
+  std::printf("(%.1f s for %d sessions)\n", seconds, 2 * s.seeds);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings s;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    const char* v = argv[i + 1];
+    if (flag == "--seeds") s.seeds = std::atoi(v);
+    else if (flag == "--population") s.population = std::atoi(v);
+    else if (flag == "--generations") s.generations = std::atoi(v);
+    else if (flag == "--panel") s.panel = std::atoi(v);
+    else if (flag == "--min-share") s.min_share = std::atof(v);
+    else if (flag == "--threshold") s.threshold = std::atof(v);
+    else if (flag == "--progress") s.progress = std::atof(v);
+    else {
+      std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());
+      return 2;
+    }
+  }
+  return Bench(s);
+}

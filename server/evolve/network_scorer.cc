@@ -1,0 +1,100 @@
+#include "server/evolve/network_scorer.h"
+
+#include <map>
+#include <optional>
+
+#include "server/evolve/posture_features.h"
+
+namespace odori::evolve {
+namespace {
+
+class NetworkScorer final : public session::MachineScorer {
+ public:
+  NetworkScorer(FeatureExtractor features, std::size_t criteria, std::uint64_t seed, int members)
+      : features_(std::move(features)), criteria_(criteria), seed_(seed), members_(members) {}
+
+  void Learn(const std::vector<session::Genome>& genomes,
+             const std::vector<std::vector<double>>& targets) override {
+    std::vector<const Eigen::VectorXd*> rows;
+    std::vector<const std::vector<double>*> ys;
+    for (std::size_t i = 0; i < genomes.size(); ++i)
+      if (const Eigen::VectorXd* x = Features(genomes[i]);
+          x && targets[i].size() == criteria_) {
+        rows.push_back(x);
+        ys.push_back(&targets[i]);
+      }
+    if (rows.size() < 2) return;
+    const auto n = static_cast<Eigen::Index>(rows.size());
+    Eigen::MatrixXd x(n, rows.front()->size());
+    Eigen::MatrixXd y(n, static_cast<Eigen::Index>(criteria_));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      x.row(i) = rows[static_cast<std::size_t>(i)]->transpose();
+      for (std::size_t c = 0; c < criteria_; ++c)
+        y(i, static_cast<Eigen::Index>(c)) = (*ys[static_cast<std::size_t>(i)])[c];
+    }
+    ensemble_.emplace(static_cast<int>(x.cols()), static_cast<int>(criteria_), members_,
+                      SessionNetworkSettings(seed_));
+    ensemble_->Train(x, y);
+  }
+
+  [[nodiscard]] std::optional<session::MachineEstimate> Estimate(
+      const session::Genome& genome) const override {
+    if (!ensemble_) return std::nullopt;
+    const Eigen::VectorXd* x = Features(genome);
+    if (!x) return std::nullopt;
+    const Prediction p = ensemble_->Predict(*x);
+    session::MachineEstimate e;
+    e.mean.assign(p.mean.data(), p.mean.data() + p.mean.size());
+    e.spread.assign(p.spread.data(), p.spread.data() + p.spread.size());
+    return e;
+  }
+
+ private:
+  // Features are a pure function of the genome: computed once each.
+  const Eigen::VectorXd* Features(const session::Genome& genome) const {
+    auto it = cache_.find(genome);
+    if (it == cache_.end()) {
+      auto f = features_.Of(genome);
+      it = cache_.emplace(genome, f.ok() ? std::optional(f->AsVector()) : std::nullopt).first;
+    }
+    return it->second ? &*it->second : nullptr;
+  }
+
+  FeatureExtractor features_;
+  std::size_t criteria_;
+  std::uint64_t seed_;
+  int members_;
+  std::optional<ScoreEnsemble> ensemble_;
+  mutable std::map<session::Genome, std::optional<Eigen::VectorXd>> cache_;
+};
+
+}  // namespace
+
+NetworkSettings SessionNetworkSettings(std::uint64_t seed) {
+  NetworkSettings s;
+  s.hidden = 12;
+  s.max_epochs = 400;
+  s.patience = 30;
+  s.batch = 16;
+  s.seed = seed;
+  return s;
+}
+
+Result<std::shared_ptr<session::MachineScorer>> MakeNetworkScorer(
+    const space::DanceSpace& space, const robot::RobotModel& model, std::size_t criteria,
+    std::uint64_t seed, int members) {
+  ODORI_ASSIGN_OR_RETURN(features, FeatureExtractor::Create(space, model));
+  return std::shared_ptr<session::MachineScorer>(
+      std::make_shared<NetworkScorer>(std::move(features), criteria, seed, members));
+}
+
+Result<std::shared_ptr<session::MachineScorer>> ScorerForSession(
+    const space::DanceSpace& space, const robot::RobotModel& model,
+    const session::SessionConfig& config) {
+  if (!config.machine.enabled) return std::shared_ptr<session::MachineScorer>();
+  // Criteria default to the paper's two when the configuration names none.
+  const std::size_t criteria = config.criteria.empty() ? 2 : config.criteria.size();
+  return MakeNetworkScorer(space, model, criteria, config.seed ^ 0x6d616368696e65ull);
+}
+
+}  // namespace odori::evolve

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "server/session/evolution.h"
+
+namespace odori::session {
+
+/// What a machine evaluator predicts for one candidate, per criterion (session order).
+struct MachineEstimate {
+  std::vector<double> mean;
+  std::vector<double> spread;  ///< its uncertainty, in score units
+};
+
+/// The machine evaluator as a session sees it: it learns the panel's final scores of the
+/// candidates humans scored, and predicts the others'. Implementations must be deterministic
+/// (the same samples in the same order give the same predictions), so that replaying a
+/// session's journal reproduces its routing.
+class MachineScorer {
+ public:
+  virtual ~MachineScorer() = default;
+  /// Learns from scratch from every sample so far: genomes[i] was given targets[i] (one final
+  /// score per criterion) by the panel.
+  virtual void Learn(const std::vector<Genome>& genomes,
+                     const std::vector<std::vector<double>>& targets) = 0;
+  /// nullopt before it has learned anything.
+  [[nodiscard]] virtual std::optional<MachineEstimate> Estimate(const Genome& genome) const = 0;
+};
+
+/// The settings of semi-interactive evolution.
+struct MachineConfig {
+  bool enabled = false;
+  /// The machine scores candidates alone only once its agreement with the panel on held-out
+  /// candidates (Krippendorff's alpha, interval, the lowest over criteria) reaches this.
+  double threshold = 0.6;
+  /// Humans are never given less than this share of a generation (and never fewer than two).
+  double min_share = 0.2;
+};
+
+/// What the machine did in one generation.
+struct MachineGeneration {
+  int generation = 0;
+  bool trusted = false;  ///< whether the machine scored candidates alone in it
+  double share = 1.0;    ///< share of the candidates given to humans
+  int human = 0;         ///< candidates humans scored
+  int machine = 0;       ///< candidates the machine scored alone
+  /// Measured at its end on the human-scored candidates the machine had not learned from
+  /// (`held_out` of them in this generation):
+  /// alpha between the panel's final scores and its own, over the held-out candidates of this
+  /// and the two generations before (the agreement that routes the next generation) ...
+  std::optional<double> agreement;
+  /// ... and its root-mean-square error against the panel's final scores, this generation's.
+  std::optional<double> rmse;
+  int held_out = 0;
+};
+
+}  // namespace odori::session

@@ -1,0 +1,209 @@
+// Semi-interactive evolution in the session engine: a machine evaluator that agrees with the
+// panel takes over most of each generation, one that does not never scores alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "server/session/session_engine.h"
+#include "tests/server/session/engine_testing.h"
+
+namespace odori::session {
+namespace {
+
+using nlohmann::json;
+using namespace testing;  // NOLINT(google-build-using-namespace)
+
+// What every evaluator of the test panel gives a genome on a criterion: all agree.
+int Truth(const Genome& g, std::size_t criterion) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull + criterion;
+  for (space::ElementId e : g) h = (h ^ static_cast<std::uint64_t>(e)) * 0x100000001b3ull;
+  return 1 + static_cast<int>((h >> 17) % 10);
+}
+
+// A machine evaluator that knows the panel's mind once it has learned anything (or, with
+// `contrary`, says the opposite).
+class ScriptedScorer final : public MachineScorer {
+ public:
+  explicit ScriptedScorer(bool contrary) : contrary_(contrary) {}
+  void Learn(const std::vector<Genome>& genomes,
+             const std::vector<std::vector<double>>& targets) override {
+    ASSERT_EQ(genomes.size(), targets.size());
+    for (std::size_t i = 0; i < genomes.size(); ++i)
+      for (std::size_t c = 0; c < targets[i].size(); ++c)
+        EXPECT_EQ(targets[i][c], Truth(genomes[i], c)) << "it learns the panel's final scores";
+    ++learned;
+  }
+  [[nodiscard]] std::optional<MachineEstimate> Estimate(const Genome& g) const override {
+    if (learned == 0) return std::nullopt;
+    MachineEstimate e;
+    for (std::size_t c = 0; c < 2; ++c) {
+      const double t = Truth(g, c);
+      e.mean.push_back(contrary_ ? 11.0 - t : t);
+      e.spread.push_back(0.1 * static_cast<double>(g.front() % 7));
+    }
+    return e;
+  }
+  int learned = 0;
+
+ private:
+  bool contrary_;
+};
+
+SessionConfig MachineConfigured(std::uint64_t seed) {
+  SessionConfig c = Config(seed);
+  c.population = 10;
+  c.generations = 4;
+  c.machine.enabled = true;
+  c.machine.threshold = 0.6;
+  c.machine.min_share = 0.2;
+  return c;
+}
+
+// Three evaluators score whatever they are given, as the panel's truth says.
+std::vector<std::uint64_t> Play(SessionEngine* engine) {
+  std::vector<std::uint64_t> digests;
+  for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+  Ok(engine->Start());
+  int n = 0;
+  while (engine->phase() == Phase::kRunning) {
+    for (const char* e : {"ana", "ben", "chie"}) {
+      const int generation = engine->generation();
+      const std::vector<std::string> order = *engine->OrderOf(e);
+      for (const std::string& cid : order) {
+        const Genome& g = *engine->GenomeOf(cid);
+        Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), Truth(g, 0), Truth(g, 1))));
+        digests.push_back(engine->Digest());
+      }
+      if (engine->generation() != generation) break;
+    }
+  }
+  return digests;
+}
+
+TEST(SemiInteractiveTest, AMachineThatAgreesScoresMostCandidatesAlone) {
+  auto scorer = std::make_shared<ScriptedScorer>(false);
+  auto engine = SessionEngine::Create("s1", Space(), MachineConfigured(5), {}, scorer);
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+  Events started = Ok(engine->Start());
+  ASSERT_EQ(engine->OrderOf("ana")->size(), 10u) << "nothing is learned yet: humans see all";
+
+  // Generations 0 and 1 go to the humans: the machine learns from the first and is measured
+  // on the second, which it had not seen.
+  int n = 0;
+  auto score_all = [&] {
+    const int generation = engine->generation();
+    for (const char* e : {"ana", "ben", "chie"}) {
+      const std::vector<std::string> order = *engine->OrderOf(e);
+      for (const std::string& cid : order) {
+        const Genome& g = *engine->GenomeOf(cid);
+        Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), Truth(g, 0), Truth(g, 1))));
+      }
+    }
+    EXPECT_EQ(engine->generation(), generation + 1) << "the generation completed";
+  };
+  score_all();
+  ASSERT_EQ(engine->machine_log().size(), 2u);
+  EXPECT_FALSE(engine->machine_log()[0].agreement) << "nothing to compare in generation 0";
+  EXPECT_FALSE(engine->machine_log()[1].trusted);
+  EXPECT_EQ(engine->OrderOf("ana")->size(), 10u);
+  score_all();
+  const MachineGeneration& measured = engine->machine_log()[1];
+  ASSERT_TRUE(measured.agreement);
+  EXPECT_NEAR(*measured.agreement, 1.0, 1e-12);
+  EXPECT_NEAR(*measured.rmse, 0.0, 1e-12);
+  EXPECT_GE(measured.held_out, 3);
+
+  // Generation 2: trusted; humans see the minimum share (two of ten), the machine the rest.
+  const MachineGeneration& routed = engine->machine_log()[2];
+  EXPECT_TRUE(routed.trusted);
+  EXPECT_DOUBLE_EQ(routed.share, 0.2);
+  EXPECT_EQ(routed.human, 2);
+  EXPECT_EQ(routed.machine, 8);
+  const std::vector<std::string> order = *engine->OrderOf("ana");
+  ASSERT_EQ(order.size(), 2u);
+  std::string by_machine;
+  for (const auto& [cid, genome] : engine->candidates()) {
+    if (engine->MachineScores(cid)) {
+      EXPECT_EQ(std::count(order.begin(), order.end(), cid), 0);
+      by_machine = cid;
+    }
+  }
+  ASSERT_FALSE(by_machine.empty());
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor(by_machine, "x", 5, 5))).code,
+            protocol::ErrorCode::kForbidden)
+      << "a human cannot score what the machine scores";
+  score_all();
+  // The machine's candidates have results: its predictions, with no human count.
+  const std::vector<CandidateResult>& g2 = engine->history()[2];
+  ASSERT_EQ(g2.size(), 10u);
+  int machine = 0;
+  for (const CandidateResult& r : g2) {
+    if (!r.machine) {
+      EXPECT_EQ(r.criteria[0].count, 3);
+      continue;
+    }
+    ++machine;
+    EXPECT_EQ(r.criteria[0].count, 0);
+    EXPECT_DOUBLE_EQ(r.criteria[0].final, Truth(r.genome, 0));
+    EXPECT_DOUBLE_EQ(r.fitness, (Truth(r.genome, 0) + Truth(r.genome, 1)) / 2.0);
+  }
+  EXPECT_EQ(machine, 8);
+  EXPECT_EQ(scorer->learned, 3);
+  // The routing is in the events, for the journal and the operator.
+  bool routed_event = false;
+  for (const SessionEvent& e : started)
+    if (e.name == "generation.started")
+      routed_event = json::parse(e.data_json).at("machine").at("trusted") == false;
+  EXPECT_TRUE(routed_event);
+}
+
+TEST(SemiInteractiveTest, AMachineThatDisagreesNeverScoresAlone) {
+  auto engine = SessionEngine::Create("s1", Space(), MachineConfigured(5), {},
+                                      std::make_shared<ScriptedScorer>(true));
+  ASSERT_TRUE(engine.ok());
+  Play(&*engine);
+  EXPECT_EQ(engine->phase(), Phase::kFinished);
+  ASSERT_EQ(engine->machine_log().size(), 4u);
+  for (const MachineGeneration& m : engine->machine_log()) {
+    EXPECT_FALSE(m.trusted);
+    EXPECT_EQ(m.human, 10);
+    if (m.agreement) {
+      EXPECT_LT(*m.agreement, 0.0);
+    }
+  }
+  for (const auto& generation : engine->history())
+    for (const CandidateResult& r : generation) EXPECT_FALSE(r.machine);
+}
+
+TEST(SemiInteractiveTest, RoutingFollowsFromTheSeedAndTheCommands) {
+  auto a = SessionEngine::Create("s1", Space(), MachineConfigured(9), {},
+                                 std::make_shared<ScriptedScorer>(false));
+  auto b = SessionEngine::Create("s1", Space(), MachineConfigured(9), {},
+                                 std::make_shared<ScriptedScorer>(false));
+  ASSERT_TRUE(a.ok() && b.ok());
+  const auto digests = Play(&*a);
+  EXPECT_EQ(Play(&*b), digests);
+  EXPECT_TRUE(a->machine_log().back().trusted);
+}
+
+TEST(SemiInteractiveTest, BadMachineSettingsAreNamed) {
+  SessionConfig c = MachineConfigured(1);
+  auto none = SessionEngine::Create("s1", Space(), c);
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.error().where, "machine");
+  c.machine.threshold = 0.0;
+  auto zero = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
+  ASSERT_FALSE(zero.ok());
+  EXPECT_EQ(zero.error().where, "machine.threshold");
+  c.machine.threshold = 0.5;
+  c.machine.min_share = 1.5;
+  auto share = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
+  ASSERT_FALSE(share.ok());
+  EXPECT_EQ(share.error().where, "machine.min_share");
+}
+
+}  // namespace
+}  // namespace odori::session
