@@ -81,6 +81,7 @@ struct Run {
   std::vector<double> best;  ///< best true score among each generation's candidates
   std::vector<std::optional<double>> rmse;  ///< the machine's, on held-out candidates
   std::optional<int> to_target;             ///< human ratings until the target was reached
+  int trusted = 0;  ///< generations in which the machine scored candidates alone
   int total = 0;
   double final_best = 0.0;
 };
@@ -146,6 +147,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       for (const json& c : data["candidates"])
         best = std::max(best, TrueScore(taste, c["elements"].get<std::vector<std::int64_t>>()));
       run.best.push_back(best);
+      if (data.contains("machine") && data["machine"].value("trusted", false)) ++run.trusted;
       run.ratings.push_back(0);
       run.rmse.emplace_back();
     } else if (name == "score.accepted") {
@@ -218,7 +220,7 @@ int Bench(const Settings& s) {
   std::printf("%4s %8s %8s | %14s %14s | %9s %9s\n", "seed", "base", "target", "plain ratings",
               "semi ratings", "plain end", "semi end");
   std::vector<double> plain_needed, semi_needed, plain_end, semi_end;
-  int plain_missed = 0, semi_missed = 0;
+  int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
   std::map<int, std::vector<double>> rmse_by_generation;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 1; k <= s.seeds; ++k) {
@@ -262,6 +264,8 @@ int Bench(const Settings& s) {
     semi_needed.push_back(semi->to_target ? *semi->to_target : semi->total);
     plain_missed += !plain->to_target;
     semi_missed += !semi->to_target;
+    trusted += semi->trusted;
+    semi_generations += static_cast<int>(semi->best.size());
     plain_end.push_back(plain->final_best);
     semi_end.push_back(semi->final_best);
     for (std::size_t g = 0; g < semi->rmse.size(); ++g)
@@ -285,6 +289,9 @@ int Bench(const Settings& s) {
               semi_median, semi_missed, s.seeds);
   std::printf("BM_HumanRatingsRatio           %.1fx fewer   target >= 8x\n",
               semi_median > 0 ? plain_median / semi_median : 0.0);
+  std::printf("machine evaluator trusted to score alone in %d of %d semi-interactive "
+              "generations\n",
+              trusted, semi_generations);
   std::printf("BM_FinalBestTrueScore          plain %.3f  semi %.3f (medians)\n", Median(plain_end),
               Median(semi_end));
   std::printf("(%.1f s for %d sessions)\n", seconds, 2 * s.seeds);

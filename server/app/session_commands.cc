@@ -138,6 +138,17 @@ int Replay(const ReplayArgs& a, bool verbose) {
         a.session.c_str(), (*stored)->commands.size(), replayed->events.size(),
         std::string(session::PhaseName(engine.phase())).c_str(), engine.history().size(),
         engine.config().generations, session::DigestText(engine.Digest()).c_str());
+  if (verbose) {
+    // The paper's report: the new elements' mean scores per limb.
+    for (const session::LimbScores& l : session::NewElementScores(engine)) {
+      std::printf("  new elements of %s (%s): %d candidates scored by the panel, %d ratings",
+                  l.limb.c_str(), l.title.c_str(), l.candidates, l.human_ratings);
+      for (std::size_t c = 0; c < l.mean.size(); ++c)
+        std::printf("; %s %.2f", engine.criteria()[c].name.c_str(), l.mean[c]);
+      if (l.machine_candidates > 0) std::printf("; %d more scored by the machine", l.machine_candidates);
+      std::printf("\n");
+    }
+  }
   if (a.export_dir.empty()) return 0;
 
   const std::filesystem::path dir(a.export_dir);

@@ -160,6 +160,7 @@ class SessionEngine {
   /// The evaluators in the panel, in joining order.
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
+  [[nodiscard]] const space::DanceSpace& space() const { return *space_; }
   /// Every finished generation's results, best first within each.
   [[nodiscard]] const std::vector<std::vector<CandidateResult>>& history() const {
     return history_;

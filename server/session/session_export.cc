@@ -76,8 +76,20 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
                            {"best", {{"candidate", best.candidate}, {"fitness", best.fitness}}},
                            {"candidates", candidates}});
   }
+  json limbs = json::array();
+  for (const LimbScores& l : NewElementScores(engine)) {
+    json mean = json::object();
+    for (std::size_t c = 0; c < l.mean.size(); ++c) mean[engine.criteria()[c].name] = l.mean[c];
+    limbs.push_back({{"limb", l.limb},
+                     {"title", l.title},
+                     {"candidates", l.candidates},
+                     {"human_ratings", l.human_ratings},
+                     {"machine_candidates", l.machine_candidates},
+                     {"mean", mean}});
+  }
   const SessionConfig& config = engine.config();
   return json{{"session", stored.id},
+              {"new_elements", limbs},
               {"space", stored.space},
               {"created_at", stored.created_at},
               {"phase", PhaseName(engine.phase())},
@@ -90,6 +102,34 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
               {"final_digest", DigestText(engine.Digest())},
               {"generations", generations}}
       .dump(2);
+}
+
+std::vector<LimbScores> NewElementScores(const SessionEngine& engine) {
+  const space::DanceSpace& space = engine.space();
+  std::vector<LimbScores> out;
+  for (int l : engine.config().limbs) {
+    const space::Limb& limb = space.limbs()[static_cast<std::size_t>(l)];
+    const space::ElementTable& table = space.elements(l);
+    LimbScores s{limb.name, limb.title, 0, 0, 0, {}};
+    std::vector<double> sum(engine.criteria().size(), 0.0);
+    for (const auto& generation : engine.history())
+      for (const CandidateResult& r : generation) {
+        const std::int64_t row = table.FindRow(r.genome[static_cast<std::size_t>(l)]);
+        if (row < 0 || table.origin(static_cast<std::size_t>(row)) != space::Origin::kImagined)
+          continue;
+        if (r.machine) {
+          ++s.machine_candidates;
+          continue;
+        }
+        ++s.candidates;
+        s.human_ratings += r.criteria.front().count;  // a score rates every criterion at once
+        for (std::size_t c = 0; c < sum.size(); ++c) sum[c] += r.criteria[c].final;
+      }
+    if (s.candidates > 0)
+      for (double x : sum) s.mean.push_back(x / s.candidates);
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 std::vector<CriterionSeries> ScoreSeries(const SessionEngine& engine) {

@@ -18,6 +18,18 @@ std::string ScoresCsv(const std::vector<protocol::Criterion>& criteria,
 /// candidate's elements, per-criterion final score (trimmed mean), count and spread, and fitness.
 std::string ReportJson(const StoredSession& stored, const SessionEngine& engine);
 
+/// The paper's per-limb report: over every finished candidate whose element on an evolving
+/// limb is an imagined (new) one, the mean final score per criterion of those the panel scored,
+/// with how many candidates and human ratings that rests on (and how many the machine scored).
+struct LimbScores {
+  std::string limb, title;
+  int candidates = 0;     ///< panel-scored candidates with a new element on this limb
+  int human_ratings = 0;  ///< the ratings behind them
+  int machine_candidates = 0;
+  std::vector<double> mean;  ///< per criterion, session order (empty without candidates)
+};
+std::vector<LimbScores> NewElementScores(const SessionEngine& engine);
+
 /// The chart's data in the style of the paper's Figures 12-13: for each criterion, the final
 /// score of every candidate, candidates numbered across generations in creation order.
 struct CriterionSeries {

@@ -724,6 +724,14 @@ class WholeSession(unittest.TestCase):
         self.assertTrue(csv[0].startswith("generation,candidate,evaluator"))
         report = json.loads(pathlib.Path(out_dir, "report.json").read_text())
         self.assertEqual(len(report["generations"]), 3)
+        # The paper's per-limb report of the new elements, in the export and after replay.
+        self.assertTrue(report["new_elements"])
+        for limb in report["new_elements"]:
+            self.assertEqual(limb["human_ratings"], 3 * limb["candidates"])
+            for value in limb["mean"].values():
+                self.assertTrue(1 <= value <= 10)
+            self.assertIn(f"new elements of {limb['limb']}", replay.stdout)
+        self.assertTrue(any(limb["candidates"] > 0 for limb in report["new_elements"]))
         self.assertTrue(pathlib.Path(out_dir, "scores.png").read_bytes().startswith(b"\x89PNG"))
         # A tampered journal is caught, naming the command.
         with sqlite3.connect(self.db) as c:

@@ -414,7 +414,23 @@ function charts(s) {
   return h('section', { class: 'panel' }, h('h2', {}, 'Scores over generations'),
     lineChart(series, { yMin: lo, yMax: hi, xLabel: 'generation', title: 'final scores per criterion over generations' }),
     h('div', { class: 'legend' }, series.map((x, i) =>
-      h('span', {}, h('span', { class: 'swatch', style: `background:${COLOURS[i % COLOURS.length]}` }), x.name))));
+      h('span', {}, h('span', { class: 'swatch', style: `background:${COLOURS[i % COLOURS.length]}` }), x.name))),
+    newElements(report));
+}
+
+// The paper's report: how the panel scored the new (imagined) elements of each evolving limb.
+function newElements(report) {
+  if (!report.new_elements || report.new_elements.length === 0) return null;
+  return h('div', { class: 'new-elements' },
+    h('h3', {}, 'New elements per limb'),
+    h('table', {},
+      h('thead', {}, h('tr', {}, h('th', {}, 'Limb'), report.criteria.map((c) => h('th', {}, `${c.name} (mean)`)),
+        h('th', {}, 'Candidates'), h('th', {}, 'Human ratings'))),
+      h('tbody', {}, report.new_elements.map((l) => h('tr', { 'data-limb': l.limb },
+        h('td', {}, `${l.limb} ${l.title}`),
+        report.criteria.map((c) => h('td', {}, l.mean[c.name] === undefined ? '—' : l.mean[c.name].toFixed(2))),
+        h('td', {}, l.machine_candidates ? `${l.candidates} (+${l.machine_candidates} by the machine)` : l.candidates),
+        h('td', {}, l.human_ratings))))));
 }
 
 function agreement(s) {
