@@ -21,6 +21,8 @@ void AddPlayCommands(CLI::App& app, Action* action);
 void AddServeCommands(CLI::App& app, Action* action);
 /// `odori session ...`: stored sessions: replay, export.
 void AddSessionCommands(CLI::App& app, Action* action);
+/// `odori compose`: routines composed from scored postures by Sarsa and Softmax.
+void AddComposeCommands(CLI::App& app, Action* action);
 /// `odori robot ...`: robot models.
 void AddRobotCommands(CLI::App& app, Action* action);
 

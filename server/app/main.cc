@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   odori::app::AddSpaceCommands(app, &action);
   odori::app::AddRenderCommands(app, &action);
   odori::app::AddPlayCommands(app, &action);
+  odori::app::AddComposeCommands(app, &action);
   odori::app::AddRobotCommands(app, &action);
   odori::app::AddServeCommands(app, &action);
   odori::app::AddSessionCommands(app, &action);

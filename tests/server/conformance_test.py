@@ -733,6 +733,21 @@ class WholeSession(unittest.TestCase):
             self.assertIn(f"new elements of {limb['limb']}", replay.stdout)
         self.assertTrue(any(limb["candidates"] > 0 for limb in report["new_elements"]))
         self.assertTrue(pathlib.Path(out_dir, "scores.png").read_bytes().startswith(b"\x89PNG"))
+        # Its scored postures compose a routine (Sarsa + Softmax), checked in Bullet, that
+        # joins the space and exports for Webots.
+        composed = subprocess.run([ODORI, "compose", "--db", self.db, "--name", "composed", "--keep-if-it-falls"],
+                                  capture_output=True, text=True)
+        self.assertEqual(composed.returncode, 0, composed.stderr)
+        self.assertIn("composed composed from 3 scored postures", composed.stdout)
+        self.assertIn("in Bullet:", composed.stdout)
+        again = subprocess.run([ODORI, "compose", "--db", self.db, "--name", "composed"], capture_output=True, text=True)
+        self.assertEqual(again.returncode, 1)
+        self.assertIn("already has a routine of that name", again.stderr)
+        motion = os.path.join(self.tmp.name, "composed.motion")
+        exported = subprocess.run([ODORI, "space", "export-routine", "composed", "--db", self.db, "--out", motion],
+                                  capture_output=True, text=True)
+        self.assertEqual(exported.returncode, 0, exported.stderr)
+        self.assertTrue(pathlib.Path(motion).read_text().startswith("#WEBOTS_MOTION"))
         # A tampered journal is caught, naming the command.
         with sqlite3.connect(self.db) as c:
             c.execute("UPDATE session_command SET digest = '0000000000000000' WHERE session = ? AND ordinal = 9", (sid,))

@@ -330,6 +330,13 @@ const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
   args: ['--headless', '--no-sandbox', '--disable-gpu'],
 });
+// Every action and wait gets the same deadline for failure, so that nothing can wait forever.
+const newContext = browser.newContext.bind(browser);
+browser.newContext = async (options) => {
+  const context = await newContext(options);
+  context.setDefaultTimeout(WAIT.timeout);
+  return context;
+};
 let failed = false;
 for (const [name, test] of [
   ['an evaluator scores a whole generation through two network cuts', evaluatorScoresAGeneration],
@@ -344,8 +351,20 @@ for (const [name, test] of [
   }
 }
 await browser.close();
-server.child.kill('SIGTERM');
-await new Promise((resolve) => server.child.on('exit', resolve));
+if (server.child.exitCode !== null || server.child.signalCode !== null) {
+  failed = true;
+  console.log(`not ok - the server exited during the tests (${server.child.exitCode ?? server.child.signalCode})`);
+} else {
+  const exited = new Promise((resolve) => server.child.on('exit', resolve));
+  server.child.kill('SIGTERM');
+  const deadline = setTimeout(() => {
+    console.log('not ok - the server did not stop on SIGTERM');
+    failed = true;
+    server.child.kill('SIGKILL');
+  }, WAIT.timeout);
+  await exited;
+  clearTimeout(deadline);
+}
 fs.rmSync(server.dir, { recursive: true, force: true });
 console.log(`screenshots in ${artefacts}`);
 process.exit(failed ? 1 : 0);

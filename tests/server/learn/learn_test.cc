@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "server/learn/sarsa.h"
+#include "server/learn/routine_learning.h"
 #include "server/learn/softmax.h"
 
 namespace odori::learn {
@@ -80,6 +82,47 @@ TEST(Softmax, RoutinesFollowLearnedValuesAndReplayBySeed) {
   const auto wander = ComposeRoutine(table, 11, postures, settings, &a);
   ASSERT_EQ(wander.size(), 20u);
   for (std::size_t i = 1; i < wander.size(); ++i) EXPECT_NE(wander[i], wander[i - 1]);
+}
+
+}  // namespace
+}  // namespace odori::learn
+
+namespace odori::learn {
+namespace {
+
+TEST(RoutineLearning, LearnsToDanceTheRewardedPosturesAndRepeatsBySeed) {
+  // Five postures; moving onto 4 pays, onto anything else a little, and 4 -> 4 is not allowed:
+  // the learned routine alternates 4 with the next best, 3.
+  const std::vector<PostureKey> postures = {1, 2, 3, 4, 5};
+  const StepReward reward = [](PostureKey, PostureKey to) {
+    return to == 4 ? 1.0 : (to == 3 ? 0.5 : 0.0);
+  };
+  RoutineLearning settings;
+  settings.routine.length = 9;
+  settings.routine.tau = 0.1;
+  settings.episodes = 600;
+  settings.seed = 5;
+  const LearnedRoutine learned = LearnAndCompose(0, postures, reward, settings);
+  ASSERT_EQ(learned.postures.size(), 9u);
+  EXPECT_EQ(learned.postures.front(), 0);
+  const auto fours = std::count(learned.postures.begin(), learned.postures.end(), 4);
+  EXPECT_GE(fours, 4) << "half the moves land on the best posture";
+  EXPECT_NEAR(learned.last_return, 0.75, 0.05) << "4, 3, 4, 3, ...: the best a routine can do";
+  EXPECT_GE(learned.last_return, learned.first_return);
+  RoutineLearning untrained = settings;
+  untrained.episodes = 0;  // Q is all zero: Softmax picks uniformly
+  double random_sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    untrained.seed = seed;
+    for (double r : LearnAndCompose(0, postures, reward, untrained).rewards) random_sum += r / 160.0;
+  }
+  EXPECT_LT(random_sum, 0.5) << "without learning, about (1 + 0.5) / 4 per step";
+  ASSERT_EQ(learned.rewards.size(), 8u);
+  EXPECT_EQ(LearnAndCompose(0, postures, reward, settings).postures, learned.postures);
+  settings.seed = 6;
+  settings.routine.tau = 5.0;  // hot: close to uniform
+  const LearnedRoutine hot = LearnAndCompose(0, postures, reward, settings);
+  EXPECT_LT(hot.last_return, learned.last_return);
 }
 
 }  // namespace
