@@ -55,17 +55,10 @@ std::shared_ptr<const ElementCoordinates> CoordinatesOf(const odori::space::Danc
   auto out = std::make_shared<ElementCoordinates>();
   for (std::size_t l = 0; l < s.limbs().size(); ++l) {
     const odori::space::ElementTable& t = s.elements(static_cast<int>(l));
-    const odori::space::Limb& limb = s.limbs()[l];
     out->limbs.emplace_back();
     for (std::size_t r = 0; r < t.size(); ++r) {
       out->limbs.back().push_back(t.id(r));
-      std::vector<double> x;
-      const auto v = t.values(r);
-      for (std::size_t j = 0; j < limb.joints.size(); ++j) {
-        const odori::space::JointDomain& d = s.joints()[static_cast<std::size_t>(limb.joints[j])];
-        x.push_back(d.upper > d.lower ? (v[j] - d.lower) / (d.upper - d.lower) : 0.5);
-      }
-      out->at[t.id(r)] = std::move(x);
+      out->at[t.id(r)] = s.ScaledValues(static_cast<int>(l), r);
     }
   }
   return out;

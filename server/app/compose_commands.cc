@@ -37,16 +37,11 @@ struct ComposeArgs {
 // Each posture's joint values scaled to [0, 1] by their domains: for the size of a move.
 std::vector<double> Normalised(const space::DanceSpace& s, const space::Posture& p) {
   std::vector<double> out;
-  for (std::size_t l = 0; l < p.elements.size(); ++l) {
-    const auto ref = s.FindElement(p.elements[l]);
-    if (!ref) continue;
-    const auto v = s.elements(ref->limb).values(ref->row);
-    const space::Limb& limb = s.limbs()[l];
-    for (std::size_t j = 0; j < limb.joints.size(); ++j) {
-      const space::JointDomain& d = s.joints()[static_cast<std::size_t>(limb.joints[j])];
-      out.push_back(d.upper > d.lower ? (v[j] - d.lower) / (d.upper - d.lower) : 0.5);
+  for (space::ElementId e : p.elements)
+    if (const auto ref = s.FindElement(e)) {
+      const std::vector<double> x = s.ScaledValues(ref->limb, ref->row);
+      out.insert(out.end(), x.begin(), x.end());
     }
-  }
   return out;
 }
 

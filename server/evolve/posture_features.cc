@@ -70,10 +70,7 @@ Result<PostureFeatures> FeatureExtractor::Of(const std::vector<space::ElementId>
     if (std::isfinite(nearest)) novelty += nearest / limb.neighborhood;
   }
   f.novelty = novelty / static_cast<double>(elements.size());
-  for (std::size_t j = 0; j < values.size(); ++j) {
-    const space::JointDomain& d = s.joints()[j];
-    f.joints.push_back(d.upper > d.lower ? (values[j] - d.lower) / (d.upper - d.lower) : 0.5);
-  }
+  for (std::size_t j = 0; j < values.size(); ++j) f.joints.push_back(s.joints()[j].Scaled(values[j]));
   f.symmetry = Symmetry(s.joints(), values);
   space::Posture posture;
   posture.elements = elements;

@@ -301,7 +301,6 @@ void SessionEngine::RouteGeneration() {
   }
   m.machine = static_cast<int>(machine_scored_.size());
   m.human = static_cast<int>(n) - m.machine;
-  if (!m.trusted) m.share = 1.0;
   machine_log_.push_back(m);
 }
 
@@ -348,7 +347,6 @@ void SessionEngine::LearnGeneration(const std::vector<CandidateResult>& results)
     if (lowest) agreement_ = lowest;
   }
   // Every human score so far: a genome scored again keeps its latest panel score.
-  bool changed = false;
   for (const CandidateResult& r : results) {
     if (r.machine) continue;
     std::vector<double> target;
@@ -360,9 +358,8 @@ void SessionEngine::LearnGeneration(const std::vector<CandidateResult>& results)
     } else {
       sample_targets_[it->second] = std::move(target);
     }
-    changed = true;
   }
-  if (changed && sample_genomes_.size() >= 2) scorer_->Learn(sample_genomes_, sample_targets_);
+  if (sample_genomes_.size() >= 2) scorer_->Learn(sample_genomes_, sample_targets_);
 }
 
 const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {

@@ -111,6 +111,16 @@ void DanceSpace::AddRoutine(Routine r) {
   routines_.push_back(std::move(r));
 }
 
+std::vector<double> DanceSpace::ScaledValues(int limb, std::size_t row) const {
+  const auto v = elements_[static_cast<std::size_t>(limb)].values(row);
+  const std::vector<int>& joints = def_.limbs[static_cast<std::size_t>(limb)].joints;
+  std::vector<double> out;
+  out.reserve(joints.size());
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    out.push_back(def_.joints[static_cast<std::size_t>(joints[j])].Scaled(v[j]));
+  return out;
+}
+
 std::optional<ElementRef> DanceSpace::FindElement(ElementId id) const {
   for (std::size_t l = 0; l < elements_.size(); ++l) {
     const std::int64_t row = elements_[l].FindRow(id);

@@ -24,6 +24,10 @@ struct JointDomain {
   [[nodiscard]] bool Contains(double v, double tolerance = 1e-9) const {
     return v >= lower - tolerance && v <= upper + tolerance;
   }
+  /// v scaled to [0, 1] by the domain (0.5 for a domain of one value).
+  [[nodiscard]] double Scaled(double v) const {
+    return upper > lower ? (v - lower) / (upper - lower) : 0.5;
+  }
 };
 
 /// D_i: whether a limb may imagine new elements (kFree, 0) or keeps learned elements only
@@ -137,6 +141,8 @@ class DanceSpace {
   [[nodiscard]] const std::vector<JointDomain>& joints() const { return def_.joints; }
 
   /// DA_i: the elements of limb i.
+  /// The joint values of limb `limb`'s element at `row`, each scaled to [0, 1] by its domain.
+  [[nodiscard]] std::vector<double> ScaledValues(int limb, std::size_t row) const;
   [[nodiscard]] const ElementTable& elements(int limb) const { return elements_[limb]; }
   [[nodiscard]] ElementTable& mutable_elements(int limb) { return elements_[limb]; }
   [[nodiscard]] const std::vector<Posture>& postures() const { return postures_; }
