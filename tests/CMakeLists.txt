@@ -13,6 +13,7 @@ endfunction()
 
 odori_test_binary(robot_tests
   SOURCES sim/robot/urdf_loader_test.cc sim/robot/kinematics_test.cc sim/robot/coupling_limits_test.cc
+    sim/robot/inverse_kinematics_test.cc
   DEPS odori_robot)
 
 odori_test_binary(sim_tests

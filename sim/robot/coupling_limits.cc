@@ -100,4 +100,20 @@ std::vector<CouplingViolation> CouplingLimits::Check(const RobotModel& model,
   return out;
 }
 
+std::vector<CouplingViolation> CouplingLimits::Clamp(const RobotModel& model,
+                                                     Eigen::VectorXd* q) const {
+  std::vector<CouplingViolation> moved;
+  for (const CouplingLimit& l : limits_) {
+    auto a = model.FindPosition(l.driver);
+    auto b = model.FindPosition(l.driven);
+    if (!a || !b) continue;
+    const double x = (*q)[*a], y = (*q)[*b];
+    auto [lo, hi] = l.RangeAt(x);
+    if (y >= lo && y <= hi) continue;
+    moved.push_back({l.driver, l.driven, x, y, lo, hi});
+    (*q)[*b] = std::clamp(y, lo, hi);
+  }
+  return moved;
+}
+
 }  // namespace odori::robot

@@ -59,6 +59,11 @@ class CouplingLimits {
                                                      const Eigen::VectorXd& q,
                                                      double tolerance = 1e-9) const;
 
+  /// Moves every driven joint of q into its range at its driver's value (the driver is kept:
+  /// retargeting favours where the head looks over how far it tilts), in file order. Returns the
+  /// couplings that had to move, as they were before.
+  std::vector<CouplingViolation> Clamp(const RobotModel& model, Eigen::VectorXd* q) const;
+
   [[nodiscard]] const std::vector<CouplingLimit>& limits() const { return limits_; }
 
  private:

@@ -65,6 +65,22 @@ TEST(CouplingLimitsTest, FlagsAnkleRollAtExtremePitch) {
   EXPECT_EQ(v[0].driven, "LAnkleRoll");
 }
 
+TEST(CouplingLimitsTest, ClampMovesTheDrivenJointOnly) {
+  const RobotModel& nao = Nao();
+  Eigen::VectorXd q = nao.ZeroConfiguration();
+  const int yaw = *nao.FindPosition("HeadYaw"), pitch = *nao.FindPosition("HeadPitch");
+  q[yaw] = 87.49 * kDeg;
+  q[pitch] = 25 * kDeg;  // allowed up to 11.46 deg there
+  const auto moved = NaoLimits().Clamp(nao, &q);
+  ASSERT_EQ(moved.size(), 1u);
+  EXPECT_EQ(moved[0].driven, "HeadPitch");
+  EXPECT_NEAR(moved[0].driven_value, 25 * kDeg, 1e-12);
+  EXPECT_NEAR(q[pitch], moved[0].allowed_max, 1e-12);
+  EXPECT_NEAR(q[yaw], 87.49 * kDeg, 1e-12);
+  EXPECT_TRUE(NaoLimits().Check(nao, q).empty());
+  EXPECT_TRUE(NaoLimits().Clamp(nao, &q).empty());  // nothing left to move
+}
+
 TEST(CouplingLimitsTest, BadFilesNameTheField) {
   struct Case {
     const char* text;
