@@ -39,9 +39,9 @@ std::string Capture() {
                              {"RightArm", "RightForeArm", "RightHand", "R"},
                              {"LeftUpLeg", "LeftLeg", "LeftFoot", "L"},
                              {"RightUpLeg", "RightLeg", "RightFoot", "R"}};
-  bvh << " JOINT Neck\n {\n  OFFSET 0 50 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End "
-         "Site\n"
-      << "  {\n   OFFSET 0 10 0\n  }\n }\n";
+  bvh << " JOINT Neck\n {\n  OFFSET 0 50 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "  JOINT Head\n  {\n   OFFSET 0 10 0\n   CHANNELS 3 Zrotation Xrotation Yrotation\n"
+      << "   End Site\n   {\n    OFFSET 0 10 0\n   }\n  }\n }\n";
   for (auto& limb : limbs) {
     bvh << " JOINT " << limb[0]
         << "\n {\n  OFFSET 10 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
@@ -54,7 +54,7 @@ std::string Capture() {
   bvh << "}\nMOTION\nFrames: 7200\nFrame Time: 0.0083333\n";
   for (int f = 0; f < 7200; ++f) {
     const double t = f / 120.0;
-    bvh << "0 0 0 0 0 0 0 0 0";
+    bvh << "0 0 0 0 0 0 0 0 0 0 0 0";
     for (int c = 0; c < 36; ++c) bvh << ' ' << 30 * std::sin(2.0 * t + 0.3 * c);
     bvh << '\n';
   }
@@ -90,7 +90,7 @@ void BM_RetargetOneMinute120fps(benchmark::State& state) {
   }
   for (auto _ : state) {
     observe::RetargetReport report;
-    benchmark::DoNotOptimize(observe::Retarget(*motion, *map, Nao(), &report));
+    benchmark::DoNotOptimize(observe::Retarget(*motion, *map, Nao(), {}, &report));
   }
   state.SetLabel(
       "arms and legs to NAO from bone directions, 7200 frames; part of the < 1 s target");

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "common/file_io.h"
 
@@ -202,14 +203,19 @@ Result<BvhMotion> LoadBvh(const std::filesystem::path& path) {
   return ParseBvh(text, path.string());
 }
 
-std::vector<Eigen::Isometry3d> JointPoses(const BvhMotion& motion, Eigen::Index frame) {
+namespace {
+
+// World poses for one row of channel values (none: every channel 0, the rest pose).
+std::vector<Eigen::Isometry3d> PosesFor(const BvhMotion& motion,
+                                        const std::optional<Eigen::Index>& frame) {
   std::vector<Eigen::Isometry3d> poses(motion.joints.size(), Eigen::Isometry3d::Identity());
   for (std::size_t j = 0; j < motion.joints.size(); ++j) {
     const BvhJoint& joint = motion.joints[j];
     Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
     local.translation() = joint.offset;
     for (std::size_t c = 0; c < joint.channels.size(); ++c) {
-      const double v = motion.frames(frame, joint.first_channel + static_cast<int>(c));
+      const double v =
+          frame ? motion.frames(*frame, joint.first_channel + static_cast<int>(c)) : 0.0;
       const double rad = v * std::numbers::pi / 180.0;
       switch (joint.channels[c]) {
         case Channel::kXposition:
@@ -235,6 +241,16 @@ std::vector<Eigen::Isometry3d> JointPoses(const BvhMotion& motion, Eigen::Index 
     poses[j] = joint.parent < 0 ? local : poses[static_cast<std::size_t>(joint.parent)] * local;
   }
   return poses;
+}
+
+}  // namespace
+
+std::vector<Eigen::Isometry3d> JointPoses(const BvhMotion& motion, Eigen::Index frame) {
+  return PosesFor(motion, frame);
+}
+
+std::vector<Eigen::Isometry3d> RestPoses(const BvhMotion& motion) {
+  return PosesFor(motion, std::nullopt);
 }
 
 }  // namespace odori::observe

@@ -48,4 +48,7 @@ Result<BvhMotion> LoadBvh(const std::filesystem::path& path);
 /// composed intrinsically, as BVH means them) after its offset.
 std::vector<Eigen::Isometry3d> JointPoses(const BvhMotion& motion, Eigen::Index frame);
 
+/// World pose of every joint in the rest pose (every channel 0): the offsets alone.
+std::vector<Eigen::Isometry3d> RestPoses(const BvhMotion& motion);
+
 }  // namespace odori::observe

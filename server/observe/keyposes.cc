@@ -16,9 +16,8 @@ int NearestBeat(const std::vector<double>& beats, double t, double window) {
   return best;
 }
 
-std::vector<double> CandidateTimes(const std::vector<Eigen::Vector3d>& positions, double dt,
+std::vector<double> CandidateTimes(const std::vector<double>& speed, double dt,
                                    const KeyposeOptions& o) {
-  const std::vector<double> speed = Speeds(positions, dt);
   // Thresholds relative to how fast this point usually moves (its 95th percentile speed), so
   // that one fast flourish does not hide the slower motion between other pauses.
   std::vector<double> sorted = speed;
@@ -90,9 +89,8 @@ std::vector<double> CombineWithBeats(const std::vector<std::vector<double>>& eff
   return out;
 }
 
-Result<std::vector<double>> DetectKeyposes(const BvhMotion& motion,
-                                           const std::vector<double>& beats,
-                                           const KeyposeOptions& o) {
+Result<KeyposeDetection> DetectKeyposes(const BvhMotion& motion, const std::vector<double>& beats,
+                                        const KeyposeOptions& o) {
   std::vector<int> hands, feet;
   for (const std::string& name : o.hands) {
     const int j = motion.Find(name);
@@ -119,12 +117,18 @@ Result<std::vector<double>> DetectKeyposes(const BvhMotion& motion,
     for (const auto& p : poses) mean += p.translation();
     com[k] = mean / static_cast<double>(poses.size());
   }
-  std::vector<std::vector<double>> effectors;
-  for (const auto& path : hand_paths)
-    effectors.push_back(CandidateTimes(path, motion.frame_time, o));
-  for (const auto& path : foot_paths)
-    effectors.push_back(CandidateTimes(path, motion.frame_time, o));
-  return CombineWithBeats(effectors, CandidateTimes(com, motion.frame_time, o), beats, o.window);
+  KeyposeDetection d;
+  auto add = [&](const std::string& name, const std::vector<Eigen::Vector3d>& path) {
+    d.sequences.push_back(name);
+    d.speeds.push_back(Speeds(path, motion.frame_time));
+    d.candidates.push_back(CandidateTimes(d.speeds.back(), motion.frame_time, o));
+  };
+  for (std::size_t h = 0; h < hands.size(); ++h) add(o.hands[h], hand_paths[h]);
+  for (std::size_t f = 0; f < feet.size(); ++f) add(o.feet[f], foot_paths[f]);
+  add("centre of mass", com);
+  const std::vector<std::vector<double>> effectors(d.candidates.begin(), d.candidates.end() - 1);
+  d.times = CombineWithBeats(effectors, d.candidates.back(), beats, o.window);
+  return d;
 }
 
 }  // namespace odori::observe

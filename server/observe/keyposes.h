@@ -34,11 +34,19 @@ struct KeyposeOptions {
   double window = 0.1;     ///< s from a beat
 };
 
+/// What keypose detection saw: the keyposes and, per speed sequence (the hands, the feet, then
+/// the centre of mass), its speeds and its pause candidates, for reports and timelines.
+struct KeyposeDetection {
+  std::vector<double> times;  ///< the keyposes: beat times, s
+  std::vector<std::string> sequences;
+  std::vector<std::vector<double>> speeds;      ///< per sequence, per frame (file units/s)
+  std::vector<std::vector<double>> candidates;  ///< per sequence, pause times (s)
+};
+
 /// Keyposes of a capture on the given beats: hand speeds relative to the body (root) frame, foot
 /// speeds and the centre of mass (approximated by the mean of the joints' positions) in the
 /// world. Error naming a hand or foot joint the skeleton lacks.
-Result<std::vector<double>> DetectKeyposes(const BvhMotion& motion,
-                                           const std::vector<double>& beats,
-                                           const KeyposeOptions& options = {});
+Result<KeyposeDetection> DetectKeyposes(const BvhMotion& motion, const std::vector<double>& beats,
+                                        const KeyposeOptions& options = {});
 
 }  // namespace odori::observe

@@ -141,4 +141,48 @@ std::vector<Eigen::Vector3d> StepTrajectory(const LegTask& step, const Eigen::Ve
   return out;
 }
 
+const char* LegTaskName(LegTaskKind kind) {
+  switch (kind) {
+    case LegTaskKind::kStand:
+      return "STAND";
+    case LegTaskKind::kSquat:
+      return "SQUAT";
+    case LegTaskKind::kLeftStep:
+      return "L-STEP";
+    case LegTaskKind::kRightStep:
+      return "R-STEP";
+  }
+  return "?";
+}
+
+FootPaths ModelFootPaths(const std::vector<LegTask>& tasks,
+                         const std::vector<Eigen::Vector3d>& left_foot,
+                         const std::vector<Eigen::Vector3d>& right_foot, double dt) {
+  FootPaths model{left_foot, right_foot};
+  const std::size_t n = std::min(left_foot.size(), right_foot.size());
+  if (n == 0) return model;
+  auto frame = [&](double t) {
+    return std::min(static_cast<std::size_t>(std::max(0.0, std::round(t / dt))), n - 1);
+  };
+  for (const LegTask& task : tasks) {
+    const std::size_t f0 = frame(task.t0), ff = frame(task.tf);
+    const bool left_swings = task.kind == LegTaskKind::kLeftStep;
+    const bool right_swings = task.kind == LegTaskKind::kRightStep;
+    for (std::size_t f = f0; f <= ff; ++f) {
+      if (!left_swings) model.left[f] = left_foot[f0];
+      if (!right_swings) model.right[f] = right_foot[f0];
+    }
+    if (!left_swings && !right_swings) continue;
+    const std::vector<Eigen::Vector3d>& swing = left_swings ? left_foot : right_foot;
+    std::vector<Eigen::Vector3d>& out = left_swings ? model.left : model.right;
+    const std::size_t m = frame(task.t1), a = m == 0 ? 0 : m - 1, b = std::min(m + 1, n - 1);
+    const Eigen::Vector3d mid_velocity =
+        b > a ? Eigen::Vector3d((swing[b] - swing[a]) / (static_cast<double>(b - a) * dt))
+              : Eigen::Vector3d::Zero();
+    const auto path = StepTrajectory(task, swing[f0], mid_velocity, dt);
+    for (std::size_t i = 0; i < path.size() && f0 + i < n; ++i) out[f0 + i] = path[i];
+  }
+  return model;
+}
+
 }  // namespace odori::observe

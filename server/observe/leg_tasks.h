@@ -9,6 +9,9 @@ namespace odori::observe {
 /// The second paper's leg task models (section IV).
 enum class LegTaskKind { kStand, kSquat, kLeftStep, kRightStep };
 
+/// "STAND", "SQUAT", "L-STEP" or "R-STEP".
+const char* LegTaskName(LegTaskKind kind);
+
 struct LegTask {
   LegTaskKind kind = LegTaskKind::kStand;
   double t0 = 0.0;  ///< s, start
@@ -43,5 +46,15 @@ std::vector<LegTask> RecognizeLegTasks(const std::vector<Eigen::Vector3d>& left_
 /// Sampled every dt from t0 to tf; start and end are the foot positions there.
 std::vector<Eigen::Vector3d> StepTrajectory(const LegTask& step, const Eigen::Vector3d& start,
                                             const Eigen::Vector3d& mid_velocity, double dt);
+
+/// The feet as the task models rebuild them, sampled like the input: each STEP's swing foot on
+/// its StepTrajectory (through its mid-point with the velocity observed there), every other foot
+/// planted where it was when its task began (a STAND's, a SQUAT's and a STEP's support foot).
+struct FootPaths {
+  std::vector<Eigen::Vector3d> left, right;
+};
+FootPaths ModelFootPaths(const std::vector<LegTask>& tasks,
+                         const std::vector<Eigen::Vector3d>& left_foot,
+                         const std::vector<Eigen::Vector3d>& right_foot, double dt);
 
 }  // namespace odori::observe

@@ -6,6 +6,8 @@
 #include <cctype>
 #include <cmath>
 
+#include "sim/robot/inverse_kinematics.h"
+
 namespace odori::observe {
 namespace {
 
@@ -15,6 +17,7 @@ const Roles& RoleFields() {
   static const Roles roles = {
       {"hips", &SkeletonMap::hips},
       {"neck", &SkeletonMap::neck},
+      {"head", &SkeletonMap::head},
       {"left_upper_arm", &SkeletonMap::left_upper_arm},
       {"left_forearm", &SkeletonMap::left_forearm},
       {"left_hand", &SkeletonMap::left_hand},
@@ -35,10 +38,10 @@ const Roles& RoleFields() {
 const std::vector<std::vector<std::string>>& Schemes() {
   static const std::vector<std::vector<std::string>> schemes = {
       // CMU / Mixamo
-      {"Hips", "Neck", "LeftArm", "LeftForeArm", "LeftHand", "RightArm", "RightForeArm",
+      {"Hips", "Neck", "Head", "LeftArm", "LeftForeArm", "LeftHand", "RightArm", "RightForeArm",
        "RightHand", "LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg", "RightLeg", "RightFoot"},
       // Poser / MotionBuilder
-      {"hip", "neck", "lShldr", "lForeArm", "lHand", "rShldr", "rForeArm", "rHand", "lThigh",
+      {"hip", "neck", "head", "lShldr", "lForeArm", "lHand", "rShldr", "rForeArm", "rHand", "lThigh",
        "lShin", "lFoot", "rThigh", "rShin", "rFoot"},
   };
   return schemes;
@@ -73,27 +76,6 @@ struct Chain {
   };
   std::vector<Bone> bones;
 };
-
-std::vector<int> PathFromRoot(const robot::RobotModel& nao, int link) {
-  std::vector<int> path;
-  for (int l = link; l > 0; l = nao.joints()[nao.links()[l].parent_joint].parent_link)
-    path.insert(path.begin(), nao.links()[l].parent_joint);
-  return path;
-}
-
-// Orientation of a link in the root frame: only the rotations along its path (cheaper than
-// forward kinematics of the whole robot, which the solver would call thousands of times a second).
-Eigen::Matrix3d LinkRotation(const robot::RobotModel& nao, const std::vector<int>& path,
-                             const Eigen::VectorXd& q) {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  for (int j : path) {
-    const robot::Joint& joint = nao.joints()[j];
-    R = R * joint.X_PJ.linear();
-    if (joint.type == robot::JointType::kRevolute || joint.type == robot::JointType::kContinuous)
-      R = R * Eigen::AngleAxisd(nao.EffectivePosition(j, q), joint.axis).toRotationMatrix();
-  }
-  return R;
-}
 
 int Q(const robot::RobotModel& nao, const char* joint) {
   return nao.FindPosition(joint).value_or(-1);
@@ -161,25 +143,35 @@ Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
         return Error{"skeleton map", "'" + role + "' is not a role"};
     return map;
   }
-  std::string missing;
+  // Name what the closest scheme lacks.
+  std::string closest;
+  std::size_t fewest_missing = RoleFields().size() + 1;
   for (const auto& scheme : Schemes()) {
-    missing.clear();
+    std::string missing;
+    std::size_t count = 0;
     for (std::size_t r = 0; r < RoleFields().size(); ++r) {
       const int j = FindLoose(motion, scheme[r]);
       if (j < 0) {
         missing += (missing.empty() ? "" : ", ") + RoleFields()[r].first + " (" + scheme[r] + ")";
+        ++count;
         continue;
       }
       map.*RoleFields()[r].second = motion.joints[static_cast<std::size_t>(j)].name;
     }
-    if (missing.empty()) return map;
+    if (count == 0) return map;
+    if (count < fewest_missing) {
+      fewest_missing = count;
+      closest = missing;
+    }
   }
   return Error{"skeleton",
-               "matches no known naming scheme (missing " + missing + "); give a skeleton map"};
+               "matches no known naming scheme (missing " + closest + "); give a skeleton map"};
 }
 
 std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap& map,
-                                      const robot::RobotModel& nao, RetargetReport* report) {
+                                      const robot::RobotModel& nao,
+                                      const robot::CouplingLimits& couplings,
+                                      RetargetReport* report) {
   auto j = [&](const std::string& name) { return motion.Find(name); };
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), down = -Eigen::Vector3d::UnitZ();
   std::vector<Chain> chains = {
@@ -203,16 +195,15 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
     return {jt.lower, jt.upper};
   };
   for (Chain& chain : chains)
-    for (Chain::Bone& b : chain.bones) b.path = PathFromRoot(nao, b.link);
+    for (Chain::Bone& b : chain.bones) b.path = robot::PathFromRoot(nao, b.link);
   Eigen::VectorXd q = nao.ZeroConfiguration();
   nao.ClampToLimits(&q);
   std::vector<Eigen::VectorXd> out;
-  const int hips = j(map.hips), neck = j(map.neck), lthigh = j(map.left_thigh),
-            rthigh = j(map.right_thigh);
-  for (Eigen::Index f = 0; f < motion.frames.rows(); ++f) {
-    const auto poses = JointPoses(motion, f);
+  const int hips = j(map.hips), neck = j(map.neck), head = j(map.head),
+            lthigh = j(map.left_thigh), rthigh = j(map.right_thigh);
+  // The dancer's body frame, as NAO's torso frame: x forward, y left, z up.
+  auto body_frame = [&](const std::vector<Eigen::Isometry3d>& poses) {
     auto at = [&](int joint) { return poses[static_cast<std::size_t>(joint)].translation(); };
-    // The dancer's body frame, as NAO's torso frame: x forward, y left, z up.
     const Eigen::Vector3d up = (at(neck) - at(hips)).normalized();
     Eigen::Vector3d left = at(lthigh) - at(rthigh);
     left = (left - left.dot(up) * up).normalized();
@@ -220,6 +211,29 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
     R_WB.col(0) = left.cross(up);
     R_WB.col(1) = left;
     R_WB.col(2) = up;
+    return R_WB;
+  };
+  // The face's direction at rest (every channel 0: every joint frame is the world's).
+  const Eigen::Vector3d face_at_rest = body_frame(RestPoses(motion)).col(0);
+  const int head_yaw = Q(nao, "HeadYaw"), head_pitch = Q(nao, "HeadPitch");
+  const std::vector<int> head_path = robot::PathFromRoot(nao, Link(nao, "Head"));
+  for (Eigen::Index f = 0; f < motion.frames.rows(); ++f) {
+    const auto poses = JointPoses(motion, f);
+    auto at = [&](int joint) { return poses[static_cast<std::size_t>(joint)].translation(); };
+    const Eigen::Matrix3d R_WB = body_frame(poses);
+    // Head: yaw then pitch (NAO's order) to look along the face.
+    const Eigen::Vector3d face =
+        R_WB.transpose() * (poses[static_cast<std::size_t>(head)].linear() * face_at_rest);
+    q[head_yaw] =
+        std::clamp(std::atan2(face.y(), face.x()), limits(head_yaw).first, limits(head_yaw).second);
+    q[head_pitch] = std::clamp(std::atan2(-face.z(), std::hypot(face.x(), face.y())),
+                               limits(head_pitch).first, limits(head_pitch).second);
+    if (report)
+      for (int i : {head_yaw, head_pitch}) {
+        const auto [lo, hi] = limits(i);
+        if (q[i] <= lo + 1e-9 || q[i] >= hi - 1e-9)
+          ++report->frames_at_limit[nao.joints()[nao.position_joints()[i]].name];
+      }
     for (std::size_t k = 0; k < chains.size(); ++k) {
       const Chain& chain = chains[k];
       std::vector<Eigen::Vector3d> target;
@@ -233,7 +247,9 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
         Eigen::VectorXd r(3 * static_cast<Eigen::Index>(chain.bones.size()));
         for (std::size_t b = 0; b < chain.bones.size(); ++b)
           r.segment<3>(3 * static_cast<Eigen::Index>(b)) =
-              LinkRotation(nao, chain.bones[b].path, config) * chain.bones[b].axis - target[b];
+              robot::PoseAlongPath(nao, chain.bones[b].path, config).linear() *
+                  chain.bones[b].axis -
+              target[b];
         return r;
       };
       // Gauss-Newton within the limits; the closed form is exact when no limit binds.
@@ -284,6 +300,13 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
                      limits(pitch).first, limits(pitch).second);
       q[roll] =
           std::clamp(-q[Q(nao, (s + "HipRoll").c_str())], limits(roll).first, limits(roll).second);
+    }
+    for (const robot::CouplingViolation& v : couplings.Clamp(nao, &q))
+      if (report) ++report->frames_coupled[v.driven];
+    if (report) {
+      const Eigen::Vector3d looks = robot::PoseAlongPath(nao, head_path, q).linear().col(0);
+      double& worst = report->worst_bone_error["Head"];
+      worst = std::max(worst, std::acos(std::clamp(looks.dot(face), -1.0, 1.0)));
     }
     nao.ApplyMimic(&q);
     out.push_back(q);

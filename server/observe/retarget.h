@@ -7,13 +7,14 @@
 
 #include "common/result.h"
 #include "server/observe/bvh.h"
+#include "sim/robot/coupling_limits.h"
 #include "sim/robot/robot_model.h"
 
 namespace odori::observe {
 
 /// Which capture joints play which part. Each bone runs from a joint to the next one down.
 struct SkeletonMap {
-  std::string hips, neck;
+  std::string hips, neck, head;
   std::string left_upper_arm, left_forearm, left_hand;
   std::string right_upper_arm, right_forearm, right_hand;
   std::string left_thigh, left_shin, left_foot;
@@ -22,25 +23,33 @@ struct SkeletonMap {
 
 /// The map for a capture: the user's table (role -> joint name, roles as SkeletonMap's fields)
 /// when given, otherwise the first naming scheme whose joints the capture has: CMU/Mixamo
-/// (LeftArm, LeftForeArm, LeftHand, LeftUpLeg, LeftLeg, LeftFoot, with any "prefix:" such as
-/// "mixamorig:" ignored) or Poser/MotionBuilder (lShldr, lForeArm, lHand, lThigh, lShin, lFoot).
+/// (Neck, Head, LeftArm, LeftForeArm, LeftHand, LeftUpLeg, LeftLeg, LeftFoot, with any "prefix:"
+/// such as "mixamorig:" ignored) or Poser/MotionBuilder (neck, head, lShldr, lForeArm, lHand,
+/// lThigh, lShin, lFoot).
 /// Error naming the roles no scheme could fill, or a table entry the capture lacks.
 Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
                                 const std::map<std::string, std::string>& table = {});
 
-/// How much NAO could not follow: per joint, the frames it spent at a limit; per bone, the worst
-/// angle (rad) between the dancer's bone and NAO's.
+/// How much NAO could not follow: per joint, the frames it spent at a limit and the frames its
+/// anti-collision coupling moved it; per bone, the worst angle (rad) between the dancer's bone
+/// (the face's direction for the head) and NAO's.
 struct RetargetReport {
   std::map<std::string, int> frames_at_limit;
+  std::map<std::string, int> frames_coupled;
   std::map<std::string, double> worst_bone_error;
 };
 
 /// NAO configurations, one per capture frame, from bone directions (not channel values): the
 /// dancer's body frame (hips, spine up to the neck, left from the right thigh to the left) is
 /// NAO's torso frame; each arm and leg chain is solved so that NAO's upper arm and forearm (thigh
-/// and shin) point where the dancer's do, within NAO's joint limits. Head, wrists, hands,
-/// HipYawPitch and ankles stay at 0 (ankles keep the feet parallel to the torso).
+/// and shin) point where the dancer's do, within NAO's joint limits; the head looks where the
+/// dancer's face does (the head joint's frame turning the rest pose's forward direction: yaw,
+/// then pitch). Then the couplings (NAO's anti-collision tables: HeadPitch by HeadYaw, AnkleRoll
+/// by AnklePitch) clamp what would collide. Wrists, hands and HipYawPitch stay at 0; the ankles
+/// keep the feet parallel to the torso.
 std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap& map,
-                                      const robot::RobotModel& nao, RetargetReport* report);
+                                      const robot::RobotModel& nao,
+                                      const robot::CouplingLimits& couplings,
+                                      RetargetReport* report);
 
 }  // namespace odori::observe

@@ -86,7 +86,11 @@ TEST(KeyposeTest, ASyntheticDancerPausesOnItsBeats) {
   ASSERT_TRUE(motion.ok()) << motion.error().ToString();
   auto keyposes = DetectKeyposes(*motion, beats);
   ASSERT_TRUE(keyposes.ok()) << keyposes.error().ToString();
-  EXPECT_EQ(*keyposes, pauses);
+  EXPECT_EQ(keyposes->times, pauses);
+  ASSERT_EQ(keyposes->sequences.size(), 5u);
+  EXPECT_EQ(keyposes->sequences.back(), "centre of mass");
+  for (const auto& speed : keyposes->speeds)
+    EXPECT_EQ(speed.size(), static_cast<std::size_t>(motion->frames.rows()));
   KeyposeOptions other;
   other.hands = {"l_wrist", "RightHand"};
   auto missing = DetectKeyposes(*motion, beats, other);

@@ -89,6 +89,28 @@ TEST(LegTaskTest, AFlatStepHasNoMidPointAndItsTrajectoryEndsAtRest) {
   EXPECT_LT((arc[at] - *s.mid_point).norm(), 1e-6);
 }
 
+TEST(LegTaskTest, ModelledFeetAreThePlantedFeetAndTheStepsCubic) {
+  const Dance d = Make(0.05);
+  const auto tasks = RecognizeLegTasks(d.left, d.right, d.waist, kDt);
+  const FootPaths model = ModelFootPaths(tasks, d.left, d.right, kDt);
+  ASSERT_EQ(model.left.size(), d.left.size());
+  ASSERT_EQ(model.right.size(), d.right.size());
+  const LegTask& step = tasks[1];
+  const auto f0 = static_cast<std::size_t>(std::lround(step.t0 / kDt));
+  const auto ff = static_cast<std::size_t>(std::lround(step.tf / kDt));
+  const auto path = StepTrajectory(step, d.left[f0], Eigen::Vector3d::Zero(), kDt);
+  // The swing foot follows the cubic: it starts where the foot was, ends a stride on, and is
+  // near the dancer's foot throughout (the cubic through the mid-point is not the sine arc).
+  EXPECT_LT((model.left[f0] - d.left[f0]).norm(), 1e-9);
+  EXPECT_LT((model.left[ff] - (d.left[f0] + step.stride)).norm(), 1e-6);
+  for (std::size_t f = f0; f <= ff; ++f) EXPECT_LT((model.left[f] - d.left[f]).norm(), 0.02) << f;
+  // The support foot is planted during the step; the right foot's slip at 3.5 s is held away.
+  for (std::size_t f = f0; f <= ff; ++f) EXPECT_EQ(model.right[f], d.right[f0]);
+  EXPECT_LT(model.right.back().x(), 1e-9);
+  EXPECT_GT(d.right.back().x(), 0.009);
+  EXPECT_GE(path.size(), ff - f0);
+}
+
 TEST(LegTaskTest, ThresholdsDecide) {
   const Dance d = Make(0.05);
   LegTaskOptions strict;

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "sim/robot/coupling_limits.h"
 #include "tests/sim/robot/test_robot.h"
 
 namespace odori::observe {
@@ -14,8 +15,9 @@ using robot::testing::Nao;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A y-up capture facing +z (left is +x), CMU names, arms out sideways and legs down at rest.
-// Each frame gives (z, x, y) rotations in degrees for: LeftArm, LeftForeArm, LeftUpLeg.
-std::string Capture(const std::vector<std::array<double, 9>>& frames,
+// Each frame gives (z, x, y) rotations in degrees for: LeftArm, LeftForeArm, LeftUpLeg; then the
+// neck's turn about the vertical (to the left) and the head's nod about the left axis (down).
+std::string Capture(const std::vector<std::array<double, 11>>& frames,
                     const std::string& prefix = "") {
   std::ostringstream b;
   auto joint = [&](const std::string& name, double x, double y, double z, const std::string& body) {
@@ -29,7 +31,7 @@ std::string Capture(const std::vector<std::array<double, 9>>& frames,
   };
   b << "HIERARCHY\nROOT " << prefix << "Hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition "
     << "Zposition Zrotation Xrotation Yrotation\n";
-  b << joint("Spine", 0, 10, 0, joint("Neck", 0, 40, 0, end(0, 10)));
+  b << joint("Spine", 0, 10, 0, joint("Neck", 0, 40, 0, joint("Head", 0, 10, 0, end(0, 10))));
   for (const auto& [side, s] : {std::pair<std::string, double>{"Left", 1}, {"Right", -1}}) {
     b << joint(
         side + "Arm", 15 * s, 45, 0,
@@ -38,10 +40,10 @@ std::string Capture(const std::vector<std::array<double, 9>>& frames,
                joint(side + "Leg", 0, -40, 0, joint(side + "Foot", 0, -40, 0, end(0, -5))));
   }
   b << "}\nMOTION\nFrames: " << frames.size() << "\nFrame Time: 0.01\n";
-  // Channel order: Hips(6) Spine Neck LeftArm LeftForeArm LeftHand LeftUpLeg LeftLeg LeftFoot
-  // RightArm RightForeArm RightHand RightUpLeg RightLeg RightFoot (3 each).
+  // Channel order: Hips(6) Spine Neck Head LeftArm LeftForeArm LeftHand LeftUpLeg LeftLeg
+  // LeftFoot RightArm RightForeArm RightHand RightUpLeg RightLeg RightFoot (3 each).
   for (const auto& f : frames) {
-    b << "0 0 0 0 0 0  0 0 0  0 0 0  " << f[0] << ' ' << f[1] << ' ' << f[2] << "  " << f[3] << ' '
+    b << "0 0 0 0 0 0  0 0 0  0 0 " << f[9] << "  0 " << f[10] << " 0  " << f[0] << ' ' << f[1] << ' ' << f[2] << "  " << f[3] << ' '
       << f[4] << ' ' << f[5] << "  0 0 0  " << f[6] << ' ' << f[7] << ' ' << f[8]
       << "  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0\n";
   }
@@ -49,6 +51,16 @@ std::string Capture(const std::vector<std::array<double, 9>>& frames,
 }
 
 double At(const Eigen::VectorXd& q, const char* joint) { return q[*Nao().FindPosition(joint)]; }
+
+const robot::CouplingLimits& NaoCouplings() {
+  static const robot::CouplingLimits limits = [] {
+    auto l = robot::CouplingLimits::LoadFile(std::string(ODORI_TEST_DATA_DIR) +
+                                             "/robots/nao/coupling_limits.json");
+    if (!l.ok()) ADD_FAILURE() << l.error().ToString();
+    return *l;
+  }();
+  return limits;
+}
 
 TEST(RetargetTest, KnownPosesGiveHandComputedAngles) {
   // 0: left arm forward (rest +x turned -90 about y), left thigh raised 60 deg forward.
@@ -62,7 +74,7 @@ TEST(RetargetTest, KnownPosesGiveHandComputedAngles) {
   auto map = MapSkeleton(*motion);
   ASSERT_TRUE(map.ok()) << map.error().ToString();
   RetargetReport report;
-  const auto q = Retarget(*motion, *map, Nao(), &report);
+  const auto q = Retarget(*motion, *map, Nao(), NaoCouplings(), &report);
   ASSERT_EQ(q.size(), 3u);
   // Arm forward: NAO's zero pose.
   EXPECT_NEAR(At(q[0], "LShoulderPitch"), 0.0, 1e-3);
@@ -85,17 +97,48 @@ TEST(RetargetTest, KnownPosesGiveHandComputedAngles) {
   EXPECT_NEAR(At(q[0], "RShoulderRoll"), Nao().joints()[*Nao().FindJoint("RShoulderRoll")].lower,
               1e-9);
   EXPECT_NEAR(report.worst_bone_error["RBicep"], 90 * kDeg - 1.3265, 2e-3);
+  // The head faces forward throughout.
+  for (const auto& frame : q) {
+    EXPECT_NEAR(At(frame, "HeadYaw"), 0.0, 1e-9);
+    EXPECT_NEAR(At(frame, "HeadPitch"), 0.0, 1e-9);
+  }
+}
+
+TEST(RetargetTest, TheHeadLooksWhereTheFaceDoesWithinTheAntiCollisionTable) {
+  // 0: turned 30 deg left. 1: nodding 20 deg down. 2: turned 80 deg left and nodding 25 deg
+  // down, which would hit the shoulder: NAO's table allows 13.17 deg there.
+  auto motion = ParseBvh(Capture({{0, 0, 0, 0, 0, 0, 0, 0, 0, 30, 0},
+                                  {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 20},
+                                  {0, 0, 0, 0, 0, 0, 0, 0, 0, 80, 25}}),
+                         "head.bvh");
+  ASSERT_TRUE(motion.ok()) << motion.error().ToString();
+  auto map = MapSkeleton(*motion);
+  ASSERT_TRUE(map.ok()) << map.error().ToString();
+  RetargetReport report;
+  const auto q = Retarget(*motion, *map, Nao(), NaoCouplings(), &report);
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_NEAR(At(q[0], "HeadYaw"), 30 * kDeg, 1e-9);
+  EXPECT_NEAR(At(q[0], "HeadPitch"), 0.0, 1e-9);
+  EXPECT_NEAR(At(q[1], "HeadYaw"), 0.0, 1e-9);
+  EXPECT_NEAR(At(q[1], "HeadPitch"), 20 * kDeg, 1e-9);
+  EXPECT_NEAR(At(q[2], "HeadYaw"), 80 * kDeg, 1e-9);
+  const double allowed = 17.19 - (80 - 62.45) / (87.49 - 62.45) * (17.19 - 11.46);
+  EXPECT_NEAR(At(q[2], "HeadPitch"), allowed * kDeg, 1e-4);
+  EXPECT_EQ(report.frames_coupled["HeadPitch"], 1);
+  EXPECT_NEAR(report.worst_bone_error["Head"], (25 - allowed) * kDeg, 1e-3);
+  EXPECT_TRUE(NaoCouplings().Check(Nao(), q[2]).empty());
 }
 
 TEST(RetargetTest, NamingSchemesAndTables) {
-  auto mixamo = ParseBvh(Capture({{0, 0, 0, 0, 0, 0, 0, 0, 0}}, "mixamorig:"), "mixamo.bvh");
+  auto mixamo = ParseBvh(Capture({{}}, "mixamorig:"), "mixamo.bvh");
   ASSERT_TRUE(mixamo.ok()) << mixamo.error().ToString();
   auto map = MapSkeleton(*mixamo);
   ASSERT_TRUE(map.ok()) << map.error().ToString();
   EXPECT_EQ(map->left_forearm, "mixamorig:LeftForeArm");
-  auto plain = ParseBvh(Capture({{0, 0, 0, 0, 0, 0, 0, 0, 0}}), "plain.bvh");
+  auto plain = ParseBvh(Capture({{}}), "plain.bvh");
   std::map<std::string, std::string> table = {{"hips", "Hips"},
                                               {"neck", "Neck"},
+                                              {"head", "Head"},
                                               {"left_upper_arm", "LeftArm"},
                                               {"left_forearm", "LeftForeArm"},
                                               {"left_hand", "LeftHand"},

@@ -1,0 +1,143 @@
+#include "server/observe/observation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "server/observe/observed_demonstration.h"
+#include "server/space/learning.h"
+#include "tests/server/observe/synthetic_audio.h"
+#include "tests/server/observe/synthetic_dancer.h"
+#include "tests/server/space/test_space.h"
+
+namespace odori::observe {
+namespace {
+
+using ::testing::HasSubstr;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Clicks at 120 BPM from 0.25 s: the dancer pauses on six of them, squats between the first
+// and second pause and steps forward with the left foot between the third and fourth.
+struct Scene {
+  testing::Rhythm music = testing::Clicks(120, 120, 12.0);
+  testing::DancerScript script{{1.75, 3.75, 5.25, 7.25, 8.75, 10.75}, 12.0, 120.0, 3, 1};
+  BvhMotion motion;
+  Scene() {
+    auto m = ParseBvh(testing::DancerBvh(script), "dancer.bvh");
+    EXPECT_TRUE(m.ok()) << m.error().ToString();
+    motion = std::move(*m);
+  }
+};
+
+const space::testing::Bundled& Nao() { return space::testing::BundledCase(); }
+
+double At(const Eigen::VectorXd& q, const char* joint) {
+  return q[*Nao().robot.model.FindPosition(joint)];
+}
+
+TEST(ObservationTest, ASyntheticDancerGivesItsPausesAsKeyposesWithTheirLegTasks) {
+  const Scene scene;
+  auto o = Observe(scene.motion, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(o.ok()) << o.error().ToString();
+  EXPECT_NEAR(o->beats.bpm, 120.0, 1.0);
+  ASSERT_EQ(o->keyposes.size(), scene.script.pauses.size());
+  for (std::size_t k = 0; k < o->keyposes.size(); ++k) {
+    const ObservedKeypose& key = o->keyposes[k];
+    EXPECT_NEAR(key.time, scene.script.pauses[k], 0.03) << k;
+    EXPECT_EQ(key.time, o->beats.times[static_cast<std::size_t>(key.beat)]);
+    // The head turns 30 sin(pi k / 2) degrees at pause k (from 1) and nods 10 + 10 cos(pi k).
+    const double pause = static_cast<double>(k + 1);
+    EXPECT_NEAR(At(key.q, "HeadYaw"), 30 * std::sin(std::numbers::pi * pause / 2) * kDeg,
+                1.5 * kDeg)
+        << k;
+    EXPECT_NEAR(At(key.q, "HeadPitch"), (10 + 10 * std::cos(std::numbers::pi * pause)) * kDeg,
+                1.5 * kDeg)
+        << k;
+    EXPECT_LT(key.leg_error, 0.005) << k;
+    EXPECT_TRUE(Nao().robot.couplings.Check(Nao().robot.model, key.q).empty()) << k;
+  }
+  // The squat and the step are found where the script puts them.
+  auto find = [&](LegTaskKind kind) {
+    return std::find_if(o->leg_tasks.begin(), o->leg_tasks.end(),
+                        [&](const LegTask& t) { return t.kind == kind; });
+  };
+  const auto squat = find(LegTaskKind::kSquat), step = find(LegTaskKind::kLeftStep);
+  ASSERT_NE(squat, o->leg_tasks.end());
+  ASSERT_NE(step, o->leg_tasks.end());
+  EXPECT_GT(squat->t0, 1.75);
+  EXPECT_LT(squat->tf, 3.75);
+  EXPECT_NEAR(squat->stride.z(), -0.15 * 0.85 / 0.80, 0.01);
+  EXPECT_GT(step->t0, 5.25);
+  EXPECT_LT(step->tf, 7.25);
+  // 40 cm of an 80 cm leg, as 0.85 m; Eq. 1 leaves out the slow start and end of the swing.
+  EXPECT_NEAR(step->stride.x(), 0.40 * 0.85 / 0.80, 0.05);
+  EXPECT_EQ(find(LegTaskKind::kRightStep), o->leg_tasks.end());
+  // Before the step NAO stands straight; after it the left leg is ahead and the right behind.
+  const Eigen::VectorXd& before = o->keyposes[2].q;
+  const Eigen::VectorXd& after = o->keyposes[3].q;
+  EXPECT_NEAR(At(before, "LHipPitch"), 0.0, 0.02);
+  EXPECT_NEAR(At(before, "LKneePitch"), 0.0, 0.02);
+  EXPECT_LT(At(after, "LHipPitch"), -0.15);
+  EXPECT_GT(At(after, "RHipPitch"), 0.15);
+  EXPECT_EQ(o->leg_tasks[o->keyposes[3].leg_task].kind, LegTaskKind::kStand);
+}
+
+TEST(ObservationTest, KeyposesBecomeElementsWithProvenanceAndARoutineOnTheBeats) {
+  const Scene scene;
+  auto o = Observe(scene.motion, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(o.ok()) << o.error().ToString();
+  space::DanceSpace s(Nao().definition);
+  std::vector<std::string> clamped;
+  const space::Demonstration demo = ObservedDemonstration(
+      *o, Nao().robot.model, s.definition(), "dancer", "dancer.bvh", "0123456789abcdef", &clamped);
+  ASSERT_EQ(demo.poses.size(), o->keyposes.size());
+  EXPECT_THAT(demo.poses[4].name, HasSubstr("keypose 5 (beat"));
+  EXPECT_THAT(demo.poses[4].name, HasSubstr("STAND"));
+  auto learned = space::Learn(&s, Nao().robot.model, demo);
+  ASSERT_TRUE(learned.ok()) << learned.error().ToString();
+  EXPECT_GT(learned->new_elements[0], 1);  // the head turns between keyposes
+  EXPECT_GT(learned->new_elements[1], 1);
+  EXPECT_GT(learned->new_elements[2], 1);  // standing, squatting ... stepped
+  EXPECT_EQ(learned->postures, static_cast<std::int64_t>(o->keyposes.size()));
+  ASSERT_TRUE(learned->routine);
+  ASSERT_EQ(s.routines().size(), 1u);
+  const space::Routine& routine = s.routines()[0];
+  ASSERT_EQ(routine.steps.size(), o->keyposes.size());
+  for (std::size_t k = 0; k < routine.steps.size(); ++k)
+    EXPECT_DOUBLE_EQ(routine.steps[k].time, o->keyposes[k].time);
+  // Provenance: each learned element names the demonstration and the keypose it came from.
+  ASSERT_EQ(s.demonstrations().size(), 1u);
+  EXPECT_EQ(s.demonstrations()[0].format, "bvh-observation");
+  EXPECT_EQ(s.demonstrations()[0].source, "dancer.bvh");
+  const space::ElementTable& legs = s.elements(2);
+  for (std::size_t r = 0; r < legs.size(); ++r) {
+    EXPECT_EQ(legs.source(r), s.demonstrations()[0].id);
+    EXPECT_LT(static_cast<std::size_t>(legs.pose(r)), demo.poses.size());
+  }
+  // The same files again: nothing added.
+  auto again = space::Learn(&s, Nao().robot.model, demo);
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->already_learned);
+}
+
+TEST(ObservationTest, NoPauseOnABeatIsAnErrorThatNamesWhatWasMissing) {
+  Scene scene;
+  scene.script.pauses = {};
+  auto restless = ParseBvh(testing::DancerBvh(scene.script), "restless.bvh");
+  ASSERT_TRUE(restless.ok());
+  auto o = Observe(*restless, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_FALSE(o.ok());
+  EXPECT_THAT(o.error().ToString(), HasSubstr("keyposes"));
+  // A skeleton without a head cannot be mapped.
+  std::string text = testing::DancerBvh(Scene().script);
+  text.replace(text.find("JOINT Head"), 10, "JOINT Skull");
+  auto headless = ParseBvh(text, "headless.bvh");
+  ASSERT_TRUE(headless.ok());
+  auto h = Observe(*headless, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_FALSE(h.ok());
+  EXPECT_THAT(h.error().ToString(), HasSubstr("head (Head)"));
+}
+
+}  // namespace
+}  // namespace odori::observe
