@@ -125,6 +125,7 @@ Result<Image> DrawChart(const Chart& chart) {
   }
   int legend_x = kLeft + plot_w;
   for (auto it = chart.series.rbegin(); it != chart.series.rend(); ++it) {
+    if (it->name.empty()) continue;  // a series that only annotates another
     legend_x -= TextWidth(it->name) + 36;
     cv::line(m, {legend_x, 22}, {legend_x + 22, 22}, Color(it->rgb), 3);
     Text(m, it->name, {legend_x + 28, 27});

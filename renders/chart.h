@@ -10,7 +10,8 @@
 
 namespace odori::renders {
 
-/// One line of a chart; points whose y is not finite leave a gap.
+/// One line of a chart; points whose y is not finite leave a gap. A series without a name has
+/// no legend entry.
 struct ChartSeries {
   std::string name;
   std::array<std::uint8_t, 3> rgb{40, 90, 200};

@@ -110,3 +110,13 @@ endif()
 # The command line as a user meets it: the real binary, real files.
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR})
+
+# `odori observe` on synthetic material (a dancer and its music, written by the tool below).
+add_executable(make_observation_material server/observe/make_observation_material.cc)
+target_link_libraries(make_observation_material PRIVATE odori_observe)
+target_include_directories(make_observation_material PRIVATE ${PROJECT_SOURCE_DIR})
+odori_target_defaults(make_observation_material)
+add_test(NAME observe_cli_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/observe_test.sh $<TARGET_FILE:odori>
+    $<TARGET_FILE:make_observation_material> ${ODORI_SOURCE_DATA_DIR})
+set_tests_properties(observe_cli_test PROPERTIES TIMEOUT 600)

@@ -23,6 +23,8 @@ void AddServeCommands(CLI::App& app, Action* action);
 void AddSessionCommands(CLI::App& app, Action* action);
 /// `odori compose`: routines composed from scored postures by Sarsa and Softmax.
 void AddComposeCommands(CLI::App& app, Action* action);
+/// `odori observe`: dance elements learned from motion capture and music.
+void AddObserveCommands(CLI::App& app, Action* action);
 /// `odori robot ...`: robot models.
 void AddRobotCommands(CLI::App& app, Action* action);
 

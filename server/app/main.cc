@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   odori::app::AddRenderCommands(app, &action);
   odori::app::AddPlayCommands(app, &action);
   odori::app::AddComposeCommands(app, &action);
+  odori::app::AddObserveCommands(app, &action);
   odori::app::AddRobotCommands(app, &action);
   odori::app::AddServeCommands(app, &action);
   odori::app::AddSessionCommands(app, &action);

@@ -29,8 +29,9 @@ space::Demonstration ObservedDemonstration(const Observation& o, const robot::Ro
   for (std::size_t i = 0; i < o.keyposes.size(); ++i) {
     const ObservedKeypose& k = o.keyposes[i];
     space::DemoPose pose;
+    // No commas: pose names travel into Webots .motion rows.
     pose.name = "keypose " + std::to_string(i + 1) + " (beat " + std::to_string(k.beat + 1) +
-                ", frame " + std::to_string(k.frame) + ", " +
+                "; frame " + std::to_string(k.frame) + "; " +
                 LegTaskName(o.leg_tasks[k.leg_task].kind) + ")";
     pose.time = k.time;
     for (std::size_t c = 0; c < d.joints.size(); ++c) {

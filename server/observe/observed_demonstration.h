@@ -11,7 +11,7 @@ namespace odori::observe {
 
 /// An observation as a demonstration the space learns like any other (space::Learn): one pose
 /// per keypose, at its beat's time, over every movable joint of NAO, named
-/// "keypose <k> (beat <b>, frame <f>, <leg task>)" so that each element's provenance (the
+/// "keypose <k> (beat <b>; frame <f>; <leg task>)" so that each element's provenance (the
 /// demonstration and the pose) says where in the capture it came from. Values outside the
 /// space's domains (which may be narrower than NAO's limits) are moved in, each noted in
 /// `clamped`. `content_hash` identifies the capture and music bytes.

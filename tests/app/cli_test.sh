@@ -6,25 +6,7 @@ odori=$1
 data=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-check() {  # check <label> <command...>: the command must succeed
-  local label=$1; shift
-  if "$@" >"$work/out" 2>"$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAIL: $label"; cat "$work/out" "$work/err"; fi
-}
-fails() {  # fails <label> <expected stderr text> <command...>: must fail and say so
-  local label=$1 expected=$2; shift 2
-  if "$@" >"$work/out" 2>"$work/err"; then
-    failed=$((failed + 1)); echo "FAIL: $label (exit 0)"; return; fi
-  if grep -qF -- "$expected" "$work/err"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAIL: $label: stderr lacks '$expected'"; cat "$work/err"; fi
-}
-says() {  # says <label> <text>: the last command's stdout holds the text
-  if grep -qF -- "$2" "$work/out"; then passed=$((passed + 1)); else
-    failed=$((failed + 1)); echo "FAIL: $1: stdout lacks '$2'"; cat "$work/out"; fi
-}
+source "$(dirname "$0")/cli_checks.sh"
 
 db=$work/odori.sqlite
 check "help" "$odori" --help
@@ -111,5 +93,4 @@ check "robot info" "$odori" robot info "$data/robots/nao/nao.urdf" --coupling-li
 says "robot mass" "mass 5.30535 kg"
 fails "malformed urdf" "malformed URDF" "$odori" robot info "$bad"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+summary

@@ -66,6 +66,7 @@ inline std::string DancerBvh(const DancerScript& d) {
     b << joint(side + "UpLeg", 9 * s, 0,
                joint(side + "Leg", 0, -kLeg, joint(side + "Foot", 0, -kLeg, end(0, -5))));
   const int frames = static_cast<int>(std::lround(d.seconds * d.fps)) + 1;
+  b.precision(9);
   b << "}\nMOTION\nFrames: " << frames << "\nFrame Time: " << 1.0 / d.fps << "\n";
   for (int f = 0; f < frames; ++f) {
     const double s = DancerPhase(d, f / d.fps);

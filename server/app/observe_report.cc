@@ -1,0 +1,150 @@
+#include "server/app/observe_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+#include "renders/image_io.h"
+#include "renders/posture_render.h"
+#include "renders/renderer.h"
+
+namespace odori::app {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kGap = std::numeric_limits<double>::quiet_NaN();
+
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+double Typical(std::vector<double> speeds) {
+  if (speeds.empty()) return 0.0;
+  std::sort(speeds.begin(), speeds.end());
+  return speeds[static_cast<std::size_t>(0.95 * static_cast<double>(speeds.size() - 1))];
+}
+
+}  // namespace
+
+nlohmann::json ObservationJson(const observe::Observation& o, const robot::RobotModel& nao) {
+  nlohmann::json keyposes = nlohmann::json::array();
+  for (std::size_t k = 0; k < o.keyposes.size(); ++k) {
+    const observe::ObservedKeypose& key = o.keyposes[k];
+    nlohmann::json joints = nlohmann::json::object();
+    for (int q = 0; q < nao.num_positions(); ++q)
+      joints[nao.joints()[static_cast<std::size_t>(nao.position_joints()[q])].name] =
+          std::round(key.q[q] * kDeg * 100.0) / 100.0 + 0.0;  // + 0.0 turns -0 into 0
+    keyposes.push_back({{"keypose", k + 1},
+                        {"time", key.time},
+                        {"beat", key.beat + 1},
+                        {"frame", key.frame},
+                        {"leg_task", observe::LegTaskName(o.leg_tasks[key.leg_task].kind)},
+                        {"leg_error_m", key.leg_error},
+                        {"joints_deg", joints}});
+  }
+  nlohmann::json tasks = nlohmann::json::array();
+  for (const observe::LegTask& t : o.leg_tasks) {
+    nlohmann::json task = {{"task", observe::LegTaskName(t.kind)},
+                           {"t0", t.t0},
+                           {"t1", t.t1},
+                           {"tf", t.tf},
+                           {"stride_m", Vector(t.stride)}};
+    if (t.mid_point) task["mid_point_m"] = Vector(*t.mid_point);
+    tasks.push_back(task);
+  }
+  nlohmann::json worst = nlohmann::json::object();
+  for (const auto& [bone, angle] : o.retarget.worst_bone_error)
+    worst[bone] = std::round(angle * kDeg * 10.0) / 10.0;
+  return {{"frames", o.frames},
+          {"frame_time", o.frame_time},
+          {"duration", o.frame_time * static_cast<double>(std::max<Eigen::Index>(o.frames - 1, 0))},
+          {"tempo_bpm", o.beats.bpm},
+          {"beat_interval", o.beats.interval},
+          {"beats", o.beats.times},
+          {"keyposes", keyposes},
+          {"leg_tasks", tasks},
+          {"retargeting",
+           {{"frames_at_limit", o.retarget.frames_at_limit},
+            {"frames_moved_by_anti_collision", o.retarget.frames_coupled},
+            {"worst_bone_error_deg", worst}}}};
+}
+
+renders::Chart ObservationTimeline(const observe::Observation& o, const std::string& title) {
+  renders::Chart chart;
+  chart.title = title;
+  chart.x_label = "time (s)";
+  chart.y_label = "speed / fastest typical speed; pauses, beats, leg tasks below 0";
+  chart.width = 1600;
+  chart.height = 640;
+  chart.reference = 0.0;
+  static const std::array<std::array<std::uint8_t, 3>, 5> colours = {
+      {{200, 60, 50}, {40, 90, 200}, {230, 140, 20}, {30, 150, 110}, {60, 60, 60}}};
+  // One scale for all, the fastest sequence's typical speed: a foot that stays put reads as
+  // still rather than as its noise magnified.
+  double typical = 0.0;
+  for (const auto& speeds : o.detection.speeds) typical = std::max(typical, Typical(speeds));
+  for (std::size_t s = 0; s < o.detection.sequences.size(); ++s) {
+    renders::ChartSeries series;
+    series.name = o.detection.sequences[s];
+    series.rgb = colours[s % colours.size()];
+    const std::vector<double>& speeds = o.detection.speeds[s];
+    for (std::size_t f = 0; f < speeds.size(); ++f) {
+      series.x.push_back(static_cast<double>(f) * o.frame_time);
+      series.y.push_back(typical > 0 ? std::min(speeds[f] / typical, 1.5) : 0.0);
+    }
+    chart.series.push_back(std::move(series));
+    // Its pauses: short ticks in its colour.
+    renders::ChartSeries pauses;
+    pauses.name = "";
+    pauses.rgb = colours[s % colours.size()];
+    for (double t : o.detection.candidates[s]) {
+      const double y = -0.05 - 0.04 * static_cast<double>(s);
+      pauses.x.insert(pauses.x.end(), {t - 0.03, t + 0.03, t});
+      pauses.y.insert(pauses.y.end(), {y, y, kGap});
+    }
+    if (!pauses.x.empty()) chart.series.push_back(std::move(pauses));
+  }
+  renders::ChartSeries beats;
+  beats.name = "beats";
+  beats.rgb = {150, 150, 150};
+  for (double t : o.beats.times) {
+    beats.x.insert(beats.x.end(), {t, t, t});
+    beats.y.insert(beats.y.end(), {-0.3, -0.26, kGap});
+  }
+  chart.series.push_back(std::move(beats));
+  renders::ChartSeries tasks;
+  tasks.name = "leg tasks (squat, steps)";
+  tasks.rgb = {120, 40, 160};
+  for (const observe::LegTask& t : o.leg_tasks) {
+    if (t.kind == observe::LegTaskKind::kStand) continue;
+    const double y = t.kind == observe::LegTaskKind::kSquat ? -0.36 : -0.4;
+    tasks.x.insert(tasks.x.end(), {t.t0, t.tf, t.tf});
+    tasks.y.insert(tasks.y.end(), {y, y, kGap});
+  }
+  if (!tasks.x.empty()) chart.series.push_back(std::move(tasks));
+  for (std::size_t k = 0; k < o.keyposes.size(); ++k)
+    chart.markers.push_back({o.keyposes[k].time, std::to_string(k + 1)});
+  return chart;
+}
+
+Result<renders::Image> KeyposeSheet(const observe::Observation& o, const robot::RobotModel& nao,
+                                    int cell) {
+  ODORI_ASSIGN_OR_RETURN(renderer, renders::Renderer::Create());
+  std::vector<renders::Image> cells;
+  for (std::size_t k = 0; k < o.keyposes.size(); ++k) {
+    const observe::ObservedKeypose& key = o.keyposes[k];
+    renders::PostureView view;
+    view.view = renders::View::kThreeQuarter;
+    view.settings.width = view.settings.height = cell;
+    char caption[128];
+    std::snprintf(caption, sizeof caption, "%zu  %.2f s  beat %d  %s", k + 1, key.time,
+                  key.beat + 1, observe::LegTaskName(o.leg_tasks[key.leg_task].kind));
+    view.caption = caption;
+    ODORI_ASSIGN_OR_RETURN(image, renders::RenderPosture(*renderer, nao, key.q, view));
+    cells.push_back(std::move(image));
+  }
+  const int columns = std::min<int>(6, std::max<int>(1, static_cast<int>(cells.size())));
+  return renders::Grid(cells, columns);
+}
+
+}  // namespace odori::app

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "common/result.h"
+#include "renders/chart.h"
+#include "renders/image.h"
+#include "server/observe/observation.h"
+#include "sim/robot/robot_model.h"
+
+namespace odori::app {
+
+/// The observation as report.json: tempo and beats, keyposes (time, beat, frame, leg task, NAO's
+/// joint angles in degrees), leg tasks with their skill parameters, and how much NAO could not
+/// follow (frames at a limit or moved by an anti-collision table, worst bone errors).
+nlohmann::json ObservationJson(const observe::Observation& o, const robot::RobotModel& nao);
+
+/// The timeline: each speed sequence over time as a share of the fastest one's typical (95th
+/// percentile) speed, its pause candidates as dashes, the beats as ticks, the keyposes as
+/// numbered lines and the leg tasks as bars.
+renders::Chart ObservationTimeline(const observe::Observation& o, const std::string& title);
+
+/// Each keypose rendered on NAO (three-quarter view), captioned with its number, time, beat and
+/// leg task, on a contact sheet `cell` pixels square per keypose.
+Result<renders::Image> KeyposeSheet(const observe::Observation& o, const robot::RobotModel& nao,
+                                    int cell = 320);
+
+}  // namespace odori::app

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# `odori observe` as a user meets it: synthetic capture and music files, a real database, the
+# report files, and bad input that leaves the space as it was.
+# Usage: observe_test.sh <odori binary> <make_observation_material binary> <data dir>
+set -u
+odori=$(realpath "$1")
+material=$(realpath "$2")
+data=$(realpath "$3")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$(dirname "$0")/cli_checks.sh"
+m=$work/material
+"$material" "$m"
+db=$work/odori.sqlite
+cd "$work" || exit 1
+
+check "init" "$odori" space init --db "$db" --config "$data/spaces/nao_tibetan_tap.json"
+check "observe" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav"
+says "tempo" "tempo 120.0 BPM"
+says "keyposes" "6 keyposes:"
+says "squat" "SQUAT"
+says "step" "L-STEP"
+says "learned with a routine" "6 postures, 1 routine"
+says "stored" "+1 demonstrations"
+check "report json" /usr/bin/python3 -c '
+import json, sys
+r = json.load(open("dancer-observed/report.json"))
+assert abs(r["tempo_bpm"] - 120) < 1, r["tempo_bpm"]
+times = [k["time"] for k in r["keyposes"]]
+assert len(times) == 6 and all(abs(t - p) < 0.03 for t, p in zip(times, [1.75, 3.75, 5.25, 7.25, 8.75, 10.75])), times
+assert {"SQUAT", "L-STEP"} <= {t["task"] for t in r["leg_tasks"]}
+assert r["learned"]["routine"] == "dancer" and r["learned"]["postures"] == 6
+assert "HeadYaw" in r["keyposes"][0]["joints_deg"]
+'
+for png in timeline keyposes; do
+  check "$png.png is a PNG" bash -c "head -c 8 dancer-observed/$png.png | od -An -tx1 | grep -q '89 50 4e 47'"
+done
+check "routine exports" "$odori" space export-routine --db "$db" dancer --format motion -o "$work/dancer.motion"
+check "routine on the beats" grep -qE '^00:02:7[2-7][0-9],dancer/keypose 1 \(beat 4; frame 21[0-9]; STAND\),' "$work/dancer.motion"
+check "observe again" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav" --no-report
+says "idempotent" "already in the space"
+check "dry run" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/band.wav" --dry-run --report "$work/band"
+says "dry run writes nothing" "left as it was"
+check "dry run report" test -f "$work/band/report.json"
+
+# Bad input: a clear message, and the space as it was.
+cp "$db" "$work/before.sqlite"
+head -n 120 "$m/dancer.bvh" >"$work/cut.bvh"
+fails "truncated capture" "cut.bvh" "$odori" observe --db "$db" "$work/cut.bvh" --music "$m/clicks.wav"
+sed 's/^Frame Time: .*/Frame Time: fast/' "$m/dancer.bvh" >"$work/badtime.bvh"
+fails "bad frame time" "badtime.bvh:" "$odori" observe --db "$db" "$work/badtime.bvh" --music "$m/clicks.wav"
+fails "silent music" "is silent" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/silent.wav"
+printf 'not audio at all' >"$work/noise.wav"
+fails "not audio" "cannot read audio" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$work/noise.wav"
+sed 's/JOINT Head$/JOINT Skull/' "$m/dancer.bvh" >"$work/headless.bvh"
+fails "unmappable skeleton" "head (Head)" "$odori" observe --db "$db" "$work/headless.bvh" --music "$m/clicks.wav"
+printf '{"hips": "Hips", "head": "Skull"}' >"$work/map.json"
+fails "incomplete skeleton map" "neck" "$odori" observe --db "$db" "$work/headless.bvh" --music "$m/clicks.wav" --skeleton-map "$work/map.json"
+check "space unchanged" cmp -s <(sqlite3 "$db" .dump) <(sqlite3 "$work/before.sqlite" .dump)
+
+summary
