@@ -33,3 +33,9 @@ target_include_directories(human_load_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(human_load_bench PRIVATE ODORI_BENCH_ODORI="$<TARGET_FILE:odori>")
 add_dependencies(human_load_bench odori)
 odori_target_defaults(human_load_bench)
+
+# Beat tracking accuracy next to aubio's aubiotrack on the same synthetic music.
+add_executable(beat_accuracy_bench beat_accuracy_bench.cc)
+target_link_libraries(beat_accuracy_bench PRIVATE odori_observe)
+target_include_directories(beat_accuracy_bench PRIVATE ${PROJECT_SOURCE_DIR})
+odori_target_defaults(beat_accuracy_bench)

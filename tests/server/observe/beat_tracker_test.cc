@@ -41,7 +41,18 @@ TEST(BeatTrackerTest, ClicksThatSpeedUp) {
   const auto r = Clicks(96, 110, 30.0);
   auto beats = TrackBeats(r.audio);
   ASSERT_TRUE(beats.ok());
-  EXPECT_GE(BeatFMeasure(beats->times, r.beats, 0.07), 0.9);
+  EXPECT_GE(BeatFMeasure(beats->times, r.beats, 0.07), 0.95);
+}
+
+TEST(BeatTrackerTest, ABandThatDriftsBothWays) {
+  // Tracked out from the middle, each beat found where the last predicts it: the ends, 10%
+  // away from the average tempo, are followed too.
+  for (const auto& [from, to] : {std::pair{100.0, 124.0}, {128.0, 108.0}}) {
+    const auto r = testing::DriftingBand(from, to, 30.0);
+    auto beats = TrackBeats(r.audio);
+    ASSERT_TRUE(beats.ok());
+    EXPECT_GE(BeatFMeasure(beats->times, r.beats, 0.07), 0.95) << from << "->" << to;
+  }
 }
 
 TEST(BeatTrackerTest, ABandKeepsItsTempo) {

@@ -55,15 +55,15 @@ inline Rhythm Clicks(double bpm_start, double bpm_end, double seconds, int rate 
   return r;
 }
 
-/// A small band at `bpm`: kick on every beat, snare on 2 and 4, hi-hat on the eighths, a bass
-/// note on each bar, all mixed.
-inline Rhythm Band(double bpm, double seconds, int rate = 22050) {
+/// A small band whose tempo goes linearly from bpm_start to bpm_end: kick on every beat, snare
+/// on 2 and 4, hi-hat on the eighths, a bass note on each bar, all mixed.
+inline Rhythm DriftingBand(double bpm_start, double bpm_end, double seconds, int rate = 22050) {
   Rhythm r;
   r.audio.rate = rate;
   r.audio.samples.assign(static_cast<std::size_t>(seconds * rate), 0.0f);
-  const double beat = 60.0 / bpm;
   int k = 0;
-  for (double t = 0.3; t < seconds - 0.2; t += beat, ++k) {
+  for (double t = 0.3, beat = 60.0 / bpm_start; t < seconds - 0.2; t += beat, ++k) {
+    beat = 60.0 / (bpm_start + (bpm_end - bpm_start) * t / seconds);
     r.beats.push_back(t);
     Burst(&r.audio, t, 60.0, 0.08, 0.7, 0.3);                                             // kick
     if (k % 2 == 1) Noise(&r.audio, t, 0.05, 0.35, 0.15, static_cast<std::uint32_t>(k));  // snare
@@ -72,6 +72,11 @@ inline Rhythm Band(double bpm, double seconds, int rate = 22050) {
     if (k % 4 == 0) Burst(&r.audio, t, 110.0 * (1 + (k / 4) % 3), 0.6, 0.25, beat * 3.5);  // bass
   }
   return r;
+}
+
+/// The band at a steady tempo.
+inline Rhythm Band(double bpm, double seconds, int rate = 22050) {
+  return DriftingBand(bpm, bpm, seconds, rate);
 }
 
 }  // namespace odori::observe::testing
