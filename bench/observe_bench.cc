@@ -1,6 +1,6 @@
 // Learning from observation, what it costs: beat tracking of one minute of music (22.05 kHz
 // mono) and keypose detection on one minute of 120 fps capture. Target for the whole pipeline:
-// one minute of 120 fps capture with its music in under 1 s.
+// one minute of 120 fps capture with its music in under 1 s (BM_ObserveOneMinute120fps).
 #include <benchmark/benchmark.h>
 
 #include <sstream>
@@ -8,8 +8,11 @@
 #include "bench/bench_robot.h"
 #include "server/observe/beat_tracker.h"
 #include "server/observe/keyposes.h"
+#include "server/observe/observation.h"
 #include "server/observe/retarget.h"
+#include "sim/robot/coupling_limits.h"
 #include "tests/server/observe/synthetic_audio.h"
+#include "tests/server/observe/synthetic_dancer.h"
 
 namespace odori::bench {
 namespace {
@@ -96,6 +99,44 @@ void BM_RetargetOneMinute120fps(benchmark::State& state) {
       "arms and legs to NAO from bone directions, 7200 frames; part of the < 1 s target");
 }
 BENCHMARK(BM_RetargetOneMinute120fps)->Unit(benchmark::kMillisecond);
+
+void BM_ObserveOneMinute120fps(benchmark::State& state) {
+  // A band at 120 BPM; the dancer pauses on every fourth beat, squats once and steps once.
+  const auto music = observe::testing::DriftingBand(120, 120, 60.0);
+  observe::testing::DancerScript script;
+  for (std::size_t b = 3; b + 2 < music.beats.size(); b += 4) script.pauses.push_back(music.beats[b]);
+  script.seconds = 60.0;
+  script.fps = 120.0;
+  script.squat_after = 2;
+  script.step_after = 5;
+  const std::string text = observe::testing::DancerBvh(script);
+  auto couplings = robot::CouplingLimits::LoadFile(std::string(ODORI_BENCH_DATA_DIR) +
+                                                   "/robots/nao/coupling_limits.json");
+  if (!couplings.ok()) {
+    state.SkipWithError(couplings.error().ToString().c_str());
+    return;
+  }
+  std::size_t keyposes = 0;
+  for (auto _ : state) {
+    auto motion = observe::ParseBvh(text, "dancer.bvh");
+    if (!motion.ok()) {
+      state.SkipWithError(motion.error().ToString().c_str());
+      return;
+    }
+    auto o = observe::Observe(*motion, music.audio, Nao(), *couplings);
+    if (!o.ok()) {
+      state.SkipWithError(o.error().ToString().c_str());
+      return;
+    }
+    keyposes = o->keyposes.size();
+  }
+  state.counters["keyposes"] = static_cast<double>(keyposes);
+  state.counters["pauses"] = static_cast<double>(script.pauses.size());
+  state.SetLabel(
+      "the whole observation: parse, beats, keyposes, leg tasks, retargeting and leg IK of one "
+      "minute of 120 fps capture with its music; target < 1000 ms");
+}
+BENCHMARK(BM_ObserveOneMinute120fps)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace odori::bench

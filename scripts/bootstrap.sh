@@ -26,6 +26,8 @@ PACKAGES=(
 # a Node.js of its own keeps it.
 TEST_PACKAGES=(chromium)
 command -v npm >/dev/null || TEST_PACKAGES+=(nodejs npm)
+# The beat-tracking benchmark runs aubio's aubiotrack on the same music, for comparison.
+BENCH_PACKAGES=(aubio-tools)
 
 install_missing() {  # install_missing [extra packages...]
   local missing=()
@@ -94,7 +96,7 @@ case "$mode" in
     run_tests asan-ubsan
     ;;
   bench)
-    install_missing
+    install_missing "${BENCH_PACKAGES[@]}"
     build release
     for b in build/release/bench/*_bench; do "$b"; done
     ;;
