@@ -1082,25 +1082,53 @@ json ChoreographyService::EvaluatorsJson(const LiveSession& s) const {
 
 namespace {
 
-// The panel's agreement per generation and criterion: Krippendorff's alpha (interval), null
-// while it is undefined (fewer than two evaluators on a candidate, or no spread at all).
+json Maybe(const std::optional<double>& x) { return x ? json(*x) : json(nullptr); }
+
+// The statistics of one table of ratings: Krippendorff's alpha, interval and ordinal, and
+// ICC(2,1) / ICC(2,k) over the candidates every evaluator scored; null while undefined (fewer
+// than two evaluators on a candidate, or no spread at all).
+json AgreementOf(const session::RatingTable& t) {
+  const auto icc = session::IntraclassCorrelationOfCompleteRows(t);
+  return {{"alpha", Maybe(session::KrippendorffAlpha(t, session::AlphaMetric::kInterval))},
+          {"alpha_ordinal", Maybe(session::KrippendorffAlpha(t, session::AlphaMetric::kOrdinal))},
+          {"icc_single", icc ? json(icc->icc.single) : json(nullptr)},
+          {"icc_average", icc ? json(icc->icc.average) : json(nullptr)},
+          {"icc_candidates", icc ? icc->targets : 0}};
+}
+
+// The panel's agreement per generation and criterion (alpha keeps its plain interval value for
+// the charts; `statistics` has all of them).
 json AgreementJson(const session::SessionEngine& e) {
   json agreement = json::array();
   for (int g = 0; g <= e.generation(); ++g) {
-    json criteria = json::object();
+    json alpha = json::object(), statistics = json::object();
     for (std::size_t c = 0; c < e.criteria().size(); ++c) {
-      const auto alpha = session::KrippendorffAlpha(e.Ratings(g, c), session::AlphaMetric::kInterval);
-      criteria[e.criteria()[c].name] = alpha ? json(*alpha) : json(nullptr);
+      const json s = AgreementOf(e.Ratings(g, c));
+      alpha[e.criteria()[c].name] = s["alpha"];
+      statistics[e.criteria()[c].name] = s;
     }
-    agreement.push_back({{"generation", g}, {"alpha", criteria}});
+    agreement.push_back({{"generation", g}, {"alpha", alpha}, {"statistics", statistics}});
   }
   return agreement;
+}
+
+// The same over the whole session: every generation's candidates as rows of one table.
+json SessionAgreementJson(const session::SessionEngine& e) {
+  json out = json::object();
+  for (std::size_t c = 0; c < e.criteria().size(); ++c) {
+    session::RatingTable all;
+    for (int g = 0; g <= e.generation(); ++g) {
+      session::RatingTable t = e.Ratings(g, c);
+      all.insert(all.end(), std::make_move_iterator(t.begin()), std::make_move_iterator(t.end()));
+    }
+    out[e.criteria()[c].name] = AgreementOf(all);
+  }
+  return out;
 }
 
 // What the machine evaluator did, generation by generation: whether it was trusted to score
 // alone, how the candidates were shared out, and how well it predicted the panel.
 json MachineJson(const session::SessionEngine& e) {
-  auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
   json generations = json::array();
   for (const session::MachineGeneration& m : e.machine_log())
     generations.push_back({{"generation", m.generation},
@@ -1108,8 +1136,8 @@ json MachineJson(const session::SessionEngine& e) {
                            {"share", m.share},
                            {"human", m.human},
                            {"machine", m.machine},
-                           {"agreement", maybe(m.agreement)},
-                           {"rmse", maybe(m.rmse)},
+                           {"agreement", Maybe(m.agreement)},
+                           {"rmse", Maybe(m.rmse)},
                            {"held_out", m.held_out}});
   std::size_t ratings = 0;
   for (const std::string& evaluator : e.panel()) ratings += e.ScoresBy(evaluator);
@@ -1171,6 +1199,7 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
     out["best"] = best;
     out["evaluators"] = EvaluatorsJson(s);
     out["agreement"] = AgreementJson(e);
+    out["panel_agreement"] = SessionAgreementJson(e);
   }
   out["candidates"] = candidates;
   return out.dump();

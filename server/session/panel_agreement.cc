@@ -100,4 +100,25 @@ std::optional<TwoWayIcc> IntraclassCorrelation(const std::vector<std::vector<dou
   return TwoWayIcc{(bms - ems) / single_den, (bms - ems) / average_den};
 }
 
+std::optional<CompleteRowsIcc> IntraclassCorrelationOfCompleteRows(const RatingTable& ratings) {
+  std::vector<std::size_t> judges;
+  const std::size_t columns = ratings.empty() ? 0 : ratings.front().size();
+  for (std::size_t j = 0; j < columns; ++j)
+    for (const auto& row : ratings)
+      if (j < row.size() && row[j]) {
+        judges.push_back(j);
+        break;
+      }
+  std::vector<std::vector<double>> complete;
+  for (const auto& row : ratings) {
+    std::vector<double> values;
+    for (std::size_t j : judges)
+      if (j < row.size() && row[j]) values.push_back(*row[j]);
+    if (values.size() == judges.size()) complete.push_back(std::move(values));
+  }
+  auto icc = IntraclassCorrelation(complete);
+  if (!icc) return std::nullopt;
+  return CompleteRowsIcc{*icc, complete.size(), judges.size()};
+}
+
 }  // namespace odori::session

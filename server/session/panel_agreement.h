@@ -31,4 +31,14 @@ struct TwoWayIcc {
 /// nullopt with fewer than two targets or judges, a row of another length, or no variance.
 std::optional<TwoWayIcc> IntraclassCorrelation(const std::vector<std::vector<double>>& ratings);
 
+/// ICC(2,1) and ICC(2,k) of a table with missing ratings: the judges are the raters who rated
+/// anything, the targets the units every one of them rated (the complete rows); `targets` says
+/// how many that was. nullopt as IntraclassCorrelation is.
+struct CompleteRowsIcc {
+  TwoWayIcc icc;
+  std::size_t targets = 0;
+  std::size_t judges = 0;
+};
+std::optional<CompleteRowsIcc> IntraclassCorrelationOfCompleteRows(const RatingTable& ratings);
+
 }  // namespace odori::session

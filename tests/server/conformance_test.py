@@ -258,6 +258,10 @@ class Conformance(unittest.TestCase):
             self.assertEqual(sorted(e["name"] for e in seen["evaluators"]), ["judge 0", "judge 1"])
             self.assertTrue(all(e["scores"] == 4 for e in seen["evaluators"]), seen["evaluators"])
             self.assertEqual(seen["agreement"][0]["alpha"][PAPER[0]], 1.0)
+            for statistics in (seen["agreement"][0]["statistics"][PAPER[0]], seen["panel_agreement"][PAPER[0]]):
+                self.assertEqual(statistics["alpha_ordinal"], 1.0)
+                self.assertAlmostEqual(statistics["icc_average"], 1.0)
+                self.assertEqual(statistics["icc_candidates"], 4)
             status, kind, csv_text = self.server.http(f"/sessions/{sid}/scores.csv", OPERATOR)
             self.assertEqual((status, kind), (200, "text/csv; charset=utf-8"))
             self.assertEqual(len(csv_text.decode().strip().splitlines()), 1 + 8)

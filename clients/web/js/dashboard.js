@@ -435,13 +435,21 @@ function newElements(report) {
 
 function agreement(s) {
   const names = s.criteria.map((c) => c.name);
+  const stat = (v) => (v === null || v === undefined ? '—' : v.toFixed(2));
+  const cells = (statistics) => names.flatMap((n) => {
+    const st = (statistics || {})[n] || {};
+    return [h('td', {}, stat(st.alpha)), h('td', {}, stat(st.alpha_ordinal)), h('td', {}, stat(st.icc_average))];
+  });
+  const rows = s.agreement.map((a) => h('tr', {}, h('td', {}, a.generation + 1), cells(a.statistics)));
+  if (s.panel_agreement) rows.push(h('tr', { class: 'total' }, h('td', {}, 'session'), cells(s.panel_agreement)));
   return h('section', { class: 'panel' },
     h('h2', {}, 'Panel agreement'),
-    h('table', {},
-      h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), names.map((n) => h('th', {}, `${n} (α)`)))),
-      h('tbody', {}, s.agreement.map((a) => h('tr', {}, h('td', {}, a.generation + 1),
-        names.map((n) => h('td', {}, a.alpha[n] === null ? '—' : a.alpha[n].toFixed(2))))))),
-    h('p', { class: 'hint' }, 'Krippendorff’s alpha (interval) over the scores of each generation; — until two evaluators have scored the same candidates.'));
+    h('table', { id: 'agreement' },
+      h('thead', {},
+        h('tr', {}, h('th', { rowspan: 2 }, 'Generation'), names.map((n) => h('th', { colspan: 3 }, n))),
+        h('tr', {}, names.flatMap(() => [h('th', {}, 'α'), h('th', {}, 'α ord.'), h('th', {}, 'ICC(2,k)')]))),
+      h('tbody', {}, rows)),
+    h('p', { class: 'hint' }, 'Krippendorff’s alpha (interval and ordinal) and ICC(2,k), the reliability of the panel’s mean (over the candidates every evaluator scored); — until two evaluators have scored the same candidates.'));
 }
 
 function mean(values) {

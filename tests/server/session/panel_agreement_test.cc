@@ -42,5 +42,22 @@ TEST(IntraclassCorrelation, MatchesShroutAndFleiss) {
   EXPECT_FALSE(IntraclassCorrelation({{1, 2}, {3}}));
 }
 
+TEST(IntraclassCorrelation, OverTheCompleteRowsOfATableWithGaps) {
+  // The Shrout & Fleiss table with a fifth rater who rated nothing and two half-rated extra
+  // targets: the same ICCs, from the six complete targets and four judges.
+  RatingTable table = {{9, 2, 5, 8, std::nullopt},  {6, 1, 3, 2, std::nullopt},
+                       {8, 4, 6, 8, std::nullopt},  {7, 1, 2, 6, std::nullopt},
+                       {10, 5, 6, 9, std::nullopt}, {6, 2, 4, 7, std::nullopt},
+                       {3, std::nullopt, 4, 5, std::nullopt},
+                       {std::nullopt, std::nullopt, std::nullopt, 1, std::nullopt}};
+  auto icc = IntraclassCorrelationOfCompleteRows(table);
+  ASSERT_TRUE(icc);
+  EXPECT_EQ(icc->targets, 6u);
+  EXPECT_EQ(icc->judges, 4u);
+  EXPECT_NEAR(icc->icc.single, 0.29, 0.005);
+  EXPECT_NEAR(icc->icc.average, 0.62, 0.005);
+  EXPECT_FALSE(IntraclassCorrelationOfCompleteRows({}));
+}
+
 }  // namespace
 }  // namespace odori::session
