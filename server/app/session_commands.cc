@@ -148,6 +148,20 @@ int Replay(const ReplayArgs& a, bool verbose) {
       if (l.machine_candidates > 0) std::printf("; %d more scored by the machine", l.machine_candidates);
       std::printf("\n");
     }
+    // The panel's agreement over the whole session.
+    auto stat = [](const std::optional<double>& x) {
+      char text[16] = "-";
+      if (x) std::snprintf(text, sizeof text, "%.2f", *x);
+      return std::string(text);
+    };
+    for (std::size_t c = 0; c < engine.criteria().size(); ++c) {
+      const session::AgreementStatistics s =
+          session::AgreementOf(session::SessionRatings(engine, c));
+      std::printf("  panel agreement on %s: alpha %s (ordinal %s), ICC(2,k) %s over %zu "
+                  "candidates every evaluator scored\n",
+                  engine.criteria()[c].name.c_str(), stat(s.alpha).c_str(),
+                  stat(s.alpha_ordinal).c_str(), stat(s.icc_average).c_str(), s.icc_candidates);
+    }
   }
   if (a.export_dir.empty()) return 0;
 

@@ -1084,16 +1084,15 @@ namespace {
 
 json Maybe(const std::optional<double>& x) { return x ? json(*x) : json(nullptr); }
 
-// The statistics of one table of ratings: Krippendorff's alpha, interval and ordinal, and
-// ICC(2,1) / ICC(2,k) over the candidates every evaluator scored; null while undefined (fewer
-// than two evaluators on a candidate, or no spread at all).
+// The agreement statistics of one table of ratings, null while undefined (fewer than two
+// evaluators on a candidate, or no spread at all).
 json AgreementOf(const session::RatingTable& t) {
-  const auto icc = session::IntraclassCorrelationOfCompleteRows(t);
-  return {{"alpha", Maybe(session::KrippendorffAlpha(t, session::AlphaMetric::kInterval))},
-          {"alpha_ordinal", Maybe(session::KrippendorffAlpha(t, session::AlphaMetric::kOrdinal))},
-          {"icc_single", icc ? json(icc->icc.single) : json(nullptr)},
-          {"icc_average", icc ? json(icc->icc.average) : json(nullptr)},
-          {"icc_candidates", icc ? icc->targets : 0}};
+  const session::AgreementStatistics s = session::AgreementOf(t);
+  return {{"alpha", Maybe(s.alpha)},
+          {"alpha_ordinal", Maybe(s.alpha_ordinal)},
+          {"icc_single", Maybe(s.icc_single)},
+          {"icc_average", Maybe(s.icc_average)},
+          {"icc_candidates", s.icc_candidates}};
 }
 
 // The panel's agreement per generation and criterion (alpha keeps its plain interval value for
@@ -1115,14 +1114,8 @@ json AgreementJson(const session::SessionEngine& e) {
 // The same over the whole session: every generation's candidates as rows of one table.
 json SessionAgreementJson(const session::SessionEngine& e) {
   json out = json::object();
-  for (std::size_t c = 0; c < e.criteria().size(); ++c) {
-    session::RatingTable all;
-    for (int g = 0; g <= e.generation(); ++g) {
-      session::RatingTable t = e.Ratings(g, c);
-      all.insert(all.end(), std::make_move_iterator(t.begin()), std::make_move_iterator(t.end()));
-    }
-    out[e.criteria()[c].name] = AgreementOf(all);
-  }
+  for (std::size_t c = 0; c < e.criteria().size(); ++c)
+    out[e.criteria()[c].name] = AgreementOf(session::SessionRatings(e, c));
   return out;
 }
 

@@ -9,6 +9,15 @@ namespace {
 
 using nlohmann::json;
 
+json AgreementJson(const AgreementStatistics& s) {
+  auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+  return {{"alpha", maybe(s.alpha)},
+          {"alpha_ordinal", maybe(s.alpha_ordinal)},
+          {"icc_single", maybe(s.icc_single)},
+          {"icc_average", maybe(s.icc_average)},
+          {"icc_candidates", s.icc_candidates}};
+}
+
 std::string Quoted(const std::string& field) {
   if (field.find_first_of(",\"\n\r") == std::string::npos) return field;
   std::string out = "\"";
@@ -87,9 +96,13 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
                      {"machine_candidates", l.machine_candidates},
                      {"mean", mean}});
   }
+  json agreement = json::object();
+  for (std::size_t c = 0; c < engine.criteria().size(); ++c)
+    agreement[engine.criteria()[c].name] = AgreementJson(AgreementOf(SessionRatings(engine, c)));
   const SessionConfig& config = engine.config();
   return json{{"session", stored.id},
               {"new_elements", limbs},
+              {"panel_agreement", agreement},
               {"space", stored.space},
               {"created_at", stored.created_at},
               {"phase", PhaseName(engine.phase())},
@@ -102,6 +115,27 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
               {"final_digest", DigestText(engine.Digest())},
               {"generations", generations}}
       .dump(2);
+}
+
+AgreementStatistics AgreementOf(const RatingTable& ratings) {
+  AgreementStatistics s;
+  s.alpha = KrippendorffAlpha(ratings, AlphaMetric::kInterval);
+  s.alpha_ordinal = KrippendorffAlpha(ratings, AlphaMetric::kOrdinal);
+  if (auto icc = IntraclassCorrelationOfCompleteRows(ratings)) {
+    s.icc_single = icc->icc.single;
+    s.icc_average = icc->icc.average;
+    s.icc_candidates = icc->targets;
+  }
+  return s;
+}
+
+RatingTable SessionRatings(const SessionEngine& engine, std::size_t criterion) {
+  RatingTable all;
+  for (int g = 0; g <= engine.generation(); ++g) {
+    RatingTable t = engine.Ratings(g, criterion);
+    all.insert(all.end(), std::make_move_iterator(t.begin()), std::make_move_iterator(t.end()));
+  }
+  return all;
 }
 
 std::vector<LimbScores> NewElementScores(const SessionEngine& engine) {

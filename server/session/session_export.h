@@ -1,8 +1,10 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "server/session/panel_agreement.h"
 #include "server/session/session_engine.h"
 #include "server/session/session_journal.h"
 
@@ -37,5 +39,16 @@ struct CriterionSeries {
   std::vector<double> x, y;
 };
 std::vector<CriterionSeries> ScoreSeries(const SessionEngine& engine);
+
+/// The panel's agreement on one table of ratings: Krippendorff's alpha, interval and ordinal,
+/// and ICC(2,1) / ICC(2,k) over the candidates every evaluator scored; nullopt while undefined.
+struct AgreementStatistics {
+  std::optional<double> alpha, alpha_ordinal, icc_single, icc_average;
+  std::size_t icc_candidates = 0;
+};
+AgreementStatistics AgreementOf(const RatingTable& ratings);
+
+/// Every generation's ratings of one criterion as one table (for the whole session's agreement).
+RatingTable SessionRatings(const SessionEngine& engine, std::size_t criterion);
 
 }  // namespace odori::session

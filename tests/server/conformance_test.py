@@ -736,6 +736,11 @@ class WholeSession(unittest.TestCase):
                 self.assertTrue(1 <= value <= 10)
             self.assertIn(f"new elements of {limb['limb']}", replay.stdout)
         self.assertTrue(any(limb["candidates"] > 0 for limb in report["new_elements"]))
+        # The panel's agreement over the session, by every statistic, in both.
+        for name, statistics in report["panel_agreement"].items():
+            self.assertEqual(set(statistics), {"alpha", "alpha_ordinal", "icc_single", "icc_average", "icc_candidates"})
+            self.assertEqual(statistics["icc_candidates"], 3 * 4)
+            self.assertIn(f"panel agreement on {name}: alpha", replay.stdout)
         self.assertTrue(pathlib.Path(out_dir, "scores.png").read_bytes().startswith(b"\x89PNG"))
         # Its scored postures compose a routine (Sarsa + Softmax), checked in Bullet, that
         # joins the space and exports for Webots.
