@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/file_io.h"
+#include "common/json_fields.h"
 #include "common/text.h"
 
 namespace odori::space {
@@ -205,13 +206,14 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
     return Fail(d.source, std::string("not valid JSON: ") + e.what());
   }
   const std::string& src = d.source;
-  if (!doc.is_object() || doc.value("format", "") != "odori-demonstration")
+  if (!FieldIs(doc, "format", "odori-demonstration"))
     return Fail(src + ": format", "expected \"odori-demonstration\"");
-  if (doc.value("version", 0) != 1) return Fail(src + ": version", "only version 1 is supported");
+  if (!FieldIs(doc, "version", std::int64_t{1}))
+    return Fail(src + ": version", "only version 1 is supported");
   if (!doc.contains("name") || !doc["name"].is_string() || doc["name"].get<std::string>().empty())
     return Fail(src + ": name", "must be a non-empty string");
   d.name = doc["name"].get<std::string>();
-  const std::string units = doc.value("units", "");
+  ODORI_ASSIGN_OR_RETURN(units, OptionalString(doc, "units", "", src));
   if (units != "rad" && units != "deg") return Fail(src + ": units", "must be \"rad\" or \"deg\"");
 
   if (!doc.contains("joints") || !doc["joints"].is_array() || doc["joints"].empty())
@@ -237,7 +239,8 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
     std::string where = src + ": poses[" + std::to_string(p) + "]";
     if (!item.is_object()) return Fail(where, "must be an object");
     DemoPose pose;
-    pose.name = item.value("name", "Pose" + std::to_string(p + 1));
+    ODORI_ASSIGN_OR_RETURN(pose_name, OptionalString(item, "name", "Pose" + std::to_string(p + 1), where));
+    pose.name = pose_name;
     where += " (" + pose.name + ")";
     if (!item.contains("time") || !item["time"].is_number())
       return Fail(where + ", time", "must be a number of seconds");

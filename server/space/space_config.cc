@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/file_io.h"
+#include "common/json_fields.h"
 #include "sim/robot/urdf_loader.h"
 
 namespace odori::space {
@@ -33,9 +34,10 @@ Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path) {
   } catch (const nlohmann::json::exception& e) {
     return Fail(file, std::string("not valid JSON: ") + e.what());
   }
-  if (!doc.is_object() || doc.value("format", "") != "odori-space-config")
+  if (!FieldIs(doc, "format", "odori-space-config"))
     return Fail(file + ": format", "expected \"odori-space-config\"");
-  if (doc.value("version", 0) != 1) return Fail(file + ": version", "only version 1 is supported");
+  if (!FieldIs(doc, "version", std::int64_t{1}))
+    return Fail(file + ": version", "only version 1 is supported");
 
   LoadedDefinition out;
   SpaceDefinition& def = out.definition;
@@ -88,17 +90,16 @@ Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path) {
       return Fail(where + ".name", "must be a string");
     Limb limb;
     limb.name = item["name"].get<std::string>();
-    limb.title = item.value("title", "");
-    const int constraint = item.value("constraint", 0);
+    ODORI_ASSIGN_OR_RETURN(title, OptionalString(item, "title", "", where));
+    limb.title = title;
+    ODORI_ASSIGN_OR_RETURN(constraint, OptionalInteger(item, "constraint", 0, where));
     if (constraint != 0 && constraint != 1)
       return Fail(where + ".constraint", "must be 0 (free) or 1 (constrained)");
     limb.constraint = constraint ? Constraint::kConstrained : Constraint::kFree;
-    if (item.contains("neighborhood") && !item["neighborhood"].is_number())
-      return Fail(where + ".neighborhood", "must be a number");
-    limb.neighborhood = item.value("neighborhood", 1.0);
-    if (item.contains("capacity") && !item["capacity"].is_number_integer())
-      return Fail(where + ".capacity", "must be an integer");
-    limb.capacity = item.value("capacity", std::int64_t{1'000'000});
+    ODORI_ASSIGN_OR_RETURN(neighborhood, OptionalNumber(item, "neighborhood", 1.0, where));
+    limb.neighborhood = neighborhood;
+    ODORI_ASSIGN_OR_RETURN(capacity, OptionalInteger(item, "capacity", 1'000'000, where));
+    limb.capacity = capacity;
     if (!item.contains("joints") || !item["joints"].is_array())
       return Fail(where + ".joints", "must be an array of joint names");
     for (std::size_t j = 0; j < item["joints"].size(); ++j) {

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "common/json_fields.h"
+
 namespace odori::space {
 
 using nlohmann::json;
@@ -118,9 +120,10 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
   } catch (const json::exception& e) {
     return Fail(src, std::string("not valid JSON: ") + e.what());
   }
-  if (!doc.is_object() || doc.value("format", "") != "odori-space")
+  if (!FieldIs(doc, "format", "odori-space"))
     return Fail(src + ": format", "expected \"odori-space\"");
-  if (doc.value("version", 0) != 1) return Fail(src + ": version", "only version 1 is supported");
+  if (!FieldIs(doc, "version", std::int64_t{1}))
+    return Fail(src + ": version", "only version 1 is supported");
 
   SpaceDefinition def;
   ODORI_ASSIGN_OR_RETURN(name, rd.String(doc, "name", ""));
@@ -151,7 +154,8 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     Limb limb;
     ODORI_ASSIGN_OR_RETURN(lname, rd.String(l, "name", at));
     limb.name = lname;
-    limb.title = l.value("title", "");
+    ODORI_ASSIGN_OR_RETURN(title, OptionalString(l, "title", "", src + ": " + at));
+    limb.title = title;
     ODORI_ASSIGN_OR_RETURN(constraint, rd.Integer(l, "constraint", at));
     if (constraint != 0 && constraint != 1)
       return Fail(src + ": " + at + ".constraint", "must be 0 or 1");
@@ -244,7 +248,9 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
       if (!demo_ids.count(demo))
         return Fail(src + ": " + at + ".demonstration", "names no demonstration");
       e.demonstration = demo;
-      e.pose = static_cast<std::int32_t>(j.value("pose", -1));
+      ODORI_ASSIGN_OR_RETURN(pose, OptionalInteger(j, "pose", -1, src + ": " + at));
+      if (pose < -1 || pose > INT32_MAX) return Fail(src + ": " + at + ".pose", "is out of range");
+      e.pose = static_cast<std::int32_t>(pose);
     } else if (origin == "imagined") {
       e.origin = Origin::kImagined;
       ODORI_ASSIGN_OR_RETURN(parent, rd.Integer(j, "parent", at));
@@ -275,7 +281,8 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     ODORI_TRY(claim(id, at));
     if (id <= last_posture) return Fail(src + ": " + at + ".id", "posture ids must increase");
     last_posture = p.id = id;
-    p.name = j.value("name", "");
+    ODORI_ASSIGN_OR_RETURN(pname, OptionalString(j, "name", "", src + ": " + at));
+    p.name = pname;
     ODORI_ASSIGN_OR_RETURN(members, rd.Array(j, "elements", at));
     if (members->size() != d.limbs.size())
       return Fail(src + ": " + at + ".elements", "needs one element per limb");
@@ -291,7 +298,8 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
       ODORI_ASSIGN_OR_RETURN(b, rd.Number(j, "aesthetic", at));
       p.aesthetic = b;
     }
-    p.demonstration = j.value("demonstration", std::int64_t{0});
+    ODORI_ASSIGN_OR_RETURN(pdemo, OptionalInteger(j, "demonstration", 0, src + ": " + at));
+    p.demonstration = pdemo;
     if (p.demonstration && !demo_ids.count(p.demonstration))
       return Fail(src + ": " + at + ".demonstration", "names no demonstration");
     space.AddPosture(std::move(p));
@@ -321,7 +329,8 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
         return Fail(src + ": " + sat + ".time", "times must be >= 0 and increase strictly");
       r.steps.push_back({posture, time});
     }
-    r.demonstration = j.value("demonstration", std::int64_t{0});
+    ODORI_ASSIGN_OR_RETURN(rdemo, OptionalInteger(j, "demonstration", 0, src + ": " + at));
+    r.demonstration = rdemo;
     space.AddRoutine(std::move(r));
   }
   return space;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/file_io.h"
+#include "common/json_fields.h"
 
 namespace odori::robot {
 
@@ -40,7 +41,7 @@ Result<CouplingLimits> CouplingLimits::Parse(std::string_view text, const std::s
   } catch (const nlohmann::json::exception& e) {
     return Fail(file, std::string("not valid JSON: ") + e.what());
   }
-  if (doc.value("format", "") != "odori-coupling-limits")
+  if (!FieldIs(doc, "format", "odori-coupling-limits"))
     return Fail(file + ": format", "expected \"odori-coupling-limits\"");
   if (!doc.contains("couplings") || !doc["couplings"].is_array())
     return Fail(file + ": couplings", "must be an array");

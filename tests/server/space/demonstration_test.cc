@@ -112,6 +112,14 @@ TEST(DemonstrationTest, BadJsonFilesAreRejectedNamingTheField) {
   const std::vector<BadInput> cases = {
       {"syntax", "{", "dance.json", "not valid JSON"},
       {"format", R"({"format":"other"})", "format", "odori-demonstration"},
+      // Fields of another type than expected (found by fuzzing: they once threw).
+      {"format array", R"({"format":["odori-demonstration"]})", "format", "odori-demonstration"},
+      {"version string", R"({"format":"odori-demonstration","version":"1"})", "version", "1"},
+      {"units number",
+       R"({"format":"odori-demonstration","version":1,"name":"d","units":7,"joints":[],"poses":[]})",
+       "units", "must be a string"},
+      {"pose name number", doc(two, R"([{"name":3,"time":0,"values":[0,0]}])"), "poses[0].name",
+       "must be a string"},
       {"units", doc(two, "[]", "grad"), "units", "rad"},
       {"unknown joint", doc(R"(["HeadYaw","Tail"])", "[]"), "joints[1]", "unknown joint 'Tail'"},
       {"duplicate", doc(R"(["HeadYaw","HeadYaw"])", "[]"), "joints[1]", "appears twice"},
