@@ -99,7 +99,10 @@ Result<void> WriteReport(const observe::Observation& o, const robot::RobotModel&
 }
 
 int RunObserve(const ObserveArgs& a) {
-  auto motion = observe::LoadBvh(a.capture);
+  // Read once: parsed here, hashed below with the music as the demonstration's identity.
+  auto capture_bytes = ReadTextFile(a.capture, "motion capture");
+  if (!capture_bytes.ok()) return ReportError(capture_bytes.error());
+  auto motion = observe::ParseBvh(*capture_bytes, a.capture);
   if (!motion.ok()) return ReportError(motion.error());
   auto music = observe::LoadAudio(a.music);
   if (!music.ok()) return ReportError(music.error());
@@ -120,9 +123,7 @@ int RunObserve(const ObserveArgs& a) {
   PrintObservation(*observation, nao, a, music->duration());
 
   // The same capture with the same music is the same demonstration.
-  auto capture_bytes = ReadTextFile(a.capture, "motion capture");
   auto music_bytes = ReadTextFile(a.music, "music");
-  if (!capture_bytes.ok()) return ReportError(capture_bytes.error());
   if (!music_bytes.ok()) return ReportError(music_bytes.error());
   const std::string name =
       a.name.empty() ? std::filesystem::path(a.capture).stem().string() : a.name;

@@ -7,23 +7,6 @@
 #include "server/observe/leg_retarget.h"
 
 namespace odori::observe {
-namespace {
-
-// The dancer's body frame (x forward, y left, z up) from the hips, neck and thighs.
-Eigen::Matrix3d BodyFrame(const Eigen::Vector3d& hips, const Eigen::Vector3d& neck,
-                          const Eigen::Vector3d& left_thigh, const Eigen::Vector3d& right_thigh) {
-  const Eigen::Vector3d up = (neck - hips).normalized();
-  Eigen::Vector3d left = left_thigh - right_thigh;
-  left = (left - left.dot(up) * up).normalized();
-  Eigen::Matrix3d R;
-  R.col(0) = left.cross(up);
-  R.col(1) = left;
-  R.col(2) = up;
-  return R;
-}
-
-}  // namespace
-
 Result<Observation> Observe(const BvhMotion& motion, const Audio& music,
                             const robot::RobotModel& nao, const robot::CouplingLimits& couplings,
                             const ObserveOptions& options) {

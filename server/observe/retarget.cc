@@ -168,6 +168,18 @@ Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
                "matches no known naming scheme (missing " + closest + "); give a skeleton map"};
 }
 
+Eigen::Matrix3d BodyFrame(const Eigen::Vector3d& hips, const Eigen::Vector3d& neck,
+                          const Eigen::Vector3d& left_thigh, const Eigen::Vector3d& right_thigh) {
+  const Eigen::Vector3d up = (neck - hips).normalized();
+  Eigen::Vector3d left = left_thigh - right_thigh;
+  left = (left - left.dot(up) * up).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = left.cross(up);
+  R.col(1) = left;
+  R.col(2) = up;
+  return R;
+}
+
 std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap& map,
                                       const robot::RobotModel& nao,
                                       const robot::CouplingLimits& couplings,
@@ -201,17 +213,9 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
   std::vector<Eigen::VectorXd> out;
   const int hips = j(map.hips), neck = j(map.neck), head = j(map.head),
             lthigh = j(map.left_thigh), rthigh = j(map.right_thigh);
-  // The dancer's body frame, as NAO's torso frame: x forward, y left, z up.
   auto body_frame = [&](const std::vector<Eigen::Isometry3d>& poses) {
     auto at = [&](int joint) { return poses[static_cast<std::size_t>(joint)].translation(); };
-    const Eigen::Vector3d up = (at(neck) - at(hips)).normalized();
-    Eigen::Vector3d left = at(lthigh) - at(rthigh);
-    left = (left - left.dot(up) * up).normalized();
-    Eigen::Matrix3d R_WB;
-    R_WB.col(0) = left.cross(up);
-    R_WB.col(1) = left;
-    R_WB.col(2) = up;
-    return R_WB;
+    return BodyFrame(at(hips), at(neck), at(lthigh), at(rthigh));
   };
   // The face's direction at rest (every channel 0: every joint frame is the world's).
   const Eigen::Vector3d face_at_rest = body_frame(RestPoses(motion)).col(0);

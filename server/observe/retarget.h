@@ -30,6 +30,11 @@ struct SkeletonMap {
 Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
                                 const std::map<std::string, std::string>& table = {});
 
+/// The dancer's body frame, which retargeting takes as NAO's torso frame: z up from the hips to
+/// the neck, y left from the right thigh to the left (made square to z), x forward.
+Eigen::Matrix3d BodyFrame(const Eigen::Vector3d& hips, const Eigen::Vector3d& neck,
+                          const Eigen::Vector3d& left_thigh, const Eigen::Vector3d& right_thigh);
+
 /// How much NAO could not follow: per joint, the frames it spent at a limit and the frames its
 /// anti-collision coupling moved it; per bone, the worst angle (rad) between the dancer's bone
 /// (the face's direction for the head) and NAO's.
