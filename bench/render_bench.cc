@@ -1,6 +1,8 @@
 // Off-screen rendering throughput: postures per second through the render service (1 and 2
-// workers), the three-view sheet, the time to the first image, and a bare loop drawing the same
-// primitives without shading, floor, shadow or antialiasing, all at 640x480 PNG.
+// workers, each in a worker process of its own, and for comparison 2 workers in this process),
+// the three-view sheet, the time to the first image, and a bare loop drawing the same primitives
+// without shading, floor, shadow or antialiasing (in this process's threads, and in worker
+// processes), all at 640x480 PNG.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 
 #include "bench/bench_robot.h"
 #include "renders/image_io.h"
+#include "renders/render_process.h"
 #include "renders/render_service.h"
 #include "renders/renderer.h"
 #include "renders/routine_render.h"
@@ -48,8 +51,13 @@ renders::RenderJob Job(int n, bool sheet, renders::Antialiasing aa) {
 int next_posture = 0;
 
 void ServiceThroughput(benchmark::State& state, bool sheet, const char* target,
-                       renders::Antialiasing aa = renders::Antialiasing::kMsaa4) {
-  auto service = renders::RenderService::Start({static_cast<int>(state.range(0)), 64u << 20});
+                       renders::Antialiasing aa = renders::Antialiasing::kMsaa4,
+                       bool worker_processes = true) {
+  renders::RenderService::Options options;
+  options.workers = static_cast<int>(state.range(0));
+  options.cache_bytes = 64u << 20;
+  options.worker_processes = worker_processes;
+  auto service = renders::RenderService::Start(options);
   if (!service.ok()) {
     state.SkipWithError(service.error().ToString().c_str());
     return;
@@ -72,6 +80,17 @@ void BM_Posture640x480Png(benchmark::State& state) {
 BENCHMARK(BM_Posture640x480Png)
     ->ArgName("workers")
     ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The same with both workers' contexts in this process: they share Mesa's one rasterizer.
+void BM_Posture640x480PngWorkersInProcess(benchmark::State& state) {
+  ServiceThroughput(state, false, "both contexts in this process (for comparison)",
+                    renders::Antialiasing::kMsaa4, /*worker_processes=*/false);
+}
+BENCHMARK(BM_Posture640x480PngWorkersInProcess)
+    ->ArgName("workers")
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
@@ -125,6 +144,43 @@ void BM_BareLoop640x480Png(benchmark::State& state) {
 BENCHMARK(BM_BareLoop640x480Png)
     ->ArgName("threads")
     ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The bare loop again, each thread drawing through a worker process of its own (as the
+// service's workers do), so that the two contexts do not share a rasterizer.
+void BM_BareLoop640x480PngWorkerProcesses(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  constexpr int kPerThread = 120;
+  std::vector<renders::Scene> scenes;
+  for (int n = 0; n < kPerThread; ++n) scenes.push_back(*renders::BuildScene(Nao(), Posture(n)));
+  for (auto _ : state) {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        renders::RenderProcess::Options options;
+        options.rasterizer_threads = 0;
+        auto r = renders::RenderProcess::Start(options);
+        if (!r.ok()) return;
+        renders::RenderSettings bare;
+        bare.antialiasing = renders::Antialiasing::kNone;
+        bare.floor = false;
+        bare.shadow = false;
+        bare.shading = false;
+        for (const renders::Scene& s : scenes) {
+          auto image = (*r)->Render(
+              s, renders::PresetCamera(renders::View::kThreeQuarter, s.bounds, 4.0 / 3.0), bare);
+          benchmark::DoNotOptimize(renders::EncodeImage(*image, renders::ImageFormat::kPng));
+        }
+      });
+    for (std::thread& t : pool) t.join();
+  }
+  state.SetItemsProcessed(state.iterations() * threads * kPerThread);
+  state.SetLabel("bare, one worker process per thread (includes starting them)");
+}
+BENCHMARK(BM_BareLoop640x480PngWorkerProcesses)
+    ->ArgName("processes")
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

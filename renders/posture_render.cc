@@ -4,7 +4,7 @@
 
 namespace odori::renders {
 
-Result<Image> RenderPosture(Renderer& renderer, const robot::RobotModel& model,
+Result<Image> RenderPosture(SceneRenderer& renderer, const robot::RobotModel& model,
                             const Eigen::VectorXd& q, const PostureView& view) {
   auto scene = BuildScene(model, q, view.scene);
   if (!scene.ok()) return scene.error();

@@ -6,6 +6,7 @@
 #include "common/result.h"
 #include "renders/image.h"
 #include "renders/renderer.h"
+#include "renders/scene_renderer.h"
 #include "renders/scene.h"
 #include "sim/robot/robot_model.h"
 
@@ -25,7 +26,7 @@ struct PostureView {
 
 /// Renders the robot at configuration q (radians; hands as fractions). Errors name a bad joint
 /// value or setting; nothing is drawn for bad input.
-Result<Image> RenderPosture(Renderer& renderer, const robot::RobotModel& model,
+Result<Image> RenderPosture(SceneRenderer& renderer, const robot::RobotModel& model,
                             const Eigen::VectorXd& q, const PostureView& view);
 
 }  // namespace odori::renders

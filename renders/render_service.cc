@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cstring>
 #include <sstream>
+#include <thread>
 
+#include "renders/render_process.h"
 #include "renders/renderer.h"
 
 namespace odori::renders {
@@ -97,11 +99,27 @@ RenderMetrics RenderService::metrics() const {
 }
 
 void RenderService::WorkerLoop(std::promise<Result<void>> ready) {
-  // Each worker owns its context for its whole life: GL contexts belong to one thread.
-  auto renderer = Renderer::Create();
-  if (!renderer.ok()) {
-    ready.set_value(renderer.error());
-    return;
+  // Each worker owns its context for its whole life: GL contexts belong to one thread. In a
+  // process of its own, a worker that shares the cores with others rasterizes on one thread.
+  std::unique_ptr<SceneRenderer> renderer;
+  if (options_.worker_processes) {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    RenderProcess::Options worker;
+    worker.rasterizer_threads = options_.workers >= cores ? 0 : -1;
+    auto process = RenderProcess::Start(worker);
+    if (process.ok()) {
+      renderer = std::move(*process);
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++metrics_.worker_processes;
+    }
+  }
+  if (!renderer) {
+    auto local = Renderer::Create();
+    if (!local.ok()) {
+      ready.set_value(local.error());
+      return;
+    }
+    renderer = std::move(*local);
   }
   ready.set_value({});
   while (true) {
@@ -118,7 +136,7 @@ void RenderService::WorkerLoop(std::promise<Result<void>> ready) {
     const auto start = std::chrono::steady_clock::now();
     Result<RenderedImage> result = [&]() -> Result<RenderedImage> {
       if (!job.model) return Fail("render job", "has no robot model");
-      auto image = RenderPosture(**renderer, *job.model, job.q, job.view);
+      auto image = RenderPosture(*renderer, *job.model, job.q, job.view);
       if (!image.ok()) return image.error();
       RenderedImage out;
       out.format = job.format;

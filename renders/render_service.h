@@ -56,9 +56,11 @@ struct RenderMetrics {
   std::size_t cache_bytes = 0;
   double render_seconds = 0.0;  ///< total drawing + encoding time
   double last_render_ms = 0.0;
+  int worker_processes = 0;  ///< workers drawing in a process of their own
 };
 
-/// A pool of render workers, each with its own GL context, behind a job queue, with a cache keyed
+/// A pool of render workers, each with its own GL context (in a worker process of its own unless
+/// asked otherwise), behind a job queue, with a cache keyed
 /// by (robot, posture, view, size, format): a picture asked for twice is drawn once, even when
 /// the second request arrives while the first is still being drawn.
 class RenderService {
@@ -66,6 +68,10 @@ class RenderService {
   struct Options {
     int workers = 2;
     std::size_t cache_bytes = 256u << 20;  ///< least recently used pictures are dropped beyond it
+    /// Each worker draws in a process of its own (`RenderProcess`), so that workers draw in
+    /// parallel; a worker whose process cannot start draws in this process instead (counted in
+    /// `RenderMetrics::worker_processes`).
+    bool worker_processes = true;
   };
 
   /// Starts the workers; each makes its context before Start returns, so the first job does not

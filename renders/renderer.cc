@@ -102,15 +102,17 @@ uniform vec2 u_shadow_center;
 uniform float u_shadow_half;
 uniform float u_shadow_strength;
 void main() {
+  float fade = smoothstep(u_fade_start, u_fade_end, length(v_floor - u_center));
   vec2 q = v_floor * 10.0;
-  vec2 w = fwidth(q);
+  vec2 w = fwidth(q);  // derivatives before any branch
   vec2 minor = abs(fract(q - 0.5) - 0.5) / w;
   vec2 major = abs(fract(q * 0.2 - 0.5) - 0.5) / (0.2 * w);
   float line = max(0.55 * (1.0 - min(min(minor.x, minor.y), 1.0)), 0.9 * (1.0 - min(min(major.x, major.y), 1.0)));
   vec3 floor_color = mix(vec3(0.88, 0.88, 0.87), vec3(0.72), line);
+  // The shadow texture is read only under its square: most of the floor has none.
   vec2 uv = (v_floor - u_shadow_center) / u_shadow_half * 0.5 + 0.5;
-  floor_color *= 1.0 - u_shadow_strength * texture(u_shadow, uv).r;
-  float fade = smoothstep(u_fade_start, u_fade_end, length(v_floor - u_center));
+  if (all(greaterThan(uv, vec2(0.0))) && all(lessThan(uv, vec2(1.0))))
+    floor_color *= 1.0 - u_shadow_strength * texture(u_shadow, uv).r;
   o_color = vec4(mix(floor_color, u_background, fade), 1.0);
 })";
 

@@ -569,6 +569,7 @@ HttpReply ChoreographyService::MetricsPage() const {
     g.render_in_flight = m.in_flight;
     g.rendered = m.rendered;
     g.render_cache_hits = m.cache_hits;
+    g.render_worker_processes = m.worker_processes;
   }
   const store::CommitQueue::Stats c = commits_->stats();
   g.commit_waiting = c.waiting;

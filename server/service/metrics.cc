@@ -100,6 +100,9 @@ std::string Metrics::Text(const Gauges& g) const {
   Line(&out, "odori_renders_total", "", static_cast<double>(g.rendered));
   Header(&out, "odori_render_cache_hits_total", "counter", "Pictures served from the cache.");
   Line(&out, "odori_render_cache_hits_total", "", static_cast<double>(g.render_cache_hits));
+  Header(&out, "odori_render_worker_processes", "gauge",
+         "Render workers drawing in a process of their own (the others draw in the server's).");
+  Line(&out, "odori_render_worker_processes", "", static_cast<double>(g.render_worker_processes));
   Header(&out, "odori_commit_waiting", "gauge", "Writes waiting for the group commit.");
   Line(&out, "odori_commit_waiting", "", static_cast<double>(g.commit_waiting));
   Header(&out, "odori_commits_total", "counter", "Database transactions committed.");

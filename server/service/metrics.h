@@ -42,6 +42,7 @@ class Metrics {
     std::size_t render_in_flight = 0;
     std::uint64_t rendered = 0;
     std::uint64_t render_cache_hits = 0;
+    int render_worker_processes = 0;
     std::size_t commit_waiting = 0;
     std::uint64_t commits = 0;
     std::uint64_t committed_writes = 0;

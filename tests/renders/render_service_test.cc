@@ -56,6 +56,17 @@ TEST(RenderServiceTest, CacheReturnsTheSameImageWithoutRenderingAgain) {
   EXPECT_EQ(service->metrics().rendered, 2u);
 }
 
+TEST(RenderServiceTest, EachWorkerDrawsInAProcessOfItsOwnUnlessAskedNotTo) {
+  EXPECT_EQ(Service(2)->metrics().worker_processes, 2);
+  RenderService::Options in_process;
+  in_process.workers = 1;
+  in_process.worker_processes = false;
+  auto service = RenderService::Start(in_process);
+  ASSERT_TRUE(service.ok());
+  EXPECT_EQ((*service)->metrics().worker_processes, 0);
+  EXPECT_TRUE((*service)->Submit(Job(10)).get().ok());
+}
+
 TEST(RenderServiceTest, SimultaneousRequestsForOnePictureDrawItOnce) {
   auto service = Service(2);
   std::vector<std::future<Result<RenderedImage>>> futures;

@@ -571,6 +571,8 @@ class Conformance(unittest.TestCase):
         for name in ("odori_connections", "odori_messages_total", "odori_errors_total",
                      "odori_scores_total", "odori_render_queue", "odori_request_seconds_bucket"):
             self.assertIn(name, text)
+        # The one render worker draws in a process of its own.
+        self.assertIn("\nodori_render_worker_processes 1\n", text)
         self.assertEqual(self.server.http("/")[0], 200)
         self.assertEqual(self.server.http("/../etc/passwd")[0] in (400, 404), True)
         self.assertEqual(self.server.http("/nothing-here.js")[0], 404)

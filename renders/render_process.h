@@ -1,0 +1,57 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "common/result.h"
+#include "renders/scene_renderer.h"
+
+namespace odori::renders {
+
+/// A renderer in a worker process of its own (the `odori-render-worker` program), drawing the
+/// same pixels as `Renderer`. GL contexts in one process share Mesa's one rasterizer, so
+/// renderers in threads barely draw in parallel; in processes they do, and a crash inside the
+/// GL driver takes down one worker, not the server. One owner at a time (not thread-safe).
+class RenderProcess final : public SceneRenderer {
+ public:
+  struct Options {
+    /// The worker's own llvmpipe threads (Mesa's LP_NUM_THREADS): 0 draws on the worker's one
+    /// thread (best with as many workers as cores); negative leaves Mesa's default. A value
+    /// the user set in the environment wins.
+    int rasterizer_threads = -1;
+    /// The worker program; empty for `WorkerProgram()`.
+    std::filesystem::path program;
+  };
+
+  /// Starts the worker and waits until its GL context is made. Error if the program is missing,
+  /// cannot start, or cannot make a context (with the worker's own words).
+  static Result<std::unique_ptr<RenderProcess>> Start(const Options& options);
+  /// Closes the worker's socket (it exits at end of input) and waits for it.
+  ~RenderProcess() override;
+  RenderProcess(const RenderProcess&) = delete;
+  RenderProcess& operator=(const RenderProcess&) = delete;
+
+  /// Errors from the renderer come back as they are. If the worker dies while drawing, the
+  /// error says so and a new worker is started for the next picture.
+  Result<Image> Render(const Scene& scene, const Camera& camera,
+                       const RenderSettings& settings) override;
+
+  /// Where the worker program is: $ODORI_RENDER_WORKER if set, else beside the running
+  /// program, else where this build put it; none if none of them exists.
+  static std::optional<std::filesystem::path> WorkerProgram();
+
+  [[nodiscard]] pid_t pid() const { return pid_; }
+
+ private:
+  RenderProcess(Options options, pid_t pid, int fd);
+  void Stop();
+
+  Options options_;
+  pid_t pid_ = -1;
+  int fd_ = -1;  // our end of the socket pair
+};
+
+}  // namespace odori::renders

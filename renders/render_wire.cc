@@ -1,0 +1,213 @@
+#include "renders/render_wire.h"
+
+#include <sys/socket.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+namespace odori::renders {
+namespace {
+
+constexpr std::uint32_t kRequestMagic = 0x4f445251;  // "ODRQ"
+constexpr std::uint32_t kReplyMagic = 0x4f445250;    // "ODRP"
+constexpr std::size_t kMaxItems = 1 << 16;
+constexpr std::size_t kMaxHeaderBytes = 1 << 16;
+
+class Writer {
+ public:
+  template <typename T>
+  void Put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  void PutBytes(const void* data, std::size_t size) {
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    bytes_.insert(bytes_.end(), p, p + size);
+  }
+  std::vector<std::uint8_t> Take() { return std::move(bytes_); }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::span<const std::uint8_t> bytes) : bytes_(bytes) {}
+  template <typename T>
+  bool Get(T* value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (bytes_.size() - at_ < sizeof(T)) return false;
+    std::memcpy(value, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return true;
+  }
+  bool GetBytes(void* data, std::size_t size) {
+    if (bytes_.size() - at_ < size) return false;
+    std::memcpy(data, bytes_.data() + at_, size);
+    at_ += size;
+    return true;
+  }
+  [[nodiscard]] bool done() const { return at_ == bytes_.size(); }
+
+ private:
+  std::span<const std::uint8_t> bytes_;
+  std::size_t at_ = 0;
+};
+
+void PutVector3d(Writer* w, const Eigen::Vector3d& v) { w->PutBytes(v.data(), sizeof(double) * 3); }
+bool GetVector3d(Reader* r, Eigen::Vector3d* v) { return r->GetBytes(v->data(), sizeof(double) * 3); }
+
+Result<void> SendAll(int fd, const void* data, std::size_t size) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  while (size > 0) {
+    const ssize_t n = ::send(fd, p, size, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return Fail("render worker", std::string("cannot send: ") + std::strerror(errno));
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return {};
+}
+
+Result<void> ReceiveAll(int fd, void* data, std::size_t size) {
+  auto* p = static_cast<std::uint8_t*>(data);
+  while (size > 0) {
+    const ssize_t n = ::recv(fd, p, size, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n == 0) return Fail("render worker", "the other end closed the connection");
+    if (n < 0) return Fail("render worker", std::string("cannot receive: ") + std::strerror(errno));
+    p += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> EncodeRenderRequest(const Scene& scene, const Camera& camera,
+                                              const RenderSettings& settings) {
+  Writer w;
+  w.Put(kRequestMagic);
+  w.Put(settings);
+  PutVector3d(&w, camera.position);
+  PutVector3d(&w, camera.target);
+  PutVector3d(&w, camera.up);
+  w.Put(camera.fov_y_deg);
+  PutVector3d(&w, scene.bounds.min());
+  PutVector3d(&w, scene.bounds.max());
+  w.Put(static_cast<std::uint32_t>(scene.items.size()));
+  for (const DrawItem& item : scene.items) {
+    w.Put(static_cast<std::uint8_t>(item.kind));
+    w.PutBytes(item.X_WS.data(), sizeof(float) * 16);
+    w.PutBytes(item.color.data(), sizeof(float) * 3);
+    w.Put(static_cast<std::uint8_t>(item.highlighted));
+  }
+  w.Put(static_cast<std::uint32_t>(scene.markers.size()));
+  for (const Eigen::Vector3f& m : scene.markers) w.PutBytes(m.data(), sizeof(float) * 3);
+  return w.Take();
+}
+
+Result<RenderRequest> DecodeRenderRequest(std::span<const std::uint8_t> bytes) {
+  Reader r(bytes);
+  RenderRequest q;
+  std::uint32_t magic = 0;
+  if (!r.Get(&magic) || magic != kRequestMagic) return Fail("render request", "is not one");
+  Eigen::Vector3d lo, hi;
+  if (!r.Get(&q.settings) || !GetVector3d(&r, &q.camera.position) ||
+      !GetVector3d(&r, &q.camera.target) || !GetVector3d(&r, &q.camera.up) ||
+      !r.Get(&q.camera.fov_y_deg) || !GetVector3d(&r, &lo) || !GetVector3d(&r, &hi))
+    return Fail("render request", "ends inside its camera or settings");
+  q.scene.bounds = Eigen::AlignedBox3d(lo, hi);
+  std::uint32_t items = 0;
+  if (!r.Get(&items) || items > kMaxItems)
+    return Fail("render request", "has no item count, or more than 65536 items");
+  q.scene.items.resize(items);
+  for (DrawItem& item : q.scene.items) {
+    std::uint8_t kind = 0, highlighted = 0;
+    if (!r.Get(&kind) || !r.GetBytes(item.X_WS.data(), sizeof(float) * 16) ||
+        !r.GetBytes(item.color.data(), sizeof(float) * 3) || !r.Get(&highlighted))
+      return Fail("render request", "ends inside its items");
+    if (kind > static_cast<std::uint8_t>(robot::Shape::Kind::kMesh))
+      return Fail("render request", "has an item of unknown kind " + std::to_string(kind));
+    item.kind = static_cast<robot::Shape::Kind>(kind);
+    item.highlighted = highlighted != 0;
+  }
+  std::uint32_t markers = 0;
+  if (!r.Get(&markers) || markers > kMaxItems)
+    return Fail("render request", "has no marker count, or more than 65536 markers");
+  q.scene.markers.resize(markers);
+  for (Eigen::Vector3f& m : q.scene.markers)
+    if (!r.GetBytes(m.data(), sizeof(float) * 3)) return Fail("render request", "ends inside its markers");
+  if (!r.done()) return Fail("render request", "has bytes after its markers");
+  return q;
+}
+
+Result<void> SendFrame(int fd, std::span<const std::uint8_t> bytes) {
+  const std::uint64_t size = bytes.size();
+  ODORI_TRY(SendAll(fd, &size, sizeof size));
+  return SendAll(fd, bytes.data(), bytes.size());
+}
+
+Result<std::vector<std::uint8_t>> ReceiveFrame(int fd, std::size_t max_bytes) {
+  std::uint64_t size = 0;
+  ODORI_TRY(ReceiveAll(fd, &size, sizeof size));
+  if (size > max_bytes)
+    return Fail("render worker", "a frame of " + std::to_string(size) + " bytes is over the " +
+                                     std::to_string(max_bytes) + " allowed");
+  std::vector<std::uint8_t> bytes(size);
+  ODORI_TRY(ReceiveAll(fd, bytes.data(), bytes.size()));
+  return bytes;
+}
+
+Result<void> SendRenderReply(int fd, const Result<Image>& image) {
+  Writer w;
+  w.Put(kReplyMagic);
+  w.Put(static_cast<std::uint8_t>(image.ok()));
+  if (image.ok()) {
+    w.Put(static_cast<std::int32_t>(image->width));
+    w.Put(static_cast<std::int32_t>(image->height));
+  } else {
+    for (const std::string* s : {&image.error().where, &image.error().message}) {
+      w.Put(static_cast<std::uint32_t>(s->size()));
+      w.PutBytes(s->data(), s->size());
+    }
+  }
+  ODORI_TRY(SendFrame(fd, w.Take()));
+  if (image.ok()) ODORI_TRY(SendFrame(fd, image->rgb));
+  return {};
+}
+
+Result<Image> ReceiveRenderReply(int fd) {
+  ODORI_ASSIGN_OR_RETURN(header, ReceiveFrame(fd, kMaxHeaderBytes));
+  Reader r(header);
+  std::uint32_t magic = 0;
+  std::uint8_t ok = 0;
+  if (!r.Get(&magic) || magic != kReplyMagic || !r.Get(&ok))
+    return Fail("render worker", "answered something that is not a reply");
+  if (!ok) {
+    Error error;
+    for (std::string* s : {&error.where, &error.message}) {
+      std::uint32_t size = 0;
+      if (!r.Get(&size) || size > kMaxHeaderBytes) return Fail("render worker", "sent a broken error");
+      s->resize(size);
+      if (!r.GetBytes(s->data(), size)) return Fail("render worker", "sent a broken error");
+    }
+    return error;
+  }
+  std::int32_t w = 0, h = 0;
+  if (!r.Get(&w) || !r.Get(&h) || w <= 0 || h <= 0 || w > 4096 || h > 4096)
+    return Fail("render worker", "sent a picture of impossible size");
+  Image image;
+  image.width = w;
+  image.height = h;
+  const std::size_t bytes = static_cast<std::size_t>(w) * h * 3;
+  ODORI_ASSIGN_OR_RETURN(pixels, ReceiveFrame(fd, bytes));
+  if (pixels.size() != bytes) return Fail("render worker", "sent fewer pixels than its size says");
+  image.rgb = std::move(pixels);
+  return image;
+}
+
+}  // namespace odori::renders
