@@ -182,8 +182,14 @@ int Replay(const ReplayArgs& a, bool verbose) {
     return ReportError(w.error());
   if (auto w = WriteChart(engine, a.session, dir / "scores.png"); !w.ok())
     return ReportError(w.error());
-  std::printf("wrote %s: scores.csv (%zu scores), report.json, scores.png\n", dir.c_str(),
-              scores->size());
+  // The machine evaluator as it stands after the last generation, to inspect or reuse.
+  const std::string machine =
+      engine.machine_scorer() ? engine.machine_scorer()->ToJson() : std::string();
+  if (!machine.empty())
+    if (auto w = WriteFileAtomically(dir / "machine.json", machine + "\n"); !w.ok())
+      return ReportError(w.error());
+  std::printf("wrote %s: scores.csv (%zu scores), report.json, scores.png%s\n", dir.c_str(),
+              scores->size(), machine.empty() ? "" : ", machine.json");
   if (a.render) {
     if (auto r = RenderGenerations(*space, engine, dir, a.workers); !r.ok())
       return ReportError(r.error());

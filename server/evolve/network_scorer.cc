@@ -1,6 +1,7 @@
 #include "server/evolve/network_scorer.h"
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "server/evolve/posture_features.h"
@@ -12,6 +13,15 @@ class NetworkScorer final : public session::MachineScorer {
  public:
   NetworkScorer(FeatureExtractor features, std::size_t criteria, std::uint64_t seed, int members)
       : features_(std::move(features)), criteria_(criteria), seed_(seed), members_(members) {}
+
+  // A scorer that has learned already: the ensemble saved by ToJson.
+  NetworkScorer(FeatureExtractor features, std::size_t criteria, std::uint64_t seed,
+                ScoreEnsemble ensemble)
+      : features_(std::move(features)),
+        criteria_(criteria),
+        seed_(seed),
+        members_(0),
+        ensemble_(std::move(ensemble)) {}
 
   void Learn(const std::vector<session::Genome>& genomes,
              const std::vector<std::vector<double>>& targets) override {
@@ -35,6 +45,18 @@ class NetworkScorer final : public session::MachineScorer {
     ensemble_.emplace(static_cast<int>(x.cols()), static_cast<int>(criteria_), members_,
                       SessionNetworkSettings(seed_));
     ensemble_->Train(x, y);
+  }
+
+  [[nodiscard]] std::string ToJson() const override {
+    if (!ensemble_) return {};
+    return nlohmann::json{{"format", "odori-machine-evaluator"},
+                          {"version", 1},
+                          {"model", "ensemble of three-layer back-propagation networks"},
+                          {"features", features_.Names()},
+                          {"criteria", criteria_},
+                          {"seed", seed_},
+                          {"ensemble", nlohmann::json::parse(ensemble_->ToJson())}}
+        .dump(1);
   }
 
   [[nodiscard]] std::optional<session::MachineEstimate> Estimate(
@@ -86,6 +108,29 @@ Result<std::shared_ptr<session::MachineScorer>> MakeNetworkScorer(
   ODORI_ASSIGN_OR_RETURN(features, FeatureExtractor::Create(space, model));
   return std::shared_ptr<session::MachineScorer>(
       std::make_shared<NetworkScorer>(std::move(features), criteria, seed, members));
+}
+
+Result<std::shared_ptr<session::MachineScorer>> RestoreNetworkScorer(const space::DanceSpace& space,
+                                                                    const robot::RobotModel& model,
+                                                                    const std::string& text) {
+  using nlohmann::json;
+  const json j = json::parse(text, nullptr, false);
+  if (!j.is_object() || !j.contains("format") || j["format"] != "odori-machine-evaluator")
+    return Error{"machine evaluator", "is not an odori machine evaluator"};
+  if (!j.contains("criteria") || !j["criteria"].is_number_unsigned() || !j.contains("seed") ||
+      !j["seed"].is_number_unsigned() || !j.contains("ensemble"))
+    return Error{"machine evaluator", "needs criteria, seed and ensemble"};
+  ODORI_ASSIGN_OR_RETURN(features, FeatureExtractor::Create(space, model));
+  ODORI_ASSIGN_OR_RETURN(ensemble, ScoreEnsemble::FromJson(j["ensemble"].dump()));
+  const auto criteria = j["criteria"].get<std::size_t>();
+  if (ensemble.outputs() != static_cast<int>(criteria))
+    return Error{"machine evaluator", "predicts " + std::to_string(ensemble.outputs()) +
+                                          " scores, not the " + std::to_string(criteria) +
+                                          " criteria it names"};
+  if (j.contains("features") && j["features"] != json(features.Names()))
+    return Error{"machine evaluator", "was trained on other features than this space gives"};
+  return std::shared_ptr<session::MachineScorer>(std::make_shared<NetworkScorer>(
+      std::move(features), criteria, j["seed"].get<std::uint64_t>(), std::move(ensemble)));
 }
 
 Result<std::shared_ptr<session::MachineScorer>> ScorerForSession(

@@ -23,6 +23,13 @@ Result<std::shared_ptr<session::MachineScorer>> MakeNetworkScorer(
     const space::DanceSpace& space, const robot::RobotModel& model, std::size_t criteria,
     std::uint64_t seed, int members = 5);
 
+/// A machine evaluator as `MachineScorer::ToJson` saved it, predicting exactly as it did, for the
+/// same space and robot. Error naming what does not fit (another format, other criteria, other
+/// features).
+Result<std::shared_ptr<session::MachineScorer>> RestoreNetworkScorer(const space::DanceSpace& space,
+                                                                    const robot::RobotModel& model,
+                                                                    const std::string& text);
+
 /// The machine evaluator a session's configuration asks for (its criteria, its seed), or null
 /// when it asks for none.
 Result<std::shared_ptr<session::MachineScorer>> ScorerForSession(

@@ -9,6 +9,13 @@
 
 namespace odori::evolve {
 
+std::vector<std::string> FeatureExtractor::Names() const {
+  std::vector<std::string> names;
+  for (const space::JointDomain& j : space_->joints()) names.push_back(j.name);
+  names.insert(names.end(), {"symmetry", "novelty", "com_margin_cm"});
+  return names;
+}
+
 Eigen::VectorXd PostureFeatures::AsVector() const {
   Eigen::VectorXd v(static_cast<Eigen::Index>(joints.size()) + 3);
   for (std::size_t i = 0; i < joints.size(); ++i) v[static_cast<Eigen::Index>(i)] = joints[i];

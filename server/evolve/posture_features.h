@@ -36,6 +36,9 @@ class FeatureExtractor {
                                          const robot::RobotModel& model);
   /// Features of one element per limb (space order). Error naming an element the space lacks.
   Result<PostureFeatures> Of(const std::vector<space::ElementId>& elements) const;
+  /// What each entry of `PostureFeatures::AsVector` is: the space's joint names, then
+  /// "symmetry", "novelty" and "com_margin_cm".
+  [[nodiscard]] std::vector<std::string> Names() const;
 
  private:
   FeatureExtractor(const space::DanceSpace& space, const robot::RobotModel& model,

@@ -262,6 +262,31 @@ std::vector<TrainReport> ScoreEnsemble::Train(const Eigen::MatrixXd& x, const Ei
   return reports;
 }
 
+std::string ScoreEnsemble::ToJson() const {
+  json members = json::array();
+  for (const ScoreNetwork& n : members_) members.push_back(json::parse(n.ToJson()));
+  return json{{"format", "odori-score-ensemble"}, {"version", 1}, {"members", members}}.dump();
+}
+
+Result<ScoreEnsemble> ScoreEnsemble::FromJson(const std::string& text) {
+  const json j = json::parse(text, nullptr, false);
+  if (!j.is_object() || !j.contains("format") || j["format"] != "odori-score-ensemble")
+    return Error{"score ensemble", "is not an odori score ensemble"};
+  if (!j.contains("members") || !j["members"].is_array() || j["members"].empty())
+    return Error{"score ensemble", "members must be a non-empty array"};
+  std::vector<ScoreNetwork> members;
+  for (std::size_t m = 0; m < j["members"].size(); ++m) {
+    auto n = ScoreNetwork::FromJson(j["members"][m].dump());
+    if (!n.ok()) return Error{"score ensemble member " + std::to_string(m), n.error().message};
+    if (!members.empty() &&
+        (n->inputs() != members.front().inputs() || n->outputs() != members.front().outputs()))
+      return Error{"score ensemble member " + std::to_string(m),
+                   "has other widths than the first member"};
+    members.push_back(std::move(*n));
+  }
+  return ScoreEnsemble(std::move(members));
+}
+
 Prediction ScoreEnsemble::Predict(const Eigen::VectorXd& x) const {
   Eigen::MatrixXd all(members_.front().outputs(), static_cast<Eigen::Index>(members_.size()));
   for (std::size_t m = 0; m < members_.size(); ++m)

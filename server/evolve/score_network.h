@@ -72,8 +72,16 @@ class ScoreEnsemble {
   ScoreEnsemble(int inputs, int outputs, int members = 5, NetworkSettings settings = {});
   std::vector<TrainReport> Train(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y);
   [[nodiscard]] Prediction Predict(const Eigen::VectorXd& x) const;
+  [[nodiscard]] int inputs() const { return members_.front().inputs(); }
+  [[nodiscard]] int outputs() const { return members_.front().outputs(); }
+
+  /// Every member's weights and normalisation, as JSON; FromJson gives back an ensemble that
+  /// predicts exactly the same. Error naming what is wrong with a text that is not one.
+  [[nodiscard]] std::string ToJson() const;
+  static Result<ScoreEnsemble> FromJson(const std::string& text);
 
  private:
+  explicit ScoreEnsemble(std::vector<ScoreNetwork> members) : members_(std::move(members)) {}
   std::vector<ScoreNetwork> members_;
 };
 

@@ -27,6 +27,9 @@ class MachineScorer {
                      const std::vector<std::vector<double>>& targets) = 0;
   /// nullopt before it has learned anything.
   [[nodiscard]] virtual std::optional<MachineEstimate> Estimate(const Genome& genome) const = 0;
+  /// What it has learned, as JSON, to save with the session's exports; empty before it has
+  /// learned anything or when it cannot say.
+  [[nodiscard]] virtual std::string ToJson() const { return {}; }
 };
 
 /// The settings of semi-interactive evolution.

@@ -161,6 +161,8 @@ class SessionEngine {
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
   [[nodiscard]] const space::DanceSpace& space() const { return *space_; }
+  /// The machine evaluator of a semi-interactive session (null otherwise).
+  [[nodiscard]] const MachineScorer* machine_scorer() const { return scorer_.get(); }
   /// Every finished generation's results, best first within each.
   [[nodiscard]] const std::vector<std::vector<CandidateResult>>& history() const {
     return history_;

@@ -139,10 +139,22 @@ class Cli(unittest.TestCase):
         self.assertEqual(machine["human_ratings"], sum(e["scores"] for e in got["evaluators"]))
         self.assertTrue(all(c["scored_by"] in ("panel", "machine") for c in got["candidates"]))
         # Replay learns again from the journal and routes every generation the same way.
-        r = subprocess.run([ODORI, "replay", "--db", self.db, session], capture_output=True,
-                           text=True, timeout=300)
+        out = os.path.join(self.tmp.name, "export-" + session)
+        r = subprocess.run([ODORI, "replay", "--db", self.db, session, "--export", out],
+                           capture_output=True, text=True, timeout=300)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("every digest matches", r.stdout)
+        self.assertIn("machine.json", r.stdout)
+        # The machine evaluator is saved with the export: its features, criteria and networks.
+        with open(os.path.join(out, "machine.json")) as f:
+            saved = json.load(f)
+        self.assertEqual(saved["format"], "odori-machine-evaluator")
+        self.assertEqual(saved["criteria"], 2)
+        self.assertEqual(saved["features"][-3:], ["symmetry", "novelty", "com_margin_cm"])
+        members = saved["ensemble"]["members"]
+        self.assertEqual(len(members), 5)
+        self.assertTrue(all(m["inputs"] == len(saved["features"]) and m["outputs"] == 2
+                            for m in members))
 
     def test_bad_machine_settings_are_named(self):
         code, reply, _ = self.call("session.create", {

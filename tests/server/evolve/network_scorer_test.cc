@@ -69,5 +69,41 @@ TEST(NetworkScorer, LearnsScoresThatFollowThePostureAndKnowsWhatItDoesNotKnow) {
   EXPECT_EQ((*again)->Estimate(test[3])->mean, (*scorer)->Estimate(test[3])->mean);
 }
 
+TEST(NetworkScorer, SavedAsJsonItIsRestoredPredictingExactlyTheSame) {
+  space::DanceSpace s = space::testing::LearnedBundledSpace();
+  const robot::RobotModel& model = space::testing::BundledCase().robot.model;
+  auto scorer = MakeNetworkScorer(s, model, 2, 11, 3);
+  ASSERT_TRUE(scorer.ok()) << scorer.error().ToString();
+  EXPECT_EQ((*scorer)->ToJson(), "") << "nothing learned, nothing to save";
+  const auto train = Postures(s, 30, 4), test = Postures(s, 10, 5);
+  std::vector<std::vector<double>> targets;
+  for (std::size_t i = 0; i < train.size(); ++i)
+    targets.push_back({1.0 + static_cast<double>(i % 10), 10.0 - static_cast<double>(i % 7)});
+  (*scorer)->Learn(train, targets);
+  const std::string saved = (*scorer)->ToJson();
+  ASSERT_FALSE(saved.empty());
+  auto restored = RestoreNetworkScorer(s, model, saved);
+  ASSERT_TRUE(restored.ok()) << restored.error().ToString();
+  for (const auto& g : test) {
+    const auto a = (*scorer)->Estimate(g), b = (*restored)->Estimate(g);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->mean, b->mean);
+    EXPECT_EQ(a->spread, b->spread);
+  }
+  EXPECT_EQ((*restored)->ToJson(), saved);
+
+  // What does not fit is named.
+  EXPECT_FALSE(RestoreNetworkScorer(s, model, "{}").ok());
+  EXPECT_FALSE(RestoreNetworkScorer(s, model, "not json").ok());
+  std::string other = saved;
+  const std::string two = "\"criteria\": 2";
+  ASSERT_NE(other.find(two), std::string::npos);
+  other.replace(other.find(two), two.size(), "\"criteria\": 3");
+  auto wrong = RestoreNetworkScorer(s, model, other);
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.error().message.find("not the 3 criteria"), std::string::npos)
+      << wrong.error().message;
+}
+
 }  // namespace
 }  // namespace odori::evolve
