@@ -2,10 +2,13 @@
 
 #include <spawn.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -80,6 +83,10 @@ Result<std::unique_ptr<RenderProcess>> RenderProcess::Start(const Options& optio
     ::close(fds[0]);
     return Fail("render worker", "cannot start " + program_string + ": " + std::strerror(spawned));
   }
+  // A stuck worker must not hold its caller forever: every wait for it has a deadline.
+  const auto ms = std::max<std::chrono::milliseconds::rep>(1, options.answer_timeout.count());
+  timeval deadline{static_cast<time_t>(ms / 1000), static_cast<suseconds_t>(ms % 1000 * 1000)};
+  ::setsockopt(fds[0], SOL_SOCKET, SO_RCVTIMEO, &deadline, sizeof deadline);
   std::unique_ptr<RenderProcess> process(new RenderProcess(options, pid, fds[0]));
   // The worker's first frame: empty once its context is made, else why it could not.
   auto hello = ReceiveFrame(process->fd_, 1 << 16);
@@ -101,8 +108,17 @@ void RenderProcess::Stop() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   if (pid_ > 0) {
+    // A worker leaves at end of input; one that does not within the deadline is killed.
+    const auto give_up = std::chrono::steady_clock::now() + options_.answer_timeout;
     int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    pid_t done = 0;
+    while ((done = ::waitpid(pid_, &status, WNOHANG)) == 0 &&
+           std::chrono::steady_clock::now() < give_up)
+      ::usleep(1000);
+    if (done == 0) {
+      ::kill(pid_, SIGKILL);
+      while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+      }
     }
   }
   pid_ = -1;
@@ -119,12 +135,14 @@ Result<Image> RenderProcess::Render(const Scene& scene, const Camera& camera,
 
   // The worker is gone (or talking nonsense): reap it, say how it ended, start another.
   std::string how = "stopped answering";
+  if (image.error().message == kReceiveDeadlinePassed)
+    how = "answered nothing for " + std::to_string(options_.answer_timeout.count()) + " ms";
   if (pid_ > 0) {
     ::close(fd_);
     fd_ = -1;
     ::kill(pid_, SIGKILL);
     int status = 0;
-    if (::waitpid(pid_, &status, 0) == pid_) how = Describe(status);
+    if (::waitpid(pid_, &status, 0) == pid_ && how == "stopped answering") how = Describe(status);
     pid_ = -1;
   }
   auto fresh = Start(options_);

@@ -2,6 +2,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -24,18 +25,22 @@ class RenderProcess final : public SceneRenderer {
     int rasterizer_threads = -1;
     /// The worker program; empty for `WorkerProgram()`.
     std::filesystem::path program;
+    /// A worker that takes longer than this to start or to answer one picture is taken for
+    /// stuck: it is killed and replaced, and the picture fails.
+    std::chrono::milliseconds answer_timeout{60'000};
   };
 
   /// Starts the worker and waits until its GL context is made. Error if the program is missing,
   /// cannot start, or cannot make a context (with the worker's own words).
   static Result<std::unique_ptr<RenderProcess>> Start(const Options& options);
-  /// Closes the worker's socket (it exits at end of input) and waits for it.
+  /// Closes the worker's socket (it exits at end of input) and waits for it; one still there
+  /// after `answer_timeout` is killed.
   ~RenderProcess() override;
   RenderProcess(const RenderProcess&) = delete;
   RenderProcess& operator=(const RenderProcess&) = delete;
 
-  /// Errors from the renderer come back as they are. If the worker dies while drawing, the
-  /// error says so and a new worker is started for the next picture.
+  /// Errors from the renderer come back as they are. If the worker dies or is stuck while
+  /// drawing, the error says so and a new worker is started for the next picture.
   Result<Image> Render(const Scene& scene, const Camera& camera,
                        const RenderSettings& settings) override;
 

@@ -77,6 +77,8 @@ Result<void> ReceiveAll(int fd, void* data, std::size_t size) {
   while (size > 0) {
     const ssize_t n = ::recv(fd, p, size, 0);
     if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK))
+      return Fail("render worker", kReceiveDeadlinePassed);
     if (n == 0) return Fail("render worker", "the other end closed the connection");
     if (n < 0) return Fail("render worker", std::string("cannot receive: ") + std::strerror(errno));
     p += n;

@@ -29,8 +29,11 @@ Result<RenderRequest> DecodeRenderRequest(std::span<const std::uint8_t> bytes);
 
 /// Sends one frame; never raises SIGPIPE (a dead peer is an error).
 Result<void> SendFrame(int fd, std::span<const std::uint8_t> bytes);
-/// Receives one frame of at most max_bytes. Error on end of stream, a read error or a frame
-/// larger than max_bytes.
+/// The message of a receive that waited past the socket's receive timeout (SO_RCVTIMEO).
+inline constexpr const char* kReceiveDeadlinePassed = "no answer before the deadline";
+
+/// Receives one frame of at most max_bytes. Error on end of stream, a read error, a frame
+/// larger than max_bytes, or the socket's receive timeout passing.
 Result<std::vector<std::uint8_t>> ReceiveFrame(int fd, std::size_t max_bytes);
 
 /// A reply: the picture's header frame then its pixels as a second frame, or one error frame.

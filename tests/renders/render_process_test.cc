@@ -6,6 +6,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "renders/render_wire.h"
@@ -147,6 +149,31 @@ TEST(RenderProcessTest, AWorkerThatDiesIsReportedAndReplaced) {
   EXPECT_NE((*process)->pid(), first);
   auto again = (*process)->Render(RaisedArmScene(), {}, Small());
   EXPECT_TRUE(again.ok()) << again.error().ToString();
+}
+
+TEST(RenderProcessTest, AStuckWorkerIsKilledAndReplaced) {
+  // A "worker" that says it is ready and then never answers.
+  const std::filesystem::path stuck =
+      std::filesystem::temp_directory_path() / ("odori-stuck-worker-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(stuck);
+    f << "#!/bin/sh\nprintf '\\000\\000\\000\\000\\000\\000\\000\\000' >&3\nexec sleep 600\n";
+  }
+  std::filesystem::permissions(stuck, std::filesystem::perms::owner_all);
+  RenderProcess::Options options;
+  options.program = stuck;
+  options.answer_timeout = std::chrono::milliseconds(200);
+  auto process = RenderProcess::Start(options);
+  ASSERT_TRUE(process.ok()) << process.error().ToString();
+  const pid_t first = (*process)->pid();
+  auto r = (*process)->Render(RaisedArmScene(), {}, Small());
+  ASSERT_FALSE(r.ok());
+  EXPECT_THAT(r.error().message, HasSubstr("answered nothing for 200 ms"));
+  EXPECT_THAT(r.error().message, HasSubstr("a new one is ready"));
+  EXPECT_NE((*process)->pid(), first);
+  EXPECT_NE(::kill(first, 0), 0) << "the stuck worker is gone";
+  process->reset();
+  std::filesystem::remove(stuck);
 }
 
 TEST(RenderProcessTest, AMissingProgramIsNamed) {
