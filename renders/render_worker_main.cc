@@ -21,8 +21,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int fd = std::atoi(argv[2]);
-  // Die with the parent, and keep none of its other descriptors.
+  // Die with the parent, and keep none of its other descriptors. Ctrl-C on a terminal reaches
+  // the whole process group: the parent finishes the pictures in flight, then closes the socket.
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  std::signal(SIGINT, SIG_IGN);
   if (::getppid() == 1) return 0;
   ::close_range(static_cast<unsigned>(fd) + 1, ~0U, 0);
 
