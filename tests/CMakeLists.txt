@@ -61,7 +61,8 @@ set_tests_properties(cli_client_test PROPERTIES TIMEOUT 900)
 add_test(NAME web_e2e_test
   COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/web/e2e.mjs $<TARGET_FILE:odori> ${PROJECT_SOURCE_DIR}
     ${CMAKE_BINARY_DIR}/artefacts/web)
-set_tests_properties(web_e2e_test PROPERTIES TIMEOUT 900)
+# Alone: its browser waits must not compete with the fuzzers and render workers for two cores.
+set_tests_properties(web_e2e_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
 odori_test_binary(observe_tests
   SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
