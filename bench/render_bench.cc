@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <numbers>
 #include <thread>
 
@@ -114,22 +115,26 @@ BENCHMARK(BM_Sheet3x640x480Png)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// The baseline: per thread its own renderer, flat colours, no floor/shadow/antialiasing, PNG.
-void BM_BareLoop640x480Png(benchmark::State& state) {
+// The baseline: per thread its own renderer (made by `make`, inside the timing), flat colours,
+// no floor/shadow/antialiasing, PNG.
+void BareLoop(benchmark::State& state,
+              const std::function<Result<std::unique_ptr<renders::SceneRenderer>>()>& make,
+              const char* label) {
   const int threads = static_cast<int>(state.range(0));
   constexpr int kPerThread = 120;  // amortises the context each thread makes
   std::vector<renders::Scene> scenes;
   for (int n = 0; n < kPerThread; ++n) scenes.push_back(*renders::BuildScene(Nao(), Posture(n)));
+  renders::RenderSettings bare;
+  bare.antialiasing = renders::Antialiasing::kNone;
+  bare.floor = false;
+  bare.shadow = false;
+  bare.shading = false;
   for (auto _ : state) {
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        auto r = renders::Renderer::Create();
-        renders::RenderSettings bare;
-        bare.antialiasing = renders::Antialiasing::kNone;
-        bare.floor = false;
-        bare.shadow = false;
-        bare.shading = false;
+      pool.emplace_back([&] {
+        auto r = make();
+        if (!r.ok()) return;
         for (const renders::Scene& s : scenes) {
           auto image = (*r)->Render(
               s, renders::PresetCamera(renders::View::kThreeQuarter, s.bounds, 4.0 / 3.0), bare);
@@ -139,7 +144,17 @@ void BM_BareLoop640x480Png(benchmark::State& state) {
     for (std::thread& t : pool) t.join();
   }
   state.SetItemsProcessed(state.iterations() * threads * kPerThread);
-  state.SetLabel("bare: same primitives, no shading/floor/shadow/AA (includes context creation)");
+  state.SetLabel(label);
+}
+
+void BM_BareLoop640x480Png(benchmark::State& state) {
+  BareLoop(
+      state,
+      []() -> Result<std::unique_ptr<renders::SceneRenderer>> {
+        ODORI_ASSIGN_OR_RETURN(r, renders::Renderer::Create());
+        return std::unique_ptr<renders::SceneRenderer>(std::move(r));
+      },
+      "bare: same primitives, no shading/floor/shadow/AA (includes context creation)");
 }
 BENCHMARK(BM_BareLoop640x480Png)
     ->ArgName("threads")
@@ -151,33 +166,15 @@ BENCHMARK(BM_BareLoop640x480Png)
 // The bare loop again, each thread drawing through a worker process of its own (as the
 // service's workers do), so that the two contexts do not share a rasterizer.
 void BM_BareLoop640x480PngWorkerProcesses(benchmark::State& state) {
-  const int threads = static_cast<int>(state.range(0));
-  constexpr int kPerThread = 120;
-  std::vector<renders::Scene> scenes;
-  for (int n = 0; n < kPerThread; ++n) scenes.push_back(*renders::BuildScene(Nao(), Posture(n)));
-  for (auto _ : state) {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&] {
+  BareLoop(
+      state,
+      []() -> Result<std::unique_ptr<renders::SceneRenderer>> {
         renders::RenderProcess::Options options;
         options.rasterizer_threads = 0;
-        auto r = renders::RenderProcess::Start(options);
-        if (!r.ok()) return;
-        renders::RenderSettings bare;
-        bare.antialiasing = renders::Antialiasing::kNone;
-        bare.floor = false;
-        bare.shadow = false;
-        bare.shading = false;
-        for (const renders::Scene& s : scenes) {
-          auto image = (*r)->Render(
-              s, renders::PresetCamera(renders::View::kThreeQuarter, s.bounds, 4.0 / 3.0), bare);
-          benchmark::DoNotOptimize(renders::EncodeImage(*image, renders::ImageFormat::kPng));
-        }
-      });
-    for (std::thread& t : pool) t.join();
-  }
-  state.SetItemsProcessed(state.iterations() * threads * kPerThread);
-  state.SetLabel("bare, one worker process per thread (includes starting them)");
+        ODORI_ASSIGN_OR_RETURN(r, renders::RenderProcess::Start(options));
+        return std::unique_ptr<renders::SceneRenderer>(std::move(r));
+      },
+      "bare, one worker process per thread (includes starting them)");
 }
 BENCHMARK(BM_BareLoop640x480PngWorkerProcesses)
     ->ArgName("processes")
