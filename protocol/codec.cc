@@ -206,6 +206,7 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     m.machine.enabled = g.Boolean("enabled", true);
     m.machine.threshold = g.Number("threshold", 0.01, 1.0, m.machine.threshold);
     m.machine.min_share = g.Number("min_share", 0.0, 1.0, m.machine.min_share);
+    m.machine.pool = static_cast<int>(g.Integer("pool", 1, 50, true, m.machine.pool));
     g.NoOthers();
   }
   f.NoOthers();
@@ -458,7 +459,8 @@ std::string Serialize(const ClientMessage& message) {
       if (m.reference) j["reference"] = true;
       if (m.repeats) j["repeats"] = m.repeats;
       if (m.machine.enabled)
-        j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share}};
+        j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share},
+                        {"pool", m.machine.pool}};
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

@@ -73,6 +73,9 @@ struct SessionCreate {
     bool enabled = false;
     double threshold = 0.6;
     double min_share = 0.2;
+    /// Each generation is the most promising of this many times as many bred genomes, by the
+    /// machine's prediction and uncertainty (1: evolution's own).
+    int pool = 4;
   };
   Machine machine{};
 };

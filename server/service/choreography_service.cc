@@ -784,6 +784,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.machine.enabled = m.machine.enabled;
   config.machine.threshold = m.machine.threshold;
   config.machine.min_share = m.machine.min_share;
+  config.machine.pool = m.machine.pool;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -1137,6 +1138,7 @@ json MachineJson(const session::SessionEngine& e) {
   for (const std::string& evaluator : e.panel()) ratings += e.ScoresBy(evaluator);
   return {{"threshold", e.config().machine.threshold},
           {"min_share", e.config().machine.min_share},
+          {"pool", e.config().machine.pool},
           {"human_ratings", ratings},
           {"generations", generations}};
 }

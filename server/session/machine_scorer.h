@@ -40,6 +40,11 @@ struct MachineConfig {
   double threshold = 0.6;
   /// Humans are never given less than this share of a generation (and never fewer than two).
   double min_share = 0.2;
+  /// Once the machine has learned, each generation is chosen from `pool` times as many genomes
+  /// as evolution breeds: the elite, then those the machine rates highest counting its
+  /// uncertainty in their favour (1: no choice, evolution's own). Cheap for humans, who see
+  /// only the chosen ones.
+  int pool = 1;
 };
 
 /// What the machine did in one generation.

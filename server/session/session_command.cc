@@ -125,7 +125,8 @@ std::string ConfigToJson(const SessionConfig& c) {
               {"repeats", c.repeats},
               {"machine", {{"enabled", c.machine.enabled},
                            {"threshold", c.machine.threshold},
-                           {"min_share", c.machine.min_share}}}}
+                           {"min_share", c.machine.min_share},
+                           {"pool", c.machine.pool}}}}
       .dump();
 }
 
@@ -153,6 +154,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.enabled = m.at("enabled").get<bool>();
       c.machine.threshold = m.at("threshold").get<double>();
       c.machine.min_share = m.at("min_share").get<double>();
+      c.machine.pool = m.value("pool", 1);  // or before the machine chose from a pool
     }
     return c;
   } catch (const json::exception& e) {

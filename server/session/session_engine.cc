@@ -71,6 +71,8 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
       return Error{"machine.threshold", "must be above 0 and at most 1"};
     if (!(config.machine.min_share >= 0.0 && config.machine.min_share <= 1.0))
       return Error{"machine.min_share", "must be from 0 to 1"};
+    if (config.machine.pool < 1 || config.machine.pool > 50)
+      return Error{"machine.pool", "must be from 1 to 50"};
   }
   std::set<std::string> names;
   for (const protocol::Criterion& c : config.criteria) {
@@ -302,6 +304,35 @@ void SessionEngine::RouteGeneration() {
   m.machine = static_cast<int>(machine_scored_.size());
   m.human = static_cast<int>(n) - m.machine;
   machine_log_.push_back(m);
+}
+
+std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
+  const int pool = scorer_ ? config_.machine.pool : 1;
+  if (pool <= 1 || !scorer_->Estimate(scored.front().genome))
+    return NextGeneration(*space_, scored, settings_, &random_);
+  EvolutionSettings wide = settings_;
+  wide.population = settings_.population * pool;
+  std::vector<Genome> bred = NextGeneration(*space_, scored, wide, &random_);
+  // The elite stay as evolution made them (first); the rest are ranked by an upper confidence
+  // bound, mean plus spread averaged over the criteria, so that the machine's doubt is explored
+  // rather than avoided.
+  const std::size_t elite = std::min<std::size_t>(static_cast<std::size_t>(settings_.elite),
+                                                  bred.size());
+  std::vector<std::pair<double, std::size_t>> ranked;
+  for (std::size_t i = elite; i < bred.size(); ++i) {
+    const auto e = scorer_->Estimate(bred[i]);
+    double bound = 0.0;
+    for (std::size_t c = 0; c < e->mean.size(); ++c) bound += e->mean[c] + e->spread[c];
+    ranked.emplace_back(-bound, i);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Genome> chosen(bred.begin(), bred.begin() + static_cast<std::ptrdiff_t>(elite));
+  for (const auto& [bound, i] : ranked) {
+    if (chosen.size() >= static_cast<std::size_t>(settings_.population)) break;
+    chosen.push_back(std::move(bred[i]));
+  }
+  return chosen;
 }
 
 void SessionEngine::LearnGeneration(const std::vector<CandidateResult>& results) {
@@ -557,7 +588,7 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   history_.push_back(results);
   events->push_back(Emit("generation.completed", completed.dump()));
   if (generation_ + 1 < config_.generations) {
-    BeginGeneration(NextGeneration(*space_, scored, settings_, &random_), events);
+    BeginGeneration(Breed(scored), events);
     return;
   }
   phase_ = Phase::kFinished;

@@ -180,6 +180,9 @@ class SessionEngine {
   void BeginGeneration(std::vector<Genome> genomes, std::vector<SessionEvent>* events);
   void Assign(const std::string& evaluator, std::vector<SessionEvent>* events);
   void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
+  /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
+  /// and a pool above 1, the most promising of a pool bred that many times larger.
+  std::vector<Genome> Breed(const std::vector<Scored>& scored);
 
   struct StoredScore {
     std::string evaluator, candidate;

@@ -20,7 +20,7 @@ inline std::vector<ClientMessage> ClientSamples() {
   create.practice = 2;
   create.reference = true;
   create.repeats = 1;
-  create.machine = {true, 0.7, 0.25};
+  create.machine = {true, 0.7, 0.25, 3};
   return {Hello{"r1", kProtocolVersion, "op-token", "odori-cli 0.1"},
           create,
           SessionControl{"r3", "s1", SessionControl::Action::kPause},

@@ -354,7 +354,8 @@ function machine(s) {
   const fixed = (x, n = 2) => (x === null || x === undefined ? '—' : x.toFixed(n));
   return h('div', { class: 'machine' },
     h('h3', {}, 'Machine evaluator', h('span', { class: 'hint' },
-      ` ${s.machine.human_ratings} human ratings · scores alone once α ≥ ${fixed(s.machine.threshold)}`)),
+      ` ${s.machine.human_ratings} human ratings · scores alone once α ≥ ${fixed(s.machine.threshold)}` +
+      (s.machine.pool > 1 ? ` · picks each generation from ${s.machine.pool}× as many` : ''))),
     h('table', {},
       h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
         h('th', {}, 'Agreement (α)'), h('th', {}, 'Error (RMSE)'))),

@@ -203,6 +203,54 @@ TEST(SemiInteractiveTest, BadMachineSettingsAreNamed) {
   auto share = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
   ASSERT_FALSE(share.ok());
   EXPECT_EQ(share.error().where, "machine.min_share");
+  c.machine.min_share = 0.2;
+  c.machine.pool = 0;
+  auto pool = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
+  ASSERT_FALSE(pool.ok());
+  EXPECT_EQ(pool.error().where, "machine.pool");
+}
+
+// The mean over a generation's candidates of what the panel's truth gives them.
+double MeanTruth(const SessionEngine& engine) {
+  double sum = 0.0;
+  for (const auto& [cid, genome] : engine.candidates()) sum += Truth(genome, 0) + Truth(genome, 1);
+  return sum / static_cast<double>(2 * engine.candidates().size());
+}
+
+TEST(SemiInteractiveTest, OnceItHasLearnedTheMachineChoosesEachGenerationFromALargerPool) {
+  // The same session with and without a pool: generation 0 is evolution's own in both; from
+  // generation 1 on, the pooled one is made of what the machine rates highest, so what humans
+  // are shown is better by the panel's own truth.
+  auto run = [](int pool, std::vector<double>* means) {
+    SessionConfig c = MachineConfigured(3);
+    c.machine.threshold = 1.0;  // humans keep scoring everything: only the pool differs
+    c.machine.pool = pool;
+    c.generations = 3;
+    auto engine = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
+    ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+    for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+    Ok(engine->Start());
+    int n = 0;
+    while (engine->phase() == Phase::kRunning) {
+      means->push_back(MeanTruth(*engine));
+      EXPECT_EQ(engine->candidates().size(), 10u) << "the pool never changes the population";
+      for (const char* e : {"ana", "ben", "chie"}) {
+        const std::vector<std::string> order = *engine->OrderOf(e);
+        for (const std::string& cid : order) {
+          const Genome& g = *engine->GenomeOf(cid);
+          Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), Truth(g, 0), Truth(g, 1))));
+        }
+      }
+    }
+  };
+  std::vector<double> plain, pooled;
+  run(1, &plain);
+  run(8, &pooled);
+  ASSERT_EQ(plain.size(), 3u);
+  ASSERT_EQ(pooled.size(), 3u);
+  EXPECT_EQ(pooled[0], plain[0]) << "nothing learned yet: no choice";
+  EXPECT_GT(pooled[1], plain[1] + 1.0);
+  EXPECT_GT(pooled[2], plain[2] + 1.0);
 }
 
 }  // namespace
