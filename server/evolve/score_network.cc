@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <thread>
 
 #include "common/check.h"
 #include "server/session/random.h"
@@ -257,8 +258,20 @@ ScoreEnsemble::ScoreEnsemble(int inputs, int outputs, int members, NetworkSettin
 }
 
 std::vector<TrainReport> ScoreEnsemble::Train(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
-  std::vector<TrainReport> reports;
-  for (ScoreNetwork& n : members_) reports.push_back(n.Train(x, y));
+  // Members share nothing but the data, and each draws from its own seed, so training them on
+  // several cores gives bit for bit what training them in turn does, in a fraction of the time
+  // the session waits.
+  std::vector<TrainReport> reports(members_.size());
+  const std::size_t threads = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1,
+                                                      members_.size());
+  auto train = [&](std::size_t first) {
+    for (std::size_t m = first; m < members_.size(); m += threads)
+      reports[m] = members_[m].Train(x, y);
+  };
+  std::vector<std::jthread> helpers;
+  for (std::size_t t = 1; t < threads; ++t) helpers.emplace_back(train, t);
+  train(0);
+  helpers.clear();  // joins them: every report is written before it is returned
   return reports;
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "server/session/random.h"
 
@@ -71,6 +72,30 @@ TEST(ScoreEnsemble, IsLessSureFarFromItsData) {
   const Prediction far = ensemble.Predict(Eigen::Vector2d(4.0, -4.0));
   EXPECT_GT(far.spread.sum(), 3.0 * near.spread.sum());
   EXPECT_NEAR(near.mean[1], 5.0 + 3.0 * 0.1 * 0.2, 0.15);
+}
+
+TEST(ScoreEnsemble, MembersTrainedTogetherAreEachWhatTheyWouldBeAlone) {
+  // The ensemble trains its members on several threads; each must still be exactly the network
+  // its own seed gives, in its place.
+  Eigen::MatrixXd x, y;
+  Samples(&x, &y, 60);
+  NetworkSettings s;
+  s.max_epochs = 40;
+  s.seed = 17;
+  ScoreEnsemble ensemble(2, 2, 5, s);
+  const std::vector<TrainReport> reports = ensemble.Train(x, y);
+  ASSERT_EQ(reports.size(), 5u);
+  const nlohmann::json members = nlohmann::json::parse(ensemble.ToJson())["members"];
+  for (int m = 0; m < 5; ++m) {
+    NetworkSettings alone = s;
+    alone.seed = s.seed * 1000003u + static_cast<std::uint64_t>(m);
+    ScoreNetwork n(2, 2, alone);
+    const TrainReport r = n.Train(x, y);
+    EXPECT_EQ(r.epochs, reports[static_cast<std::size_t>(m)].epochs) << "member " << m;
+    EXPECT_EQ(r.holdout_rmse, reports[static_cast<std::size_t>(m)].holdout_rmse) << "member " << m;
+    EXPECT_EQ(nlohmann::json::parse(n.ToJson()), members[static_cast<std::size_t>(m)])
+        << "member " << m;
+  }
 }
 
 }  // namespace
