@@ -1,16 +1,25 @@
 // Human load of interactive evolution: how many human ratings it takes until the best posture
 // found reaches a target true score, for plain interactive evolution (humans score every
-// candidate) and for the semi-interactive mode (the machine evaluator scores what it can), on
-// the same seeds. The target is, per seed, `progress` of the way from the base posture's true
-// score to the best plain evolution found in its generations; the semi-interactive session may
-// run up to twice as many generations to get there (they cost humans less). The humans are simulated evaluators (pseudo-IEC users: a hidden taste that
-// is smooth in the joint values, personal bias, noise, fatigue) that score over the real
-// protocol against the real `odori serve`. Target: at least 8x fewer human ratings for the
-// same final quality. Also the machine's prediction error (RMSE) against the panel's trimmed
-// mean, by generation.
+// candidate) and for the semi-interactive mode (the machine evaluator chooses each generation
+// from a larger bred pool and scores what it can), on the same seeds. The target is, per seed,
+// `progress` of the way from the base posture's true score to the best plain evolution found in
+// its generations; the semi-interactive session may run up to twice as many generations to get
+// there (they cost humans less). Also: the best true score each mode has found once it has
+// spent the plain session's whole human budget, and the machine's prediction error (RMSE)
+// against the panel's trimmed mean, by generation. "possible" is the best true score any
+// candidate can have.
+//
+// The humans are simulated evaluators (pseudo-IEC users) that score over the real protocol
+// against the real `odori serve`: a hidden taste that is smooth in the joint values (a Gaussian
+// around an ideal element per limb and criterion, `--taste-width` times the spread of the
+// limb's elements wide), personal bias, noise, fatigue. At the bots' default width (0.8) most
+// random postures already score near the best, so that any first generation is within reach
+// of the target and no method can save much; 0.3 makes taste discriminating, as a panel of
+// dance professionals is. Target: at least 8x fewer human ratings for the same final quality.
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--panel N]
-//                    [--min-share X] [--threshold X] [--progress X]
+//                    [--min-share X] [--threshold X] [--pool N] [--taste-width X]
+//                    [--progress X]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,6 +53,8 @@ struct Settings {
   int panel = 3;
   double min_share = 0.1;
   double threshold = 0.6;
+  int pool = 4;
+  double taste_width = 0.3;
   /// The target: this share of the way from the base posture's true score to the best plain
   /// evolution found.
   double progress = 0.9;
@@ -79,6 +90,21 @@ struct Run {
   double final_best = 0.0;
 };
 
+// The best true score any candidate can have: on each evolving limb the element the two
+// criteria like best together, the other limbs as the base posture has them.
+double BestPossible(const Taste& taste, std::vector<std::int64_t> elements,
+                    const std::vector<std::size_t>& evolving, const ElementCoordinates& at) {
+  for (std::size_t l : evolving) {
+    double top = -1.0;
+    for (std::int64_t id : at.limbs[l])
+      if (const double v = taste.Liking(0, l, id) + taste.Liking(1, l, id); v > top) {
+        top = v;
+        elements[l] = id;
+      }
+  }
+  return TrueScore(taste, elements);
+}
+
 // Runs one session to its end; `target` (if given) is the true score whose reaching counts.
 std::optional<Run> RunSession(const std::string& url, const std::string& space,
                               const std::vector<std::string>& limbs, const Settings& s,
@@ -96,7 +122,8 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   }
   json create{{"space", space},         {"limbs", limbs}, {"population", s.population},
               {"generations", generations}, {"seed", seed}, {"panel", s.panel}};
-  if (machine) create["machine"] = {{"threshold", s.threshold}, {"min_share", s.min_share}};
+  if (machine) create["machine"] = {{"threshold", s.threshold}, {"min_share", s.min_share},
+                                    {"pool", s.pool}};
   auto created = (*op)->Request("session.create", create);
   if (!created.ok()) {
     std::fprintf(stderr, "human_load_bench: %s\n", created.error().ToString().c_str());
@@ -115,6 +142,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   b.count = s.panel;
   b.seed = seed;
   b.coordinates = coordinates;
+  b.taste_width = s.taste_width;
   auto reports = odori::bots::RunBots(b);
   if (!reports.ok()) {
     std::fprintf(stderr, "human_load_bench: %s\n", reports.error().ToString().c_str());
@@ -190,10 +218,12 @@ int Bench(const Settings& s) {
   if (!space.ok()) return 1;
   const odori::space::DanceSpace& ds = *space;
   std::vector<std::string> limbs;
+  std::vector<std::size_t> evolving;
   for (std::size_t l = 0; l < ds.limbs().size(); ++l)
     if (ds.limbs()[l].constraint == odori::space::Constraint::kFree &&
         ds.elements(static_cast<int>(l)).size() > 1) {
       limbs.push_back(ds.limbs()[l].name);
+      evolving.push_back(l);
     }
   const odori::space::Posture* base = nullptr;
   for (const odori::space::Posture& p : ds.postures())
@@ -208,18 +238,23 @@ int Bench(const Settings& s) {
   const std::string url = "ws://127.0.0.1:" + std::to_string(server.port) + "/ws";
 
   std::printf("human load: %d seeds, population %d, up to %d generations, %d simulated evaluators "
-              "over the protocol; semi-interactive: threshold alpha >= %.2f, humans see >= %.0f%%\n",
-              s.seeds, s.population, s.generations, s.panel, s.threshold, 100 * s.min_share);
-  std::printf("%4s %8s %8s | %14s %14s | %9s %9s\n", "seed", "base", "target", "plain ratings",
-              "semi ratings", "plain end", "semi end");
-  std::vector<double> plain_needed, semi_needed, plain_end, semi_end;
+              "over the protocol (taste width %.2f); semi-interactive: threshold alpha >= %.2f, "
+              "humans see >= %.0f%%, each generation chosen from %dx as many\n",
+              s.seeds, s.population, s.generations, s.panel, s.taste_width, s.threshold,
+              100 * s.min_share, s.pool);
+  std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "seed", "base", "possible",
+              "target", "plain ratings", "semi ratings", "plain end", "semi  ", "semi end");
+  std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "", "", "", "", "", "", "",
+              "@budget", "");
+  std::vector<double> plain_needed, semi_needed, plain_end, semi_end, semi_at_budget;
   int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
   std::map<int, std::vector<double>> rmse_by_generation;
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 1; k <= s.seeds; ++k) {
     const auto seed = static_cast<std::uint64_t>(k);
-    const Taste taste = odori::bots::PanelTaste(seed, coordinates);
+    const Taste taste = odori::bots::PanelTaste(seed, coordinates, s.taste_width);
     const double from = TrueScore(taste, base->elements);
+    const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
     auto plain = RunSession(url, ds.name(), limbs, s, seed, false, s.generations, taste,
                             std::nullopt, coordinates);
     if (!plain) {
@@ -246,8 +281,17 @@ int Bench(const Settings& s) {
     auto cell = [](const Run& r) {
       return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
     };
-    std::printf("%4d %8.3f %8.3f | %14s %14s | %9.3f %9.3f\n", k, from, target,
-                cell(*plain).c_str(), cell(*semi).c_str(), plain->final_best, semi->final_best);
+    // The best the semi-interactive session had found within the plain session's budget.
+    double at_budget = 0.0;
+    for (std::size_t g = 0, cumulative = 0; g < semi->best.size(); ++g) {
+      cumulative += static_cast<std::size_t>(semi->ratings[g]);
+      if (cumulative > static_cast<std::size_t>(plain->total)) break;
+      at_budget = std::max(at_budget, semi->best[g]);
+    }
+    semi_at_budget.push_back(at_budget);
+    std::printf("%4d %8.3f %8.3f %8.3f | %14s %14s | %9.3f %9.3f %9.3f\n", k, from, possible,
+                target, cell(*plain).c_str(), cell(*semi).c_str(), plain->final_best, at_budget,
+                semi->final_best);
     std::fflush(stdout);
     if (std::getenv("ODORI_BENCH_TRACE"))
       for (std::size_t g = 0; g < semi->best.size(); ++g)
@@ -285,8 +329,9 @@ int Bench(const Settings& s) {
   std::printf("machine evaluator trusted to score alone in %d of %d semi-interactive "
               "generations\n",
               trusted, semi_generations);
-  std::printf("BM_FinalBestTrueScore          plain %.3f  semi %.3f (medians)\n", Median(plain_end),
-              Median(semi_end));
+  std::printf("BM_FinalBestTrueScore          plain %.3f  semi %.3f (medians; semi within the "
+              "plain budget %.3f)\n",
+              Median(plain_end), Median(semi_end), Median(semi_at_budget));
   std::printf("(%.1f s for %d sessions)\n", seconds, 2 * s.seeds);
   return 0;
 }
@@ -304,6 +349,8 @@ int main(int argc, char** argv) {
     else if (flag == "--panel") s.panel = std::atoi(v);
     else if (flag == "--min-share") s.min_share = std::atof(v);
     else if (flag == "--threshold") s.threshold = std::atof(v);
+    else if (flag == "--pool") s.pool = std::atoi(v);
+    else if (flag == "--taste-width") s.taste_width = std::atof(v);
     else if (flag == "--progress") s.progress = std::atof(v);
     else {
       std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());

@@ -19,7 +19,7 @@ double Uniform(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x
 
 Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates,
              double width)
-    : seed_(seed), coordinates_(std::move(coordinates)) {
+    : seed_(seed), coordinates_(std::move(coordinates)), width_(width) {
   if (!coordinates_) return;
   for (const std::vector<std::int64_t>& ids : coordinates_->limbs) {
     // The RMS distance of the limb's elements from their mean, per joint.
@@ -82,7 +82,7 @@ double Taste::True(std::size_t criterion, const std::vector<std::int64_t>& eleme
 SimulatedEvaluator::SimulatedEvaluator(const Taste& panel, EvaluatorProfile profile,
                                        std::uint64_t seed)
     : panel_(panel),
-      own_(SplitMix(seed ^ 0x6f776e7461737465ull), panel.coordinates()),
+      own_(SplitMix(seed ^ 0x6f776e7461737465ull), panel.coordinates(), panel.width()),
       profile_(profile),
       random_(seed) {}
 
@@ -103,14 +103,15 @@ int SimulatedEvaluator::Score(std::size_t criterion, int min, int max,
   return min + static_cast<int>(std::lround(x * (max - min)));
 }
 
-Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates) {
-  return Taste(SplitMix(seed), std::move(coordinates));
+Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates,
+                 double width) {
+  return Taste(SplitMix(seed), std::move(coordinates), width);
 }
 
 std::vector<SimulatedEvaluator> SimulatedPanel(
     int count, std::uint64_t seed, EvaluatorProfile base, double bias_spread,
-    std::shared_ptr<const ElementCoordinates> coordinates) {
-  const Taste taste = PanelTaste(seed, std::move(coordinates));
+    std::shared_ptr<const ElementCoordinates> coordinates, double width) {
+  const Taste taste = PanelTaste(seed, std::move(coordinates), width);
   std::vector<SimulatedEvaluator> panel;
   for (int i = 0; i < count; ++i) {
     EvaluatorProfile p = base;

@@ -33,12 +33,14 @@ class Taste {
   [[nodiscard]] const std::shared_ptr<const ElementCoordinates>& coordinates() const {
     return coordinates_;
   }
+  [[nodiscard]] double width() const { return width_; }
 
  private:
   [[nodiscard]] const std::vector<double>* Ideal(std::size_t criterion, std::size_t limb) const;
 
   std::uint64_t seed_;
   std::shared_ptr<const ElementCoordinates> coordinates_;
+  double width_;
   std::vector<double> widths_;  ///< per limb, in coordinate units
 };
 
@@ -69,12 +71,13 @@ class SimulatedEvaluator {
 };
 
 /// The taste a panel seeded with `seed` shares.
-Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {});
+Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {},
+                 double width = 0.8);
 
 /// A panel of `count` evaluators whose biases spread evenly over [-spread, spread], seeded from
 /// `seed`, sharing one taste (smooth over `coordinates` when given).
 std::vector<SimulatedEvaluator> SimulatedPanel(
     int count, std::uint64_t seed, EvaluatorProfile base, double bias_spread,
-    std::shared_ptr<const ElementCoordinates> coordinates = {});
+    std::shared_ptr<const ElementCoordinates> coordinates = {}, double width = 0.8);
 
 }  // namespace odori::bots

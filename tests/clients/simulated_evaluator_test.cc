@@ -97,6 +97,16 @@ TEST(SimulatedEvaluatorTest, GivenCoordinatesTheTasteIsSmoothInTheJointValues) {
   EXPECT_GT(differs, 1.0);
   EXPECT_GE(taste.Liking(0, 0, 5000), 0.0);
   EXPECT_LT(taste.Liking(0, 0, 5000), 1.0);
+
+  // A narrower taste likes the same ideal as much and everything else less, by the Gaussian's
+  // law: liking = exp(-d^2 / 2 w^2), so log liking scales with 1 / w^2.
+  const Taste narrow = PanelTaste(3, coordinates, 0.4);
+  EXPECT_EQ(narrow.width(), 0.4);
+  EXPECT_NEAR(narrow.Liking(0, 0, ideal), taste.Liking(0, 0, ideal), 1e-12);
+  const std::int64_t away = ideal < 50 ? ideal + 20 : ideal - 20;
+  EXPECT_LT(narrow.Liking(0, 0, away), taste.Liking(0, 0, away));
+  EXPECT_NEAR(std::log(narrow.Liking(0, 0, away)), std::log(taste.Liking(0, 0, away)) * 4.0,
+              1e-9);
 }
 
 TEST(WsUrlTest, ParsesHostPortAndPath) {
