@@ -168,7 +168,9 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
   m.id = std::move(id);
   m.space = f.String("space", 1, 128);
   std::set<std::string> seen;
-  const json& limbs = f.Array("limbs", 1, 32);
+  // A routine session composes whole postures: it has no limbs to evolve.
+  const bool routines = f.Object("routines", true).is_object();
+  const json& limbs = f.Array("limbs", routines ? 0 : 1, 32, routines);
   for (std::size_t i = 0; i < limbs.size(); ++i) {
     const std::string path = f.Path("limbs") + "[" + std::to_string(i) + "]";
     if (!limbs[i].is_string() || limbs[i].get_ref<const std::string&>().empty() ||
@@ -207,6 +209,19 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     m.machine.threshold = g.Number("threshold", 0.01, 1.0, m.machine.threshold);
     m.machine.min_share = g.Number("min_share", 0.0, 1.0, m.machine.min_share);
     m.machine.pool = static_cast<int>(g.Integer("pool", 1, 50, true, m.machine.pool));
+    g.NoOthers();
+  }
+  if (routines) {
+    Fields g(f.Object("routines", true), f.Path("routines"));
+    SessionCreate::Routines& r = m.routines;
+    r.enabled = true;
+    r.length = static_cast<int>(g.Integer("length", 2, 50, true, r.length));
+    r.tau = g.Number("tau", 0.001, 100.0, r.tau);
+    r.alpha = g.Number("alpha", 0.0001, 1.0, r.alpha);
+    r.gamma = g.Number("gamma", 0.0, 1.0, r.gamma);
+    r.step = g.Number("step", 0.2, 10.0, r.step);
+    r.smoothness = g.Number("smoothness", 0.0, 10.0, r.smoothness);
+    r.warmup = static_cast<int>(g.Integer("warmup", 0, 100000, true, r.warmup));
     g.NoOthers();
   }
   f.NoOthers();
@@ -461,6 +476,11 @@ std::string Serialize(const ClientMessage& message) {
       if (m.machine.enabled)
         j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share},
                         {"pool", m.machine.pool}};
+      if (m.routines.enabled)
+        j["routines"] = {{"length", m.routines.length},   {"tau", m.routines.tau},
+                         {"alpha", m.routines.alpha},     {"gamma", m.routines.gamma},
+                         {"step", m.routines.step},       {"smoothness", m.routines.smoothness},
+                         {"warmup", m.routines.warmup}};
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

@@ -78,6 +78,21 @@ struct SessionCreate {
     int pool = 4;
   };
   Machine machine{};
+  /// A routine session: candidates are routines of the space's scored postures from `base`,
+  /// composed by Softmax (temperature `tau`) over Sarsa values (`alpha`, `gamma`) learned first
+  /// from the postures' scores (`warmup` episodes) and then from the panel's; `limbs` is then
+  /// not needed.
+  struct Routines {
+    bool enabled = false;
+    int length = 6;
+    double tau = 0.3;
+    double alpha = 0.3;
+    double gamma = 0.9;
+    double step = 1.0;
+    double smoothness = 0.5;
+    int warmup = 200;
+  };
+  Routines routines{};
 };
 
 /// Operator: drive a session.

@@ -31,7 +31,7 @@ odori_test_binary(space_tests
 
 odori_test_binary(session_tests
   SOURCES server/session/session_test.cc server/session/session_engine_test.cc
-    server/session/semi_interactive_test.cc
+    server/session/semi_interactive_test.cc server/session/routine_rounds_test.cc
     server/session/session_journal_test.cc server/session/panel_agreement_test.cc
     server/store/commit_queue_test.cc
     server/service/tokens_test.cc server/learn/learn_test.cc server/evolve/score_network_test.cc

@@ -68,13 +68,17 @@ class Bot {
     const std::string name = e.value("name", "");
     const json& data = e["data"];
     if (name == "generation.started") {
+      // A posture's elements, or a routine's postures' (its steps).
       for (const json& c : data["candidates"])
-        genomes_[c["candidate"].get<std::string>()] = c["elements"].get<std::vector<std::int64_t>>();
+        genomes_[c["candidate"].get<std::string>()] =
+            c.contains("steps") ? c["steps"].get<std::vector<std::vector<std::int64_t>>>()
+                                : std::vector<std::vector<std::int64_t>>{
+                                      c["elements"].get<std::vector<std::int64_t>>()};
     } else if (name == "candidates.assigned" && data.contains("elements")) {
       // Hidden items (references, repeats) come with their genomes here.
       for (std::size_t i = 0; i < data["order"].size(); ++i)
-        genomes_[data["order"][i].get<std::string>()] =
-            data["elements"][i].get<std::vector<std::int64_t>>();
+        genomes_[data["order"][i].get<std::string>()] = {
+            data["elements"][i].get<std::vector<std::int64_t>>()};
     } else if (name == "session.finished" || name == "session.closed") {
       over_ = true;
     }
@@ -116,7 +120,8 @@ class Bot {
       std::size_t k = 0;
       for (const json& criterion : s["criteria"])
         scores[criterion["name"].get<std::string>()] =
-            evaluator_.Score(k++, criterion["min"].get<int>(), criterion["max"].get<int>(), genome->second);
+            evaluator_.ScoreRoutine(k++, criterion["min"].get<int>(), criterion["max"].get<int>(),
+                                    genome->second);
       if (options_.think.count() > 0) std::this_thread::sleep_for(options_.think);
       ODORI_ASSIGN_OR_RETURN(reply, Polite(c, "score.submit", {{"session", session_},
                                                            {"candidate", candidate},
@@ -148,7 +153,7 @@ class Bot {
   BotReport* report_;
   std::unique_ptr<ProtocolClient> client_;
   std::string session_;
-  std::map<std::string, std::vector<std::int64_t>> genomes_;
+  std::map<std::string, std::vector<std::vector<std::int64_t>>> genomes_;  ///< postures per candidate
   std::set<int> generations_;
   bool over_ = false;
 };

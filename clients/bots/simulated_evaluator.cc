@@ -95,8 +95,16 @@ double SimulatedEvaluator::Normal() {
 
 int SimulatedEvaluator::Score(std::size_t criterion, int min, int max,
                               const std::vector<std::int64_t>& elements) {
-  const double taste = profile_.agreement * panel_.True(criterion, elements) +
-                       (1.0 - profile_.agreement) * own_.True(criterion, elements);
+  return ScoreRoutine(criterion, min, max, std::vector<std::vector<std::int64_t>>{elements});
+}
+
+int SimulatedEvaluator::ScoreRoutine(std::size_t criterion, int min, int max,
+                                     const std::vector<std::vector<std::int64_t>>& postures) {
+  double taste = 0.0;
+  for (const std::vector<std::int64_t>& elements : postures)
+    taste += (profile_.agreement * panel_.True(criterion, elements) +
+              (1.0 - profile_.agreement) * own_.True(criterion, elements)) /
+             static_cast<double>(std::max<std::size_t>(postures.size(), 1));
   const double noise = profile_.noise * (1.0 + profile_.fatigue * rated_) * Normal();
   ++rated_;
   const double x = std::clamp(taste + profile_.bias + noise, 0.0, 1.0);

@@ -58,6 +58,9 @@ class SimulatedEvaluator {
  public:
   SimulatedEvaluator(const Taste& panel, EvaluatorProfile profile, std::uint64_t seed);
   int Score(std::size_t criterion, int min, int max, const std::vector<std::int64_t>& elements);
+  /// A routine: it likes the postures danced on average (one noisy score for the whole).
+  int ScoreRoutine(std::size_t criterion, int min, int max,
+                   const std::vector<std::vector<std::int64_t>>& postures);
   [[nodiscard]] int rated() const { return rated_; }
   [[nodiscard]] const EvaluatorProfile& profile() const { return profile_; }
 

@@ -12,6 +12,7 @@
 #include "server/app/commands.h"
 #include "server/app/space_access.h"
 #include "server/learn/routine_learning.h"
+#include "server/session/routine_rounds.h"
 #include "server/space/robot_pose.h"
 #include "sim/playback/plan_and_play.h"
 
@@ -33,17 +34,6 @@ struct ComposeArgs {
   bool check = true;
   bool keep_if_it_falls = false;
 };
-
-// Each posture's joint values scaled to [0, 1] by their domains: for the size of a move.
-std::vector<double> Normalised(const space::DanceSpace& s, const space::Posture& p) {
-  std::vector<double> out;
-  for (space::ElementId e : p.elements)
-    if (const auto ref = s.FindElement(e)) {
-      const std::vector<double> x = s.ScaledValues(ref->limb, ref->row);
-      out.insert(out.end(), x.begin(), x.end());
-    }
-  return out;
-}
 
 int RunCompose(const ComposeArgs& a) {
   auto o = OpenSpace(a.target);
@@ -72,17 +62,11 @@ int RunCompose(const ComposeArgs& a) {
                                 " scored posture(s): a routine needs at least two (a finished "
                                 "session leaves its best postures scored)"));
   by_key[start->id] = start;
-  std::map<learn::PostureKey, std::vector<double>> where;
-  for (const auto& [key, p] : by_key) where[key] = Normalised(s, *p);
+  std::vector<space::PostureId> all(keys.begin(), keys.end());
+  all.push_back(start->id);
+  const session::PostureMoves moves(s, all, a.smoothness);
   const learn::StepReward reward = [&](learn::PostureKey from, learn::PostureKey to) {
-    const std::vector<double>& x = where.at(from);
-    const std::vector<double>& y = where.at(to);
-    double d2 = 0.0;
-    for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) d2 += (x[i] - y[i]) * (x[i] - y[i]);
-    const double move = x.empty() ? 0.0 : std::sqrt(d2 / static_cast<double>(x.size()));
-    // Scores are 1-10 with the paper's criteria; the reward lies in [0, 1] less the move.
-    const double score = std::clamp((*by_key.at(to)->aesthetic - 1.0) / 9.0, 0.0, 1.0);
-    return score - a.smoothness * move;
+    return moves.Reward(from, to);
   };
   learn::RoutineLearning settings;
   settings.sarsa = {a.alpha, a.gamma};

@@ -253,11 +253,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return;
     }
     const std::string renders = "/renders/";
-    if (path.rfind(renders, 0) == 0 && path.size() > renders.size() + 4 &&
-        path.substr(path.size() - 4) == ".png") {
-      const std::string id = path.substr(renders.size(), path.size() - renders.size() - 4);
+    const std::size_t ext = path.rfind('.');
+    if (path.rfind(renders, 0) == 0 && ext != std::string::npos && ext > renders.size() &&
+        (path.substr(ext) == ".png" || path.substr(ext) == ".webp")) {
+      // /renders/<session>.<candidate>.<png|webp>: a posture's picture or a routine's video
+      const std::string id = path.substr(renders.size(), ext - renders.size());
       server_->service->GetRender(
-          token, id, QueryParam(query, "view"),
+          token, id, path.substr(ext + 1), QueryParam(query, "view"),
           [self = shared_from_this(), request = std::move(request)](service::HttpReply reply) {
             self->Reply(request, std::move(reply), "private, max-age=3600");
           });

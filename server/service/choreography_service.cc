@@ -275,9 +275,9 @@ Result<Principal> ChoreographyService::Authenticate(std::string_view token) cons
   return Error{"token", "admits no one (unknown or revoked)"};
 }
 
-std::string ChoreographyService::ImageUrl(const std::string& session,
-                                          const std::string& candidate) const {
-  return "/renders/" + session + "." + candidate + ".png";
+std::string ChoreographyService::ImageUrl(const LiveSession& s, const std::string& candidate) {
+  const bool video = s.engine->routine_rounds() && candidate.rfind("practice-", 0) != 0;
+  return "/renders/" + s.id + "." + candidate + (video ? ".webp" : ".png");
 }
 
 // Adds image URLs to the events that name candidates, so clients need not build them.
@@ -285,12 +285,12 @@ void ChoreographyService::Decorate(LiveSession& s, std::vector<SessionEvent>* ev
   for (SessionEvent& e : *events) {
     if (e.name == "generation.started") {
       json data = json::parse(e.data_json);
-      for (json& c : data["candidates"]) c["image"] = ImageUrl(s.id, c["candidate"]);
+      for (json& c : data["candidates"]) c["image"] = ImageUrl(s, c["candidate"]);
       e.data_json = data.dump();
     } else if (e.name == "candidates.assigned") {
       json data = json::parse(e.data_json);
       json images = json::array();
-      for (const json& c : data["order"]) images.push_back(ImageUrl(s.id, c));
+      for (const json& c : data["order"]) images.push_back(ImageUrl(s, c));
       data["images"] = images;
       e.data_json = data.dump();
     }
@@ -338,18 +338,24 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
     return;
   }
   const bool scored = std::holds_alternative<session::ScoreCommand>(command);
-  // A finished session leaves its best postures in the space, stored with its last command.
+  // A finished session leaves its best postures (or routine) in the space, stored with its
+  // last command.
   std::vector<space::Posture> postures;
+  std::vector<space::Routine> routines;
   if (std::any_of(events.begin(), events.end(),
-                  [](const SessionEvent& e) { return e.name == "session.finished"; }))
-    postures = BestPostures(s);
+                  [](const SessionEvent& e) { return e.name == "session.finished"; })) {
+    if (s.engine->routine_rounds())
+      routines = BestRoutines(s);
+    else
+      postures = BestPostures(s);
+  }
   Decorate(s, &events);
   for (SessionEvent& e : events) s.events.push_back(std::move(e));
   session::JournalEntry entry{
       ++s.ordinal, std::move(command), s.engine->last_seq(), s.engine->Digest(), {}};
   const std::int64_t through = entry.last_seq;
   commits_->Submit(
-      [this, id, entry = std::move(entry), extra, poisoned, postures,
+      [this, id, entry = std::move(entry), extra, poisoned, postures, routines,
        space_name = s.space_name](store::Database& db) -> Result<void> {
         if (*poisoned) return Error{"session " + id, "an earlier change failed to be stored"};
         auto written = write_journal_->Append(id, entry);
@@ -358,11 +364,15 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
           auto added = write_spaces_->AddPostures(space_name, postures);
           if (!added.ok()) written = added.error();
         }
+        if (written.ok() && !routines.empty()) {
+          auto added = write_spaces_->AddRoutines(space_name, routines);
+          if (!added.ok()) written = added.error();
+        }
         return written;
       },
-      [this, id, through, r, then, poisoned, postures, scored](Result<void> written) {
+      [this, id, through, r, then, poisoned, postures, routines, scored](Result<void> written) {
         if (!written.ok()) *poisoned = true;
-        Complete([this, id, through, r, then, poisoned, postures, scored, written] {
+        Complete([this, id, through, r, then, poisoned, postures, routines, scored, written] {
           LiveSession* live = Find(id);
           if (!written.ok()) {
             r->Fail(ErrorCode::kInternal, "the change could not be stored (" +
@@ -386,6 +396,7 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
           }
           if (live && live->poisoned == poisoned) {
             for (const space::Posture& p : postures) live->space->space->AddPosture(p);
+            for (const space::Routine& routine : routines) live->space->space->AddRoutine(routine);
             Publish(*live, through);
           }
           if (scored) metrics_.ScoreAccepted();
@@ -396,6 +407,11 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
 
 void ChoreographyService::Prerender(LiveSession& s) {
   if (!renders_) return;
+  if (s.engine->routine_rounds()) {
+    for (const auto& [cid, routine] : s.engine->candidates())
+      RenderRoutineCandidate(s, cid, routine, [](HttpReply) {});
+    return;
+  }
   const renders::View view =
       renders::ParseView(options_.image_view).value_or(renders::View::kThreeQuarter);
   for (const auto& [cid, genome] : s.engine->candidates())
@@ -403,7 +419,7 @@ void ChoreographyService::Prerender(LiveSession& s) {
 }
 
 void ChoreographyService::GetRender(std::string_view token, std::string_view id,
-                                    std::string_view view_name,
+                                    std::string_view format, std::string_view view_name,
                                     std::function<void(HttpReply)> done) {
   const double started = Now();
   auto who = Authenticate(token);
@@ -417,6 +433,18 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
                  "this invitation is for session " + who->session + ", not " + sid});
   LiveSession* s = Find(sid);
   if (!s) return done({404, "text/plain; charset=utf-8", "no session " + sid});
+  const bool routines = s->engine->routine_rounds() != nullptr;
+  if (format != (routines ? "webp" : "png"))
+    return done({404, "text/plain; charset=utf-8",
+                 "session " + sid + "'s candidates are " +
+                     (routines ? "routines, shown as <candidate>.webp" : "postures, shown as <candidate>.png")});
+  if (routines) {
+    const session::Genome* routine = s->engine->GenomeOf(cid);
+    if (!routine)
+      return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
+    if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
+    return RenderRoutineCandidate(*s, cid, *routine, std::move(done));
+  }
   auto view = renders::ParseView(view_name.empty() ? options_.image_view : view_name);
   if (!view)
     return done({400, "text/plain; charset=utf-8",
@@ -547,6 +575,36 @@ void ChoreographyService::RenderCandidate(const LiveSession& s, const session::G
       metrics_.RenderLatency(Now() - started);
       if (!image.ok()) return done({500, "text/plain; charset=utf-8", image.error().message});
       done({200, "image/png", std::string(image->bytes->begin(), image->bytes->end())});
+    });
+  });
+}
+
+void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
+                                                 const std::string& candidate,
+                                                 const session::Genome& routine,
+                                                 std::function<void(HttpReply)> done) {
+  if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
+  const space::DanceSpace& ds = *s.space->space;
+  const double step = s.engine->config().routines.step;
+  space::Routine r;
+  r.name = s.id + " " + candidate;
+  for (std::size_t i = 0; i < routine.size(); ++i)
+    r.steps.push_back({routine[i], step * static_cast<double>(i + 1)});
+  auto keyposes = space::RoutineKeyposes(ds, s.space->robot->model, r);
+  if (!keyposes.ok()) return done({500, "text/plain; charset=utf-8", keyposes.error().ToString()});
+  RoutineShowcase::Job job;
+  job.key = "session/" + s.id + "/" + candidate;
+  job.title = r.name;
+  job.space = ds.name();
+  job.model = &s.space->robot->model;
+  job.keyposes = std::move(*keyposes);
+  const double started = Now();
+  showcase_->Submit(std::move(job), [this, done, started](const Result<RoutineShowing>& shown) {
+    HttpReply reply = shown.ok() ? HttpReply{200, "image/webp", shown->webp}
+                                 : HttpReply{500, "text/plain; charset=utf-8", shown.error().ToString()};
+    Complete([this, done, started, reply = std::move(reply)] {
+      metrics_.RenderLatency(Now() - started);
+      done(reply);
     });
   });
 }
@@ -785,6 +843,14 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.machine.threshold = m.machine.threshold;
   config.machine.min_share = m.machine.min_share;
   config.machine.pool = m.machine.pool;
+  config.routines.enabled = m.routines.enabled;
+  config.routines.length = m.routines.length;
+  config.routines.tau = m.routines.tau;
+  config.routines.alpha = m.routines.alpha;
+  config.routines.gamma = m.routines.gamma;
+  config.routines.step = m.routines.step;
+  config.routines.smoothness = m.routines.smoothness;
+  config.routines.warmup = m.routines.warmup;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -1054,6 +1120,20 @@ std::vector<space::Posture> ChoreographyService::BestPostures(LiveSession& s) {
   return out;
 }
 
+std::vector<space::Routine> ChoreographyService::BestRoutines(LiveSession& s) {
+  std::vector<space::Routine> out;
+  if (s.engine->history().empty() || s.engine->history().back().empty()) return out;
+  const session::CandidateResult& best = s.engine->history().back().front();
+  space::Routine r;
+  r.id = s.space->space->NextId();
+  r.name = s.id + " " + best.candidate;
+  const double step = s.engine->config().routines.step;
+  for (std::size_t i = 0; i < best.genome.size(); ++i)
+    r.steps.push_back({best.genome[i], step * static_cast<double>(i + 1)});
+  out.push_back(std::move(r));
+  return out;
+}
+
 // Each evaluator of the panel: its name, how far it is in this generation, its scores in all.
 json ChoreographyService::EvaluatorsJson(const LiveSession& s) const {
   std::map<std::string, std::string> names;
@@ -1163,12 +1243,12 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
            {"criteria", criteria},
            {"seed", e.config().seed},
            {"base", e.config().base},
-           {"views", {"three-quarter", "front", "side"}},
+           {"views", e.routine_rounds() ? json{"motion"} : json{"three-quarter", "front", "side"}},
            {"last_seq", s.durable_seq}};
   json practice = json::array();
   int k = 0;
   for (const space::Posture* p : PracticePostures(s))
-    practice.push_back({{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k))}});
+    practice.push_back({{"item", p->id}, {"image", ImageUrl(s, "practice-" + std::to_string(++k))}});
   out["practice"] = practice;
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
@@ -1176,11 +1256,13 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
     if (auto order = e.OrderOf(who.evaluator))
       for (const std::string& c : *order)
         candidates.push_back({{"candidate", c},
-                              {"image", ImageUrl(s.id, c)},
+                              {"image", ImageUrl(s, c)},
                               {"scored", e.HasScored(who.evaluator, c)}});
   } else {
     for (const auto& [c, genome] : e.candidates()) {
-      candidates.push_back({{"candidate", c}, {"elements", genome}, {"image", ImageUrl(s.id, c)}});
+      candidates.push_back({{"candidate", c},
+                            {e.routine_rounds() ? "postures" : "elements", genome},
+                            {"image", ImageUrl(s, c)}});
       if (e.config().machine.enabled)
         candidates.back()["scored_by"] = e.MachineScores(c) ? "machine" : "panel";
     }
@@ -1198,6 +1280,12 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
     out["panel_agreement"] = SessionAgreementJson(e);
   }
   out["candidates"] = candidates;
+  if (e.routine_rounds()) {
+    const session::RoutineRoundsConfig& r = e.config().routines;
+    out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
+                       {"gamma", r.gamma},   {"step", r.step}, {"smoothness", r.smoothness},
+                       {"warmup", r.warmup}};
+  }
   return out.dump();
 }
 

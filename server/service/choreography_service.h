@@ -77,9 +77,11 @@ class ChoreographyService {
   // HTTP (service thread).
   /// GET /renders/<session>.<candidate>.png?view=<view> for `token` (operator, or an evaluator
   /// of that session); <candidate> may also be practice-<k>, the session's k-th practice posture;
-  /// an empty view is the server's default. `done` may run later, on the service thread.
-  void GetRender(std::string_view token, std::string_view id, std::string_view view,
-                 std::function<void(HttpReply)> done);
+  /// an empty view is the server's default. A routine session's candidates are `.webp`: the
+  /// routine planned, danced in Bullet and rendered. `done` may run later, on the service
+  /// thread.
+  void GetRender(std::string_view token, std::string_view id, std::string_view format,
+                 std::string_view view, std::function<void(HttpReply)> done);
   /// GET /routines/<space>/<routine>.webp|.json for the operator: the routine planned, danced
   /// in Bullet and rendered (once, then kept): its video, or its balance report. `done` runs
   /// later, on the service thread.
@@ -147,17 +149,24 @@ class ChoreographyService {
   /// thread.
   void RenderCandidate(const LiveSession& s, const session::Genome& genome, renders::View view,
                        bool highlight, double started, std::function<void(HttpReply)> done);
+  /// A routine session's candidate, danced in Bullet and rendered by the showcase (kept once
+  /// drawn); `done` runs on the service thread.
+  void RenderRoutineCandidate(const LiveSession& s, const std::string& candidate,
+                              const session::Genome& routine, std::function<void(HttpReply)> done);
   /// The learned postures a session's practice round shows, in order.
   std::vector<const space::Posture*> PracticePostures(const LiveSession& s) const;
   /// From any thread: runs `task` on the service thread.
   void Complete(std::function<void()> task);
   void RunCompleted();
-  std::string ImageUrl(const std::string& session, const std::string& candidate) const;
+  /// Where a candidate's picture is: a PNG, or a routine session's animated WebP.
+  static std::string ImageUrl(const LiveSession& s, const std::string& candidate);
   Result<Principal> Authenticate(std::string_view token) const;
   LiveSession* Find(const std::string& id);
   std::string SessionJson(const LiveSession& s, const Principal& who) const;
   nlohmann::json EvaluatorsJson(const LiveSession& s) const;
   std::vector<space::Posture> BestPostures(LiveSession& s);
+  /// A finished routine session's best routine, for the space's DC.
+  std::vector<space::Routine> BestRoutines(LiveSession& s);
 
   Options options_;
   Post post_;

@@ -117,7 +117,7 @@ std::string ConfigToJson(const SessionConfig& c) {
   json criteria = json::array();
   for (const protocol::Criterion& k : c.criteria)
     criteria.push_back({{"name", k.name}, {"min", k.min}, {"max", k.max}});
-  return json{{"limbs", c.limbs}, {"population", c.population}, {"generations", c.generations},
+  json out{{"limbs", c.limbs}, {"population", c.population}, {"generations", c.generations},
               {"seed", c.seed},   {"criteria", criteria},       {"panel", c.panel},
               {"base", c.base},   {"below_id", c.below_id}, {"practice", c.practice},
               {"balance_check", c.balance_check},
@@ -126,8 +126,14 @@ std::string ConfigToJson(const SessionConfig& c) {
               {"machine", {{"enabled", c.machine.enabled},
                            {"threshold", c.machine.threshold},
                            {"min_share", c.machine.min_share},
-                           {"pool", c.machine.pool}}}}
-      .dump();
+                           {"pool", c.machine.pool}}}};
+  if (c.routines.enabled) {
+    const RoutineRoundsConfig& r = c.routines;
+    out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
+                       {"gamma", r.gamma},   {"step", r.step}, {"smoothness", r.smoothness},
+                       {"warmup", r.warmup}};
+  }
+  return out.dump();
 }
 
 Result<SessionConfig> ConfigFromJson(const std::string& text) {
@@ -155,6 +161,17 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.threshold = m.at("threshold").get<double>();
       c.machine.min_share = m.at("min_share").get<double>();
       c.machine.pool = m.value("pool", 1);  // or before the machine chose from a pool
+    }
+    if (j.contains("routines")) {  // or before routine sessions
+      const json& r = j.at("routines");
+      c.routines.enabled = true;
+      c.routines.length = r.at("length").get<int>();
+      c.routines.tau = r.at("tau").get<double>();
+      c.routines.alpha = r.at("alpha").get<double>();
+      c.routines.gamma = r.at("gamma").get<double>();
+      c.routines.step = r.at("step").get<double>();
+      c.routines.smoothness = r.at("smoothness").get<double>();
+      c.routines.warmup = r.at("warmup").get<int>();
     }
     return c;
   } catch (const json::exception& e) {

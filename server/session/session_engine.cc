@@ -83,6 +83,21 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
   const space::Posture* base = space.FindPosture(config.base);
   if (!base)
     return Error{"base posture", "the space has no posture " + std::to_string(config.base)};
+  if (config.routines.enabled) {
+    // People score whole routines: nothing hidden, no practice postures, no machine.
+    if (config.machine.enabled) return Error{"machine", "routine sessions are scored by people only"};
+    if (config.reference || config.repeats > 0)
+      return Error{"reference", "routine sessions have no hidden items"};
+    if (config.practice > 0) return Error{"practice", "routine sessions have no practice round"};
+    if (config.population < 2) return Error{"population", "must be at least 2"};
+    ODORI_ASSIGN_OR_RETURN(rounds, RoutineRounds::Create(space, *base, config.routines,
+                                                          config.below_id, config.seed));
+    EvolutionSettings settings;
+    settings.population = config.population;
+    SessionEngine engine(std::move(id), space, std::move(config), std::move(settings), *base);
+    engine.rounds_ = std::move(rounds);
+    return engine;
+  }
   EvolutionSettings settings;
   settings.evolving = config.limbs;
   settings.population = config.population;
@@ -134,7 +149,9 @@ Outcome SessionEngine::Start() {
   events.push_back(Emit(
       "session.started",
       json({{"generations", config_.generations}, {"population", config_.population}}).dump()));
-  BeginGeneration(InitialPopulation(*space_, base_, settings_, &random_), &events);
+  BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_)
+                          : InitialPopulation(*space_, base_, settings_, &random_),
+                  &events);
   return events;
 }
 
@@ -192,7 +209,16 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   if (scorer_) RouteGeneration();
   json ids = json::array();
   for (const auto& [cid, genome] : candidates_) {
-    json item{{"candidate", cid}, {"elements", genome}};
+    json item{{"candidate", cid}};
+    if (rounds_) {
+      // A routine: its postures, and each one's elements for clients that judge them.
+      json steps = json::array();
+      for (space::PostureId p : genome) steps.push_back(space_->FindPosture(p)->elements);
+      item["postures"] = genome;
+      item["steps"] = steps;
+    } else {
+      item["elements"] = genome;
+    }
     if (scorer_) {
       item["scored_by"] = machine_scored_.count(cid) ? "machine" : "panel";
       if (auto e = estimates_.find(cid); e != estimates_.end())
@@ -587,8 +613,18 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   }
   history_.push_back(results);
   events->push_back(Emit("generation.completed", completed.dump()));
+  if (rounds_) {
+    // The round's scores are Sarsa rewards, on the criteria's own scale.
+    double low = 0.0, high = 0.0;
+    for (const protocol::Criterion& c : config_.criteria) {
+      low += c.min / static_cast<double>(config_.criteria.size());
+      high += c.max / static_cast<double>(config_.criteria.size());
+    }
+    rounds_->Learn(scored, low, high);
+  }
   if (generation_ + 1 < config_.generations) {
-    BeginGeneration(Breed(scored), events);
+    BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_) : Breed(scored),
+                    events);
     return;
   }
   phase_ = Phase::kFinished;

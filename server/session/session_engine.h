@@ -18,6 +18,7 @@
 #include "server/session/panel_agreement.h"
 #include "server/session/panel_score.h"
 #include "server/session/random.h"
+#include "server/session/routine_rounds.h"
 #include "server/space/dance_space.h"
 
 namespace odori::session {
@@ -48,6 +49,10 @@ struct SessionConfig {
   /// Semi-interactive evolution: a machine evaluator learns the panel's scores and, once it
   /// agrees with the panel, scores part of each generation alone.
   MachineConfig machine;
+  /// A routine session: candidates are routines of the space's scored postures (from the base
+  /// posture), composed by Softmax over Sarsa values that the panel's scores feed; `limbs` and
+  /// the evolution and machine settings do not apply.
+  RoutineRoundsConfig routines;
 };
 
 /// What the hidden items say about one evaluator (whole session).
@@ -161,6 +166,10 @@ class SessionEngine {
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
   [[nodiscard]] const space::DanceSpace& space() const { return *space_; }
+  /// The Sarsa values and postures of a routine session (null otherwise).
+  [[nodiscard]] const RoutineRounds* routine_rounds() const {
+    return rounds_ ? &*rounds_ : nullptr;
+  }
   /// The machine evaluator of a semi-interactive session (null otherwise).
   [[nodiscard]] const MachineScorer* machine_scorer() const { return scorer_.get(); }
   /// Every finished generation's results, best first within each.
@@ -233,6 +242,7 @@ class SessionEngine {
 
   // The machine evaluator (semi-interactive evolution), when the session has one.
   std::shared_ptr<MachineScorer> scorer_;
+  std::optional<RoutineRounds> rounds_;  ///< a routine session's Sarsa values
   std::vector<MachineGeneration> machine_log_;
   std::map<std::string, MachineEstimate> estimates_;  ///< this generation's, by candidate
   std::set<std::string> machine_scored_;              ///< this generation's, by the machine alone

@@ -50,6 +50,10 @@ class SpaceStore {
   /// missing.
   virtual Result<std::int64_t> AddPostures(std::string_view space,
                                            std::span<const Posture> postures) = 0;
+  /// Stores routines of a stored space (ids drawn from the space, of postures it holds);
+  /// returns how many. Error, and nothing written, if an id or a name is taken.
+  virtual Result<std::int64_t> AddRoutines(std::string_view space,
+                                           std::span<const Routine> routines) = 0;
 };
 
 }  // namespace odori::space

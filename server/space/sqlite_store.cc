@@ -73,6 +73,14 @@ class SqliteStore final : public SpaceStore {
     });
   }
 
+  Result<std::int64_t> AddRoutines(std::string_view space,
+                                   std::span<const Routine> routines) override {
+    return store::InTransaction(*db_, [&]() -> Result<std::int64_t> {
+      ODORI_ASSIGN_OR_RETURN(id, SpaceId(space));
+      return InsertRoutines(id, routines, 0);
+    });
+  }
+
  private:
   Error DbError(const std::string& what) const { return db_->Failure(what); }
 
@@ -111,6 +119,9 @@ class SqliteStore final : public SpaceStore {
   Result<SaveReport> CreateSpaceInTransaction(const DanceSpace& space);
   // Inserts the postures with ids above `after`; returns how many.
   Result<std::int64_t> InsertPostures(std::int64_t space_id, std::span<const Posture> postures,
+                                      std::int64_t after);
+  // Inserts the routines with ids above `after`; returns how many.
+  Result<std::int64_t> InsertRoutines(std::int64_t space_id, std::span<const Routine> routines,
                                       std::int64_t after);
   Result<SaveReport> SaveInTransaction(std::int64_t space_id, const DanceSpace& space);
 
@@ -250,14 +261,23 @@ Result<SaveReport> SqliteStore::SaveInTransaction(std::int64_t space_id, const D
 
   auto max_routine = MaxId("routine", space_id);
   if (!max_routine.ok()) return max_routine.error();
+  ODORI_ASSIGN_OR_RETURN(routines, InsertRoutines(space_id, space.routines(), *max_routine));
+  report.routines = routines;
+  return report;
+}
+
+Result<std::int64_t> SqliteStore::InsertRoutines(std::int64_t space_id,
+                                                 std::span<const Routine> routines,
+                                                 std::int64_t after) {
   Statement routine(db_->handle(),
                     "INSERT INTO routine (space_id, id, name, demonstration) VALUES (?,?,?,?)");
   Statement step(db_->handle(),
                  "INSERT INTO routine_step (space_id, routine_id, pos, posture_id, time) "
                  "VALUES (?,?,?,?,?)");
   if (!routine.ok() || !step.ok()) return DbError("store routines");
-  for (const Routine& r : space.routines()) {
-    if (r.id <= *max_routine) continue;
+  std::int64_t added = 0;
+  for (const Routine& r : routines) {
+    if (r.id <= after) continue;
     routine.Bind(1, space_id).Bind(2, r.id).Bind(3, r.name);
     if (r.demonstration) routine.Bind(4, r.demonstration);
     if (routine.Step() != SQLITE_DONE) return DbError("store routine '" + r.name + "'");
@@ -268,9 +288,9 @@ Result<SaveReport> SqliteStore::SaveInTransaction(std::int64_t space_id, const D
       if (step.Step() != SQLITE_DONE) return DbError("store routine '" + r.name + "'");
       step.Reset();
     }
-    ++report.routines;
+    ++added;
   }
-  return report;
+  return added;
 }
 
 Result<DanceSpace> SqliteStore::LoadSpace(std::string_view name) {

@@ -156,6 +156,55 @@ class Cli(unittest.TestCase):
         self.assertTrue(all(m["inputs"] == len(saved["features"]) and m["outputs"] == 2
                             for m in members))
 
+    def test_bots_score_routines_composed_from_scored_postures(self):
+        # A finished posture session leaves its best three postures scored in the space ...
+        posture_session = self.new_session()
+        self.call("session.control", {"session": posture_session, "action": "start"})
+        self.assertEqual(self.odori("bots", "--session", posture_session, "--count", "3",
+                                    "--seed", "7").returncode, 0)
+        space = self.call("space.list")[1]["result"]["spaces"][0]
+        before = {r["routine"] for r in space["routines"]}
+        # ... which a routine session composes routines of, from the base posture, by Softmax
+        # over Sarsa values the bots' scores feed.
+        code, reply, err = self.call("session.create", {
+            "space": space["space"], "population": 4, "generations": 3, "seed": 5,
+            "routines": {"length": 4, "warmup": 20, "step": 0.8}})
+        self.assertEqual(code, 0, err)
+        session = reply["result"]["session"]
+        self.assertEqual(reply["result"]["views"], ["motion"])
+        self.assertEqual(reply["result"]["routines"]["length"], 4)
+        self.call("session.control", {"session": session, "action": "start"})
+        got = self.call("session.get", {"session": session})[1]["result"]
+        self.assertEqual(len(got["candidates"]), 4)
+        for c in got["candidates"]:
+            self.assertEqual(len(c["postures"]), 4)
+            self.assertTrue(c["image"].endswith(".webp"), c["image"])
+        r = self.odori("bots", "--session", session, "--count", "3", "--seed", "8")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(json.loads(r.stdout)["scores"], 3 * 4 * 3)
+        got = self.call("session.get", {"session": session})[1]["result"]
+        self.assertEqual(got["phase"], "finished")
+        # The best routine joins the space's routines (DC), 0.8 s a step.
+        space = self.call("space.list")[1]["result"]["spaces"][0]
+        added = [r for r in space["routines"] if r["routine"] not in before]
+        self.assertEqual(len(added), 1)
+        self.assertEqual(added[0]["routine"], f"{session} {got['best'][-1]['candidate']}")
+        self.assertEqual(added[0]["steps"], 4)
+        self.assertAlmostEqual(added[0]["seconds"], 3.2)
+        r = subprocess.run([ODORI, "replay", "--db", self.db, session],
+                           capture_output=True, text=True, timeout=300)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("every digest matches", r.stdout)
+
+    def test_a_routine_session_without_scored_postures_or_with_bad_settings_is_named(self):
+        code, reply, _ = self.call("session.create", {
+            "space": "x", "population": 4, "generations": 2, "seed": 1,
+            "routines": {"length": 1}})
+        self.assertEqual((code, reply["code"], reply["field"]), (3, "bad_request", "routines.length"))
+        code, reply, _ = self.call("session.create", {
+            "space": "x", "population": 4, "generations": 2, "seed": 1})
+        self.assertEqual((code, reply["code"], reply["field"]), (3, "bad_request", "limbs"))
+
     def test_bad_machine_settings_are_named(self):
         code, reply, _ = self.call("session.create", {
             "space": "x", "limbs": ["L1"], "population": 5, "generations": 2, "seed": 1,

@@ -284,6 +284,45 @@ class Conformance(unittest.TestCase):
                 await c.close()
         run(body())
 
+    def test_a_routine_session_shows_each_candidate_as_a_video(self):
+        async def body():
+            op = await self.operator()
+            # A finished posture session leaves scored postures to compose routines from.
+            posture_sid = await self.new_session(op, population=3, generations=1)
+            await op.result({"type": "session.control", "session": posture_sid, "action": "start"})
+            judge = await self.invite(op, posture_sid)
+            scorer = await Client.open(self.server.ws, judge["token"], "evaluator")
+            await scorer.result({"type": "events.resume", "session": posture_sid, "after_seq": 0})
+            await score_all(scorer, posture_sid, 0, lambda c: (6, 4))
+            sid = (await op.result({"type": "session.create", "space": self.space,
+                                    "population": 2, "generations": 1, "seed": 3,
+                                    "routines": {"length": 3, "step": 0.6, "warmup": 10}}))["session"]
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            dancer = await self.invite(op, sid)
+            c = await Client.open(self.server.ws, dancer["token"], "evaluator")
+            await c.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            mine = await c.result({"type": "session.get", "session": sid})
+            self.assertEqual(mine["views"], ["motion"])
+            image = mine["candidates"][0]["image"]
+            self.assertTrue(image.endswith(".webp"), image)
+            status, kind, video = self.server.http(image, dancer["token"])
+            self.assertEqual((status, kind, video[:4], video[8:12]), (200, "image/webp", b"RIFF", b"WEBP"))
+            # A routine is a video, a posture a picture; and only its own session's people see it.
+            self.assertEqual(self.server.http(image[:-5] + ".png", dancer["token"])[0], 404)
+            self.assertEqual(self.server.http(image, judge["token"])[0], 403)
+            status, _, text = self.server.http(f"/renders/{posture_sid}.g0c0.webp", judge["token"])
+            self.assertEqual(status, 404)
+            self.assertIn(b"postures", text)
+            await score_all(c, sid, 0, lambda cand: (8, 7))
+            await op.event("session.finished")
+            spaces = (await op.result({"type": "space.list"}))["spaces"]
+            space = next(s for s in spaces if s["space"] == self.space)
+            self.assertTrue(any(r["routine"].startswith(sid + " ") and r["steps"] == 3
+                                for r in space["routines"]), space["routines"])
+            for client in (scorer, c, op):
+                await client.close()
+        run(body())
+
     def test_session_lifecycle_and_errors(self):
         async def body():
             op = await self.operator()

@@ -205,6 +205,10 @@ async function evaluatorScoresAGeneration(browser, server) {
   proxy.restore();
   await savedCount(5);
   assert.equal(await dotsIn(page, 'pending'), 0);
+  // A dot turns saved on the score.accepted event, which may come just before the reply that
+  // empties the outbox: wait for that too, or the cut below could swallow it.
+  await until(async () => (await page.evaluate(() => window.odori.state.outbox.size)) === 0,
+    'every sent score is acknowledged');
 
   // An acknowledgement lost after the commit: the page resends under the same score_id.
   proxy.swallow();
@@ -325,6 +329,47 @@ async function operatorWatchesLive(browser, server) {
   await context.close();
 }
 
+// An evaluator scores a routine session: each candidate is a routine of scored postures,
+// planned, danced in Bullet and shown as an animated picture. The postures come from a posture
+// session the command-line bots score to its end first.
+async function evaluatorScoresRoutines(browser, server) {
+  const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
+  const call = (type, fields) =>
+    JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
+  const space = call('space.list', {}).spaces[0];
+  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
+  const postures = call('session.create', { space: space.space, limbs, population: 3, generations: 1, seed: 2 }).session;
+  call('session.control', { session: postures, action: 'start' });
+  execFileSync(odori, ['bots', '--session', postures, '--count', '1', '--seed', '3'], { env, stdio: 'ignore' });
+  const session = call('session.create', {
+    space: space.space, population: 2, generations: 1, seed: 4, routines: { length: 3, step: 0.6, warmup: 10 },
+  }).session;
+  call('session.control', { session, action: 'start' });
+  const invite = call('invite.create', { session, name: 'routine judge' });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const page = await context.newPage();
+  await page.goto(invite.url);
+  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
+  assert.equal(await page.locator('#strip .dot').count(), 2, 'two routines to score');
+  assert.match(await page.locator('#candidate').getAttribute('src'), /\.webp/);
+  await page.waitForFunction(() => {
+    const img = document.getElementById('candidate');
+    return img.complete && img.naturalWidth > 0;
+  }, null, WAIT);
+  assert.match(await page.locator('#candidate').getAttribute('alt'), /dancing the routine/);
+  assert.equal(await page.locator('.view').count(), 0, 'one motion: no view tabs');
+  await page.screenshot({ path: path.join(artefacts, 'evaluator-routine.png') });
+  for (const [a, b] of [[7, 8], [4, 6]]) {
+    await page.keyboard.press(String(a));
+    await page.keyboard.press(String(b));
+    await page.keyboard.press('Enter');
+  }
+  await until(async () => call('session.get', { session }).phase === 'finished', 'the routine session finishes');
+  const stored = call('space.list', {}).spaces[0].routines.filter((r) => r.routine.startsWith(`${session} `));
+  assert.equal(stored.length, 1, 'its best routine joins the space');
+  await context.close();
+}
+
 const server = await startServer();
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -341,6 +386,7 @@ let failed = false;
 for (const [name, test] of [
   ['an evaluator scores a whole generation through two network cuts', evaluatorScoresAGeneration],
   ['an operator creates a session and watches the scores arrive', operatorWatchesLive],
+  ['an evaluator scores routines, each the robot dancing in simulation', evaluatorScoresRoutines],
 ]) {
   try {
     await test(browser, server);

@@ -175,6 +175,10 @@ $('create').addEventListener('submit', async (e) => {
     space: $('c-space').value, limbs,
     population: number('c-population'), generations: number('c-generations'), seed: number('c-seed'),
   };
+  if ($('c-routines').checked) {
+    delete fields.limbs;
+    fields.routines = { length: number('c-length') };
+  }
   if (number('c-panel')) fields.panel = number('c-panel');
   if (number('c-practice')) fields.practice = number('c-practice');
   if (number('c-repeats')) fields.repeats = number('c-repeats');

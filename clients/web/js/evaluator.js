@@ -216,10 +216,13 @@ function renderItem() {
     img.dataset.src = src;
     img.src = src;
   }
-  img.alt = `${c.practice ? 'Practice posture' : `Candidate ${c.candidate}`}, ${view} view`;
+  // A routine session's candidates are the robot dancing in simulation (an animated picture).
+  img.alt = view === 'motion'
+    ? `Candidate ${c.candidate}: the robot dancing the routine, in simulation`
+    : `${c.practice ? 'Practice posture' : `Candidate ${c.candidate}`}, ${view} view`;
   fill(
     $('views'),
-    views.map((v, i) =>
+    views.length < 2 ? [] : views.map((v, i) =>
       h('button', {
         type: 'button', role: 'tab', class: 'view',
         'aria-selected': String(i === state.view % views.length),

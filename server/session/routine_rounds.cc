@@ -1,0 +1,121 @@
+#include "server/session/routine_rounds.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "server/learn/routine_learning.h"
+#include "server/learn/softmax.h"
+
+namespace odori::session {
+
+PostureMoves::PostureMoves(const space::DanceSpace& space,
+                           std::span<const space::PostureId> postures, double smoothness)
+    : smoothness_(smoothness) {
+  for (space::PostureId id : postures) {
+    const space::Posture* p = space.FindPosture(id);
+    if (!p) continue;
+    std::vector<double>& x = where_[id];
+    for (space::ElementId e : p->elements)
+      if (const auto ref = space.FindElement(e)) {
+        const std::vector<double> v = space.ScaledValues(ref->limb, ref->row);
+        x.insert(x.end(), v.begin(), v.end());
+      }
+    // Scores are 1-10 with the paper's criteria; an unscored posture counts as the middle.
+    score_[id] = std::clamp((p->aesthetic.value_or(5.5) - 1.0) / 9.0, 0.0, 1.0);
+  }
+}
+
+double PostureMoves::Reward(space::PostureId from, space::PostureId to) const {
+  const auto x = where_.find(from), y = where_.find(to);
+  const auto s = score_.find(to);
+  if (x == where_.end() || y == where_.end() || s == score_.end()) return 0.0;
+  const std::size_t n = std::min(x->second.size(), y->second.size());
+  double d2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    d2 += (x->second[i] - y->second[i]) * (x->second[i] - y->second[i]);
+  const double move = n ? std::sqrt(d2 / static_cast<double>(n)) : 0.0;
+  return s->second - smoothness_ * move;
+}
+
+RoutineRounds::RoutineRounds(space::PostureId base, RoutineRoundsConfig config,
+                             std::vector<learn::PostureKey> postures, PostureMoves moves)
+    : base_(base),
+      config_(config),
+      postures_(std::move(postures)),
+      moves_(std::move(moves)),
+      table_(learn::SarsaSettings{config.alpha, config.gamma}) {}
+
+Result<RoutineRounds> RoutineRounds::Create(const space::DanceSpace& space,
+                                            const space::Posture& base,
+                                            const RoutineRoundsConfig& config,
+                                            std::int64_t below_id, std::uint64_t seed) {
+  if (config.length < 2 || config.length > 50)
+    return Error{"routines.length", "must be from 2 to 50"};
+  if (!(config.tau >= 1e-3 && config.tau <= 100.0))
+    return Error{"routines.tau", "must be from 0.001 to 100"};
+  if (!(config.alpha > 0.0 && config.alpha <= 1.0))
+    return Error{"routines.alpha", "must be above 0 and at most 1"};
+  if (!(config.gamma >= 0.0 && config.gamma <= 1.0))
+    return Error{"routines.gamma", "must be from 0 to 1"};
+  if (!(config.step >= 0.2 && config.step <= 10.0))
+    return Error{"routines.step", "must be from 0.2 to 10 seconds"};
+  if (!(config.smoothness >= 0.0 && config.smoothness <= 10.0))
+    return Error{"routines.smoothness", "must be from 0 to 10"};
+  if (config.warmup < 0 || config.warmup > 100000)
+    return Error{"routines.warmup", "must be from 0 to 100000"};
+  std::vector<learn::PostureKey> postures;
+  for (const space::Posture& p : space.postures())
+    if (p.aesthetic && p.id != base.id && (!below_id || p.id < below_id)) postures.push_back(p.id);
+  if (postures.size() < 2)
+    return Error{"routines", "the space has " + std::to_string(postures.size()) +
+                                 " scored posture(s) to compose from; a routine needs at least "
+                                 "two (every finished posture session leaves its best three)"};
+  std::vector<space::PostureId> all = postures;
+  all.push_back(base.id);
+  RoutineRounds rounds(base.id, config, postures, PostureMoves(space, all, config.smoothness));
+  if (config.warmup > 0) {
+    learn::RoutineLearning warm;
+    warm.sarsa = {config.alpha, config.gamma};
+    warm.routine.length = config.length;
+    warm.routine.tau = config.tau;
+    warm.episodes = config.warmup;
+    warm.seed = seed;
+    const RoutineRounds* self = &rounds;
+    rounds.table_ = learn::LearnAndCompose(
+                        base.id, rounds.postures_,
+                        [self](learn::PostureKey a, learn::PostureKey b) {
+                          return self->moves_.Reward(a, b);
+                        },
+                        warm)
+                        .table;
+  }
+  return rounds;
+}
+
+std::vector<Genome> RoutineRounds::Compose(int count, Random* random) const {
+  learn::RoutineSettings settings;
+  settings.length = config_.length;
+  settings.tau = config_.tau;
+  std::vector<Genome> out;
+  std::set<Genome> seen;
+  // A few draws per routine to keep a round's routines distinct; a small space may not allow it.
+  for (int tries = 0; static_cast<int>(out.size()) < count; ++tries) {
+    Genome routine = learn::ComposeRoutine(table_, base_, postures_, settings, random);
+    if (seen.insert(routine).second || tries >= 8 * count) out.push_back(std::move(routine));
+  }
+  return out;
+}
+
+void RoutineRounds::Learn(const std::vector<Scored>& round, double low, double high) {
+  std::vector<double> rewards;
+  for (const Scored& s : round) {
+    const double score = high > low ? std::clamp((s.fitness - low) / (high - low), 0.0, 1.0) : 0.5;
+    rewards.clear();
+    for (std::size_t i = 0; i + 1 < s.genome.size(); ++i)
+      rewards.push_back(moves_.Reward(s.genome[i], s.genome[i + 1]) + score);
+    learn::LearnRoutine(&table_, s.genome, rewards);
+  }
+}
+
+}  // namespace odori::session
