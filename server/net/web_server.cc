@@ -255,8 +255,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::string renders = "/renders/";
     const std::size_t ext = path.rfind('.');
     if (path.rfind(renders, 0) == 0 && ext != std::string::npos && ext > renders.size() &&
-        (path.substr(ext) == ".png" || path.substr(ext) == ".webp")) {
-      // /renders/<session>.<candidate>.<png|webp>: a posture's picture or a routine's video
+        (path.substr(ext) == ".png" || path.substr(ext) == ".webp" || path.substr(ext) == ".json")) {
+      // /renders/<session>.<candidate>.<png|webp|json>: a posture's picture, a routine's video
+      // or its playback report
       const std::string id = path.substr(renders.size(), ext - renders.size());
       server_->service->GetRender(
           token, id, path.substr(ext + 1), QueryParam(query, "view"),

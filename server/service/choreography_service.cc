@@ -409,7 +409,7 @@ void ChoreographyService::Prerender(LiveSession& s) {
   if (!renders_) return;
   if (s.engine->routine_rounds()) {
     for (const auto& [cid, routine] : s.engine->candidates())
-      RenderRoutineCandidate(s, cid, routine, [](HttpReply) {});
+      RenderRoutineCandidate(s, cid, routine, true, [](HttpReply) {});
     return;
   }
   const renders::View view =
@@ -434,16 +434,20 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
   LiveSession* s = Find(sid);
   if (!s) return done({404, "text/plain; charset=utf-8", "no session " + sid});
   const bool routines = s->engine->routine_rounds() != nullptr;
-  if (format != (routines ? "webp" : "png"))
+  if (routines ? format != "webp" && format != "json" : format != "png")
     return done({404, "text/plain; charset=utf-8",
                  "session " + sid + "'s candidates are " +
-                     (routines ? "routines, shown as <candidate>.webp" : "postures, shown as <candidate>.png")});
+                     (routines ? "routines, shown as <candidate>.webp (and <candidate>.json, "
+                                 "how the robot danced it)"
+                               : "postures, shown as <candidate>.png")});
   if (routines) {
+    if (format == "json" && who->role != Role::kOperator)
+      return done({403, "text/plain; charset=utf-8", "playback reports are for operators"});
     const session::Genome* routine = s->engine->GenomeOf(cid);
     if (!routine)
       return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
     if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
-    return RenderRoutineCandidate(*s, cid, *routine, std::move(done));
+    return RenderRoutineCandidate(*s, cid, *routine, format == "webp", std::move(done));
   }
   auto view = renders::ParseView(view_name.empty() ? options_.image_view : view_name);
   if (!view)
@@ -581,7 +585,7 @@ void ChoreographyService::RenderCandidate(const LiveSession& s, const session::G
 
 void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
                                                  const std::string& candidate,
-                                                 const session::Genome& routine,
+                                                 const session::Genome& routine, bool video,
                                                  std::function<void(HttpReply)> done) {
   if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
   const space::DanceSpace& ds = *s.space->space;
@@ -599,9 +603,14 @@ void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
   job.model = &s.space->robot->model;
   job.keyposes = std::move(*keyposes);
   const double started = Now();
-  showcase_->Submit(std::move(job), [this, done, started](const Result<RoutineShowing>& shown) {
-    HttpReply reply = shown.ok() ? HttpReply{200, "image/webp", shown->webp}
-                                 : HttpReply{500, "text/plain; charset=utf-8", shown.error().ToString()};
+  showcase_->Submit(std::move(job), [this, done, started, video](const Result<RoutineShowing>& shown) {
+    HttpReply reply;
+    if (!shown.ok())
+      reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
+    else if (video)
+      reply = {200, "image/webp", shown->webp};
+    else
+      reply = {200, "application/json", shown->report_json};
     Complete([this, done, started, reply = std::move(reply)] {
       metrics_.RenderLatency(Now() - started);
       done(reply);

@@ -78,8 +78,8 @@ class ChoreographyService {
   /// GET /renders/<session>.<candidate>.png?view=<view> for `token` (operator, or an evaluator
   /// of that session); <candidate> may also be practice-<k>, the session's k-th practice posture;
   /// an empty view is the server's default. A routine session's candidates are `.webp`: the
-  /// routine planned, danced in Bullet and rendered. `done` may run later, on the service
-  /// thread.
+  /// routine planned, danced in Bullet and rendered (and, for operators, `.json`: its playback
+  /// report). `done` may run later, on the service thread.
   void GetRender(std::string_view token, std::string_view id, std::string_view format,
                  std::string_view view, std::function<void(HttpReply)> done);
   /// GET /routines/<space>/<routine>.webp|.json for the operator: the routine planned, danced
@@ -150,9 +150,10 @@ class ChoreographyService {
   void RenderCandidate(const LiveSession& s, const session::Genome& genome, renders::View view,
                        bool highlight, double started, std::function<void(HttpReply)> done);
   /// A routine session's candidate, danced in Bullet and rendered by the showcase (kept once
-  /// drawn); `done` runs on the service thread.
+  /// drawn): its video, or its playback report; `done` runs on the service thread.
   void RenderRoutineCandidate(const LiveSession& s, const std::string& candidate,
-                              const session::Genome& routine, std::function<void(HttpReply)> done);
+                              const session::Genome& routine, bool video,
+                              std::function<void(HttpReply)> done);
   /// The learned postures a session's practice round shows, in order.
   std::vector<const space::Posture*> PracticePostures(const LiveSession& s) const;
   /// From any thread: runs `task` on the service thread.

@@ -309,6 +309,11 @@ class Conformance(unittest.TestCase):
             self.assertEqual((status, kind, video[:4], video[8:12]), (200, "image/webp", b"RIFF", b"WEBP"))
             # A routine is a video, a posture a picture; and only its own session's people see it.
             self.assertEqual(self.server.http(image[:-5] + ".png", dancer["token"])[0], 404)
+            # The operator can read how the robot danced it: the playback report.
+            status, kind, report = self.server.http(image[:-5] + ".json", OPERATOR)
+            self.assertEqual((status, kind), (200, "application/json"))
+            self.assertIn("fell", json.loads(report)["result"])
+            self.assertEqual(self.server.http(image[:-5] + ".json", dancer["token"])[0], 403)
             self.assertEqual(self.server.http(image, judge["token"])[0], 403)
             status, _, text = self.server.http(f"/renders/{posture_sid}.g0c0.webp", judge["token"])
             self.assertEqual(status, 404)
