@@ -56,11 +56,11 @@ Result<void> RenderGenerations(const space::DanceSpace& space, const session::Se
                                const std::filesystem::path& dir, int workers) {
   ODORI_ASSIGN_OR_RETURN(robot, space::LoadRobotContext(space.definition().robot));
   ODORI_ASSIGN_OR_RETURN(service, StartService(workers));
+  // A routine session's candidates are drawn one routine per row, posture by posture.
+  const bool routines = engine.routine_rounds() != nullptr;
   for (std::size_t g = 0; g < engine.history().size(); ++g) {
     std::vector<renders::RenderJob> jobs;
-    for (const session::CandidateResult& r : engine.history()[g]) {
-      space::Posture p;
-      p.elements = r.genome;
+    auto draw = [&](const space::Posture& p, std::string caption) -> Result<void> {
       ODORI_ASSIGN_OR_RETURN(
           q, space::ToConfiguration(space, robot.model, space.PostureRobotValues(p)));
       renders::RenderJob job;
@@ -70,16 +70,34 @@ Result<void> RenderGenerations(const space::DanceSpace& space, const session::Se
       job.view.view = renders::View::kThreeQuarter;
       job.view.settings.width = 320;
       job.view.settings.height = 320;
-      char caption[96];
-      std::snprintf(caption, sizeof caption, "%s  fitness %.2f", r.candidate.c_str(), r.fitness);
-      job.view.caption = caption;
+      job.view.caption = std::move(caption);
       job.raw = true;
       jobs.push_back(std::move(job));
+      return {};
+    };
+    for (const session::CandidateResult& r : engine.history()[g]) {
+      char caption[96];
+      std::snprintf(caption, sizeof caption, "%s  fitness %.2f", r.candidate.c_str(), r.fitness);
+      if (!routines) {
+        space::Posture p;
+        p.elements = r.genome;
+        ODORI_TRY(draw(p, caption));
+        continue;
+      }
+      for (std::size_t i = 0; i < r.genome.size(); ++i) {
+        const space::Posture* p = space.FindPosture(r.genome[i]);
+        if (!p) return Fail(r.candidate, "names posture " + std::to_string(r.genome[i]) +
+                                             ", which the space does not hold");
+        ODORI_TRY(draw(*p, i == 0 ? std::string(caption) : "posture " + std::to_string(p->id)));
+      }
     }
     ODORI_ASSIGN_OR_RETURN(
         cells, RenderAll(*service, std::move(jobs), "rendering generation " + std::to_string(g)));
     const auto path = dir / ("generation-" + std::to_string(g) + ".png");
-    ODORI_TRY(WriteImage(renders::Grid(cells, 4), renders::ImageFormat::kPng, path.string()));
+    const int columns = routines && !engine.history()[g].empty()
+                            ? static_cast<int>(engine.history()[g].front().genome.size())
+                            : 4;
+    ODORI_TRY(WriteImage(renders::Grid(cells, columns), renders::ImageFormat::kPng, path.string()));
   }
   return {};
 }

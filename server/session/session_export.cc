@@ -76,7 +76,7 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
                                           {"count", r->criteria[c].count},
                                           {"spread", r->criteria[c].spread}};
       candidates.push_back({{"candidate", r->candidate},
-                            {"elements", r->genome},
+                            {engine.routine_rounds() ? "postures" : "elements", r->genome},
                             {"criteria", per},
                             {"fitness", r->fitness}});
     }

@@ -191,10 +191,24 @@ class Cli(unittest.TestCase):
         self.assertEqual(added[0]["routine"], f"{session} {got['best'][-1]['candidate']}")
         self.assertEqual(added[0]["steps"], 4)
         self.assertAlmostEqual(added[0]["seconds"], 3.2)
-        r = subprocess.run([ODORI, "replay", "--db", self.db, session],
+        out = os.path.join(self.tmp.name, "export-" + session)
+        r = subprocess.run([ODORI, "replay", "--db", self.db, session, "--export", out,
+                            "--render", "--workers", "1"],
                            capture_output=True, text=True, timeout=300)
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("every digest matches", r.stdout)
+        # Each generation's sheet: a routine a row, posture by posture (4 x 320 px, 4 px gaps
+        # between and around them).
+        with open(os.path.join(out, "generation-0.png"), "rb") as f:
+            png = f.read()
+        self.assertEqual(png[:4], b"\x89PNG")
+        self.assertEqual(int.from_bytes(png[16:20], "big"), 4 * 320 + 5 * 4)
+        with open(os.path.join(out, "report.json")) as f:
+            report = json.load(f)
+        self.assertEqual(len(report["generations"]), 3)
+        self.assertTrue(all(len(c["postures"]) == 4 for g in report["generations"]
+                            for c in g["candidates"]))
+        self.assertEqual(report["new_elements"], [])
 
     def test_a_routine_session_without_scored_postures_or_with_bad_settings_is_named(self):
         code, reply, _ = self.call("session.create", {
