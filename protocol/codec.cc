@@ -170,7 +170,7 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
   std::set<std::string> seen;
   // A routine session composes whole postures: it has no limbs to evolve.
   const bool routines = f.Object("routines", true).is_object();
-  const json& limbs = f.Array("limbs", routines ? 0 : 1, 32, routines);
+  const json& limbs = f.Array("limbs", 1, 32, routines);
   for (std::size_t i = 0; i < limbs.size(); ++i) {
     const std::string path = f.Path("limbs") + "[" + std::to_string(i) + "]";
     if (!limbs[i].is_string() || limbs[i].get_ref<const std::string&>().empty() ||
@@ -458,7 +458,7 @@ std::string Serialize(const ClientMessage& message) {
     }
     void operator()(const SessionCreate& m) const {
       j["space"] = m.space;
-      j["limbs"] = m.limbs;
+      if (!m.limbs.empty()) j["limbs"] = m.limbs;  // a routine session has none
       j["population"] = m.population;
       j["generations"] = m.generations;
       j["seed"] = m.seed;

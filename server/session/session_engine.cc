@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -346,9 +347,12 @@ std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
                                                   bred.size());
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t i = elite; i < bred.size(); ++i) {
-    const auto e = scorer_->Estimate(bred[i]);
-    double bound = 0.0;
-    for (std::size_t c = 0; c < e->mean.size(); ++c) bound += e->mean[c] + e->spread[c];
+    // A genome the machine cannot estimate (its features fail) comes after every other.
+    double bound = -std::numeric_limits<double>::infinity();
+    if (const auto e = scorer_->Estimate(bred[i])) {
+      bound = 0.0;
+      for (std::size_t c = 0; c < e->mean.size(); ++c) bound += e->mean[c] + e->spread[c];
+    }
     ranked.emplace_back(-bound, i);
   }
   std::stable_sort(ranked.begin(), ranked.end(),

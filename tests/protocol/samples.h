@@ -21,6 +21,14 @@ inline std::vector<ClientMessage> ClientSamples() {
   create.reference = true;
   create.repeats = 1;
   create.machine = {true, 0.7, 0.25, 3};
+  // A routine session: no limbs.
+  SessionCreate routines;
+  routines.id = "r11";
+  routines.space = "nao-tibetan-tap";
+  routines.population = 4;
+  routines.generations = 3;
+  routines.seed = 9;
+  routines.routines = {true, 5, 0.25, 0.4, 0.8, 1.5, 0.2, 50};
   return {Hello{"r1", kProtocolVersion, "op-token", "odori-cli 0.1"},
           create,
           SessionControl{"r3", "s1", SessionControl::Action::kPause},
@@ -35,7 +43,8 @@ inline std::vector<ClientMessage> ClientSamples() {
                       {{"innovation", 7}, {"basic feature retention", 9}},
                       "graceful arms"},
           EventsResume{"r9", "s1", 41},
-          SpaceList{"r10"}};
+          SpaceList{"r10"},
+          routines};
 }
 
 }  // namespace odori::protocol::testing
