@@ -276,8 +276,8 @@ Result<Principal> ChoreographyService::Authenticate(std::string_view token) cons
 }
 
 std::string ChoreographyService::ImageUrl(const LiveSession& s, const std::string& candidate) {
-  const bool video = s.engine->routine_rounds() && candidate.rfind("practice-", 0) != 0;
-  return "/renders/" + s.id + "." + candidate + (video ? ".webp" : ".png");
+  // Routine sessions have no practice round, so every item of theirs is a routine.
+  return "/renders/" + s.id + "." + candidate + (s.engine->routine_rounds() ? ".webp" : ".png");
 }
 
 // Adds image URLs to the events that name candidates, so clients need not build them.
@@ -512,7 +512,11 @@ void ChoreographyService::GetRoutine(std::string_view token, std::string_view sp
   job.space = ds.name();
   job.model = &model;
   job.keyposes = std::move(*keyposes);
-  const bool video = file == "webp";
+  Show(std::move(job), file == "webp", std::move(done));
+}
+
+void ChoreographyService::Show(RoutineShowcase::Job job, bool video,
+                               std::function<void(HttpReply)> done) {
   showcase_->Submit(std::move(job), [this, done, video](const Result<RoutineShowing>& shown) {
     HttpReply reply;
     if (!shown.ok())
@@ -589,11 +593,8 @@ void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
                                                  std::function<void(HttpReply)> done) {
   if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
   const space::DanceSpace& ds = *s.space->space;
-  const double step = s.engine->config().routines.step;
-  space::Routine r;
-  r.name = s.id + " " + candidate;
-  for (std::size_t i = 0; i < routine.size(); ++i)
-    r.steps.push_back({routine[i], step * static_cast<double>(i + 1)});
+  const space::Routine r =
+      session::DancedRoutine(routine, s.engine->config().routines.step, s.id + " " + candidate);
   auto keyposes = space::RoutineKeyposes(ds, s.space->robot->model, r);
   if (!keyposes.ok()) return done({500, "text/plain; charset=utf-8", keyposes.error().ToString()});
   RoutineShowcase::Job job;
@@ -602,19 +603,9 @@ void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
   job.space = ds.name();
   job.model = &s.space->robot->model;
   job.keyposes = std::move(*keyposes);
-  const double started = Now();
-  showcase_->Submit(std::move(job), [this, done, started, video](const Result<RoutineShowing>& shown) {
-    HttpReply reply;
-    if (!shown.ok())
-      reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
-    else if (video)
-      reply = {200, "image/webp", shown->webp};
-    else
-      reply = {200, "application/json", shown->report_json};
-    Complete([this, done, started, reply = std::move(reply)] {
-      metrics_.RenderLatency(Now() - started);
-      done(reply);
-    });
+  Show(std::move(job), video, [this, done, started = Now()](HttpReply reply) {
+    metrics_.RenderLatency(Now() - started);
+    done(std::move(reply));
   });
 }
 
@@ -1133,12 +1124,9 @@ std::vector<space::Routine> ChoreographyService::BestRoutines(LiveSession& s) {
   std::vector<space::Routine> out;
   if (s.engine->history().empty() || s.engine->history().back().empty()) return out;
   const session::CandidateResult& best = s.engine->history().back().front();
-  space::Routine r;
+  space::Routine r = session::DancedRoutine(best.genome, s.engine->config().routines.step,
+                                            s.id + " " + best.candidate);
   r.id = s.space->space->NextId();
-  r.name = s.id + " " + best.candidate;
-  const double step = s.engine->config().routines.step;
-  for (std::size_t i = 0; i < best.genome.size(); ++i)
-    r.steps.push_back({best.genome[i], step * static_cast<double>(i + 1)});
   out.push_back(std::move(r));
   return out;
 }

@@ -16,6 +16,7 @@
 #include "protocol/messages.h"
 #include "server/service/client_link.h"
 #include "server/service/metrics.h"
+#include "server/service/routine_showcase.h"
 #include "server/session/session_engine.h"
 #include "server/session/session_journal.h"
 #include "server/space/space_config.h"
@@ -28,8 +29,6 @@ enum class View;
 }
 
 namespace odori::service {
-
-class RoutineShowcase;
 
 /// An answer to an HTTP request the service handles (images, health, metrics).
 struct HttpReply {
@@ -154,6 +153,9 @@ class ChoreographyService {
   void RenderRoutineCandidate(const LiveSession& s, const std::string& candidate,
                               const session::Genome& routine, bool video,
                               std::function<void(HttpReply)> done);
+  /// Has the showcase dance and draw a routine (once, then kept): its video or its playback
+  /// report; `done` runs on the service thread.
+  void Show(RoutineShowcase::Job job, bool video, std::function<void(HttpReply)> done);
   /// The learned postures a session's practice round shows, in order.
   std::vector<const space::Posture*> PracticePostures(const LiveSession& s) const;
   /// From any thread: runs `task` on the service thread.

@@ -38,6 +38,14 @@ double PostureMoves::Reward(space::PostureId from, space::PostureId to) const {
   return s->second - smoothness_ * move;
 }
 
+space::Routine DancedRoutine(const Genome& postures, double step, std::string name) {
+  space::Routine r;
+  r.name = std::move(name);
+  for (std::size_t i = 0; i < postures.size(); ++i)
+    r.steps.push_back({postures[i], step * static_cast<double>(i + 1)});
+  return r;
+}
+
 RoutineRounds::RoutineRounds(space::PostureId base, RoutineRoundsConfig config,
                              std::vector<learn::PostureKey> postures, PostureMoves moves)
     : base_(base),
@@ -81,11 +89,11 @@ Result<RoutineRounds> RoutineRounds::Create(const space::DanceSpace& space,
     warm.routine.tau = config.tau;
     warm.episodes = config.warmup;
     warm.seed = seed;
-    const RoutineRounds* self = &rounds;
+    const PostureMoves& moves = rounds.moves_;
     rounds.table_ = learn::LearnAndCompose(
                         base.id, rounds.postures_,
-                        [self](learn::PostureKey a, learn::PostureKey b) {
-                          return self->moves_.Reward(a, b);
+                        [&moves](learn::PostureKey a, learn::PostureKey b) {
+                          return moves.Reward(a, b);
                         },
                         warm)
                         .table;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <map>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -45,6 +46,10 @@ class PostureMoves {
   std::map<space::PostureId, double> score_;
   double smoothness_;
 };
+
+/// A composed routine as the space keeps it: its postures `step` seconds apart, the first at
+/// `step`.
+space::Routine DancedRoutine(const Genome& postures, double step, std::string name);
 
 /// Sarsa values over the scored postures and the routines they compose.
 class RoutineRounds {

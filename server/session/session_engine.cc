@@ -334,8 +334,9 @@ void SessionEngine::RouteGeneration() {
 }
 
 std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
+  // The machine has learned once it has two samples (LearnGeneration, just before).
   const int pool = scorer_ ? config_.machine.pool : 1;
-  if (pool <= 1 || !scorer_->Estimate(scored.front().genome))
+  if (pool <= 1 || sample_genomes_.size() < 2)
     return NextGeneration(*space_, scored, settings_, &random_);
   EvolutionSettings wide = settings_;
   wide.population = settings_.population * pool;
