@@ -1,25 +1,23 @@
 // Human load of interactive evolution: how many human ratings it takes until the best posture
 // found reaches a target true score, for plain interactive evolution (humans score every
 // candidate) and for the semi-interactive mode (the machine evaluator chooses each generation
-// from a larger bred pool and scores what it can), on the same seeds. The target is, per seed,
-// `progress` of the way from the base posture's true score to the best plain evolution found in
-// its generations; the semi-interactive session may run up to twice as many generations to get
-// there (they cost humans less). Also: the best true score each mode has found once it has
-// spent the plain session's whole human budget, and the machine's prediction error (RMSE)
-// against the panel's trimmed mean, by generation. "possible" is the best true score any
-// candidate can have.
+// from a larger bred pool and scores what it can), on the same seeds and for as many
+// generations. The target is, per seed, `progress` of the way from the base posture's true score
+// to the best any candidate can have ("possible"); a session that never reaches it counts with
+// every rating it used, so that the count is a lower bound (marked ">"). Also: the best true
+// score each mode found, the best the semi-interactive one had found once it had spent the
+// plain session's whole human budget, and the machine's prediction error (RMSE) against the
+// panel's trimmed mean, by generation.
 //
 // The humans are simulated evaluators (pseudo-IEC users) that score over the real protocol
-// against the real `odori serve`: a hidden taste that is smooth in the joint values (a Gaussian
-// around an ideal element per limb and criterion, `--taste-width` times the spread of the
-// limb's elements wide), personal bias, noise, fatigue. At the bots' default width (0.8) most
-// random postures already score near the best, so that any first generation is within reach
-// of the target and no method can save much; 0.3 makes taste discriminating, as a panel of
-// dance professionals is. Target: at least 8x fewer human ratings for the same final quality.
+// against the real `odori serve`: a hidden taste that is smooth in the joint values (retention
+// likes closeness to the learned elements, innovation a hidden imagined ideal per limb; each
+// graded over the whole scale by how much of the space lies farther away), personal bias, noise,
+// fatigue. Also printed: the simulated panel's own agreement, by the statistic the machine's
+// trust is measured with. Target: at least 8x fewer human ratings for the same final quality.
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--panel N]
-//                    [--min-share X] [--threshold X] [--pool N] [--taste-width X]
-//                    [--progress X]
+//                    [--min-share X] [--threshold X] [--pool N] [--progress X]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -49,15 +47,13 @@ constexpr const char* kOperatorToken = "bench-operator-token-0123456789abcdef";
 struct Settings {
   int seeds = 10;
   int population = 20;
-  int generations = 12;
+  int generations = 24;
   int panel = 3;
   double min_share = 0.1;
   double threshold = 0.6;
   int pool = 4;
-  double taste_width = 0.3;
-  /// The target: this share of the way from the base posture's true score to the best plain
-  /// evolution found.
-  double progress = 0.9;
+  /// The target: this share of the way from the base posture's true score to the best possible.
+  double progress = 0.5;
 };
 
 // Every element's joint values scaled to [0, 1] by their domains: what the simulated taste
@@ -70,6 +66,7 @@ std::shared_ptr<const ElementCoordinates> CoordinatesOf(const odori::space::Danc
     for (std::size_t r = 0; r < t.size(); ++r) {
       out->limbs.back().push_back(t.id(r));
       out->at[t.id(r)] = s.ScaledValues(static_cast<int>(l), r);
+      if (t.origin(r) == odori::space::Origin::kLearned) out->learned.insert(t.id(r));
     }
   }
   return out;
@@ -84,10 +81,13 @@ struct Run {
   std::vector<int> ratings;  ///< human ratings in each generation
   std::vector<double> best;  ///< best true score among each generation's candidates
   std::vector<std::optional<double>> rmse;  ///< the machine's, on held-out candidates
+  std::vector<std::optional<double>> agreement;  ///< the machine's with the panel, pooled
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
   int total = 0;
   double final_best = 0.0;
+  /// The panel's own agreement (Krippendorff's alpha, interval) in each generation, by criterion.
+  std::map<std::string, std::vector<double>> panel_alpha;
 };
 
 // The best true score any candidate can have: on each evolving limb the element the two
@@ -142,7 +142,6 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   b.count = s.panel;
   b.seed = seed;
   b.coordinates = coordinates;
-  b.taste_width = s.taste_width;
   auto reports = odori::bots::RunBots(b);
   if (!reports.ok()) {
     std::fprintf(stderr, "human_load_bench: %s\n", reports.error().ToString().c_str());
@@ -171,6 +170,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       if (data.contains("machine") && data["machine"].value("trusted", false)) ++run.trusted;
       run.ratings.push_back(0);
       run.rmse.emplace_back();
+      run.agreement.emplace_back();
     } else if (name == "score.accepted") {
       ++run.ratings.back();
     } else if (name == "generation.completed") {
@@ -179,12 +179,18 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       if (target && !run.to_target && best_so_far >= *target) run.to_target = cumulative;
       if (data.contains("machine") && data["machine"]["rmse"].is_number())
         run.rmse.back() = data["machine"]["rmse"].get<double>();
+      if (data.contains("machine") && data["machine"]["agreement"].is_number())
+        run.agreement.back() = data["machine"]["agreement"].get<double>();
     } else if (name == "session.finished" || name == "session.closed") {
       break;
     }
   }
   run.total = cumulative;
   run.final_best = best_so_far;
+  if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
+    for (const json& g : (*got)["agreement"])
+      for (const auto& [criterion, alpha] : g["alpha"].items())
+        if (alpha.is_number()) run.panel_alpha[criterion].push_back(alpha.get<double>());
   (*op)->Close();
   return run;
 }
@@ -238,9 +244,9 @@ int Bench(const Settings& s) {
   const std::string url = "ws://127.0.0.1:" + std::to_string(server.port) + "/ws";
 
   std::printf("human load: %d seeds, population %d, up to %d generations, %d simulated evaluators "
-              "over the protocol (taste width %.2f); semi-interactive: threshold alpha >= %.2f, "
+              "over the protocol; semi-interactive: threshold alpha >= %.2f, "
               "humans see >= %.0f%%, each generation chosen from %dx as many\n",
-              s.seeds, s.population, s.generations, s.panel, s.taste_width, s.threshold,
+              s.seeds, s.population, s.generations, s.panel, s.threshold,
               100 * s.min_share, s.pool);
   std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "seed", "base", "possible",
               "target", "plain ratings", "semi ratings", "plain end", "semi  ", "semi end");
@@ -248,31 +254,22 @@ int Bench(const Settings& s) {
               "@budget", "");
   std::vector<double> plain_needed, semi_needed, plain_end, semi_end, semi_at_budget;
   int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
-  std::map<int, std::vector<double>> rmse_by_generation;
+  std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation;
+  std::map<std::string, std::vector<double>> panel_alpha;  // plain sessions: humans score all
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 1; k <= s.seeds; ++k) {
     const auto seed = static_cast<std::uint64_t>(k);
-    const Taste taste = odori::bots::PanelTaste(seed, coordinates, s.taste_width);
+    const Taste taste = odori::bots::PanelTaste(seed, coordinates);
     const double from = TrueScore(taste, base->elements);
     const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
-    auto plain = RunSession(url, ds.name(), limbs, s, seed, false, s.generations, taste,
-                            std::nullopt, coordinates);
+    const double target = from + s.progress * (possible - from);
+    const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, s.generations, taste,
+                                  target, coordinates);
     if (!plain) {
       odori::bench::Stop(server);
       return 1;
     }
-    // Where plain evolution got to sets the quality both must reach.
-    const double target = from + s.progress * (plain->final_best - from);
-    {
-      int cumulative = 0;
-      double best = 0.0;
-      for (std::size_t g = 0; g < plain->best.size() && !plain->to_target; ++g) {
-        cumulative += plain->ratings[g];
-        best = std::max(best, plain->best[g]);
-        if (best >= target) plain->to_target = cumulative;
-      }
-    }
-    const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, 2 * s.generations, taste,
+    const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, s.generations, taste,
                                  target, coordinates);
     if (!semi) {
       odori::bench::Stop(server);
@@ -294,6 +291,12 @@ int Bench(const Settings& s) {
                 semi->final_best);
     std::fflush(stdout);
     if (std::getenv("ODORI_BENCH_TRACE"))
+      for (const auto& [criterion, v] : plain->panel_alpha) {
+        std::fprintf(stderr, "  plain alpha %s:", criterion.c_str());
+        for (double a : v) std::fprintf(stderr, " %.2f", a);
+        std::fprintf(stderr, "\n");
+      }
+    if (std::getenv("ODORI_BENCH_TRACE"))
       for (std::size_t g = 0; g < semi->best.size(); ++g)
         std::fprintf(stderr, "  semi g%zu: %d ratings, best %.3f\n", g, semi->ratings[g], semi->best[g]);
     // A seed that does not reach the target counts with every rating it used (a lower bound).
@@ -304,18 +307,31 @@ int Bench(const Settings& s) {
     trusted += semi->trusted;
     semi_generations += static_cast<int>(semi->best.size());
     plain_end.push_back(plain->final_best);
+    for (const auto& [criterion, v] : plain->panel_alpha)
+      panel_alpha[criterion].insert(panel_alpha[criterion].end(), v.begin(), v.end());
     semi_end.push_back(semi->final_best);
     for (std::size_t g = 0; g < semi->rmse.size(); ++g)
       if (semi->rmse[g]) rmse_by_generation[static_cast<int>(g)].push_back(*semi->rmse[g]);
+    for (std::size_t g = 0; g < semi->agreement.size(); ++g)
+      if (semi->agreement[g])
+        agreement_by_generation[static_cast<int>(g)].push_back(*semi->agreement[g]);
   }
   odori::bench::Stop(server);
   fs::remove_all(dir);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  std::printf("the simulated panel's own agreement (Krippendorff's alpha, interval, per "
+              "generation of the plain sessions, median):");
+  for (const auto& [criterion, v] : panel_alpha)
+    std::printf(" %s %.2f", criterion.c_str(), Median(v));
+  std::printf("   (the machine is trusted at alpha >= %.2f)\n", s.threshold);
   std::printf("machine evaluator RMSE against the panel's trimmed mean (held-out candidates), "
               "by generation, median over seeds:\n ");
   for (const auto& [g, v] : rmse_by_generation) std::printf(" g%d %.2f", g, Median(v));
+  std::printf("\nits agreement with the panel (alpha, the lower criterion, over the last "
+              "generations' held-out candidates), median over seeds:\n ");
+  for (const auto& [g, v] : agreement_by_generation) std::printf(" g%d %.2f", g, Median(v));
   std::printf("\n");
   const double plain_median = Median(plain_needed), semi_median = Median(semi_needed);
   std::printf("BM_HumanRatingsToTarget/plain  median %.0f ratings (%d of %d seeds missed the "
@@ -350,7 +366,6 @@ int main(int argc, char** argv) {
     else if (flag == "--min-share") s.min_share = std::atof(v);
     else if (flag == "--threshold") s.threshold = std::atof(v);
     else if (flag == "--pool") s.pool = std::atoi(v);
-    else if (flag == "--taste-width") s.taste_width = std::atof(v);
     else if (flag == "--progress") s.progress = std::atof(v);
     else {
       std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());

@@ -193,7 +193,7 @@ Result<std::vector<BotReport>> RunBots(const BotOptions& options) {
   }
   std::vector<SimulatedEvaluator> panel = SimulatedPanel(
       static_cast<int>(tokens.size()), options.seed, options.profile, options.bias_spread,
-      options.coordinates, options.taste_width);
+      options.coordinates);
   std::vector<std::thread> threads;
   std::vector<std::unique_ptr<Bot>> bots;
   for (std::size_t i = 0; i < tokens.size(); ++i)

@@ -24,8 +24,6 @@ struct BotOptions {
   /// The space's element coordinates, for a taste that is smooth in the joint values (the
   /// bots then judge postures as people do: by how they look, not by their ids).
   std::shared_ptr<const ElementCoordinates> coordinates;
-  /// How narrow that taste is: its width over the RMS spread of each limb's elements.
-  double taste_width = 0.8;
   std::chrono::milliseconds think{0};       ///< pause before each score
   std::chrono::milliseconds timeout{600000};  ///< the longest silence a bot waits through
 };

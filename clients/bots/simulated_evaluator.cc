@@ -17,56 +17,70 @@ double Uniform(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x
 
 }  // namespace
 
-Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates,
-             double width)
-    : seed_(seed), coordinates_(std::move(coordinates)), width_(width) {
+Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates)
+    : seed_(seed), coordinates_(std::move(coordinates)) {
   if (!coordinates_) return;
-  for (const std::vector<std::int64_t>& ids : coordinates_->limbs) {
-    // The RMS distance of the limb's elements from their mean, per joint.
-    std::vector<double> mean;
-    std::size_t n = 0;
-    for (std::int64_t id : ids)
-      if (auto it = coordinates_->at.find(id); it != coordinates_->at.end()) {
-        if (mean.empty()) mean.assign(it->second.size(), 0.0);
-        if (it->second.size() != mean.size()) continue;
-        for (std::size_t j = 0; j < mean.size(); ++j) mean[j] += it->second[j];
-        ++n;
+  auto likings = std::make_shared<Likings>(kSmoothCriteria);
+  for (std::size_t c = 0; c < kSmoothCriteria; ++c)
+    for (std::size_t l = 0; l < coordinates_->limbs.size(); ++l) {
+      std::vector<std::pair<double, std::int64_t>> by_distance;
+      for (std::int64_t id : coordinates_->limbs[l])
+        if (auto it = coordinates_->at.find(id); it != coordinates_->at.end())
+          if (auto d2 = SquaredDistance(c, l, it->second)) by_distance.emplace_back(*d2, id);
+      std::sort(by_distance.begin(), by_distance.end());
+      // Elements at the same distance share the middle of their ranks.
+      std::unordered_map<std::int64_t, double>& liking = (*likings)[c].emplace_back();
+      const double n = static_cast<double>(by_distance.size());
+      for (std::size_t first = 0; first < by_distance.size();) {
+        std::size_t last = first;
+        while (last + 1 < by_distance.size() && by_distance[last + 1].first == by_distance[first].first)
+          ++last;
+        const double rank = 0.5 * static_cast<double>(first + last);
+        for (std::size_t k = first; k <= last; ++k)
+          liking[by_distance[k].second] = std::pow(1.0 - (rank + 0.5) / n, 3.0);
+        first = last + 1;
       }
-    double variance = 0.0;
-    if (n > 0 && !mean.empty()) {
-      for (double& m : mean) m /= static_cast<double>(n);
-      for (std::int64_t id : ids)
-        if (auto it = coordinates_->at.find(id);
-            it != coordinates_->at.end() && it->second.size() == mean.size())
-          for (std::size_t j = 0; j < mean.size(); ++j)
-            variance += (it->second[j] - mean[j]) * (it->second[j] - mean[j]);
-      variance /= static_cast<double>(n * mean.size());
     }
-    widths_.push_back(width * std::max(std::sqrt(variance), 1e-6));
-  }
+  likings_ = std::move(likings);
 }
 
 const std::vector<double>* Taste::Ideal(std::size_t criterion, std::size_t limb) const {
   if (!coordinates_ || limb >= coordinates_->limbs.size() || coordinates_->limbs[limb].empty())
     return nullptr;
-  const std::vector<std::int64_t>& ids = coordinates_->limbs[limb];
+  std::vector<std::int64_t> ids;
+  for (std::int64_t id : coordinates_->limbs[limb])
+    if (!coordinates_->learned.count(id)) ids.push_back(id);
+  if (ids.empty()) ids = coordinates_->limbs[limb];
   const std::uint64_t h = SplitMix(seed_ ^ SplitMix(0x6964656131ull + criterion * 131 + limb));
   auto it = coordinates_->at.find(ids[h % ids.size()]);
   return it == coordinates_->at.end() ? nullptr : &it->second;
 }
 
-double Taste::Liking(std::size_t criterion, std::size_t limb, std::int64_t element) const {
-  if (const std::vector<double>* ideal = Ideal(criterion, limb)) {
-    auto it = coordinates_->at.find(element);
-    if (it != coordinates_->at.end() && it->second.size() == ideal->size() && !ideal->empty()) {
-      double d2 = 0.0;
-      for (std::size_t j = 0; j < ideal->size(); ++j)
-        d2 += (it->second[j] - (*ideal)[j]) * (it->second[j] - (*ideal)[j]);
-      d2 /= static_cast<double>(ideal->size());
-      const double w = widths_[limb];
-      return std::min(std::exp(-d2 / (2.0 * w * w)), 1.0 - 1e-12);
-    }
+std::optional<double> Taste::SquaredDistance(std::size_t criterion, std::size_t limb,
+                                             const std::vector<double>& at) const {
+  auto rms2 = [&](const std::vector<double>& to) -> std::optional<double> {
+    if (to.size() != at.size() || at.empty()) return std::nullopt;
+    double d2 = 0.0;
+    for (std::size_t j = 0; j < at.size(); ++j) d2 += (at[j] - to[j]) * (at[j] - to[j]);
+    return d2 / static_cast<double>(at.size());
+  };
+  if (criterion == 0 && !coordinates_->learned.empty()) {
+    std::optional<double> nearest;
+    for (std::int64_t id : coordinates_->limbs[limb])
+      if (coordinates_->learned.count(id))
+        if (auto it = coordinates_->at.find(id); it != coordinates_->at.end())
+          if (auto d2 = rms2(it->second); d2 && (!nearest || *d2 < *nearest)) nearest = d2;
+    if (nearest) return nearest;
   }
+  if (const std::vector<double>* ideal = Ideal(criterion, limb)) return rms2(*ideal);
+  return std::nullopt;
+}
+
+double Taste::Liking(std::size_t criterion, std::size_t limb, std::int64_t element) const {
+  if (likings_ && criterion < likings_->size() && limb < (*likings_)[criterion].size())
+    if (auto it = (*likings_)[criterion][limb].find(element);
+        it != (*likings_)[criterion][limb].end())
+      return it->second;
   const std::uint64_t key = SplitMix(seed_ ^ SplitMix(criterion * 0x100000001b3ull + limb));
   return Uniform(SplitMix(key ^ static_cast<std::uint64_t>(element)));
 }
@@ -82,7 +96,7 @@ double Taste::True(std::size_t criterion, const std::vector<std::int64_t>& eleme
 SimulatedEvaluator::SimulatedEvaluator(const Taste& panel, EvaluatorProfile profile,
                                        std::uint64_t seed)
     : panel_(panel),
-      own_(SplitMix(seed ^ 0x6f776e7461737465ull), panel.coordinates(), panel.width()),
+      own_(SplitMix(seed ^ 0x6f776e7461737465ull), panel.coordinates()),
       profile_(profile),
       random_(seed) {}
 
@@ -111,15 +125,14 @@ int SimulatedEvaluator::ScoreRoutine(std::size_t criterion, int min, int max,
   return min + static_cast<int>(std::lround(x * (max - min)));
 }
 
-Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates,
-                 double width) {
-  return Taste(SplitMix(seed), std::move(coordinates), width);
+Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates) {
+  return Taste(SplitMix(seed), std::move(coordinates));
 }
 
 std::vector<SimulatedEvaluator> SimulatedPanel(
     int count, std::uint64_t seed, EvaluatorProfile base, double bias_spread,
-    std::shared_ptr<const ElementCoordinates> coordinates, double width) {
-  const Taste taste = PanelTaste(seed, std::move(coordinates), width);
+    std::shared_ptr<const ElementCoordinates> coordinates) {
+  const Taste taste = PanelTaste(seed, std::move(coordinates));
   std::vector<SimulatedEvaluator> panel;
   for (int i = 0; i < count; ++i) {
     EvaluatorProfile p = base;

@@ -2,8 +2,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace odori::bots {
@@ -12,20 +14,31 @@ namespace odori::bots {
 struct ElementCoordinates {
   std::vector<std::vector<std::int64_t>> limbs;  ///< each limb's elements (ids)
   std::unordered_map<std::int64_t, std::vector<double>> at;
+  /// The elements learned from dancers (the basic ones the retention criterion looks for).
+  std::unordered_set<std::int64_t> learned;
 };
 
 /// What a simulated panel holds "good" on each criterion (the pseudo-IEC user of the
 /// interactive-evolution literature); a posture's true score is the mean over its limbs of how
 /// much the taste likes that limb's element. Without coordinates the liking is a hidden
-/// preference in [0, 1) per (criterion, limb, element); with them it is smooth in the joint
-/// values, exp(-d^2 / 2 w^2) with d the RMS distance to a hidden ideal element of the limb and
-/// w `width` times the RMS spread of the limb's elements (so that the taste tells a limb's
-/// elements apart however closely they lie), so that similar postures score alike, as they do
-/// for people. Deterministic by seed.
+/// preference in [0, 1) per (criterion, limb, element). With them it is smooth in the joint
+/// values, so that similar postures score alike, as they do for people. What the taste looks for
+/// on a limb is
+///  - on criterion 0 (the paper's basic feature retention), the limb's learned elements, when
+///    the coordinates say which they are: a dancer's own moves keep its features;
+///  - otherwise a hidden ideal element of the limb, an imagined one where there are any;
+/// and an element's liking is the cube of the share of the limb's elements that lie farther
+/// from it (RMS distance over the joints). So the panel uses the whole scale over what the space
+/// can show, as people grade what they see against what they have seen; it is discriminating,
+/// the median element scoring 1/8 and only the best tenth above 0.7; and a posture scores
+/// better as it comes closer to what the taste likes, however far it starts. Deterministic by
+/// seed.
 class Taste {
  public:
-  explicit Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {},
-                 double width = 0.8);
+  /// Criteria from this one on keep the hidden per-element preference.
+  static constexpr std::size_t kSmoothCriteria = 4;
+
+  explicit Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {});
   /// The true score in [0, 1) of a posture given by its element per limb.
   [[nodiscard]] double True(std::size_t criterion, const std::vector<std::int64_t>& elements) const;
   /// How much the taste likes one limb's element on a criterion, in [0, 1).
@@ -33,15 +46,19 @@ class Taste {
   [[nodiscard]] const std::shared_ptr<const ElementCoordinates>& coordinates() const {
     return coordinates_;
   }
-  [[nodiscard]] double width() const { return width_; }
 
  private:
+  using Likings = std::vector<std::vector<std::unordered_map<std::int64_t, double>>>;
+
   [[nodiscard]] const std::vector<double>* Ideal(std::size_t criterion, std::size_t limb) const;
+  /// The squared RMS distance from `at` to what the taste looks for on a limb.
+  [[nodiscard]] std::optional<double> SquaredDistance(std::size_t criterion, std::size_t limb,
+                                                      const std::vector<double>& at) const;
 
   std::uint64_t seed_;
   std::shared_ptr<const ElementCoordinates> coordinates_;
-  double width_;
-  std::vector<double> widths_;  ///< per limb, in coordinate units
+  /// With coordinates: each element's liking per criterion and limb (shared by copies).
+  std::shared_ptr<const Likings> likings_;
 };
 
 /// How one simulated evaluator departs from the panel's taste.
@@ -74,13 +91,12 @@ class SimulatedEvaluator {
 };
 
 /// The taste a panel seeded with `seed` shares.
-Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {},
-                 double width = 0.8);
+Taste PanelTaste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coordinates = {});
 
 /// A panel of `count` evaluators whose biases spread evenly over [-spread, spread], seeded from
 /// `seed`, sharing one taste (smooth over `coordinates` when given).
 std::vector<SimulatedEvaluator> SimulatedPanel(
     int count, std::uint64_t seed, EvaluatorProfile base, double bias_spread,
-    std::shared_ptr<const ElementCoordinates> coordinates = {}, double width = 0.8);
+    std::shared_ptr<const ElementCoordinates> coordinates = {});
 
 }  // namespace odori::bots

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -79,7 +80,7 @@ TEST(SimulatedEvaluatorTest, GivenCoordinatesTheTasteIsSmoothInTheJointValues) {
   std::int64_t ideal = 0;
   for (std::int64_t k = 0; k <= 100; ++k)
     if (taste.Liking(0, 0, k) > taste.Liking(0, 0, ideal)) ideal = k;
-  EXPECT_GT(taste.Liking(0, 0, ideal), 0.999);
+  EXPECT_GT(taste.Liking(0, 0, ideal), std::pow(1.0 - 0.5 / 101, 3) - 1e-12);
   for (std::int64_t k = 1; k <= 100; ++k) {
     const double step = std::abs(taste.Liking(0, 0, k) - taste.Liking(0, 0, k - 1));
     EXPECT_LT(step, 0.1) << "neighbours score alike";
@@ -98,15 +99,38 @@ TEST(SimulatedEvaluatorTest, GivenCoordinatesTheTasteIsSmoothInTheJointValues) {
   EXPECT_GE(taste.Liking(0, 0, 5000), 0.0);
   EXPECT_LT(taste.Liking(0, 0, 5000), 1.0);
 
-  // A narrower taste likes the same ideal as much and everything else less, by the Gaussian's
-  // law: liking = exp(-d^2 / 2 w^2), so log liking scales with 1 / w^2.
-  const Taste narrow = PanelTaste(3, coordinates, 0.4);
-  EXPECT_EQ(narrow.width(), 0.4);
-  EXPECT_NEAR(narrow.Liking(0, 0, ideal), taste.Liking(0, 0, ideal), 1e-12);
-  const std::int64_t away = ideal < 50 ? ideal + 20 : ideal - 20;
-  EXPECT_LT(narrow.Liking(0, 0, away), taste.Liking(0, 0, away));
-  EXPECT_NEAR(std::log(narrow.Liking(0, 0, away)), std::log(taste.Liking(0, 0, away)) * 4.0,
-              1e-9);
+  // The liking grades the whole limb: the cube of the share of its elements lying farther away,
+  // so that the median element scores about 1/8 and the scale is used from end to end.
+  std::vector<double> likings;
+  for (std::int64_t k = 0; k <= 100; ++k) likings.push_back(taste.Liking(0, 0, k));
+  std::sort(likings.begin(), likings.end());
+  EXPECT_NEAR(likings[50], 0.125, 0.02);
+  EXPECT_LT(likings.front(), 0.01);
+}
+
+TEST(SimulatedEvaluatorTest, RetentionLikesTheLearnedElementsAndInnovationAnImaginedIdeal) {
+  // Element k at k / 100; elements 10 and 90 were learned from a dancer.
+  auto coordinates = std::make_shared<ElementCoordinates>();
+  coordinates->limbs.emplace_back();
+  for (std::int64_t k = 0; k <= 100; ++k) {
+    coordinates->limbs[0].push_back(k);
+    coordinates->at[k] = {k / 100.0};
+  }
+  coordinates->learned = {10, 90};
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Taste taste = PanelTaste(seed, coordinates);
+    // Retention is highest on the learned elements and falls with the distance to the nearer.
+    EXPECT_GT(taste.Liking(0, 0, 10), taste.Liking(0, 0, 20));
+    EXPECT_GT(taste.Liking(0, 0, 90), taste.Liking(0, 0, 80));
+    EXPECT_GT(taste.Liking(0, 0, 20), taste.Liking(0, 0, 50));
+    EXPECT_NEAR(taste.Liking(0, 0, 10), taste.Liking(0, 0, 90), 1e-12);
+    // Innovation likes an element no dancer showed.
+    std::int64_t ideal = 0;
+    for (std::int64_t k = 0; k <= 100; ++k)
+      if (taste.Liking(1, 0, k) > taste.Liking(1, 0, ideal)) ideal = k;
+    EXPECT_NE(ideal, 10);
+    EXPECT_NE(ideal, 90);
+  }
 }
 
 TEST(WsUrlTest, ParsesHostPortAndPath) {
