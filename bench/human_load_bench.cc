@@ -340,8 +340,11 @@ int Bench(const Settings& s) {
   std::printf("BM_HumanRatingsToTarget/semi   median %.0f ratings (%d of %d seeds missed the "
               "target)\n",
               semi_median, semi_missed, s.seeds);
-  std::printf("BM_HumanRatingsRatio           %.1fx fewer   target >= 8x\n",
-              semi_median > 0 ? plain_median / semi_median : 0.0);
+  // A seed that missed counts with every rating it used: when half the plain seeds missed, the
+  // plain median, and so the ratio, is a lower bound.
+  const bool at_least = 2 * plain_missed >= s.seeds && 2 * semi_missed < s.seeds;
+  std::printf("BM_HumanRatingsRatio           %s%.1fx fewer   target >= 8x\n",
+              at_least ? "at least " : "", semi_median > 0 ? plain_median / semi_median : 0.0);
   std::printf("machine evaluator trusted to score alone in %d of %d semi-interactive "
               "generations\n",
               trusted, semi_generations);
