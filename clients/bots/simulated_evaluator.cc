@@ -28,16 +28,17 @@ Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coord
         if (auto it = coordinates_->at.find(id); it != coordinates_->at.end())
           if (auto d2 = SquaredDistance(c, l, it->second)) by_distance.emplace_back(*d2, id);
       std::sort(by_distance.begin(), by_distance.end());
-      // Elements at the same distance share the middle of their ranks.
+      // An element's share is of the elements at least as far as it: the closest score 1 (all
+      // of a limb's learned elements alike, on retention), the farthest 1/n.
       std::unordered_map<std::int64_t, double>& liking = (*likings)[c].emplace_back();
       const double n = static_cast<double>(by_distance.size());
       for (std::size_t first = 0; first < by_distance.size();) {
         std::size_t last = first;
         while (last + 1 < by_distance.size() && by_distance[last + 1].first == by_distance[first].first)
           ++last;
-        const double rank = 0.5 * static_cast<double>(first + last);
+        const double share = (n - static_cast<double>(first)) / n;
         for (std::size_t k = first; k <= last; ++k)
-          liking[by_distance[k].second] = std::pow(1.0 - (rank + 0.5) / n, 3.0);
+          liking[by_distance[k].second] = std::min(share * share * share, 1.0 - 1e-12);
         first = last + 1;
       }
     }

@@ -27,8 +27,8 @@ struct ElementCoordinates {
 ///  - on criterion 0 (the paper's basic feature retention), the limb's learned elements, when
 ///    the coordinates say which they are: a dancer's own moves keep its features;
 ///  - otherwise a hidden ideal element of the limb, an imagined one where there are any;
-/// and an element's liking is the cube of the share of the limb's elements that lie farther
-/// from it (RMS distance over the joints). So the panel uses the whole scale over what the space
+/// and an element's liking is the cube of the share of the limb's elements that lie at least as
+/// far from it (RMS distance over the joints). So the panel uses the whole scale over what the space
 /// can show, as people grade what they see against what they have seen; it is discriminating,
 /// the median element scoring 1/8 and only the best tenth above 0.7; and a posture scores
 /// better as it comes closer to what the taste likes, however far it starts. Deterministic by

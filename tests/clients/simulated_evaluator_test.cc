@@ -80,7 +80,7 @@ TEST(SimulatedEvaluatorTest, GivenCoordinatesTheTasteIsSmoothInTheJointValues) {
   std::int64_t ideal = 0;
   for (std::int64_t k = 0; k <= 100; ++k)
     if (taste.Liking(0, 0, k) > taste.Liking(0, 0, ideal)) ideal = k;
-  EXPECT_GT(taste.Liking(0, 0, ideal), std::pow(1.0 - 0.5 / 101, 3) - 1e-12);
+  EXPECT_GT(taste.Liking(0, 0, ideal), 0.999);
   for (std::int64_t k = 1; k <= 100; ++k) {
     const double step = std::abs(taste.Liking(0, 0, k) - taste.Liking(0, 0, k - 1));
     EXPECT_LT(step, 0.1) << "neighbours score alike";
@@ -99,8 +99,8 @@ TEST(SimulatedEvaluatorTest, GivenCoordinatesTheTasteIsSmoothInTheJointValues) {
   EXPECT_GE(taste.Liking(0, 0, 5000), 0.0);
   EXPECT_LT(taste.Liking(0, 0, 5000), 1.0);
 
-  // The liking grades the whole limb: the cube of the share of its elements lying farther away,
-  // so that the median element scores about 1/8 and the scale is used from end to end.
+  // The liking grades the whole limb: the cube of the share of its elements lying at least as
+  // far, so that the median element scores about 1/8 and the scale is used from end to end.
   std::vector<double> likings;
   for (std::int64_t k = 0; k <= 100; ++k) likings.push_back(taste.Liking(0, 0, k));
   std::sort(likings.begin(), likings.end());
@@ -123,7 +123,8 @@ TEST(SimulatedEvaluatorTest, RetentionLikesTheLearnedElementsAndInnovationAnImag
     EXPECT_GT(taste.Liking(0, 0, 10), taste.Liking(0, 0, 20));
     EXPECT_GT(taste.Liking(0, 0, 90), taste.Liking(0, 0, 80));
     EXPECT_GT(taste.Liking(0, 0, 20), taste.Liking(0, 0, 50));
-    EXPECT_NEAR(taste.Liking(0, 0, 10), taste.Liking(0, 0, 90), 1e-12);
+    EXPECT_GT(taste.Liking(0, 0, 10), 0.999);
+    EXPECT_EQ(taste.Liking(0, 0, 10), taste.Liking(0, 0, 90));
     // Innovation likes an element no dancer showed.
     std::int64_t ideal = 0;
     for (std::int64_t k = 0; k <= 100; ++k)
