@@ -33,12 +33,14 @@
 
 #include "bench/child_process.h"
 #include "clients/bots/bot_panel.h"
+#include "clients/bots/space_coordinates.h"
 #include "clients/cli/protocol_client.h"
 #include "server/space/sqlite_store.h"
 
 namespace {
 
 using nlohmann::json;
+using odori::bots::CoordinatesOf;
 using odori::bots::ElementCoordinates;
 using odori::bots::Taste;
 
@@ -55,22 +57,6 @@ struct Settings {
   /// The target: this share of the way from the base posture's true score to the best possible.
   double progress = 0.5;
 };
-
-// Every element's joint values scaled to [0, 1] by their domains: what the simulated taste
-// looks at.
-std::shared_ptr<const ElementCoordinates> CoordinatesOf(const odori::space::DanceSpace& s) {
-  auto out = std::make_shared<ElementCoordinates>();
-  for (std::size_t l = 0; l < s.limbs().size(); ++l) {
-    const odori::space::ElementTable& t = s.elements(static_cast<int>(l));
-    out->limbs.emplace_back();
-    for (std::size_t r = 0; r < t.size(); ++r) {
-      out->limbs.back().push_back(t.id(r));
-      out->at[t.id(r)] = s.ScaledValues(static_cast<int>(l), r);
-      if (t.origin(r) == odori::space::Origin::kLearned) out->learned.insert(t.id(r));
-    }
-  }
-  return out;
-}
 
 double TrueScore(const Taste& taste, const std::vector<std::int64_t>& elements) {
   return 0.5 * (taste.True(0, elements) + taste.True(1, elements));

@@ -2,18 +2,45 @@
 // score it to the end; prints what each did as JSON.
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "clients/bots/bot_panel.h"
+#include "clients/bots/space_coordinates.h"
 #include "clients/cli/commands.h"
+#include "server/space/sqlite_store.h"
 
 namespace odori::client {
+namespace {
+
+// The elements of the space the session evolves, from the server's database (read only), so
+// that the bots judge postures by their joint values: retention by closeness to what dancers
+// showed. `space` may be empty when the database holds one space.
+Result<std::shared_ptr<const bots::ElementCoordinates>> CoordinatesFrom(const std::string& db,
+                                                                        std::string space) {
+  if (!std::filesystem::exists(db)) return Error{"--db", "no database at " + db};
+  ODORI_ASSIGN_OR_RETURN(store, space::OpenSqliteStore(std::filesystem::path(db)));
+  if (space.empty()) {
+    ODORI_ASSIGN_OR_RETURN(names, store->ListSpaces());
+    if (names.size() != 1)
+      return Error{"--space", names.empty() ? "the database " + db + " holds no space"
+                                            : "the database holds " + std::to_string(names.size()) +
+                                                  " spaces: name one"};
+    space = names.front();
+  }
+  ODORI_ASSIGN_OR_RETURN(loaded, store->LoadSpace(space));
+  return bots::CoordinatesOf(loaded);
+}
+
+}  // namespace
 
 void AddBotCommands(CLI::App& app, Action* action) {
   auto o = std::make_shared<bots::BotOptions>();
   auto think_ms = std::make_shared<int>(0);
+  auto db = std::make_shared<std::string>();
+  auto space = std::make_shared<std::string>();
   if (const char* v = std::getenv("ODORI_URL"); v && *v) o->url = v;
   if (const char* v = std::getenv("ODORI_OPERATOR_TOKEN"); v && *v) o->operator_token = v;
   CLI::App* cmd = app.add_subcommand(
@@ -29,11 +56,24 @@ void AddBotCommands(CLI::App& app, Action* action) {
   cmd->add_option("--fatigue", o->profile.fatigue, "how much the noise grows with each rating")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--bias-spread", o->bias_spread, "biases spread evenly over [-x, x]")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--think-ms", *think_ms, "pause before each score")->check(CLI::Range(0, 600000));
-  cmd->callback([o, think_ms, action] {
-    *action = [o, think_ms] {
+  cmd->add_option("--db", *db, "the server's SQLite file: the bots then judge postures by their joint values (retention by closeness to the learned elements)");
+  cmd->add_option("--space", *space, "with --db: the session's space (default: the database's only one)");
+  cmd->callback([o, think_ms, db, space, action] {
+    *action = [o, think_ms, db, space] {
       o->think = std::chrono::milliseconds(*think_ms);
       if (o->evaluator_tokens.empty() && o->session.empty()) {
         std::fprintf(stderr, "odori: error: --session: name the session to join (or pass --invitation tokens)\n");
+        return 2;
+      }
+      if (!db->empty()) {
+        auto coordinates = CoordinatesFrom(*db, *space);
+        if (!coordinates.ok()) {
+          std::fprintf(stderr, "odori: error: %s\n", coordinates.error().ToString().c_str());
+          return 2;
+        }
+        o->coordinates = std::move(*coordinates);
+      } else if (!space->empty()) {
+        std::fprintf(stderr, "odori: error: --space: needs --db, the database to read it from\n");
         return 2;
       }
       auto reports = bots::RunBots(*o);

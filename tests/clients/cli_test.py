@@ -120,6 +120,31 @@ class Cli(unittest.TestCase):
         for e in got["evaluators"]:
             self.assertEqual((e["checks"]["reference_shown"], e["checks"]["repeats"]), (2, 1))
 
+    def test_bots_given_the_database_judge_by_looks_and_keep_the_reference(self):
+        # Read from the server's own file, the space tells the bots which elements dancers
+        # showed: the hidden reference (the learned base posture) then scores high on retention
+        # for every bot, so no screening rule trips.
+        session = self.new_session(reference=True, generations=3)
+        self.call("session.control", {"session": session, "action": "start"})
+        r = self.odori("bots", "--session", session, "--count", "3", "--seed", "6",
+                       "--db", self.db)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        got = self.call("session.get", {"session": session})[1]["result"]
+        self.assertEqual(got["phase"], "finished")
+        for e in got["evaluators"]:
+            self.assertEqual((e["checks"]["reference_shown"], e["checks"]["reference_low"]), (3, 0))
+            self.assertEqual(e["checks"]["flags"], [])
+        # Bad input is named before anyone is invited.
+        r = self.odori("bots", "--session", session, "--db", os.path.join(self.tmp.name, "none"))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("no database at", r.stderr)
+        r = self.odori("bots", "--session", session, "--db", self.db, "--space", "nope")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("nope", r.stderr)
+        r = self.odori("bots", "--session", session, "--space", "nope")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("needs --db", r.stderr)
+
     def test_a_machine_evaluator_learns_from_the_bots_and_replays_the_same(self):
         session = self.new_session(machine={"threshold": 0.6, "min_share": 0.2}, generations=3)
         self.call("session.control", {"session": session, "action": "start"})
