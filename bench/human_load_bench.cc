@@ -276,15 +276,15 @@ int Bench(const Settings& s) {
                 target, cell(*plain).c_str(), cell(*semi).c_str(), plain->final_best, at_budget,
                 semi->final_best);
     std::fflush(stdout);
-    if (std::getenv("ODORI_BENCH_TRACE"))
+    if (std::getenv("ODORI_BENCH_TRACE")) {
       for (const auto& [criterion, v] : plain->panel_alpha) {
         std::fprintf(stderr, "  plain alpha %s:", criterion.c_str());
         for (double a : v) std::fprintf(stderr, " %.2f", a);
         std::fprintf(stderr, "\n");
       }
-    if (std::getenv("ODORI_BENCH_TRACE"))
       for (std::size_t g = 0; g < semi->best.size(); ++g)
         std::fprintf(stderr, "  semi g%zu: %d ratings, best %.3f\n", g, semi->ratings[g], semi->best[g]);
+    }
     // A seed that does not reach the target counts with every rating it used (a lower bound).
     plain_needed.push_back(plain->to_target ? *plain->to_target : plain->total);
     semi_needed.push_back(semi->to_target ? *semi->to_target : semi->total);

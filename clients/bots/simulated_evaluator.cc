@@ -23,10 +23,11 @@ Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coord
   auto likings = std::make_shared<Likings>(kSmoothCriteria);
   for (std::size_t c = 0; c < kSmoothCriteria; ++c)
     for (std::size_t l = 0; l < coordinates_->limbs.size(); ++l) {
+      const std::vector<const std::vector<double>*> targets = LookedFor(c, l);
       std::vector<std::pair<double, std::int64_t>> by_distance;
       for (std::int64_t id : coordinates_->limbs[l])
         if (auto it = coordinates_->at.find(id); it != coordinates_->at.end())
-          if (auto d2 = SquaredDistance(c, l, it->second)) by_distance.emplace_back(*d2, id);
+          if (auto d2 = SquaredDistance(targets, it->second)) by_distance.emplace_back(*d2, id);
       std::sort(by_distance.begin(), by_distance.end());
       // An element's share is of the elements at least as far as it: the closest score 1 (all
       // of a limb's learned elements alike, on retention), the farthest 1/n.
@@ -45,36 +46,38 @@ Taste::Taste(std::uint64_t seed, std::shared_ptr<const ElementCoordinates> coord
   likings_ = std::move(likings);
 }
 
-const std::vector<double>* Taste::Ideal(std::size_t criterion, std::size_t limb) const {
-  if (!coordinates_ || limb >= coordinates_->limbs.size() || coordinates_->limbs[limb].empty())
-    return nullptr;
-  std::vector<std::int64_t> ids;
-  for (std::int64_t id : coordinates_->limbs[limb])
-    if (!coordinates_->learned.count(id)) ids.push_back(id);
-  if (ids.empty()) ids = coordinates_->limbs[limb];
+std::vector<const std::vector<double>*> Taste::LookedFor(std::size_t criterion,
+                                                        std::size_t limb) const {
+  const std::vector<std::int64_t>& ids = coordinates_->limbs[limb];
+  std::vector<const std::vector<double>*> out;
+  auto add = [&](std::int64_t id) {
+    if (auto it = coordinates_->at.find(id); it != coordinates_->at.end()) out.push_back(&it->second);
+  };
+  if (criterion == 0)
+    for (std::int64_t id : ids)
+      if (coordinates_->learned.count(id)) add(id);
+  if (!out.empty() || ids.empty()) return out;
+  // The hidden ideal: an imagined element where there are any.
+  std::vector<std::int64_t> imagined;
+  for (std::int64_t id : ids)
+    if (!coordinates_->learned.count(id)) imagined.push_back(id);
+  const std::vector<std::int64_t>& from = imagined.empty() ? ids : imagined;
   const std::uint64_t h = SplitMix(seed_ ^ SplitMix(0x6964656131ull + criterion * 131 + limb));
-  auto it = coordinates_->at.find(ids[h % ids.size()]);
-  return it == coordinates_->at.end() ? nullptr : &it->second;
+  add(from[h % from.size()]);
+  return out;
 }
 
-std::optional<double> Taste::SquaredDistance(std::size_t criterion, std::size_t limb,
-                                             const std::vector<double>& at) const {
-  auto rms2 = [&](const std::vector<double>& to) -> std::optional<double> {
-    if (to.size() != at.size() || at.empty()) return std::nullopt;
+std::optional<double> Taste::SquaredDistance(const std::vector<const std::vector<double>*>& targets,
+                                             const std::vector<double>& at) {
+  std::optional<double> nearest;
+  for (const std::vector<double>* to : targets) {
+    if (to->size() != at.size() || at.empty()) continue;
     double d2 = 0.0;
-    for (std::size_t j = 0; j < at.size(); ++j) d2 += (at[j] - to[j]) * (at[j] - to[j]);
-    return d2 / static_cast<double>(at.size());
-  };
-  if (criterion == 0 && !coordinates_->learned.empty()) {
-    std::optional<double> nearest;
-    for (std::int64_t id : coordinates_->limbs[limb])
-      if (coordinates_->learned.count(id))
-        if (auto it = coordinates_->at.find(id); it != coordinates_->at.end())
-          if (auto d2 = rms2(it->second); d2 && (!nearest || *d2 < *nearest)) nearest = d2;
-    if (nearest) return nearest;
+    for (std::size_t j = 0; j < at.size(); ++j) d2 += (at[j] - (*to)[j]) * (at[j] - (*to)[j]);
+    d2 /= static_cast<double>(at.size());
+    if (!nearest || d2 < *nearest) nearest = d2;
   }
-  if (const std::vector<double>* ideal = Ideal(criterion, limb)) return rms2(*ideal);
-  return std::nullopt;
+  return nearest;
 }
 
 double Taste::Liking(std::size_t criterion, std::size_t limb, std::int64_t element) const {

@@ -50,10 +50,12 @@ class Taste {
  private:
   using Likings = std::vector<std::vector<std::unordered_map<std::int64_t, double>>>;
 
-  [[nodiscard]] const std::vector<double>* Ideal(std::size_t criterion, std::size_t limb) const;
-  /// The squared RMS distance from `at` to what the taste looks for on a limb.
-  [[nodiscard]] std::optional<double> SquaredDistance(std::size_t criterion, std::size_t limb,
-                                                      const std::vector<double>& at) const;
+  /// Where what the taste likes on a limb lies: the learned elements (retention) or the ideal.
+  [[nodiscard]] std::vector<const std::vector<double>*> LookedFor(std::size_t criterion,
+                                                                 std::size_t limb) const;
+  /// The squared RMS distance from `at` to the nearest of `targets` (none of its length: none).
+  [[nodiscard]] static std::optional<double> SquaredDistance(
+      const std::vector<const std::vector<double>*>& targets, const std::vector<double>& at);
 
   std::uint64_t seed_;
   std::shared_ptr<const ElementCoordinates> coordinates_;
