@@ -222,6 +222,8 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     r.step = g.Number("step", 0.2, 10.0, r.step);
     r.smoothness = g.Number("smoothness", 0.0, 10.0, r.smoothness);
     r.warmup = static_cast<int>(g.Integer("warmup", 0, 100000, true, r.warmup));
+    r.check = g.Boolean("check", r.check);
+    r.fall_penalty = g.Number("fall_penalty", 0.0, 10.0, r.fall_penalty);
     g.NoOthers();
   }
   f.NoOthers();
@@ -480,7 +482,8 @@ std::string Serialize(const ClientMessage& message) {
         j["routines"] = {{"length", m.routines.length},   {"tau", m.routines.tau},
                          {"alpha", m.routines.alpha},     {"gamma", m.routines.gamma},
                          {"step", m.routines.step},       {"smoothness", m.routines.smoothness},
-                         {"warmup", m.routines.warmup}};
+                         {"warmup", m.routines.warmup},   {"check", m.routines.check},
+                         {"fall_penalty", m.routines.fall_penalty}};
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

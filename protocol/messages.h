@@ -91,6 +91,8 @@ struct SessionCreate {
     double step = 1.0;
     double smoothness = 0.5;
     int warmup = 200;
+    bool check = true;  ///< each routine danced in physics first; one that falls is not shown
+    double fall_penalty = 1.0;
   };
   Routines routines{};
 };

@@ -16,7 +16,6 @@
 #include "server/session/session_command.h"
 #include "server/session/session_export.h"
 #include "server/session/session_replay.h"
-#include "server/space/robot_pose.h"
 #include "server/space/sqlite_store.h"
 
 namespace odori::service {
@@ -107,6 +106,10 @@ struct ChoreographyService::LiveSession {
   std::int64_t durable_seq = 0;
   std::int64_t ordinal = 0;
   Subscribers subscribers;
+  // A checked routine session's routines sent to be danced, and what came back for the
+  // routines still unchecked (journaled together once all of them are in).
+  std::set<std::string> checking;
+  std::map<std::string, session::RoutineCheck> checked;
   // Set by the writer when one of this session's writes failed: later ones must not land after
   // the gap. The session is then rebuilt from what is durable.
   std::shared_ptr<std::atomic<bool>> poisoned = std::make_shared<std::atomic<bool>>(false);
@@ -188,8 +191,9 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
     auto renders = renders::RenderService::Start({s->options_.render_workers, 128u << 20});
     if (!renders.ok()) return renders.error();
     s->renders_ = std::move(*renders);
-    s->showcase_ = std::make_unique<RoutineShowcase>(s->renders_.get(), 360, 360, 12.0);
   }
+  s->showcase_ = std::make_unique<RoutineShowcase>(s->renders_.get(), 360, 360, 12.0);
+  for (auto& [id, live] : s->sessions_) s->CheckRoutines(*live);
   return s;
 }
 
@@ -318,6 +322,60 @@ void ChoreographyService::Publish(LiveSession& s, std::int64_t through) {
     s.subscribers.ForEvent(e.evaluator, [&](ClientLink& link) { Deliver(link, s.id, e); });
   }
   if (started) Prerender(s);
+  CheckRoutines(s);
+}
+
+void ChoreographyService::CheckRoutines(LiveSession& s) {
+  if (!s.engine->routine_rounds() || !s.engine->config().routines.check) return;
+  const int generation = s.engine->generation();
+  for (const auto& [cid, routine] : s.engine->Unchecked()) {
+    if (!s.checking.insert(cid).second) continue;
+    const space::Routine r =
+        session::DancedRoutine(routine, s.engine->config().routines.step, s.id + " " + cid);
+    auto keyposes = space::RoutineKeyposes(*s.space->space, s.space->robot->model, r);
+    if (!keyposes.ok()) {
+      RoutineDanced(s.id, generation, {cid, true, 0.0, keyposes.error().ToString()});
+      continue;
+    }
+    RoutineShowcase::Job job;
+    job.key = "session/" + s.id + "/" + cid;
+    job.title = r.name;
+    job.space = s.space->space->name();
+    job.model = &s.space->robot->model;
+    job.keyposes = std::move(*keyposes);
+    showcase_->Submit(std::move(job), [this, id = s.id, generation,
+                                       cid](const Result<RoutineShowing>& shown) {
+      if (!shown.ok() && shown.error().message == RoutineShowcase::kStopping) return;
+      session::RoutineCheck check{cid, true, 0.0, {}};
+      if (shown.ok()) {
+        check.fell = shown->fell;
+        check.at = shown->fell ? shown->fall_time : 0.0;
+        check.reason = shown->fall_reason;
+      } else {
+        check.reason = shown.error().ToString();  // a routine that cannot be danced is not shown
+      }
+      Complete([this, id, generation, check] { RoutineDanced(id, generation, check); });
+    });
+  }
+}
+
+void ChoreographyService::RoutineDanced(const std::string& id, int generation,
+                                        session::RoutineCheck check) {
+  LiveSession* s = Find(id);
+  if (!s || s->engine->generation() != generation) return;
+  const session::Phase phase = s->engine->phase();
+  if (phase == session::Phase::kClosed || phase == session::Phase::kFinished) return;
+  s->checked[check.candidate] = std::move(check);
+  session::RoutinesCheckedCommand command{generation, {}};
+  for (const auto& [cid, routine] : s->engine->Unchecked()) {
+    auto it = s->checked.find(cid);
+    if (it == s->checked.end()) return;  // more to come
+    command.checks.push_back(it->second);
+  }
+  s->checked.clear();
+  // The server's own command, journaled like the others; nobody waits for its reply.
+  auto r = std::make_shared<Request>(this, nullptr, "", "routines.check", Now());
+  Execute(std::move(r), *s, std::move(command), nullptr, [](Request&) {});
 }
 
 void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Command command,
@@ -387,7 +445,9 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
               }
               if (rebuilt) {
                 rebuilt->subscribers = std::move(live->subscribers);
+                LiveSession& again = *rebuilt;
                 sessions_[id] = std::move(rebuilt);
+                CheckRoutines(again);
               } else {
                 sessions_.erase(id);
               }
@@ -444,9 +504,8 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
     if (format == "json" && who->role != Role::kOperator)
       return done({403, "text/plain; charset=utf-8", "playback reports are for operators"});
     const session::Genome* routine = s->engine->GenomeOf(cid);
-    if (!routine)
+    if (!routine || (who->role == Role::kEvaluator && s->engine->Withheld(cid)))
       return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
-    if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
     return RenderRoutineCandidate(*s, cid, *routine, format == "webp", std::move(done));
   }
   auto view = renders::ParseView(view_name.empty() ? options_.image_view : view_name);
@@ -521,6 +580,8 @@ void ChoreographyService::Show(RoutineShowcase::Job job, bool video,
     HttpReply reply;
     if (!shown.ok())
       reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
+    else if (video && shown->webp.empty())
+      reply = {503, "text/plain; charset=utf-8", "rendering is off on this server"};
     else if (video)
       reply = {200, "image/webp", shown->webp};
     else
@@ -591,7 +652,6 @@ void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
                                                  const std::string& candidate,
                                                  const session::Genome& routine, bool video,
                                                  std::function<void(HttpReply)> done) {
-  if (!showcase_) return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
   const space::DanceSpace& ds = *s.space->space;
   const space::Routine r =
       session::DancedRoutine(routine, s.engine->config().routines.step, s.id + " " + candidate);
@@ -851,6 +911,8 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.routines.step = m.routines.step;
   config.routines.smoothness = m.routines.smoothness;
   config.routines.warmup = m.routines.warmup;
+  config.routines.check = m.routines.check;
+  config.routines.fall_penalty = m.routines.fall_penalty;
   if (!config.base) {
     for (const space::Posture& p : ds.postures())
       if (p.demonstration != 0) {
@@ -1242,6 +1304,8 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
            {"base", e.config().base},
            {"views", e.routine_rounds() ? json{"motion"} : json{"three-quarter", "front", "side"}},
            {"last_seq", s.durable_seq}};
+  // A checked routine session's routines still being danced in physics: nobody sees them yet.
+  if (e.routine_rounds() && e.config().routines.check) out["checking"] = e.Unchecked().size();
   json practice = json::array();
   int k = 0;
   for (const space::Posture* p : PracticePostures(s))

@@ -140,6 +140,11 @@ class ChoreographyService {
                std::function<Result<void>(store::Database&)> extra,
                std::function<void(Request&)> then);
   void Publish(LiveSession& s, std::int64_t through);
+  /// Has the showcase dance the session's unchecked routines (each once); what it sees comes
+  /// back to RoutineDanced.
+  void CheckRoutines(LiveSession& s);
+  /// Once every unchecked routine of the generation has been danced, journals what was seen.
+  void RoutineDanced(const std::string& id, int generation, session::RoutineCheck check);
   void Deliver(ClientLink& link, const std::string& session, const session::SessionEvent& e);
   static bool Visible(const ClientLink& link, const session::SessionEvent& e);
   void Decorate(LiveSession& s, std::vector<session::SessionEvent>* events);

@@ -58,21 +58,24 @@ void RoutineShowcase::Work() {
     for (const Done& done : waiting) done(result);
   }
   // Whoever still waits hears that the server stopped.
-  const Result<RoutineShowing> stopped = Error{"routine", "the server is stopping"};
+  const Result<RoutineShowing> stopped = Error{"routine", kStopping};
   for (auto& [key, waiting] : waiting_)
     for (const Done& done : waiting) done(stopped);
 }
 
 Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
-  if (!renders_) return Error{"routine", "rendering is off on this server"};
   playback::PlaybackOptions options;
-  options.record_states = true;
+  options.record_states = renders_ != nullptr;
   options.record_period = 1.0 / fps_;
   ODORI_ASSIGN_OR_RETURN(played,
                          playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
   RoutineShowing showing;
   showing.report_json = playback::ReportJson({job.title, job.space, job.model->name()}, *job.model,
                                              played.plan, options, played.report);
+  showing.fell = played.report.fell || played.report.exploded;
+  showing.fall_time = played.report.fell ? played.report.fall_time : played.report.explode_time;
+  showing.fall_reason = played.report.fell ? played.report.fall_reason : "unstable simulation";
+  if (!renders_) return showing;
   std::vector<renders::VideoFrame> frames;
   for (const physics::RobotState& s : played.report.states) {
     Eigen::VectorXd q = s.q;

@@ -21,12 +21,16 @@ namespace odori::service {
 
 /// A routine as the dashboard shows it: danced in physics and seen moving.
 struct RoutineShowing {
-  std::string webp;         ///< the simulated robot, an animated WebP
+  std::string webp;         ///< the simulated robot, an animated WebP (empty: rendering is off)
   std::string report_json;  ///< the playback report: fall, COM and ZMP margins, tracking
+  bool fell = false;        ///< the robot fell (or the simulation blew up) ...
+  double fall_time = 0.0;   ///< ... this many seconds into the dance
+  std::string fall_reason;  ///< "tilt", "height", "contact" or "unstable simulation"
 };
 
 /// Routines planned, played in Bullet (with balance compensation) and rendered, on a thread of
 /// its own so the server never waits for physics; each routine is shown once and then kept.
+/// Without a render service routines are only danced (their reports, no video).
 class RoutineShowcase {
  public:
   struct Job {
@@ -37,6 +41,8 @@ class RoutineShowcase {
     std::vector<robot::Keypose> keyposes;
   };
   using Done = std::function<void(const Result<RoutineShowing>&)>;
+  /// The error message those still waiting hear when the showcase stops.
+  static constexpr const char* kStopping = "the server is stopping";
 
   RoutineShowcase(renders::RenderService* renders, int width, int height, double fps);
   ~RoutineShowcase();

@@ -72,6 +72,8 @@ Result<RoutineRounds> RoutineRounds::Create(const space::DanceSpace& space,
     return Error{"routines.smoothness", "must be from 0 to 10"};
   if (config.warmup < 0 || config.warmup > 100000)
     return Error{"routines.warmup", "must be from 0 to 100000"};
+  if (!(config.fall_penalty >= 0.0 && config.fall_penalty <= 10.0))
+    return Error{"routines.fall_penalty", "must be from 0 to 10"};
   std::vector<learn::PostureKey> postures;
   for (const space::Posture& p : space.postures())
     if (p.aesthetic && p.id != base.id && (!below_id || p.id < below_id)) postures.push_back(p.id);
@@ -113,6 +115,29 @@ std::vector<Genome> RoutineRounds::Compose(int count, Random* random) const {
     if (seen.insert(routine).second || tries >= 8 * count) out.push_back(std::move(routine));
   }
   return out;
+}
+
+Genome RoutineRounds::ComposeOne(const std::set<Genome>& avoid, Random* random) const {
+  learn::RoutineSettings settings;
+  settings.length = config_.length;
+  settings.tau = config_.tau;
+  Genome routine;
+  for (int tries = 0; tries < 8; ++tries) {
+    routine = learn::ComposeRoutine(table_, base_, postures_, settings, random);
+    if (!avoid.count(routine)) break;
+  }
+  return routine;
+}
+
+void RoutineRounds::LearnFall(const Genome& routine, double at) {
+  if (routine.size() < 2) return;
+  // Posture i is reached at step * (i + 1): a fall at `at` happened on the way to posture
+  // ceil(at / step) - 1, the move from the one before it (the first move when it fell while
+  // reaching the base, the last when it fell holding the end).
+  const double reached = std::ceil(at / config_.step) - 1.0;
+  const auto to = static_cast<std::size_t>(
+      std::clamp(reached, 1.0, static_cast<double>(routine.size() - 1)));
+  table_.Update(routine[to - 1], routine[to], -config_.fall_penalty, std::nullopt);
 }
 
 void RoutineRounds::Learn(const std::vector<Scored>& round, double low, double high) {

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <span>
 #include <string>
 #include <utility>
@@ -29,6 +30,10 @@ struct RoutineRoundsConfig {
   /// Episodes learned from the postures' own scores before the first round, so that round 0
   /// already prefers the well-scored postures and smooth moves.
   int warmup = 200;
+  /// Each routine is danced in physics before anyone sees it: one that falls is never shown,
+  /// the move it fell in is worth -`fall_penalty` to Sarsa, and another is composed instead.
+  bool check = false;
+  double fall_penalty = 1.0;
 };
 
 /// The reward for moving from one scored posture to the next within a routine: the next
@@ -64,10 +69,16 @@ class RoutineRounds {
   /// `count` routines from the base posture, each next posture chosen by Softmax over Q;
   /// distinct while a few draws allow. A routine is a genome of posture ids.
   std::vector<Genome> Compose(int count, Random* random) const;
+  /// One routine, unlike those in `avoid` while a few draws allow.
+  Genome ComposeOne(const std::set<Genome>& avoid, Random* random) const;
   /// Learns from a scored round: for each routine in turn (fitness on the criteria's scale,
   /// from `low` to `high`), one Sarsa update per step with reward the move's own plus the
   /// routine's score scaled to [0, 1].
   void Learn(const std::vector<Scored>& round, double low, double high);
+  /// Learns from a routine that fell `at` seconds into its dance (postures `step` seconds
+  /// apart, the first reached at `step`): the move under way then ends the episode with reward
+  /// -fall_penalty.
+  void LearnFall(const Genome& routine, double at);
 
   [[nodiscard]] const learn::SarsaTable& table() const { return table_; }
   [[nodiscard]] const std::vector<learn::PostureKey>& postures() const { return postures_; }

@@ -58,6 +58,17 @@ std::string CommandToJson(const Command& command) {
                                       {"scores", ScoresJson(c.score.scores)},
                                       {"comment", c.score.comment}};
                         },
+                        [](const RoutinesCheckedCommand& c) {
+                          json checks = json::array();
+                          for (const RoutineCheck& k : c.checks)
+                            checks.push_back({{"candidate", k.candidate},
+                                              {"fell", k.fell},
+                                              {"at", k.at},
+                                              {"reason", k.reason}});
+                          return json{{"op", "routines_checked"},
+                                      {"generation", c.generation},
+                                      {"checks", checks}};
+                        },
                     },
                     command)
       .dump();
@@ -86,6 +97,14 @@ Result<Command> CommandFromJson(const std::string& text) {
       c.score.scores = std::move(*scores);
       return Command{std::move(c)};
     }
+    if (op == "routines_checked") {
+      RoutinesCheckedCommand c;
+      c.generation = j.at("generation").get<int>();
+      for (const json& k : j.at("checks"))
+        c.checks.push_back({k.at("candidate").get<std::string>(), k.at("fell").get<bool>(),
+                            k.at("at").get<double>(), k.at("reason").get<std::string>()});
+      return Command{std::move(c)};
+    }
   } catch (const json::exception& e) {
     return Error{"journal command " + op, std::string("is unreadable: ") + e.what()};
   }
@@ -101,6 +120,9 @@ std::variant<std::vector<SessionEvent>, Refusal> Apply(SessionEngine& engine,
                         [&](const CloseCommand&) { return engine.Close(); },
                         [&](const JoinCommand& c) { return engine.Join(c.evaluator); },
                         [&](const ScoreCommand& c) { return engine.Score(c.evaluator, c.score); },
+                        [&](const RoutinesCheckedCommand& c) {
+                          return engine.RoutinesChecked(c.generation, c.checks);
+                        },
                     },
                     command);
 }
@@ -131,7 +153,7 @@ std::string ConfigToJson(const SessionConfig& c) {
     const RoutineRoundsConfig& r = c.routines;
     out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
                        {"gamma", r.gamma},   {"step", r.step}, {"smoothness", r.smoothness},
-                       {"warmup", r.warmup}};
+                       {"warmup", r.warmup}, {"check", r.check}, {"fall_penalty", r.fall_penalty}};
   }
   return out.dump();
 }
@@ -172,6 +194,8 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.routines.step = r.at("step").get<double>();
       c.routines.smoothness = r.at("smoothness").get<double>();
       c.routines.warmup = r.at("warmup").get<int>();
+      c.routines.check = r.value("check", false);  // or before routines were danced first
+      c.routines.fall_penalty = r.value("fall_penalty", 1.0);
     }
     return c;
   } catch (const json::exception& e) {

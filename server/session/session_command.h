@@ -23,8 +23,13 @@ struct ScoreCommand {
   std::string evaluator;
   protocol::ScoreSubmit score;  ///< its request id is not recorded
 };
+/// What the server saw dancing a generation's routines in physics (checked routine sessions).
+struct RoutinesCheckedCommand {
+  int generation = 0;
+  std::vector<RoutineCheck> checks;
+};
 using Command = std::variant<StartCommand, PauseCommand, ResumeCommand, CloseCommand, JoinCommand,
-                             ScoreCommand>;
+                             ScoreCommand, RoutinesCheckedCommand>;
 
 /// A command's journal text (a JSON object with "op") and back. Error naming what is unreadable.
 std::string CommandToJson(const Command& command);

@@ -188,7 +188,7 @@ Outcome SessionEngine::Join(const std::string& evaluator) {
   panel_.push_back(evaluator);
   std::vector<SessionEvent> events;
   events.push_back(Emit("panel.joined", json({{"evaluator", evaluator}}).dump()));
-  if (generation_ >= 0) Assign(evaluator, &events);
+  if (generation_ >= 0 && unchecked_.empty()) Assign(evaluator, &events);
   return events;
 }
 
@@ -202,11 +202,29 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   candidate_index_.clear();
   hidden_count_ = 0;
   unscored_ = 0;
+  unchecked_.clear();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
     const std::string cid = "g" + std::to_string(generation_) + "c" + std::to_string(i);
     candidate_index_[cid] = i;
     candidates_.emplace_back(cid, std::move(genomes[i]));
   }
+  if (rounds_ && config_.routines.check) {
+    // Nobody sees a routine before it has been danced in physics (RoutinesChecked).
+    next_candidate_ = candidates_.size();
+    falls_.clear();
+    json routines = json::array();
+    for (const auto& [cid, genome] : candidates_) {
+      unchecked_.insert(cid);
+      routines.push_back({{"candidate", cid}, {"postures", genome}});
+    }
+    events->push_back(Emit("routines.checking",
+                           json({{"generation", generation_}, {"candidates", routines}}).dump()));
+    return;
+  }
+  ShowGeneration(events);
+}
+
+void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
   if (scorer_) RouteGeneration();
   json ids = json::array();
   for (const auto& [cid, genome] : candidates_) {
@@ -240,6 +258,91 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   *rejected_ = 0;
   events->push_back(Emit("generation.started", data.dump()));
   for (const std::string& evaluator : panel_) Assign(evaluator, events);
+}
+
+std::vector<std::pair<std::string, Genome>> SessionEngine::Unchecked() const {
+  std::vector<std::pair<std::string, Genome>> out;
+  for (const auto& c : candidates_)
+    if (unchecked_.count(c.first)) out.push_back(c);
+  return out;
+}
+
+Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<RoutineCheck>& checks) {
+  constexpr int kFallsInOnePlace = 3;
+  if (!rounds_ || !config_.routines.check)
+    return Refuse(ErrorCode::kBadRequest, "the session does not check routines in physics");
+  if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
+  if (generation != generation_)
+    return Refuse(ErrorCode::kConflict, "the checks are of generation " +
+                                            std::to_string(generation) + ", the session is in " +
+                                            std::to_string(generation_));
+  std::set<std::string> named;
+  for (const RoutineCheck& c : checks) {
+    if (!unchecked_.count(c.candidate))
+      return Refuse(ErrorCode::kConflict, "routine " + c.candidate + " is not awaiting its check",
+                    "candidate");
+    if (!named.insert(c.candidate).second)
+      return Refuse(ErrorCode::kBadRequest, "routine " + c.candidate + " is checked twice",
+                    "candidate");
+    if (c.fell && !(c.at >= 0.0 && std::isfinite(c.at)))
+      return Refuse(ErrorCode::kBadRequest, "a fall's time must be a time in the dance", "at");
+  }
+  std::set<Genome> seen;
+  for (const auto& [cid, genome] : candidates_) seen.insert(genome);
+  for (const auto& [cid, genome] : fallen_) seen.insert(genome);
+  json stood = json::array(), fell = json::array();
+  std::set<std::string> dropped;
+  for (const RoutineCheck& c : checks) {
+    unchecked_.erase(c.candidate);
+    if (!c.fell) {
+      stood.push_back(c.candidate);
+      continue;
+    }
+    const std::size_t place = candidate_index_.at(c.candidate);
+    Genome& routine = candidates_[place].second;
+    rounds_->LearnFall(routine, c.at);
+    fallen_[c.candidate] = routine;
+    json item{{"candidate", c.candidate}, {"at", c.at}, {"reason", c.reason}};
+    const int falls = falls_[c.candidate] + 1;
+    if (falls < kFallsInOnePlace) {
+      Genome next = rounds_->ComposeOne(seen, &random_);
+      seen.insert(next);
+      const std::string cid =
+          "g" + std::to_string(generation_) + "c" + std::to_string(next_candidate_++);
+      candidate_index_.erase(c.candidate);
+      candidate_index_[cid] = place;
+      candidates_[place] = {cid, std::move(next)};
+      falls_[cid] = falls;
+      unchecked_.insert(cid);
+      item["replaced_by"] = cid;
+    } else {
+      dropped.insert(c.candidate);
+      item["replaced_by"] = nullptr;
+    }
+    fell.push_back(std::move(item));
+  }
+  if (!dropped.empty()) {
+    std::erase_if(candidates_, [&](const auto& c) { return dropped.count(c.first) > 0; });
+    candidate_index_.clear();
+    for (std::size_t i = 0; i < candidates_.size(); ++i) candidate_index_[candidates_[i].first] = i;
+  }
+  std::vector<SessionEvent> events;
+  events.push_back(Emit(
+      "routines.checked",
+      json({{"generation", generation_}, {"stood", stood}, {"fell", fell}}).dump()));
+  if (!unchecked_.empty()) return events;
+  if (candidates_.empty()) {
+    phase_ = Phase::kClosed;
+    events.push_back(Emit("session.closed",
+                          json({{"generation", generation_},
+                                {"reason", "every routine composed for this generation fell in "
+                                           "physics, three times in each place"}})
+                              .dump()));
+    return events;
+  }
+  ShowGeneration(&events);
+  return events;
 }
 
 void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEvent>* events) {
@@ -428,6 +531,7 @@ const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
   if (auto it = candidate_index_.find(candidate); it != candidate_index_.end())
     return &candidates_[it->second].second;
   if (auto it = hidden_.find(candidate); it != hidden_.end()) return &it->second.genome;
+  if (auto it = fallen_.find(candidate); it != fallen_.end()) return &it->second;
   for (const auto& generation : history_)
     for (const CandidateResult& r : generation)
       if (r.candidate == candidate) return &r.genome;

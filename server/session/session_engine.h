@@ -95,6 +95,14 @@ struct CandidateResult {
   bool machine = false;
 };
 
+/// A routine of a checked routine session danced in physics before anyone sees it.
+struct RoutineCheck {
+  std::string candidate;
+  bool fell = false;
+  double at = 0.0;     ///< seconds into the dance when it fell
+  std::string reason;  ///< why it fell ("tilt", "height", "contact") or could not be danced
+};
+
 /// A scoring session as a deterministic state machine: commands in, events out. Everything it
 /// does follows from its configuration, its seed and the commands in order, so a journal of the
 /// commands replays it exactly (Digest() after each event checks that). No I/O here.
@@ -123,6 +131,12 @@ class SessionEngine {
   /// conflict.
   std::variant<std::vector<SessionEvent>, Refusal> Score(const std::string& evaluator,
                                                          const protocol::ScoreSubmit& score);
+  /// What dancing the current generation's unchecked routines in physics showed (a checked
+  /// routine session only). A routine that fell is never shown: Sarsa learns the fall and a
+  /// new routine takes its place, to be checked in turn (after three falls in one place the
+  /// generation does without it). Once every routine is checked, the generation starts.
+  std::variant<std::vector<SessionEvent>, Refusal> RoutinesChecked(
+      int generation, const std::vector<RoutineCheck>& checks);
 
   [[nodiscard]] const std::string& id() const { return id_; }
   [[nodiscard]] Phase phase() const { return phase_; }
@@ -134,6 +148,13 @@ class SessionEngine {
   /// The current generation's candidates (id -> genome), in creation order.
   [[nodiscard]] const std::vector<std::pair<std::string, Genome>>& candidates() const {
     return candidates_;
+  }
+  /// The current generation's routines still to be danced in physics, in creation order
+  /// (empty unless the session checks its routines); nobody sees the generation before.
+  [[nodiscard]] std::vector<std::pair<std::string, Genome>> Unchecked() const;
+  /// Whether a routine is kept from evaluators: not yet checked, or it fell.
+  [[nodiscard]] bool Withheld(const std::string& candidate) const {
+    return unchecked_.count(candidate) > 0 || fallen_.count(candidate) > 0;
   }
   /// The order an evaluator sees the current generation in (candidate ids), if it has one.
   [[nodiscard]] std::optional<std::vector<std::string>> OrderOf(const std::string& evaluator) const;
@@ -187,6 +208,8 @@ class SessionEngine {
   SessionEvent Emit(std::string name, std::string data_json, std::string evaluator = {});
   void Fold(std::string_view text);
   void BeginGeneration(std::vector<Genome> genomes, std::vector<SessionEvent>* events);
+  /// The generation's candidates go to the panel.
+  void ShowGeneration(std::vector<SessionEvent>* events);
   void Assign(const std::string& evaluator, std::vector<SessionEvent>* events);
   void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
   /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
@@ -243,6 +266,12 @@ class SessionEngine {
   // The machine evaluator (semi-interactive evolution), when the session has one.
   std::shared_ptr<MachineScorer> scorer_;
   std::optional<RoutineRounds> rounds_;  ///< a routine session's Sarsa values
+  // A checked routine session's routines of this generation awaiting physics, the falls of
+  // each place in the generation, the next candidate number, and every routine that fell.
+  std::set<std::string> unchecked_;
+  std::map<std::string, int> falls_;
+  std::size_t next_candidate_ = 0;
+  std::map<std::string, Genome> fallen_;
   std::vector<MachineGeneration> machine_log_;
   std::map<std::string, MachineEstimate> estimates_;  ///< this generation's, by candidate
   std::set<std::string> machine_scored_;              ///< this generation's, by the machine alone

@@ -136,10 +136,11 @@ class Client:
         assert reply["type"] in ("result", "welcome"), reply
         return reply.get("result", reply)
 
-    async def event(self, name, **match):
+    async def event(self, name, session=None, **match):
         while True:
             for i, e in enumerate(self.events):
-                if e["name"] == name and all(e["data"].get(k) == v for k, v in match.items()):
+                if e["name"] == name and session in (None, e["session"]) and \
+                        all(e["data"].get(k) == v for k, v in match.items()):
                     return self.events.pop(i)
             await self.pump()
 
@@ -298,6 +299,14 @@ class Conformance(unittest.TestCase):
                                     "population": 2, "generations": 1, "seed": 3,
                                     "routines": {"length": 3, "step": 0.6, "warmup": 10}}))["session"]
             await op.result({"type": "session.control", "session": sid, "action": "start"})
+            # Nobody sees a routine before the server has danced it in physics.
+            checking = await op.event("routines.checking", session=sid)
+            self.assertEqual(len(checking["data"]["candidates"]), 2)
+            checked = await op.event("routines.checked", session=sid)
+            self.assertEqual(len(checked["data"]["stood"]) + len(checked["data"]["fell"]), 2)
+            started = await op.event("generation.started", session=sid)
+            shown = {c["candidate"] for c in started["data"]["candidates"]}
+            self.assertTrue(shown.isdisjoint(f["candidate"] for f in checked["data"]["fell"]))
             dancer = await self.invite(op, sid)
             c = await Client.open(self.server.ws, dancer["token"], "evaluator")
             await c.result({"type": "events.resume", "session": sid, "after_seq": 0})
@@ -326,7 +335,12 @@ class Conformance(unittest.TestCase):
                                 for r in space["routines"]), space["routines"])
             for client in (scorer, c, op):
                 await client.close()
-        run(body())
+            return sid
+        sid = run(body())
+        # What physics showed is journaled: replay needs no physics to agree with it.
+        replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
+        self.assertEqual(replay.returncode, 0, replay.stderr)
+
 
     def test_session_lifecycle_and_errors(self):
         async def body():
@@ -860,6 +874,45 @@ class WholeSession(unittest.TestCase):
                 await c.close()
 
         run(second_half())
+        code, out = server.terminate()
+        self.assertEqual(code, 0, out)
+        replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
+        self.assertEqual(replay.returncode, 0, replay.stderr)
+
+    def test_a_server_killed_while_dancing_routines_dances_them_again_on_restart(self):
+        server = Server(self.db, "--render-workers", "0").start()
+
+        async def interrupted():
+            op = await Client.open(server.ws, OPERATOR, "operator")
+            postures = await op.result({"type": "session.create", "space": self.space, "limbs": self.limbs[:2],
+                                        "population": 3, "generations": 1, "seed": 2})
+            posture_sid = postures["session"]
+            await op.result({"type": "session.control", "session": posture_sid, "action": "start"})
+            judge = await op.result({"type": "invite.create", "session": posture_sid, "name": "j"})
+            scorer = await Client.open(server.ws, judge["token"], "evaluator")
+            await scorer.result({"type": "events.resume", "session": posture_sid, "after_seq": 0})
+            await score_all(scorer, posture_sid, 0, lambda c: (6, 4))
+            await op.event("session.finished", session=posture_sid)
+            sid = (await op.result({"type": "session.create", "space": self.space, "population": 2,
+                                    "generations": 1, "seed": 8,
+                                    "routines": {"length": 3, "step": 0.6, "warmup": 10}}))["session"]
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            for c in (scorer, op):
+                await c.close()
+            return sid
+
+        sid = run(interrupted())
+        server.kill()  # most likely while the routines are being danced
+        server = Server(self.db, "--render-workers", "0").start()
+
+        async def resumed():
+            op = await Client.open(server.ws, OPERATOR, "operator")
+            await op.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            started = await op.event("generation.started", session=sid)
+            self.assertGreaterEqual(len(started["data"]["candidates"]), 1)
+            await op.close()
+
+        run(resumed())
         code, out = server.terminate()
         self.assertEqual(code, 0, out)
         replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)

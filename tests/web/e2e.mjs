@@ -355,7 +355,11 @@ async function evaluatorScoresRoutines(browser, server) {
   const page = await context.newPage();
   await page.goto(invite.url);
   await page.locator('#connection[data-state="online"]').waitFor(WAIT);
-  assert.equal(await page.locator('#strip .dot').count(), 2, 'two routines to score');
+  // The server dances each routine in physics before anyone sees it.
+  await page.locator('#strip .dot').first().waitFor(WAIT);
+  const shown = call('session.get', { session }).candidates.length;
+  assert.equal(await page.locator('#strip .dot').count(), shown, 'every routine that stood to score');
+  assert.ok(shown >= 1, 'a routine to score');
   assert.match(await page.locator('#candidate').getAttribute('src'), /\.webp/);
   await page.waitForFunction(() => {
     const img = document.getElementById('candidate');
@@ -364,7 +368,7 @@ async function evaluatorScoresRoutines(browser, server) {
   assert.match(await page.locator('#candidate').getAttribute('alt'), /dancing the routine/);
   assert.equal(await page.locator('.view').count(), 0, 'one motion: no view tabs');
   await page.screenshot({ path: path.join(artefacts, 'evaluator-routine.png') });
-  for (const [a, b] of [[7, 8], [4, 6]]) {
+  for (const [a, b] of [[7, 8], [4, 6]].slice(0, shown)) {
     await page.keyboard.press(String(a));
     await page.keyboard.press(String(b));
     await page.keyboard.press('Enter');

@@ -173,6 +173,9 @@ function render() {
   else if (s.phase === 'paused') why = 'The operator has paused the session. Your place is kept.';
   else if (s.phase === 'closed') why = 'The operator has closed this session. Thank you!';
   else if (s.phase === 'finished') why = 'The session is finished. Thank you for your scores!';
+  else if (!state.current && state.items.length === 0 && s.checking > 0)
+    why = 'The robot is first dancing these routines in simulation, so that you only see those it ' +
+      'can dance without falling. They will appear here by themselves.';
   else if (!state.current && state.items.length === 0) why = 'Waiting for the next generation…';
   else if (!state.current)
     why = waiting

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "server/session/session_command.h"
@@ -179,6 +180,158 @@ TEST(RoutineRoundsTest, WhatARoutineSessionCannotDoIsNamed) {
   auto short_one = SessionEngine::Create("s1", s, c);
   ASSERT_FALSE(short_one.ok());
   EXPECT_EQ(short_one.error().where, "routines.length");
+}
+
+bool Has(const Events& events, const std::string& name) {
+  return std::any_of(events.begin(), events.end(),
+                     [&](const SessionEvent& e) { return e.name == name; });
+}
+
+// What the server saw dancing every unchecked routine: those `falls` names fell at 2.5 s.
+RoutinesCheckedCommand Danced(const SessionEngine& engine, std::function<bool(const Genome&)> falls) {
+  RoutinesCheckedCommand c{engine.generation(), {}};
+  for (const auto& [cid, routine] : engine.Unchecked()) {
+    const bool fell = falls(routine);
+    c.checks.push_back({cid, fell, fell ? 2.5 : 0.0, fell ? "tilt" : ""});
+  }
+  return c;
+}
+
+SessionConfig CheckedConfig(const space::DanceSpace& s) {
+  SessionConfig c = RoutineConfig(s);
+  c.population = 4;
+  c.generations = 2;
+  c.routines.check = true;
+  return c;
+}
+
+TEST(RoutineRoundsTest, NobodySeesARoutineBeforeItIsDancedInPhysics) {
+  const space::DanceSpace s = ScoredSpace(5);
+  auto engine = SessionEngine::Create("s1", s, CheckedConfig(s));
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  Ok(engine->Join("ana"));
+  const Events started = Ok(engine->Start());
+  EXPECT_TRUE(Has(started, "routines.checking"));
+  EXPECT_FALSE(Has(started, "generation.started"));
+  EXPECT_FALSE(Has(started, "candidates.assigned"));
+  EXPECT_EQ(engine->Unchecked().size(), 4u);
+  EXPECT_FALSE(engine->OrderOf("ana"));
+  EXPECT_TRUE(engine->Withheld(engine->candidates()[0].first));
+  // Someone joining now is given nothing either.
+  EXPECT_FALSE(Has(Ok(engine->Join("ben")), "candidates.assigned"));
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor("g0c0", "k1", 5, 5))).code,
+            protocol::ErrorCode::kForbidden);
+  const Events checked =
+      Ok(Apply(*engine, Danced(*engine, [](const Genome&) { return false; })));
+  EXPECT_TRUE(Has(checked, "routines.checked"));
+  EXPECT_TRUE(Has(checked, "generation.started"));
+  EXPECT_TRUE(engine->Unchecked().empty());
+  ASSERT_TRUE(engine->OrderOf("ana") && engine->OrderOf("ben"));
+  EXPECT_EQ(engine->OrderOf("ben")->size(), 4u);
+}
+
+TEST(RoutineRoundsTest, ARoutineThatFallsIsReplacedNeverShownAndItsMoveLearnedAsAFall) {
+  const space::DanceSpace s = ScoredSpace(5);
+  auto engine = SessionEngine::Create("s1", s, CheckedConfig(s));
+  ASSERT_TRUE(engine.ok());
+  Ok(engine->Join("ana"));
+  Ok(engine->Start());
+  const auto [fallen, routine] = engine->candidates()[1];
+  const Events checked = Ok(Apply(*engine, Danced(*engine, [&](const Genome& g) {
+    return g == routine;
+  })));
+  EXPECT_FALSE(Has(checked, "generation.started")) << "its replacement is checked first";
+  const auto event = std::find_if(checked.begin(), checked.end(), [](const SessionEvent& e) {
+    return e.name == "routines.checked";
+  });
+  const json data = json::parse(event->data_json);
+  ASSERT_EQ(data["fell"].size(), 1u);
+  EXPECT_EQ(data["fell"][0]["candidate"], fallen);
+  EXPECT_EQ(data["fell"][0]["replaced_by"], "g0c4");
+  EXPECT_EQ(data["stood"].size(), 3u);
+  ASSERT_EQ(engine->Unchecked().size(), 1u);
+  EXPECT_EQ(engine->Unchecked()[0].first, "g0c4");
+  EXPECT_EQ(engine->candidates()[1].first, "g0c4") << "in the fallen routine's place";
+  // It fell 2.5 s in, on its way (1 s a step) to its third posture: that move is a fall now,
+  // Q = 0 + alpha (-fall_penalty - 0).
+  EXPECT_DOUBLE_EQ(engine->routine_rounds()->table().Q(routine[1], routine[2]), -0.5);
+  Ok(Apply(*engine, Danced(*engine, [](const Genome&) { return false; })));
+  const std::vector<std::string> order = *engine->OrderOf("ana");
+  EXPECT_EQ(order.size(), 4u);
+  EXPECT_EQ(std::count(order.begin(), order.end(), fallen), 0);
+  EXPECT_TRUE(engine->Withheld(fallen));
+  EXPECT_EQ(*engine->GenomeOf(fallen), routine) << "operators can still look at it";
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor(fallen, "k1", 5, 5))).code,
+            protocol::ErrorCode::kNotFound);
+}
+
+TEST(RoutineRoundsTest, APlaceWhoseRoutinesFallThreeTimesIsLeftOutAndAllFallingClosesTheSession) {
+  const space::DanceSpace s = ScoredSpace(5);
+  auto engine = SessionEngine::Create("s1", s, CheckedConfig(s));
+  ASSERT_TRUE(engine.ok());
+  Ok(engine->Join("ana"));
+  Ok(engine->Start());
+  // Whatever lands in the first place falls; the others stand.
+  for (int round = 0; round < 3; ++round) {
+    const std::string first = engine->candidates()[0].first;
+    Ok(Apply(*engine, Danced(*engine, [&](const Genome& g) {
+      return g == engine->candidates()[0].second;
+    })));
+    EXPECT_EQ(engine->phase(), Phase::kRunning) << round;
+  }
+  EXPECT_EQ(engine->candidates().size(), 3u);
+  ASSERT_TRUE(engine->OrderOf("ana"));
+  EXPECT_EQ(engine->OrderOf("ana")->size(), 3u);
+
+  auto doomed = SessionEngine::Create("s2", s, CheckedConfig(s));
+  ASSERT_TRUE(doomed.ok());
+  Ok(doomed->Start());
+  Events last;
+  for (int round = 0; round < 3; ++round)
+    last = Ok(Apply(*doomed, Danced(*doomed, [](const Genome&) { return true; })));
+  EXPECT_TRUE(Has(last, "session.closed"));
+  EXPECT_EQ(doomed->phase(), Phase::kClosed);
+}
+
+TEST(RoutineRoundsTest, ChecksThatDoNotFitTheSessionAreRefusedAndTheirJournalTextReadsBack) {
+  const space::DanceSpace s = ScoredSpace(5);
+  auto engine = SessionEngine::Create("s1", s, CheckedConfig(s));
+  ASSERT_TRUE(engine.ok());
+  Ok(engine->Start());
+  EXPECT_EQ(Refused(engine->RoutinesChecked(3, {})).code, protocol::ErrorCode::kConflict);
+  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g9c9", false, 0.0, ""}})).field, "candidate");
+  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g0c0", false, 0.0, ""}, {"g0c0", false, 0.0, ""}}))
+                .code,
+            protocol::ErrorCode::kBadRequest);
+  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g0c0", true, -1.0, "tilt"}})).field, "at");
+  const std::uint64_t before = engine->Digest();
+  EXPECT_EQ(engine->Unchecked().size(), 4u) << "a refusal changes nothing";
+  EXPECT_EQ(engine->Digest(), before);
+  // A posture session has nothing to check.
+  auto posture = SessionEngine::Create("s2", Space(), Config());
+  ASSERT_TRUE(posture.ok());
+  EXPECT_EQ(Refused(posture->RoutinesChecked(0, {})).code, protocol::ErrorCode::kBadRequest);
+
+  const RoutinesCheckedCommand c{0, {{"g0c0", true, 2.25, "contact"}, {"g0c1", false, 0.0, ""}}};
+  auto read = CommandFromJson(CommandToJson(c));
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  const auto& back = std::get<RoutinesCheckedCommand>(*read);
+  EXPECT_EQ(back.generation, 0);
+  ASSERT_EQ(back.checks.size(), 2u);
+  EXPECT_EQ(back.checks[0].candidate, "g0c0");
+  EXPECT_TRUE(back.checks[0].fell);
+  EXPECT_EQ(back.checks[0].at, 2.25);
+  EXPECT_EQ(back.checks[0].reason, "contact");
+  EXPECT_FALSE(back.checks[1].fell);
+  // The setting reads back, and journals from before it existed did not check.
+  auto config = ConfigFromJson(ConfigToJson(CheckedConfig(s)));
+  ASSERT_TRUE(config.ok());
+  EXPECT_TRUE(config->routines.check);
+  json old = json::parse(ConfigToJson(RoutineConfig(s)));
+  old["routines"].erase("check");
+  auto before_checks = ConfigFromJson(old.dump());
+  ASSERT_TRUE(before_checks.ok());
+  EXPECT_FALSE(before_checks->routines.check);
 }
 
 }  // namespace
