@@ -1,4 +1,4 @@
-// Sessions in SQLite: the tables of schema version 2 (server/store/schema.cc).
+// Sessions in SQLite: the tables of schema versions 2 and 3 (server/store/schema.cc).
 #include "server/session/session_journal.h"
 
 #include <sqlite3.h>

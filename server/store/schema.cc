@@ -147,6 +147,29 @@ CREATE TABLE invitation (
   revoked_at TEXT
 ) WITHOUT ROWID;
 )sql",
+    // 3: raw scores in the order they were committed. Keyed by client score ids, every score
+    // landed on a page of its own, so that a commit of n scores wrote n pages; appended, they
+    // share the last one. (Resent score ids are answered by the session, which keeps them.)
+    // session_event was never written: events follow from the journal.
+    R"sql(
+CREATE TABLE score_log (
+  session    TEXT NOT NULL REFERENCES session(id),
+  generation INTEGER NOT NULL,
+  score_id   TEXT NOT NULL,
+  evaluator  TEXT NOT NULL,
+  candidate  TEXT NOT NULL,
+  scores     TEXT NOT NULL,  -- JSON object: criterion -> integer
+  comment    TEXT NOT NULL,
+  at         TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+INSERT INTO score_log (session, generation, score_id, evaluator, candidate, scores, comment, at)
+  SELECT session, generation, score_id, evaluator, candidate, scores, comment, at FROM score
+  ORDER BY session, at, generation, score_id;
+DROP TABLE score;
+ALTER TABLE score_log RENAME TO score;
+CREATE INDEX score_of_session ON score (session);
+DROP TABLE session_event;
+)sql",
 };
 
 }  // namespace

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sqlite3.h>
+
 #include <filesystem>
 
 #include "server/session/session_replay.h"
 #include "server/space/imagination.h"
 #include "server/space/sqlite_store.h"
+#include "server/store/schema.h"
 #include "tests/server/space/test_space.h"
 
 namespace odori::session {
@@ -169,6 +172,43 @@ TEST_F(JournalTest, InvitationsAreStoredHashedAndRevokedOnce) {
   ASSERT_TRUE(all.ok());
   ASSERT_EQ(all->size(), 1u);
   EXPECT_TRUE(all->front().revoked);
+}
+
+// A database written before scores were kept in commit order (schema version 2) opens with
+// every score kept, in the same export order.
+TEST(JournalMigrationTest, ScoresOfAVersion2DatabaseSurviveTheirNewTable) {
+  const fs::path dir = fs::temp_directory_path() / "odori-journal-migration";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path file = dir / "old.sqlite";
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
+    for (int v = 0; v < 2; ++v)
+      ASSERT_EQ(sqlite3_exec(raw, store::Migrations()[v], nullptr, nullptr, nullptr), SQLITE_OK);
+    const char* rows = R"sql(
+      PRAGMA user_version = 2; PRAGMA application_id = 1868853106;
+      INSERT INTO session (id, space, config) VALUES ('s1', 'demo', '{}');
+      INSERT INTO score (session, generation, score_id, evaluator, candidate, scores, comment, at)
+        VALUES ('s1', 0, 'zz', 'e1', 'g0c1', '[["innovation",4]]', '', '2026-01-01T00:00:01Z'),
+               ('s1', 0, 'aa', 'e2', 'g0c0', '[["innovation",7]]', 'nice', '2026-01-01T00:00:02Z');
+    )sql";
+    ASSERT_EQ(sqlite3_exec(raw, rows, nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(raw);
+  }
+  auto db = store::Database::Open(file);
+  ASSERT_TRUE(db.ok()) << db.error().ToString();
+  SessionJournal journal(*db);
+  auto scores = journal.Scores("s1");
+  ASSERT_TRUE(scores.ok()) << scores.error().ToString();
+  ASSERT_EQ(scores->size(), 2u);
+  EXPECT_EQ((*scores)[0].score_id, "zz");
+  EXPECT_EQ((*scores)[1].score_id, "aa");
+  EXPECT_EQ((*scores)[1].comment, "nice");
+  EXPECT_EQ((*scores)[1].scores, (std::vector<std::pair<std::string, int>>{{"innovation", 7}}));
+  ASSERT_TRUE(journal.RecordScore("s1", {1, "mm", "e1", "g1c0", {{"innovation", 5}}, "", ""}).ok());
+  EXPECT_EQ(journal.Scores("s1")->size(), 3u);
+  fs::remove_all(dir);
 }
 
 }  // namespace
