@@ -1305,7 +1305,10 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
            {"views", e.routine_rounds() ? json{"motion"} : json{"three-quarter", "front", "side"}},
            {"last_seq", s.durable_seq}};
   // A checked routine session's routines still being danced in physics: nobody sees them yet.
-  if (e.routine_rounds() && e.config().routines.check) out["checking"] = e.Unchecked().size();
+  if (e.routine_rounds() && e.config().routines.check) {
+    out["checking"] = e.Unchecked().size();
+    out["fallen"] = e.fallen();
+  }
   json practice = json::array();
   int k = 0;
   for (const space::Posture* p : PracticePostures(s))

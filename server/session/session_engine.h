@@ -156,6 +156,8 @@ class SessionEngine {
   [[nodiscard]] bool Withheld(const std::string& candidate) const {
     return unchecked_.count(candidate) > 0 || fallen_.count(candidate) > 0;
   }
+  /// How many routines of the session fell in physics (and were never shown).
+  [[nodiscard]] std::size_t fallen() const { return fallen_.size(); }
   /// The order an evaluator sees the current generation in (candidate ids), if it has one.
   [[nodiscard]] std::optional<std::vector<std::string>> OrderOf(const std::string& evaluator) const;
   /// Whether the evaluator has scored the candidate in the current generation.

@@ -272,6 +272,12 @@ function header(s) {
     h('p', {}, `Generation ${Math.max(s.generation + 1, 0)} of ${s.generations} · population ${s.population} · ` +
       `seed ${s.seed} · limbs ${s.limbs.join(', ')} · base posture ${s.base}` +
       (s.practice.length ? ` · ${s.practice.length} practice postures` : '')),
+    s.checking ? h('p', { class: 'hint', id: 'checking' },
+      `The robot is dancing ${s.checking} routine${s.checking === 1 ? '' : 's'} in simulation; ` +
+      'evaluators see a routine only once it has stood.') : null,
+    s.fallen ? h('p', { class: 'hint' },
+      `${s.fallen} routine${s.fallen === 1 ? '' : 's'} fell in simulation: never shown, learned as falls, ` +
+      'and replaced.') : null,
     h('div', { class: 'controls' },
       control('start', 'Start', s.phase === 'created'),
       control('pause', 'Pause', s.phase === 'running'),
