@@ -34,7 +34,8 @@ odori_test_binary(session_tests
     server/session/semi_interactive_test.cc server/session/routine_rounds_test.cc
     server/session/session_journal_test.cc server/session/panel_agreement_test.cc
     server/store/commit_queue_test.cc
-    server/service/tokens_test.cc server/learn/learn_test.cc server/evolve/score_network_test.cc
+    server/service/tokens_test.cc server/service/routine_showcase_test.cc
+    server/learn/learn_test.cc server/evolve/score_network_test.cc
     server/evolve/posture_features_test.cc server/evolve/balance_screen_test.cc
     server/evolve/network_scorer_test.cc
   DEPS odori_session odori_space odori_store odori_service odori_learn odori_evolve nlohmann_json::nlohmann_json

@@ -689,6 +689,9 @@ HttpReply ChoreographyService::MetricsPage() const {
     g.render_cache_hits = m.cache_hits;
     g.render_worker_processes = m.worker_processes;
   }
+  const RoutineShowcase::Stats shown = showcase_->stats();
+  g.routines_danced = shown.danced;
+  g.routine_cache_bytes = shown.kept_bytes;
   const store::CommitQueue::Stats c = commits_->stats();
   g.commit_waiting = c.waiting;
   g.commits = c.transactions;

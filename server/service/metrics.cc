@@ -103,6 +103,12 @@ std::string Metrics::Text(const Gauges& g) const {
   Header(&out, "odori_render_worker_processes", "gauge",
          "Render workers drawing in a process of their own (the others draw in the server's).");
   Line(&out, "odori_render_worker_processes", "", static_cast<double>(g.render_worker_processes));
+  Header(&out, "odori_routines_danced_total", "counter",
+         "Routines planned and danced in Bullet (checks, videos, reports).");
+  Line(&out, "odori_routines_danced_total", "", static_cast<double>(g.routines_danced));
+  Header(&out, "odori_routine_cache_bytes", "gauge",
+         "Bytes of routine videos and reports kept for the next asking.");
+  Line(&out, "odori_routine_cache_bytes", "", static_cast<double>(g.routine_cache_bytes));
   Header(&out, "odori_commit_waiting", "gauge", "Writes waiting for the group commit.");
   Line(&out, "odori_commit_waiting", "", static_cast<double>(g.commit_waiting));
   Header(&out, "odori_commits_total", "counter", "Database transactions committed.");

@@ -43,6 +43,8 @@ class Metrics {
     std::uint64_t rendered = 0;
     std::uint64_t render_cache_hits = 0;
     int render_worker_processes = 0;
+    std::uint64_t routines_danced = 0;     ///< routines planned and danced in Bullet
+    std::size_t routine_cache_bytes = 0;   ///< videos and reports kept for the next asking
     std::size_t commit_waiting = 0;
     std::uint64_t commits = 0;
     std::uint64_t committed_writes = 0;

@@ -12,8 +12,14 @@
 
 namespace odori::service {
 
-RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int height, double fps)
-    : renders_(renders), width_(width), height_(height), fps_(fps), worker_([this] { Work(); }) {}
+RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int height, double fps,
+                                 std::size_t keep_bytes)
+    : renders_(renders),
+      width_(width),
+      height_(height),
+      fps_(fps),
+      keep_bytes_(keep_bytes),
+      worker_([this] { Work(); }) {}
 
 RoutineShowcase::~RoutineShowcase() {
   {
@@ -27,7 +33,8 @@ RoutineShowcase::~RoutineShowcase() {
 void RoutineShowcase::Submit(Job job, Done done) {
   std::unique_lock lock(mutex_);
   if (auto it = shown_.find(job.key); it != shown_.end()) {
-    const Result<RoutineShowing> result = it->second;
+    recent_.splice(recent_.begin(), recent_, it->second.recent);
+    const Result<RoutineShowing> result = it->second.result;
     lock.unlock();
     return done(result);
   }
@@ -48,10 +55,28 @@ void RoutineShowcase::Work() {
       queue_.pop_front();
     }
     Result<RoutineShowing> result = Show(job);
+    const std::size_t bytes =
+        result.ok() ? result->webp.size() + result->report_json.size() + result->fall_reason.size()
+                    : result.error().message.size();
     std::vector<Done> waiting;
     {
       std::lock_guard lock(mutex_);
-      shown_.insert_or_assign(job.key, result);
+      ++stats_.danced;
+      if (auto again = shown_.find(job.key); again != shown_.end()) {
+        stats_.kept_bytes -= again->second.bytes;
+        recent_.erase(again->second.recent);
+        shown_.erase(again);
+      }
+      recent_.push_front(job.key);
+      shown_.insert_or_assign(job.key, Kept{result, recent_.begin(), bytes});
+      stats_.kept_bytes += bytes;
+      // Forget the least recently asked for, keeping at least the one just shown.
+      while (stats_.kept_bytes > keep_bytes_ && recent_.size() > 1) {
+        auto oldest = shown_.find(recent_.back());
+        stats_.kept_bytes -= oldest->second.bytes;
+        shown_.erase(oldest);
+        recent_.pop_back();
+      }
       waiting = std::move(waiting_[job.key]);
       waiting_.erase(job.key);
     }
@@ -61,6 +86,13 @@ void RoutineShowcase::Work() {
   const Result<RoutineShowing> stopped = Error{"routine", kStopping};
   for (auto& [key, waiting] : waiting_)
     for (const Done& done : waiting) done(stopped);
+}
+
+RoutineShowcase::Stats RoutineShowcase::stats() const {
+  std::lock_guard lock(mutex_);
+  Stats s = stats_;
+  s.kept = shown_.size();
+  return s;
 }
 
 Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {

@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <list>
 #include <map>
 #include <mutex>
 #include <string>
@@ -44,13 +45,23 @@ class RoutineShowcase {
   /// The error message those still waiting hear when the showcase stops.
   static constexpr const char* kStopping = "the server is stopping";
 
-  RoutineShowcase(renders::RenderService* renders, int width, int height, double fps);
+  struct Stats {
+    std::uint64_t danced = 0;  ///< routines planned and danced (again, once forgotten)
+    std::size_t kept = 0;      ///< results kept for the next asking
+    std::size_t kept_bytes = 0;
+  };
+
+  /// Keeps what it showed up to `keep_bytes` (videos and reports), forgetting the least
+  /// recently asked for first; a forgotten routine is danced again when asked for.
+  RoutineShowcase(renders::RenderService* renders, int width, int height, double fps,
+                  std::size_t keep_bytes = std::size_t{256} << 20);
   ~RoutineShowcase();
   RoutineShowcase(const RoutineShowcase&) = delete;
   RoutineShowcase& operator=(const RoutineShowcase&) = delete;
 
   /// `done` runs on the showcase's thread (or at once, when the routine was shown before).
   void Submit(Job job, Done done);
+  [[nodiscard]] Stats stats() const;
 
  private:
   void Work();
@@ -59,11 +70,19 @@ class RoutineShowcase {
   renders::RenderService* renders_;
   int width_, height_;
   double fps_;
-  std::mutex mutex_;
+  std::size_t keep_bytes_;
+  mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<Job> queue_;
   std::map<std::string, std::vector<Done>> waiting_;  ///< by key, while it is being shown
-  std::map<std::string, Result<RoutineShowing>> shown_;
+  struct Kept {
+    Result<RoutineShowing> result;
+    std::list<std::string>::iterator recent;  ///< its place in recent_
+    std::size_t bytes = 0;
+  };
+  std::map<std::string, Kept> shown_;
+  std::list<std::string> recent_;  ///< keys of shown_, the most recently asked for first
+  Stats stats_;
   bool stopping_ = false;
   std::thread worker_;
 };

@@ -1,0 +1,72 @@
+// The routine showcase dances routines in Bullet on a thread of its own and keeps what it saw
+// within a budget, forgetting the least recently asked for first.
+#include "server/service/routine_showcase.h"
+
+#include <gtest/gtest.h>
+
+#include <future>
+#include <nlohmann/json.hpp>
+
+#include "server/session/routine_rounds.h"
+#include "server/space/robot_pose.h"
+#include "tests/server/space/test_space.h"
+
+namespace odori::service {
+namespace {
+
+class RoutineShowcaseTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const space::DanceSpace s = space::testing::LearnedBundledSpace();
+    const session::Genome steps{s.postures()[0].id, s.postures()[1].id};
+    auto keyposes = space::RoutineKeyposes(s, *model_, session::DancedRoutine(steps, 0.6, "r"));
+    ASSERT_TRUE(keyposes.ok()) << keyposes.error().ToString();
+    keyposes_ = std::move(*keyposes);
+  }
+
+  // Asks for a routine under `key` and waits for what the showcase saw.
+  Result<RoutineShowing> Show(RoutineShowcase* showcase, const std::string& key) {
+    std::promise<Result<RoutineShowing>> seen;
+    showcase->Submit({key, key, "space", model_, keyposes_},
+                     [&](const Result<RoutineShowing>& r) { seen.set_value(r); });
+    return seen.get_future().get();
+  }
+
+  const robot::RobotModel* model_ = &space::testing::BundledCase().robot.model;
+  std::vector<robot::Keypose> keyposes_;
+};
+
+TEST_F(RoutineShowcaseTest, WithoutRenderingItStillDancesAndSaysWhetherTheRobotFell) {
+  RoutineShowcase showcase(nullptr, 64, 64, 12.0);
+  const auto shown = Show(&showcase, "a");
+  ASSERT_TRUE(shown.ok()) << shown.error().ToString();
+  EXPECT_TRUE(shown->webp.empty()) << "no video without a render service";
+  const auto report = nlohmann::json::parse(shown->report_json);
+  EXPECT_EQ(report["result"]["fell"].get<bool>(), shown->fell);
+  EXPECT_EQ(showcase.stats().danced, 1u);
+}
+
+TEST_F(RoutineShowcaseTest, ItKeepsWhatItSawWithinItsBudgetAndDancesAForgottenRoutineAgain) {
+  // A budget of one byte keeps only the routine shown last.
+  RoutineShowcase showcase(nullptr, 64, 64, 12.0, 1);
+  ASSERT_TRUE(Show(&showcase, "a").ok());
+  ASSERT_TRUE(Show(&showcase, "a").ok());
+  EXPECT_EQ(showcase.stats().danced, 1u) << "asked again, it is kept";
+  EXPECT_EQ(showcase.stats().kept, 1u);
+  ASSERT_TRUE(Show(&showcase, "b").ok());
+  EXPECT_EQ(showcase.stats().kept, 1u) << "b pushed a out";
+  const auto again = Show(&showcase, "a");
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(showcase.stats().danced, 3u) << "a was forgotten and danced again";
+
+  RoutineShowcase roomy(nullptr, 64, 64, 12.0);
+  ASSERT_TRUE(Show(&roomy, "a").ok());
+  ASSERT_TRUE(Show(&roomy, "b").ok());
+  ASSERT_TRUE(Show(&roomy, "a").ok());
+  EXPECT_EQ(roomy.stats().danced, 2u);
+  EXPECT_EQ(roomy.stats().kept, 2u);
+  EXPECT_GT(roomy.stats().kept_bytes, 0u);
+}
+
+}  // namespace
+}  // namespace odori::service
