@@ -327,6 +327,8 @@ void ChoreographyService::Publish(LiveSession& s, std::int64_t through) {
 
 void ChoreographyService::CheckRoutines(LiveSession& s) {
   if (!s.engine->routine_rounds() || !s.engine->config().routines.check) return;
+  const session::Phase phase = s.engine->phase();
+  if (phase == session::Phase::kClosed || phase == session::Phase::kFinished) return;
   const int generation = s.engine->generation();
   for (const auto& [cid, routine] : s.engine->Unchecked()) {
     if (!s.checking.insert(cid).second) continue;
