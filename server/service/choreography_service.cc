@@ -332,20 +332,12 @@ void ChoreographyService::CheckRoutines(LiveSession& s) {
   const int generation = s.engine->generation();
   for (const auto& [cid, routine] : s.engine->Unchecked()) {
     if (!s.checking.insert(cid).second) continue;
-    const space::Routine r =
-        session::DancedRoutine(routine, s.engine->config().routines.step, s.id + " " + cid);
-    auto keyposes = space::RoutineKeyposes(*s.space->space, s.space->robot->model, r);
-    if (!keyposes.ok()) {
-      RoutineDanced(s.id, generation, {cid, true, 0.0, keyposes.error().ToString()});
+    auto job = CandidateJob(s, cid, routine);
+    if (!job.ok()) {
+      RoutineDanced(s.id, generation, {cid, true, 0.0, job.error().ToString()});
       continue;
     }
-    RoutineShowcase::Job job;
-    job.key = "session/" + s.id + "/" + cid;
-    job.title = r.name;
-    job.space = s.space->space->name();
-    job.model = &s.space->robot->model;
-    job.keyposes = std::move(*keyposes);
-    showcase_->Submit(std::move(job), [this, id = s.id, generation,
+    showcase_->Submit(std::move(*job), [this, id = s.id, generation,
                                        cid](const Result<RoutineShowing>& shown) {
       if (!shown.ok() && shown.error().message == RoutineShowcase::kStopping) return;
       session::RoutineCheck check{cid, true, 0.0, {}};
@@ -650,22 +642,29 @@ void ChoreographyService::RenderCandidate(const LiveSession& s, const session::G
   });
 }
 
-void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
-                                                 const std::string& candidate,
-                                                 const session::Genome& routine, bool video,
-                                                 std::function<void(HttpReply)> done) {
+Result<RoutineShowcase::Job> ChoreographyService::CandidateJob(const LiveSession& s,
+                                                               const std::string& candidate,
+                                                               const session::Genome& routine) {
   const space::DanceSpace& ds = *s.space->space;
   const space::Routine r =
       session::DancedRoutine(routine, s.engine->config().routines.step, s.id + " " + candidate);
-  auto keyposes = space::RoutineKeyposes(ds, s.space->robot->model, r);
-  if (!keyposes.ok()) return done({500, "text/plain; charset=utf-8", keyposes.error().ToString()});
+  ODORI_ASSIGN_OR_RETURN(keyposes, space::RoutineKeyposes(ds, s.space->robot->model, r));
   RoutineShowcase::Job job;
   job.key = "session/" + s.id + "/" + candidate;
   job.title = r.name;
   job.space = ds.name();
   job.model = &s.space->robot->model;
-  job.keyposes = std::move(*keyposes);
-  Show(std::move(job), video, [this, done, started = Now()](HttpReply reply) {
+  job.keyposes = std::move(keyposes);
+  return job;
+}
+
+void ChoreographyService::RenderRoutineCandidate(const LiveSession& s,
+                                                 const std::string& candidate,
+                                                 const session::Genome& routine, bool video,
+                                                 std::function<void(HttpReply)> done) {
+  auto job = CandidateJob(s, candidate, routine);
+  if (!job.ok()) return done({500, "text/plain; charset=utf-8", job.error().ToString()});
+  Show(std::move(*job), video, [this, done, started = Now()](HttpReply reply) {
     metrics_.RenderLatency(Now() - started);
     done(std::move(reply));
   });

@@ -155,6 +155,11 @@ class ChoreographyService {
                        bool highlight, double started, std::function<void(HttpReply)> done);
   /// A routine session's candidate, danced in Bullet and rendered by the showcase (kept once
   /// drawn): its video, or its playback report; `done` runs on the service thread.
+  /// The showcase's job for a routine session's candidate (one key, so that checking it and
+  /// showing it share one dance).
+  static Result<RoutineShowcase::Job> CandidateJob(const LiveSession& s,
+                                                   const std::string& candidate,
+                                                   const session::Genome& routine);
   void RenderRoutineCandidate(const LiveSession& s, const std::string& candidate,
                               const session::Genome& routine, bool video,
                               std::function<void(HttpReply)> done);

@@ -19,6 +19,11 @@ Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
   return Refusal{code, std::move(message), std::move(field)};
 }
 
+// A generation's n-th item: candidates, their replacements and hidden items alike.
+std::string CandidateId(int generation, std::size_t n) {
+  return "g" + std::to_string(generation) + "c" + std::to_string(n);
+}
+
 std::vector<protocol::Criterion> PaperCriteria() {
   return {{"basic feature retention", 1, 10}, {"innovation", 1, 10}};
 }
@@ -204,7 +209,7 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   unscored_ = 0;
   unchecked_.clear();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
-    const std::string cid = "g" + std::to_string(generation_) + "c" + std::to_string(i);
+    const std::string cid = CandidateId(generation_, i);
     candidate_index_[cid] = i;
     candidates_.emplace_back(cid, std::move(genomes[i]));
   }
@@ -262,6 +267,7 @@ void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
 
 std::vector<std::pair<std::string, Genome>> SessionEngine::Unchecked() const {
   std::vector<std::pair<std::string, Genome>> out;
+  if (unchecked_.empty()) return out;  // asked after every published event
   for (const auto& c : candidates_)
     if (unchecked_.count(c.first)) out.push_back(c);
   return out;
@@ -308,8 +314,7 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
     if (falls < kFallsInOnePlace) {
       Genome next = rounds_->ComposeOne(seen, &random_);
       seen.insert(next);
-      const std::string cid =
-          "g" + std::to_string(generation_) + "c" + std::to_string(next_candidate_++);
+      const std::string cid = CandidateId(generation_, next_candidate_++);
       candidate_index_.erase(c.candidate);
       candidate_index_[cid] = place;
       candidates_[place] = {cid, std::move(next)};
@@ -373,8 +378,8 @@ void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEven
 void SessionEngine::AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order) {
   // Hidden items are numbered on from the generation's candidates, so nothing tells them apart.
   auto hide = [&](Genome genome, std::string original) {
-    const std::string id = "g" + std::to_string(generation_) + "c" +
-                           std::to_string(candidates_.size() + static_cast<std::size_t>(hidden_count_++));
+    const std::string id =
+        CandidateId(generation_, candidates_.size() + static_cast<std::size_t>(hidden_count_++));
     hidden_[id] = HiddenItem{evaluator, std::move(genome), generation_, std::move(original)};
     order->insert(order->begin() + static_cast<std::ptrdiff_t>(random_.Below(order->size() + 1)), id);
   };
