@@ -1,9 +1,11 @@
 #include "server/evolve/network_scorer.h"
 
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "common/check.h"
 #include "server/evolve/posture_features.h"
 
 namespace odori::evolve {
@@ -23,8 +25,31 @@ class NetworkScorer final : public session::MachineScorer {
         members_(0),
         ensemble_(std::move(ensemble)) {}
 
-  void Learn(const std::vector<session::Genome>& genomes,
-             const std::vector<std::vector<double>>& targets) override {
+  // The samples' features, gathered on the scorer's thread (they read the space), and the
+  // ensemble trained on them.
+  class NetworkLesson final : public Lesson {
+   public:
+    NetworkLesson(const NetworkScorer* owner, Eigen::MatrixXd x, Eigen::MatrixXd y)
+        : owner_(owner),
+          members_(owner->members_),
+          seed_(owner->seed_),
+          x_(std::move(x)),
+          y_(std::move(y)) {}
+    void Run() override {
+      if (x_.rows() < 2) return;
+      ensemble_.emplace(static_cast<int>(x_.cols()), static_cast<int>(y_.cols()), members_,
+                        SessionNetworkSettings(seed_));
+      ensemble_->Train(x_, y_);
+    }
+    const NetworkScorer* owner_;  ///< only to check that it comes back to its own scorer
+    int members_;
+    std::uint64_t seed_;
+    Eigen::MatrixXd x_, y_;
+    std::optional<ScoreEnsemble> ensemble_;
+  };
+
+  std::unique_ptr<Lesson> Prepare(const std::vector<session::Genome>& genomes,
+                                  const std::vector<std::vector<double>>& targets) override {
     std::vector<const Eigen::VectorXd*> rows;
     std::vector<const std::vector<double>*> ys;
     for (std::size_t i = 0; i < genomes.size(); ++i)
@@ -33,18 +58,23 @@ class NetworkScorer final : public session::MachineScorer {
         rows.push_back(x);
         ys.push_back(&targets[i]);
       }
-    if (rows.size() < 2) return;
     const auto n = static_cast<Eigen::Index>(rows.size());
-    Eigen::MatrixXd x(n, rows.front()->size());
+    Eigen::MatrixXd x(n, rows.empty() ? 0 : rows.front()->size());
     Eigen::MatrixXd y(n, static_cast<Eigen::Index>(criteria_));
     for (Eigen::Index i = 0; i < n; ++i) {
       x.row(i) = rows[static_cast<std::size_t>(i)]->transpose();
       for (std::size_t c = 0; c < criteria_; ++c)
         y(i, static_cast<Eigen::Index>(c)) = (*ys[static_cast<std::size_t>(i)])[c];
     }
-    ensemble_.emplace(static_cast<int>(x.cols()), static_cast<int>(criteria_), members_,
-                      SessionNetworkSettings(seed_));
-    ensemble_->Train(x, y);
+    return std::make_unique<NetworkLesson>(this, std::move(x), std::move(y));
+  }
+
+  void Adopt(Lesson& lesson) override {
+    auto& mine = dynamic_cast<NetworkLesson&>(lesson);
+    ODORI_CHECK(mine.owner_ == this);
+    // Fewer than two usable samples teach nothing: what was learned before stays.
+    if (mine.ensemble_) ensemble_ = std::move(mine.ensemble_);
+    mine.ensemble_.reset();
   }
 
   [[nodiscard]] std::string ToJson() const override {

@@ -110,6 +110,8 @@ struct ChoreographyService::LiveSession {
   // routines still unchecked (journaled together once all of them are in).
   std::set<std::string> checking;
   std::map<std::string, session::RoutineCheck> checked;
+  // The generation whose scores the machine evaluator is being taught on the learning thread.
+  int teaching = -1;
   // Set by the writer when one of this session's writes failed: later ones must not land after
   // the gap. The session is then rebuilt from what is durable.
   std::shared_ptr<std::atomic<bool>> poisoned = std::make_shared<std::atomic<bool>>(false);
@@ -165,6 +167,7 @@ ChoreographyService::ChoreographyService(Options options, Post post)
     : options_(std::move(options)), post_(std::move(post)) {}
 
 ChoreographyService::~ChoreographyService() {
+  learner_.reset();   // a lesson under way finishes; its result is not journaled
   commits_.reset();  // everything submitted is written first
   showcase_.reset();  // it draws through the renderers
   renders_.reset();
@@ -186,6 +189,7 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
   s->write_spaces_ = std::move(write_spaces);
   s->write_journal_ = std::make_unique<session::SessionJournal>(write_db);
   s->commits_ = std::make_unique<store::CommitQueue>(write_db);
+  s->learner_ = std::make_unique<TaskThread>();
   ODORI_TRY(s->Recover());
   if (s->options_.render_workers > 0) {
     auto renders = renders::RenderService::Start({s->options_.render_workers, 128u << 20});
@@ -193,7 +197,7 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
     s->renders_ = std::move(*renders);
   }
   s->showcase_ = std::make_unique<RoutineShowcase>(s->renders_.get(), 360, 360, 12.0);
-  for (auto& [id, live] : s->sessions_) s->CheckRoutines(*live);
+  for (auto& [id, live] : s->sessions_) s->StartServerWork(*live);
   return s;
 }
 
@@ -322,7 +326,41 @@ void ChoreographyService::Publish(LiveSession& s, std::int64_t through) {
     s.subscribers.ForEvent(e.evaluator, [&](ClientLink& link) { Deliver(link, s.id, e); });
   }
   if (started) Prerender(s);
+  StartServerWork(s);
+}
+
+void ChoreographyService::StartServerWork(LiveSession& s) {
   CheckRoutines(s);
+  TeachMachine(s);
+}
+
+void ChoreographyService::TeachMachine(LiveSession& s) {
+  if (!s.engine->learning() || s.teaching == s.engine->generation()) return;
+  s.teaching = s.engine->generation();
+  // The samples' features are taken here (they read the space); only training leaves.
+  std::shared_ptr<session::MachineScorer::Lesson> lesson = s.engine->LessonToLearn();
+  learner_->Post([this, id = s.id, generation = s.teaching, lesson, same = s.poisoned] {
+    const double started = Now();
+    lesson->Run();
+    metrics_.MachineLearned(Now() - started);
+    Complete([this, id, generation, lesson, same] {
+      // A session rebuilt meanwhile (after a failed write) has a machine of its own, taught anew.
+      if (LiveSession* live = Find(id); live && live->poisoned == same)
+        MachineTaught(id, generation, lesson);
+    });
+  });
+}
+
+void ChoreographyService::MachineTaught(const std::string& id, int generation,
+                                        std::shared_ptr<session::MachineScorer::Lesson> lesson) {
+  LiveSession* s = Find(id);
+  if (!s || s->teaching != generation || !s->engine->learning() ||
+      s->engine->generation() != generation)
+    return;
+  s->teaching = -1;
+  auto r = std::make_shared<Request>(this, nullptr, "", "machine.learn", Now());
+  Execute(std::move(r), *s, session::MachineLearnedCommand{generation, std::move(lesson)}, nullptr,
+          [](Request&) {});
 }
 
 void ChoreographyService::CheckRoutines(LiveSession& s) {
@@ -441,7 +479,7 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
                 rebuilt->subscribers = std::move(live->subscribers);
                 LiveSession& again = *rebuilt;
                 sessions_[id] = std::move(rebuilt);
-                CheckRoutines(again);
+                StartServerWork(again);
               } else {
                 sessions_.erase(id);
               }
@@ -907,6 +945,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.machine.threshold = m.machine.threshold;
   config.machine.min_share = m.machine.min_share;
   config.machine.pool = m.machine.pool;
+  config.machine.wait_for_learning = true;  // trained on the learning thread (TeachMachine)
   config.routines.enabled = m.routines.enabled;
   config.routines.length = m.routines.length;
   config.routines.tau = m.routines.tau;
@@ -1282,6 +1321,7 @@ json MachineJson(const session::SessionEngine& e) {
   return {{"threshold", e.config().machine.threshold},
           {"min_share", e.config().machine.min_share},
           {"pool", e.config().machine.pool},
+          {"learning", e.learning()},
           {"human_ratings", ratings},
           {"generations", generations}};
 }

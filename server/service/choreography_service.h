@@ -17,6 +17,7 @@
 #include "server/service/client_link.h"
 #include "server/service/metrics.h"
 #include "server/service/routine_showcase.h"
+#include "server/service/task_thread.h"
 #include "server/session/session_engine.h"
 #include "server/session/session_journal.h"
 #include "server/space/space_config.h"
@@ -145,6 +146,14 @@ class ChoreographyService {
   void CheckRoutines(LiveSession& s);
   /// Once every unchecked routine of the generation has been danced, journals what was seen.
   void RoutineDanced(const std::string& id, int generation, session::RoutineCheck check);
+  /// Has the learning thread train the session's machine evaluator when the finished
+  /// generation waits for it (once); the lesson comes back to MachineTaught.
+  void TeachMachine(LiveSession& s);
+  /// Journals that the machine has learned `generation`, which begins the next one.
+  void MachineTaught(const std::string& id, int generation,
+                     std::shared_ptr<session::MachineScorer::Lesson> lesson);
+  /// Starts what the session waits for the server to do: routines danced, the machine taught.
+  void StartServerWork(LiveSession& s);
   void Deliver(ClientLink& link, const std::string& session, const session::SessionEvent& e);
   static bool Visible(const ClientLink& link, const session::SessionEvent& e);
   void Decorate(LiveSession& s, std::vector<session::SessionEvent>* events);
@@ -192,6 +201,7 @@ class ChoreographyService {
   std::unique_ptr<session::SessionJournal> write_journal_;  ///< writer thread only
   std::unique_ptr<renders::RenderService> renders_;
   std::unique_ptr<RoutineShowcase> showcase_;  ///< after renders_: it draws through them
+  std::unique_ptr<TaskThread> learner_;  ///< trains machine evaluators, one lesson at a time
   std::map<std::string, LoadedSpace> spaces_;
   std::map<std::string, std::unique_ptr<LiveSession>> sessions_;
   std::map<std::string, session::Invitation> invitations_;  ///< by token hash, not revoked

@@ -70,6 +70,10 @@ void Metrics::RenderLatency(double seconds) {
   std::lock_guard lock(mutex_);
   renders_.Observe(seconds);
 }
+void Metrics::MachineLearned(double seconds) {
+  std::lock_guard lock(mutex_);
+  learning_.Observe(seconds);
+}
 std::uint64_t Metrics::open_connections() const {
   std::lock_guard lock(mutex_);
   return open_;
@@ -121,6 +125,10 @@ std::string Metrics::Text(const Gauges& g) const {
     h.Write("odori_request_seconds", "type=\"" + type + "\"", &out);
   Header(&out, "odori_render_seconds", "histogram", "Time to answer a render request.");
   renders_.Write("odori_render_seconds", "", &out);
+  Header(&out, "odori_machine_learning_seconds", "histogram",
+         "Time to train a semi-interactive session's machine evaluator, away from the service "
+         "thread, at the end of a generation.");
+  learning_.Write("odori_machine_learning_seconds", "", &out);
   return out;
 }
 

@@ -34,6 +34,8 @@ class Metrics {
   void ScoreAccepted();
   void RequestLatency(const std::string& type, double seconds);
   void RenderLatency(double seconds);
+  /// A session's machine evaluator trained (on the learning thread) in this long.
+  void MachineLearned(double seconds);
 
   /// Gauges measured elsewhere are passed in when the page is made.
   struct Gauges {
@@ -59,6 +61,7 @@ class Metrics {
   std::map<std::string, std::uint64_t> messages_, errors_;
   std::map<std::string, LatencyHistogram> requests_;
   LatencyHistogram renders_;
+  LatencyHistogram learning_;
 };
 
 }  // namespace odori::service

@@ -20,11 +20,28 @@ struct MachineEstimate {
 /// session's journal reproduces its routing.
 class MachineScorer {
  public:
+  /// What learning needs, taken from the samples by Prepare. Its Run, the slow part, touches
+  /// nothing but the lesson itself, so it may run on another thread while the scorer is used.
+  class Lesson {
+   public:
+    virtual ~Lesson() = default;
+    virtual void Run() = 0;
+  };
+
   virtual ~MachineScorer() = default;
-  /// Learns from scratch from every sample so far: genomes[i] was given targets[i] (one final
-  /// score per criterion) by the panel.
-  virtual void Learn(const std::vector<Genome>& genomes,
-                     const std::vector<std::vector<double>>& targets) = 0;
+  /// The start of learning from scratch from every sample so far: genomes[i] was given
+  /// targets[i] (one final score per criterion) by the panel.
+  [[nodiscard]] virtual std::unique_ptr<Lesson> Prepare(
+      const std::vector<Genome>& genomes, const std::vector<std::vector<double>>& targets) = 0;
+  /// Makes what a lesson of this scorer's, once run, has learned the scorer's own (the lesson
+  /// is spent).
+  virtual void Adopt(Lesson& lesson) = 0;
+  /// Prepare, Run and Adopt in one.
+  void Learn(const std::vector<Genome>& genomes, const std::vector<std::vector<double>>& targets) {
+    const std::unique_ptr<Lesson> lesson = Prepare(genomes, targets);
+    lesson->Run();
+    Adopt(*lesson);
+  }
   /// nullopt before it has learned anything.
   [[nodiscard]] virtual std::optional<MachineEstimate> Estimate(const Genome& genome) const = 0;
   /// What it has learned, as JSON, to save with the session's exports; empty before it has
@@ -45,6 +62,9 @@ struct MachineConfig {
   /// uncertainty in their favour (1: no choice, evolution's own). Cheap for humans, who see
   /// only the chosen ones.
   int pool = 1;
+  /// A generation's end waits for SessionEngine::MachineLearned, so that the server can train
+  /// the machine away from its own thread (sessions journaled before that learned at once).
+  bool wait_for_learning = false;
 };
 
 /// What the machine did in one generation.

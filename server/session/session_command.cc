@@ -69,6 +69,9 @@ std::string CommandToJson(const Command& command) {
                                       {"generation", c.generation},
                                       {"checks", checks}};
                         },
+                        [](const MachineLearnedCommand& c) {
+                          return json{{"op", "machine_learned"}, {"generation", c.generation}};
+                        },
                     },
                     command)
       .dump();
@@ -105,6 +108,8 @@ Result<Command> CommandFromJson(const std::string& text) {
                             k.at("at").get<double>(), k.at("reason").get<std::string>()});
       return Command{std::move(c)};
     }
+    if (op == "machine_learned")
+      return Command{MachineLearnedCommand{j.at("generation").get<int>(), nullptr}};
   } catch (const json::exception& e) {
     return Error{"journal command " + op, std::string("is unreadable: ") + e.what()};
   }
@@ -122,6 +127,9 @@ std::variant<std::vector<SessionEvent>, Refusal> Apply(SessionEngine& engine,
                         [&](const ScoreCommand& c) { return engine.Score(c.evaluator, c.score); },
                         [&](const RoutinesCheckedCommand& c) {
                           return engine.RoutinesChecked(c.generation, c.checks);
+                        },
+                        [&](const MachineLearnedCommand& c) {
+                          return engine.MachineLearned(c.generation, c.lesson);
                         },
                     },
                     command);
@@ -148,7 +156,8 @@ std::string ConfigToJson(const SessionConfig& c) {
               {"machine", {{"enabled", c.machine.enabled},
                            {"threshold", c.machine.threshold},
                            {"min_share", c.machine.min_share},
-                           {"pool", c.machine.pool}}}};
+                           {"pool", c.machine.pool},
+                           {"wait_for_learning", c.machine.wait_for_learning}}}};
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
     out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
@@ -183,6 +192,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.threshold = m.at("threshold").get<double>();
       c.machine.min_share = m.at("min_share").get<double>();
       c.machine.pool = m.value("pool", 1);  // or before the machine chose from a pool
+      c.machine.wait_for_learning = m.value("wait_for_learning", false);  // or learned at once
     }
     if (j.contains("routines")) {  // or before routine sessions
       const json& r = j.at("routines");

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -28,8 +29,15 @@ struct RoutinesCheckedCommand {
   int generation = 0;
   std::vector<RoutineCheck> checks;
 };
+/// The machine evaluator has learned the scores up to the end of a generation. The journal
+/// records only the generation: learning is deterministic, so replay learns again. The lesson
+/// is what the server trained away from its thread (null: learn when applied).
+struct MachineLearnedCommand {
+  int generation = 0;
+  std::shared_ptr<MachineScorer::Lesson> lesson;
+};
 using Command = std::variant<StartCommand, PauseCommand, ResumeCommand, CloseCommand, JoinCommand,
-                             ScoreCommand, RoutinesCheckedCommand>;
+                             ScoreCommand, RoutinesCheckedCommand, MachineLearnedCommand>;
 
 /// A command's journal text (a JSON object with "op") and back. Error naming what is unreadable.
 std::string CommandToJson(const Command& command);

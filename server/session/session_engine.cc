@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <utility>
 
 namespace odori::session {
 namespace {
@@ -181,6 +182,7 @@ Outcome SessionEngine::Close() {
   if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
     return Refuse(ErrorCode::kConflict, "the session is already " + std::string(PhaseName(phase_)));
   phase_ = Phase::kClosed;
+  learning_ = false;  // a closed session learns nothing more
   return std::vector<SessionEvent>{
       Emit("session.closed", json({{"generation", generation_}}).dump())};
 }
@@ -193,7 +195,7 @@ Outcome SessionEngine::Join(const std::string& evaluator) {
   panel_.push_back(evaluator);
   std::vector<SessionEvent> events;
   events.push_back(Emit("panel.joined", json({{"evaluator", evaluator}}).dump()));
-  if (generation_ >= 0 && unchecked_.empty()) Assign(evaluator, &events);
+  if (generation_ >= 0 && unchecked_.empty() && !learning_) Assign(evaluator, &events);
   return events;
 }
 
@@ -474,7 +476,7 @@ std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
   return chosen;
 }
 
-void SessionEngine::LearnGeneration(const std::vector<CandidateResult>& results) {
+void SessionEngine::MeasureAndKeepSamples(const std::vector<CandidateResult>& results) {
   MachineGeneration& m = machine_log_.back();
   // Held out: human-scored candidates the machine predicted before seeing their scores, and
   // whose genome it had not learned from in an earlier generation.
@@ -529,7 +531,30 @@ void SessionEngine::LearnGeneration(const std::vector<CandidateResult>& results)
       sample_targets_[it->second] = std::move(target);
     }
   }
-  if (sample_genomes_.size() >= 2) scorer_->Learn(sample_genomes_, sample_targets_);
+}
+
+std::unique_ptr<MachineScorer::Lesson> SessionEngine::LessonToLearn() {
+  if (!learning_) return nullptr;
+  return scorer_->Prepare(sample_genomes_, sample_targets_);
+}
+
+Outcome SessionEngine::MachineLearned(int generation,
+                                      const std::shared_ptr<MachineScorer::Lesson>& lesson) {
+  if (!scorer_ || !config_.machine.wait_for_learning)
+    return Refuse(ErrorCode::kBadRequest, "the session does not wait for its machine to learn");
+  if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
+  if (!learning_ || generation != generation_)
+    return Refuse(ErrorCode::kConflict, "generation " + std::to_string(generation) +
+                                            " is not waiting for the machine to learn");
+  if (lesson)
+    scorer_->Adopt(*lesson);
+  else
+    scorer_->Learn(sample_genomes_, sample_targets_);
+  learning_ = false;
+  std::vector<SessionEvent> events;
+  BeginNextOrFinish(std::exchange(learning_scored_, {}), &events);
+  return events;
 }
 
 const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
@@ -717,7 +742,7 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   }
   json completed{{"generation", generation_}, {"results", out}};
   if (scorer_) {
-    LearnGeneration(results);
+    MeasureAndKeepSamples(results);
     const MachineGeneration& m = machine_log_.back();
     auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
     completed["machine"] = {{"agreement", maybe(m.agreement)},
@@ -736,12 +761,28 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
     }
     rounds_->Learn(scored, low, high);
   }
+  // The machine learns from two samples on; a server that trains it on another thread has the
+  // generation wait for it.
+  if (scorer_ && sample_genomes_.size() >= 2) {
+    if (config_.machine.wait_for_learning) {
+      learning_ = true;
+      learning_scored_ = std::move(scored);
+      return;
+    }
+    scorer_->Learn(sample_genomes_, sample_targets_);
+  }
+  BeginNextOrFinish(scored, events);
+}
+
+void SessionEngine::BeginNextOrFinish(const std::vector<Scored>& scored,
+                                      std::vector<SessionEvent>* events) {
   if (generation_ + 1 < config_.generations) {
     BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_) : Breed(scored),
                     events);
     return;
   }
   phase_ = Phase::kFinished;
+  const std::vector<CandidateResult>& results = history_.back();  // best first
   json best = json::array();
   for (std::size_t i = 0; i < std::min<std::size_t>(3, results.size()); ++i)
     best.push_back({{"candidate", results[i].candidate}, {"fitness", results[i].fitness}});

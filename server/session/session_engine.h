@@ -137,6 +137,12 @@ class SessionEngine {
   /// generation does without it). Once every routine is checked, the generation starts.
   std::variant<std::vector<SessionEvent>, Refusal> RoutinesChecked(
       int generation, const std::vector<RoutineCheck>& checks);
+  /// The machine evaluator has learned every human score up to the end of `generation` (a
+  /// session whose machine config waits for learning): from `lesson`, a LessonToLearn() of
+  /// this generation's that has been run, or, when it is null, by learning here and now (as
+  /// replay does: learning is deterministic). Then the next generation begins.
+  std::variant<std::vector<SessionEvent>, Refusal> MachineLearned(
+      int generation, const std::shared_ptr<MachineScorer::Lesson>& lesson);
 
   [[nodiscard]] const std::string& id() const { return id_; }
   [[nodiscard]] Phase phase() const { return phase_; }
@@ -152,6 +158,11 @@ class SessionEngine {
   /// The current generation's routines still to be danced in physics, in creation order
   /// (empty unless the session checks its routines); nobody sees the generation before.
   [[nodiscard]] std::vector<std::pair<std::string, Genome>> Unchecked() const;
+  /// Whether the finished generation waits for the machine evaluator to learn its scores.
+  [[nodiscard]] bool learning() const { return learning_; }
+  /// While learning(): every human score so far, prepared for the machine to learn (Run it
+  /// anywhere, then give it to MachineLearned); null otherwise.
+  [[nodiscard]] std::unique_ptr<MachineScorer::Lesson> LessonToLearn();
   /// Whether a routine is kept from evaluators: not yet checked, or it fell.
   [[nodiscard]] bool Withheld(const std::string& candidate) const {
     return unchecked_.count(candidate) > 0 || fallen_.count(candidate) > 0;
@@ -214,6 +225,8 @@ class SessionEngine {
   void ShowGeneration(std::vector<SessionEvent>* events);
   void Assign(const std::string& evaluator, std::vector<SessionEvent>* events);
   void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
+  /// After a finished generation (scored as `scored`): the next one, or the session's end.
+  void BeginNextOrFinish(const std::vector<Scored>& scored, std::vector<SessionEvent>* events);
   /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
   /// and a pool above 1, the most promising of a pool bred that many times larger.
   std::vector<Genome> Breed(const std::vector<Scored>& scored);
@@ -235,8 +248,8 @@ class SessionEngine {
   /// Predicts the new generation's candidates and decides which of them humans see.
   void RouteGeneration();
   /// Measures the machine on the generation's held-out human scores (into the generation's
-  /// machine_log_ entry), then has it learn every human score so far.
-  void LearnGeneration(const std::vector<CandidateResult>& results);
+  /// machine_log_ entry), then adds them to the samples it learns from.
+  void MeasureAndKeepSamples(const std::vector<CandidateResult>& results);
 
   std::string id_;
   const space::DanceSpace* space_;
@@ -280,6 +293,8 @@ class SessionEngine {
   std::map<Genome, std::size_t> learned_;  ///< genome -> its sample (the latest panel score)
   std::vector<Genome> sample_genomes_;
   std::vector<std::vector<double>> sample_targets_;
+  bool learning_ = false;  ///< the finished generation waits for MachineLearned ...
+  std::vector<Scored> learning_scored_;  ///< ... and breeds the next one from these
   std::optional<double> agreement_;  ///< the machine's last measured agreement with the panel
   /// (panel, machine) final scores per criterion of each held-out candidate, for the last
   /// kAgreementGenerations generations.

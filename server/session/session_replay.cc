@@ -10,6 +10,8 @@ std::string Describe(const Command& command) {
   if (const auto* j = std::get_if<JoinCommand>(&command)) return "join " + j->evaluator;
   if (const auto* c = std::get_if<RoutinesCheckedCommand>(&command))
     return "routines checked in generation " + std::to_string(c->generation);
+  if (const auto* c = std::get_if<MachineLearnedCommand>(&command))
+    return "machine learned generation " + std::to_string(c->generation);
   const auto& s = std::get<ScoreCommand>(command);
   return "score " + s.evaluator + "/" + s.score.candidate + " (" + s.score.score_id + ")";
 }

@@ -918,6 +918,65 @@ class WholeSession(unittest.TestCase):
         replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
         self.assertEqual(replay.returncode, 0, replay.stderr)
 
+    def test_a_server_killed_while_its_machine_learns_teaches_it_again_on_restart(self):
+        # The machine evaluator trains away from the service thread; the next generation waits
+        # for it. A server stopped before the learning is journaled trains it again on restart.
+        server = Server(self.db, "--render-workers", "0").start()
+
+        async def interrupted():
+            op = await Client.open(server.ws, OPERATOR, "operator")
+            sid = (await op.result({"type": "session.create", "space": self.space, "limbs": self.limbs[:2],
+                                    "population": 6, "generations": 2, "seed": 5, "panel": 1,
+                                    "machine": {"threshold": 0.6, "min_share": 0.2, "pool": 2}}))["session"]
+            token = (await op.result({"type": "invite.create", "session": sid, "name": "j"}))["token"]
+            judge = await Client.open(server.ws, token, "evaluator")
+            await judge.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            acked = await score_all(judge, sid, 0, lambda c: (1 + len(c) % 10, 1 + (3 * len(c)) % 10))
+            return sid, token, acked
+
+        sid, token, acked = run(interrupted())
+        server.kill()
+        with sqlite3.connect(self.db) as c:
+            scores = c.execute("SELECT count(*) FROM session_command WHERE session = ? AND command LIKE '%\"op\":\"score\"%'",
+                               (sid,)).fetchone()[0]
+        self.assertEqual(scores, len(acked), "every acknowledged score is durable")
+        with sqlite3.connect(self.db) as c:
+            # Six samples train in milliseconds, so the kill usually lands after the learning was
+            # journaled: taking that command away leaves the journal as a kill just before it.
+            ordinal, command = c.execute("SELECT ordinal, command FROM session_command WHERE session = ? "
+                                         "ORDER BY ordinal DESC LIMIT 1", (sid,)).fetchone()
+            if json.loads(command)["op"] == "machine_learned":
+                c.execute("DELETE FROM session_command WHERE session = ? AND ordinal = ?", (sid, ordinal))
+            else:
+                self.assertEqual(json.loads(command)["op"], "score")
+        server = Server(self.db, "--render-workers", "0").start()
+
+        async def resumed():
+            op = await Client.open(server.ws, OPERATOR, "operator")
+            await op.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            started = await op.event("generation.started", generation=1)
+            self.assertEqual(len(started["data"]["candidates"]), 6)
+            judge = await Client.open(server.ws, token, "evaluator")
+            await judge.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            await score_all(judge, sid, 1, lambda c: (5, 5))
+            await op.event("session.finished")
+            got = await op.result({"type": "session.get", "session": sid})
+            self.assertFalse(got["machine"]["learning"])
+            for c in (op, judge):
+                await c.close()
+
+        run(resumed())
+        code, out = server.terminate()
+        self.assertEqual(code, 0, out)
+        with sqlite3.connect(self.db) as c:
+            learned = [json.loads(r[0])["generation"] for r in c.execute(
+                "SELECT command FROM session_command WHERE session = ? AND command LIKE '%machine_learned%' "
+                "ORDER BY ordinal", (sid,))]
+        self.assertEqual(learned, [0, 1], "each generation's end is learned once, the last one's too")
+        replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
+        self.assertEqual(replay.returncode, 0, replay.stderr)
+
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0], "-v"])

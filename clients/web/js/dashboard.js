@@ -275,6 +275,8 @@ function header(s) {
     s.checking ? h('p', { class: 'hint', id: 'checking' },
       `The robot is dancing ${s.checking} routine${s.checking === 1 ? '' : 's'} in simulation; ` +
       'evaluators see a routine only once it has stood.') : null,
+    s.machine && s.machine.learning ? h('p', { class: 'hint', id: 'learning' },
+      'The machine evaluator is learning from the panel\'s scores; the next generation follows.') : null,
     s.fallen ? h('p', { class: 'hint' },
       `${s.fallen} routine${s.fallen === 1 ? '' : 's'} fell in simulation: never shown, learned as falls, ` +
       'and replaced.') : null,

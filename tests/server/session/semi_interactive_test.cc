@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "server/session/session_command.h"
 #include "server/session/session_engine.h"
 #include "tests/server/session/engine_testing.h"
 
@@ -27,14 +28,28 @@ int Truth(const Genome& g, std::size_t criterion) {
 class ScriptedScorer final : public MachineScorer {
  public:
   explicit ScriptedScorer(bool contrary) : contrary_(contrary) {}
-  void Learn(const std::vector<Genome>& genomes,
-             const std::vector<std::vector<double>>& targets) override {
-    ASSERT_EQ(genomes.size(), targets.size());
+  struct CountedLesson final : Lesson {
+    void Run() override { ++runs; }
+    std::size_t samples = 0;
+    int runs = 0;
+  };
+  std::unique_ptr<Lesson> Prepare(const std::vector<Genome>& genomes,
+                                  const std::vector<std::vector<double>>& targets) override {
+    EXPECT_EQ(genomes.size(), targets.size());
     for (std::size_t i = 0; i < genomes.size(); ++i)
       for (std::size_t c = 0; c < targets[i].size(); ++c)
         EXPECT_EQ(targets[i][c], Truth(genomes[i], c)) << "it learns the panel's final scores";
+    auto lesson = std::make_unique<CountedLesson>();
+    lesson->samples = genomes.size();
+    return lesson;
+  }
+  void Adopt(Lesson& lesson) override {
+    auto& counted = dynamic_cast<CountedLesson&>(lesson);
+    EXPECT_EQ(counted.runs, 1) << "a lesson is run once before it is adopted";
+    samples = counted.samples;
     ++learned;
   }
+  std::size_t samples = 0;
   [[nodiscard]] std::optional<MachineEstimate> Estimate(const Genome& g) const override {
     if (learned == 0) return std::nullopt;
     MachineEstimate e;
@@ -187,6 +202,162 @@ TEST(SemiInteractiveTest, RoutingFollowsFromTheSeedAndTheCommands) {
   const auto digests = Play(&*a);
   EXPECT_EQ(Play(&*b), digests);
   EXPECT_TRUE(a->machine_log().back().trusted);
+}
+
+// The three evaluators score all of the generation they are given, as the panel's truth says.
+void ScoreTheGeneration(SessionEngine* engine) {
+  for (const char* e : {"ana", "ben", "chie"}) {
+    const std::vector<std::string> order = *engine->OrderOf(e);
+    for (const std::string& cid : order) {
+      const Genome& g = *engine->GenomeOf(cid);
+      Ok(engine->Score(e, ScoreFor(cid, e + cid, Truth(g, 0), Truth(g, 1))));
+    }
+  }
+}
+
+// Every event of a session whose machine learns at once, and of the same session waiting at
+// each generation's end for its machine to learn, given a lesson run elsewhere (or none, as
+// replay does). Scores as the panel's truth says.
+struct Learned {
+  std::vector<std::pair<std::string, std::string>> events;  // name, data
+  std::vector<std::uint64_t> digests;                       // after each generation
+  int waits = 0;
+};
+Learned PlayLearning(bool wait, bool with_lesson) {
+  SessionConfig c = MachineConfigured(11);
+  c.machine.wait_for_learning = wait;
+  auto scorer = std::make_shared<ScriptedScorer>(false);
+  auto engine = SessionEngine::Create("s1", Space(), c, {}, scorer);
+  EXPECT_TRUE(engine.ok());
+  Learned out;
+  auto keep = [&](const Events& events) {
+    for (const SessionEvent& e : events) out.events.emplace_back(e.name, e.data_json);
+  };
+  for (const char* e : {"ana", "ben", "chie"}) keep(Ok(engine->Join(e)));
+  keep(Ok(engine->Start()));
+  int n = 0;
+  while (engine->phase() == Phase::kRunning) {
+    const int generation = engine->generation();
+    for (const char* e : {"ana", "ben", "chie"}) {
+      const std::vector<std::string> order = *engine->OrderOf(e);
+      for (const std::string& cid : order) {
+        const Genome& g = *engine->GenomeOf(cid);
+        keep(Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), Truth(g, 0),
+                                          Truth(g, 1)))));
+      }
+    }
+    if (engine->learning()) {
+      ++out.waits;
+      EXPECT_EQ(engine->generation(), generation) << "nothing begins before the machine learned";
+      std::shared_ptr<MachineScorer::Lesson> lesson;
+      if (with_lesson) {
+        lesson = engine->LessonToLearn();
+        lesson->Run();
+      }
+      keep(Ok(engine->MachineLearned(generation, lesson)));
+      EXPECT_FALSE(engine->learning());
+    }
+    out.digests.push_back(engine->Digest());
+  }
+  EXPECT_EQ(engine->phase(), Phase::kFinished);
+  EXPECT_EQ(scorer->learned, c.generations);
+  return out;
+}
+
+TEST(SemiInteractiveTest, WaitingForTheMachineToLearnChangesOnlyWhenTheNextGenerationBegins) {
+  const Learned at_once = PlayLearning(false, false);
+  const Learned apart = PlayLearning(true, true);
+  const Learned replayed = PlayLearning(true, false);
+  EXPECT_EQ(at_once.waits, 0);
+  EXPECT_EQ(apart.waits, 4) << "every generation's end waits, the last one's too";
+  EXPECT_EQ(replayed.waits, 4);
+  EXPECT_EQ(apart.events, at_once.events) << "the same candidates, routing and results";
+  EXPECT_EQ(apart.digests, at_once.digests);
+  EXPECT_EQ(replayed.events, apart.events) << "learning on the spot is learning from the lesson";
+  EXPECT_EQ(replayed.digests, apart.digests);
+}
+
+TEST(SemiInteractiveTest, WhileTheMachineLearnsNobodyIsGivenAnythingAndOnlyItsLessonIsTaken) {
+  SessionConfig c = MachineConfigured(4);
+  c.machine.wait_for_learning = true;
+  auto scorer = std::make_shared<ScriptedScorer>(false);
+  auto engine = SessionEngine::Create("s1", Space(), c, {}, scorer);
+  ASSERT_TRUE(engine.ok());
+  EXPECT_FALSE(engine->LessonToLearn()) << "nothing to learn before a generation ends";
+  for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+  Ok(engine->Start());
+  ScoreTheGeneration(&*engine);
+  ASSERT_TRUE(engine->learning());
+  const std::uint64_t waiting = engine->Digest();
+
+  // An evaluator joining now waits for the next generation, like everyone else.
+  const Events joined = Ok(engine->Join("dan"));
+  ASSERT_EQ(joined.size(), 1u);
+  EXPECT_EQ(joined[0].name, "panel.joined");
+  EXPECT_FALSE(engine->OrderOf("dan"));
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor("g0c0", "again", 5, 5))).code,
+            protocol::ErrorCode::kConflict);
+
+  // Another generation's learning, or a session that does not wait, is refused.
+  EXPECT_EQ(Refused(engine->MachineLearned(1, nullptr)).code, protocol::ErrorCode::kConflict);
+  EXPECT_TRUE(engine->learning());
+  auto lesson = std::shared_ptr<MachineScorer::Lesson>(engine->LessonToLearn());
+  ASSERT_TRUE(lesson);
+  EXPECT_EQ(scorer->learned, 0) << "preparing a lesson teaches nothing yet";
+  lesson->Run();
+  const Events next = Ok(engine->MachineLearned(0, lesson));
+  EXPECT_NE(engine->Digest(), waiting);
+  EXPECT_EQ(scorer->learned, 1);
+  EXPECT_EQ(scorer->samples, 10u) << "every candidate of generation 0";
+  ASSERT_FALSE(next.empty());
+  EXPECT_EQ(next.front().name, "generation.started");
+  EXPECT_EQ(engine->generation(), 1);
+  ASSERT_TRUE(engine->OrderOf("dan")) << "the late evaluator is given the new generation";
+  EXPECT_EQ(Refused(engine->MachineLearned(0, nullptr)).code, protocol::ErrorCode::kConflict)
+      << "a generation learns once";
+
+  SessionConfig at_once = MachineConfigured(4);
+  auto plain = SessionEngine::Create("s2", Space(), at_once, {}, std::make_shared<ScriptedScorer>(false));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(Refused(plain->MachineLearned(0, nullptr)).code, protocol::ErrorCode::kBadRequest);
+}
+
+TEST(SemiInteractiveTest, AClosedSessionLearnsNothingMore) {
+  SessionConfig c = MachineConfigured(4);
+  c.machine.wait_for_learning = true;
+  auto engine = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
+  ASSERT_TRUE(engine.ok());
+  for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+  Ok(engine->Start());
+  ScoreTheGeneration(&*engine);
+  ASSERT_TRUE(engine->learning());
+  Ok(engine->Close());
+  EXPECT_FALSE(engine->learning());
+  EXPECT_FALSE(engine->LessonToLearn());
+  EXPECT_EQ(Refused(engine->MachineLearned(0, nullptr)).code, protocol::ErrorCode::kConflict);
+}
+
+TEST(SemiInteractiveTest, LearningIsJournaledWithoutItsLessonAndOldSessionsLearnedAtOnce) {
+  auto lesson = std::make_shared<ScriptedScorer::CountedLesson>();
+  const std::string text = CommandToJson(MachineLearnedCommand{3, lesson});
+  EXPECT_EQ(json::parse(text), json::parse(R"({"op": "machine_learned", "generation": 3})"));
+  auto read = CommandFromJson(text);
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  const auto& back = std::get<MachineLearnedCommand>(*read);
+  EXPECT_EQ(back.generation, 3);
+  EXPECT_FALSE(back.lesson) << "replay learns again";
+  EXPECT_FALSE(CommandFromJson(R"({"op": "machine_learned"})").ok());
+
+  SessionConfig c = MachineConfigured(1);
+  c.machine.wait_for_learning = true;
+  auto config = ConfigFromJson(ConfigToJson(c));
+  ASSERT_TRUE(config.ok());
+  EXPECT_TRUE(config->machine.wait_for_learning);
+  json old = json::parse(ConfigToJson(c));
+  old["machine"].erase("wait_for_learning");
+  auto before = ConfigFromJson(old.dump());
+  ASSERT_TRUE(before.ok());
+  EXPECT_FALSE(before->machine.wait_for_learning);
 }
 
 TEST(SemiInteractiveTest, BadMachineSettingsAreNamed) {
