@@ -21,6 +21,12 @@ function(odori_fuzzer name)
   target_compile_options(${name} PRIVATE ${FUZZ_FLAGS})
   target_link_options(${name} PRIVATE ${FUZZ_FLAGS})
 endfunction()
+# Sources several targets read, compiled once for all of them.
+function(odori_fuzz_objects name)
+  add_library(${name} OBJECT ${ARGN})
+  target_include_directories(${name} PRIVATE ${ODORI_ROOT})
+  target_compile_options(${name} PRIVATE ${FUZZ_FLAGS})
+endfunction()
 
 odori_fuzzer(codec_fuzz codec_fuzz.cc ${ODORI_ROOT}/protocol/codec.cc)
 target_link_libraries(codec_fuzz PRIVATE nlohmann_json::nlohmann_json)
@@ -30,18 +36,22 @@ target_link_libraries(bvh_fuzz PRIVATE Eigen3::Eigen)
 # The importers of files people bring: URDF robots, demonstrations, space exports.
 find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
-set(ROBOT_SOURCES ${ODORI_ROOT}/sim/robot/robot_model.cc ${ODORI_ROOT}/sim/robot/urdf_loader.cc
-  ${ODORI_ROOT}/sim/robot/kinematics.cc ${ODORI_ROOT}/sim/robot/coupling_limits.cc)
 set(ROBOT_LIBS Eigen3::Eigen urdfdom::urdfdom_model console_bridge::console_bridge
   nlohmann_json::nlohmann_json)
-odori_fuzzer(urdf_fuzz urdf_fuzz.cc ${ROBOT_SOURCES})
+odori_fuzz_objects(fuzz_robot ${ODORI_ROOT}/sim/robot/robot_model.cc
+  ${ODORI_ROOT}/sim/robot/urdf_loader.cc ${ODORI_ROOT}/sim/robot/kinematics.cc
+  ${ODORI_ROOT}/sim/robot/coupling_limits.cc)
+target_link_libraries(fuzz_robot PRIVATE ${ROBOT_LIBS})
+odori_fuzz_objects(fuzz_space ${ODORI_ROOT}/server/space/units.cc
+  ${ODORI_ROOT}/server/space/element_table.cc ${ODORI_ROOT}/server/space/dance_space.cc
+  ${ODORI_ROOT}/server/space/space_config.cc)
+target_link_libraries(fuzz_space PRIVATE ${ROBOT_LIBS})
+odori_fuzzer(urdf_fuzz urdf_fuzz.cc $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(urdf_fuzz PRIVATE ${ROBOT_LIBS})
-set(SPACE_SOURCES ${ODORI_ROOT}/server/space/units.cc ${ODORI_ROOT}/server/space/element_table.cc
-  ${ODORI_ROOT}/server/space/dance_space.cc ${ODORI_ROOT}/server/space/space_config.cc)
 odori_fuzzer(demonstration_fuzz demonstration_fuzz.cc ${ODORI_ROOT}/server/space/demonstration.cc
-  ${SPACE_SOURCES} ${ROBOT_SOURCES})
+  $<TARGET_OBJECTS:fuzz_space> $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(demonstration_fuzz PRIVATE ${ROBOT_LIBS})
 target_compile_definitions(demonstration_fuzz PRIVATE ODORI_DATA_DIR="${ODORI_ROOT}/data")
 odori_fuzzer(space_json_fuzz space_json_fuzz.cc ${ODORI_ROOT}/server/space/space_json.cc
-  ${SPACE_SOURCES} ${ROBOT_SOURCES})
+  $<TARGET_OBJECTS:fuzz_space> $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(space_json_fuzz PRIVATE ${ROBOT_LIBS})
