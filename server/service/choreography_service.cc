@@ -343,18 +343,16 @@ void ChoreographyService::TeachMachine(LiveSession& s) {
     const double started = Now();
     lesson->Run();
     metrics_.MachineLearned(Now() - started);
-    Complete([this, id, generation, lesson, same] {
-      // A session rebuilt meanwhile (after a failed write) has a machine of its own, taught anew.
-      if (LiveSession* live = Find(id); live && live->poisoned == same)
-        MachineTaught(id, generation, lesson);
-    });
+    Complete([this, id, generation, lesson, same] { MachineTaught(id, generation, lesson, same); });
   });
 }
 
 void ChoreographyService::MachineTaught(const std::string& id, int generation,
-                                        std::shared_ptr<session::MachineScorer::Lesson> lesson) {
+                                        std::shared_ptr<session::MachineScorer::Lesson> lesson,
+                                        const std::shared_ptr<std::atomic<bool>>& taught) {
   LiveSession* s = Find(id);
-  if (!s || s->teaching != generation || !s->engine->learning() ||
+  // A session rebuilt meanwhile (after a failed write) has a machine of its own, taught anew.
+  if (!s || s->poisoned != taught || s->teaching != generation || !s->engine->learning() ||
       s->engine->generation() != generation)
     return;
   s->teaching = -1;

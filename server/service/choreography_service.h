@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -149,9 +150,12 @@ class ChoreographyService {
   /// Has the learning thread train the session's machine evaluator when the finished
   /// generation waits for it (once); the lesson comes back to MachineTaught.
   void TeachMachine(LiveSession& s);
-  /// Journals that the machine has learned `generation`, which begins the next one.
+  /// Journals that the machine has learned `generation`, which begins the next one, unless
+  /// the session was rebuilt since the lesson began (`taught` is the live session's `poisoned`
+  /// flag then).
   void MachineTaught(const std::string& id, int generation,
-                     std::shared_ptr<session::MachineScorer::Lesson> lesson);
+                     std::shared_ptr<session::MachineScorer::Lesson> lesson,
+                     const std::shared_ptr<std::atomic<bool>>& taught);
   /// Starts what the session waits for the server to do: routines danced, the machine taught.
   void StartServerWork(LiveSession& s);
   void Deliver(ClientLink& link, const std::string& session, const session::SessionEvent& e);
