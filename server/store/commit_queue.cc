@@ -4,10 +4,13 @@
 
 namespace odori::store {
 
-namespace {
-// A WAL this long (pages of 4 KiB) is copied back into the database file.
-constexpr int kCheckpointPages = 1000;
-}  // namespace
+// Why the writer finishes what the checkpointer started: SQLite rewinds the WAL only when a
+// checkpoint has copied every frame in it, and under steady writes the checkpointer never
+// catches up (frames are appended while it copies). The WAL then grows without bound, and every
+// commit appends to a longer file, whose syncs stall for tens of milliseconds. The checkpointer
+// copies the bulk on its own connection; the writer, between two transactions, copies the few
+// frames appended meanwhile, so that its next transaction starts the WAL from its beginning.
+// Should the checkpointer fall far behind, the writer copies everything itself.
 
 CommitQueue::CommitQueue(std::shared_ptr<Database> db, std::size_t max_batch)
     : db_(std::move(db)), max_batch_(max_batch) {
@@ -36,6 +39,8 @@ void CommitQueue::CheckpointLoop() {
     checkpoint_due_ = false;
     lock.unlock();
     if (connection.ok()) (void)(*connection)->Checkpoint();  // best effort: retried next time
+    lock.lock();
+    checkpoint_copied_ = true;
   }
   if (connection.ok()) (void)(*connection)->Checkpoint();
 }
@@ -71,6 +76,12 @@ void CommitQueue::WriterLoop() {
       wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
       if (queue_.empty()) return;  // stopping, and everything is written
       busy_ = true;
+      if (checkpoint_copied_) {
+        checkpoint_copied_ = false;
+        lock.unlock();
+        (void)db_->Checkpoint();  // best effort: the checkpointer tries again at the next mark
+        lock.lock();
+      }
       batch.clear();
       while (!queue_.empty() && batch.size() < max_batch_) {
         batch.push_back(std::move(queue_.front()));
@@ -99,14 +110,23 @@ void CommitQueue::WriterLoop() {
       if (!outcomes[i].ok()) ++failed;
       if (batch[i].done) batch[i].done(std::move(outcomes[i]));
     }
-    std::lock_guard lock(mutex_);
-    stats_.writes += batch.size();
-    stats_.transactions += any ? 1 : 0;
-    stats_.failed += failed;
-    if (db_->wal_pages() >= kCheckpointPages && !checkpoint_due_) {
-      checkpoint_due_ = true;
-      checkpoint_wake_.notify_one();
+    bool copy_every_frame = false;
+    {
+      std::lock_guard lock(mutex_);
+      stats_.writes += batch.size();
+      stats_.transactions += any ? 1 : 0;
+      stats_.failed += failed;
+      if (db_->wal_pages() >= kWriterCheckpointPages) {
+        copy_every_frame = true;
+        checkpoint_copied_ = false;
+      } else if (db_->wal_pages() >= kCheckpointPages && !checkpoint_due_ &&
+                 !checkpoint_copied_) {
+        checkpoint_due_ = true;
+        checkpoint_wake_.notify_one();
+      }
     }
+    // Rare: the checkpointer is far behind. Waits for it, copies the rest.
+    if (copy_every_frame) (void)db_->Checkpoint(true);
   }
 }
 

@@ -29,6 +29,12 @@ class CommitQueue {
     std::size_t waiting = 0;
   };
 
+  /// A WAL of this many pages is copied back into the database file, by a thread of its own.
+  static constexpr int kCheckpointPages = 1000;
+  /// A WAL this long (that thread has fallen behind) is copied back by the writer itself, before
+  /// anything more is written: the WAL never grows much beyond it.
+  static constexpr int kWriterCheckpointPages = 4 * kCheckpointPages;
+
   /// The queue owns the connection from now on; no other thread may use it. Checkpoints run on
   /// a connection of their own in a thread of their own, so that no commit waits for one.
   explicit CommitQueue(std::shared_ptr<Database> db, std::size_t max_batch = 1024);
@@ -61,6 +67,8 @@ class CommitQueue {
   Stats stats_;
   std::condition_variable checkpoint_wake_;
   bool checkpoint_due_ = false;
+  /// The checkpointer has copied the bulk of the WAL; the writer copies the rest.
+  bool checkpoint_copied_ = false;
   std::thread writer_, checkpointer_;
 };
 

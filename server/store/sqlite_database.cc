@@ -103,9 +103,10 @@ Result<void> Database::TakeOverCheckpoints() {
   return {};
 }
 
-Result<void> Database::Checkpoint() {
-  if (sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr) !=
-      SQLITE_OK)
+Result<void> Database::Checkpoint(bool every_frame) {
+  if (sqlite3_wal_checkpoint_v2(db_, nullptr,
+                                every_frame ? SQLITE_CHECKPOINT_FULL : SQLITE_CHECKPOINT_PASSIVE,
+                                nullptr, nullptr) != SQLITE_OK)
     return Failure("checkpoint");
   return {};
 }

@@ -81,8 +81,10 @@ class Database {
   Result<void> TakeOverCheckpoints();
   /// Pages in the WAL after the last commit on this connection (after TakeOverCheckpoints).
   [[nodiscard]] int wal_pages() const { return wal_pages_; }
-  /// Copies what the WAL holds into the database file without blocking writers (PASSIVE).
-  Result<void> Checkpoint();
+  /// Copies what the WAL holds into the database file without blocking writers (PASSIVE); with
+  /// `every_frame`, waits (through the busy timeout) for another checkpoint and for readers of
+  /// older snapshots, so that every frame is copied and the next write can rewind the WAL (FULL).
+  Result<void> Checkpoint(bool every_frame = false);
 
   Result<void> Begin();
   Result<void> Commit();

@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
+#include <string>
 
 namespace odori::store {
 namespace {
@@ -105,6 +107,41 @@ TEST_F(CommitQueueTest, AnEmptyWriteAnswersOnceEverythingBeforeIsDurable) {
   ASSERT_EQ(order.size(), 51u);
   EXPECT_EQ(order.back(), -1);
   EXPECT_EQ(seen, 50);
+}
+
+// Under writes that never pause, a checkpoint running beside the writer never finds the WAL
+// still; without the writer's part in checkpoints the WAL grows by everything written.
+TEST_F(CommitQueueTest, TheWalStaysBoundedUnderWritesThatNeverPause) {
+  constexpr int kWrites = 12000;  // each about one page: three times the writer's bound
+  constexpr int kChains = 4;      // writes in flight at any time
+  const std::string row(3000, 'v');
+  std::atomic<int> submitted{0}, failed{0};
+  {
+    CommitQueue queue(db_);
+    std::function<void()> next = [&] {
+      const int k = submitted++;
+      if (k >= kWrites) return;
+      queue.Submit(
+          [k, &row](Database& db) -> Result<void> {
+            Statement s(db.handle(), "INSERT INTO t VALUES (?, ?)");
+            s.Bind(1, std::int64_t{k}).Bind(2, row);
+            return s.Run() ? Result<void>{} : db.Failure("insert " + std::to_string(k));
+          },
+          [&](Result<void> r) {
+            if (!r.ok()) ++failed;
+            next();  // from the writer's thread: the queue is never empty meanwhile
+          });
+    };
+    for (int c = 0; c < kChains; ++c) next();
+    queue.Flush();
+  }
+  EXPECT_EQ(failed.load(), 0);
+  EXPECT_EQ(Count(), kWrites);
+  // A WAL frame is a page and a 24-byte header; the bound allows one more batch.
+  const auto frame = static_cast<std::uintmax_t>(4096 + 24);
+  const auto wal = fs::file_size(path_.string() + "-wal");
+  EXPECT_LE(wal, (CommitQueue::kWriterCheckpointPages + 64) * frame)
+      << "the WAL grew to " << wal / frame << " frames";
 }
 
 TEST_F(CommitQueueTest, TheDestructorCommitsWhatWasSubmitted) {
