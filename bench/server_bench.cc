@@ -4,7 +4,8 @@
 // throughput) and paced (a steady 2,000 scores/s in total, ten per evaluator per second: the
 // latency a busy panel sees); then the server's memory with 1,000 idle connections. Targets: p99
 // under 5 ms, at least 30% of the echo's round trips per second. Both servers are child processes
-// with one I/O thread; the clients share this process's one.
+// with one I/O thread; the clients share this process's one. Also measured: how long the disk
+// under the database takes to sync one write, the floor under a durable score's latency.
 //
 //   server_bench [--evaluators N] [--scores-each N] [--paced-each N] [--paced-rate R] [--idle N]
 //   server_bench --echo-server      (what the bench runs as its echo child)
@@ -110,6 +111,43 @@ double RssMiB(pid_t pid) {
     in.ignore(1 << 12, '\n');
   }
   return 0.0;
+}
+
+// --- the disk ------------------------------------------------------------------------------------
+
+// What one durable write costs on the database's file system, measured as SQLite's commit pays
+// it (a page written, then fdatasync), for as long as `seconds`: the floor under a durable
+// score's latency, and its hiccups, which no server can hide.
+struct SyncFigures {
+  double p50_us = 0, p99_us = 0, max_us = 0;
+  std::size_t samples = 0, over_5ms = 0;
+};
+
+SyncFigures MeasureSync(const std::filesystem::path& dir, double seconds) {
+  SyncFigures f;
+  const std::string file = (dir / "sync-probe").string();
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  if (fd < 0) return f;
+  std::vector<double> took;
+  const std::string page(4096, 'p');
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  for (off_t at = 0; Clock::now() < end; at = (at + 4096) % (4 << 20)) {
+    if (::pwrite(fd, page.data(), page.size(), at) != static_cast<ssize_t>(page.size())) break;
+    const auto t0 = Clock::now();
+    if (::fdatasync(fd) != 0) break;
+    took.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  ::close(fd);
+  std::filesystem::remove(file);
+  if (took.empty()) return f;
+  std::sort(took.begin(), took.end());
+  f.samples = took.size();
+  f.p50_us = took[took.size() / 2];
+  f.p99_us = took[took.size() * 99 / 100];
+  f.max_us = took.back();
+  f.over_5ms = static_cast<std::size_t>(
+      took.end() - std::upper_bound(took.begin(), took.end(), 5000.0));
+  return f;
 }
 
 // --- clients -------------------------------------------------------------------------------------
@@ -287,6 +325,7 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
       std::filesystem::temp_directory_path() / ("odori-server-bench-" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  const SyncFigures sync = MeasureSync(dir, 3.0);
   const std::string db = (dir / "odori.sqlite").string();
   const std::string demo =
       std::string(ODORI_BENCH_ODORI) + " space demo --db " + db + " > /dev/null";
@@ -387,6 +426,10 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
               echo_paced.per_second, echo_paced.p50_us, echo_paced.p99_us, echo_paced.samples);
   std::printf("  odori score.submit    %8.0f scores/s       p50 %7.0f us  p99 %7.0f us  (%zu)\n",
               paced.per_second, paced.p50_us, paced.p99_us, paced.samples);
+  std::printf(
+      "  the disk under both: a 4 KiB write and fdatasync p50 %.0f us  p99 %.0f us  max %.1f ms  "
+      "(%zu in 3 s, %zu over 5 ms)\n",
+      sync.p50_us, sync.p99_us, sync.max_us / 1000.0, sync.samples, sync.over_5ms);
   std::printf(
       "  durable scores at %.0f%% of the echo's rate, closed loop (target >= 30%%); paced "
       "p99 %.2f ms (target < 5 ms)\n",

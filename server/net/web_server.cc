@@ -2,7 +2,12 @@
 // with the protocol's limits (frame size, idle timeout with pings, bounded outgoing queue).
 #include "server/net/web_server.h"
 
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
@@ -80,6 +85,10 @@ struct WebServer::Impl {
 namespace {
 
 // One WebSocket client. Frames out are queued; a client that lets the queue fill is dropped.
+// Writing starts once the handler that queued a frame has returned, so that what one handler
+// sends (a score's event and its reply) is queued together; several queued frames are corked
+// into as few TCP segments as they fit, because on loopback each segment sent costs the
+// sender the receiver's work too.
 class WsConnection final : public service::ClientLink,
                            public std::enable_shared_from_this<WsConnection> {
  public:
@@ -110,7 +119,9 @@ class WsConnection final : public service::ClientLink,
     const auto limit = static_cast<std::size_t>(server_->service->limits().max_queued_messages);
     if (queue_.size() >= limit) return Drop();
     queue_.push_back(std::move(frame));
-    if (!writing_) Write();
+    if (writing_) return;
+    writing_ = true;
+    asio::post(ws_.get_executor(), [self = shared_from_this()] { self->Write(); });
   }
 
   void Close(std::uint16_t code, std::string reason) override {
@@ -141,16 +152,33 @@ class WsConnection final : public service::ClientLink,
   }
 
   void Write() {
-    writing_ = true;
+    if (queue_.empty()) {  // dropped or finished meanwhile
+      writing_ = false;
+      return;
+    }
+    if (queue_.size() > 1) Cork(true);
     ws_.text(true);
     ws_.async_write(asio::buffer(queue_.front()),
                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                      self->writing_ = false;
-                      if (ec) return self->Drop();
+                      if (ec) {
+                        self->writing_ = false;
+                        return self->Drop();
+                      }
                       self->queue_.pop_front();
                       if (!self->queue_.empty()) return self->Write();
+                      self->writing_ = false;
+                      self->Cork(false);  // sends what the cork held
                       if (self->close_requested_) self->DoClose();
                     });
+  }
+
+  void Cork(bool on) {
+    if (corked_ == on) return;
+    corked_ = on;
+    const int value = on ? 1 : 0;
+    auto& socket = beast::get_lowest_layer(ws_).socket();
+    if (socket.is_open())
+      ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_CORK, &value, sizeof value);
   }
 
   void DoClose() {
@@ -182,6 +210,7 @@ class WsConnection final : public service::ClientLink,
   std::deque<std::string> queue_;
   bool writing_ = false, opened_ = false, finished_ = false, dropped_ = false;
   bool close_requested_ = false;
+  bool corked_ = false;
   websocket::close_reason close_;
 };
 
