@@ -27,6 +27,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -112,6 +114,21 @@ double RssMiB(pid_t pid) {
   }
   return 0.0;
 }
+
+// CPU seconds (user and system, every thread) a process has used so far.
+double CpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t close = stat.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0.0;
+  std::istringstream fields(stat.substr(close + 2));
+  std::string skip;
+  for (int i = 3; i < 14; ++i) fields >> skip;  // fields 3-13
+  double user = 0, system = 0;
+  fields >> user >> system;
+  return (user + system) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+double CpuSeconds() { return CpuSeconds(getpid()); }
 
 // --- the disk ------------------------------------------------------------------------------------
 
@@ -306,6 +323,7 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
   // 1. The bare echo server.
   std::vector<double> echo_rtts;
   Figures echo, echo_paced;
+  double echo_cpu = 0, echo_client_cpu = 0;  // CPU seconds over the closed loop
   {
     Child child = Spawn({self, "--echo-server"}, "echo on ");
     asio::io_context io{1};
@@ -315,7 +333,10 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
       clients.push_back(std::make_shared<LoopClient>(
           Connect(io, child.port), [&](int) { return sample; },
           [](std::string_view, int) { return true; }, warmup, &echo_rtts));
+    const double echo_cpu0 = CpuSeconds(child.pid), client_cpu0 = CpuSeconds();
     echo = RunLoad(io, clients, echo_rtts, scores_each, 0);
+    echo_cpu = CpuSeconds(child.pid) - echo_cpu0;
+    echo_client_cpu = CpuSeconds() - client_cpu0;
     echo_paced = RunLoad(io, clients, echo_rtts, paced_each, paced_rate);
     Stop(child);
   }
@@ -394,7 +415,10 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
     clients.push_back(
         std::make_shared<LoopClient>(std::move(ws), frame, answers, warmup, &score_rtts));
   }
+  const double server_cpu0 = CpuSeconds(server.pid), client_cpu0 = CpuSeconds();
   const Figures scores = RunLoad(io, clients, score_rtts, scores_each, 0);
+  const double server_cpu = CpuSeconds(server.pid) - server_cpu0;
+  const double client_cpu = CpuSeconds() - client_cpu0;
   const Figures paced = RunLoad(io, clients, score_rtts, paced_each, paced_rate);
   const double rss_busy = RssMiB(server.pid);
   clients.clear();
@@ -421,6 +445,12 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
               echo.per_second, echo.p50_us, echo.p99_us, echo.samples);
   std::printf("  odori score.submit    %8.0f scores/s       p50 %7.0f us  p99 %7.0f us  (%zu)\n",
               scores.per_second, scores.p50_us, scores.p99_us, scores.samples);
+  // Round trips counted include the warm-up ones, which the CPU time covers too.
+  const double echo_trips = static_cast<double>(evaluators) * scores_each;
+  std::printf("  CPU per round trip, closed loop: echo %.0f us + its clients %.0f us; odori %.0f us "
+              "+ its clients %.0f us (2 cores for both sides)\n",
+              1e6 * echo_cpu / echo_trips, 1e6 * echo_client_cpu / echo_trips,
+              1e6 * server_cpu / echo_trips, 1e6 * client_cpu / echo_trips);
   std::printf("  paced at %.0f/s in total (%d each):\n", paced_rate, paced_each);
   std::printf("  bare Beast echo       %8.0f round trips/s  p50 %7.0f us  p99 %7.0f us  (%zu)\n",
               echo_paced.per_second, echo_paced.p50_us, echo_paced.p99_us, echo_paced.samples);
