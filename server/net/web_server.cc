@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -152,7 +153,8 @@ class WsConnection final : public service::ClientLink,
   }
 
   void Write() {
-    if (queue_.empty()) {  // dropped or finished meanwhile
+    if (dropped_ || finished_) {  // meanwhile
+      queue_.clear();
       writing_ = false;
       return;
     }
@@ -165,6 +167,11 @@ class WsConnection final : public service::ClientLink,
                         return self->Drop();
                       }
                       self->queue_.pop_front();
+                      if (self->dropped_ || self->finished_) {
+                        self->queue_.clear();
+                        self->writing_ = false;
+                        return;
+                      }
                       if (!self->queue_.empty()) return self->Write();
                       self->writing_ = false;
                       self->Cork(false);  // sends what the cork held
@@ -181,6 +188,14 @@ class WsConnection final : public service::ClientLink,
       ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_CORK, &value, sizeof value);
   }
 
+  // The frame being written stays until its write completes: Beast reads from it.
+  void ForgetQueued() {
+    if (writing_ && !queue_.empty())
+      queue_.erase(std::next(queue_.begin()), queue_.end());
+    else
+      queue_.clear();
+  }
+
   void DoClose() {
     ws_.async_close(close_, [self = shared_from_this()](beast::error_code) {
       // The read loop ends with `closed` and finishes the connection.
@@ -190,7 +205,7 @@ class WsConnection final : public service::ClientLink,
   void Drop() {
     if (dropped_) return;
     dropped_ = true;
-    queue_.clear();
+    ForgetQueued();
     beast::error_code ignored;
     beast::get_lowest_layer(ws_).socket().close(ignored);
   }
@@ -198,7 +213,7 @@ class WsConnection final : public service::ClientLink,
   void Finish() {
     if (finished_) return;
     finished_ = true;
-    queue_.clear();
+    ForgetQueued();
     if (opened_) server_->service->OnClose(shared_from_this());
     server_->connections.erase(id_);
   }
