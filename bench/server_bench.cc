@@ -27,11 +27,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <sstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -445,12 +445,12 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
               echo.per_second, echo.p50_us, echo.p99_us, echo.samples);
   std::printf("  odori score.submit    %8.0f scores/s       p50 %7.0f us  p99 %7.0f us  (%zu)\n",
               scores.per_second, scores.p50_us, scores.p99_us, scores.samples);
-  // Round trips counted include the warm-up ones, which the CPU time covers too.
-  const double echo_trips = static_cast<double>(evaluators) * scores_each;
+  // Both closed loops made this many round trips, warm-up included, as the CPU time is.
+  const double trips = static_cast<double>(evaluators) * scores_each;
   std::printf("  CPU per round trip, closed loop: echo %.0f us + its clients %.0f us; odori %.0f us "
               "+ its clients %.0f us (2 cores for both sides)\n",
-              1e6 * echo_cpu / echo_trips, 1e6 * echo_client_cpu / echo_trips,
-              1e6 * server_cpu / echo_trips, 1e6 * client_cpu / echo_trips);
+              1e6 * echo_cpu / trips, 1e6 * echo_client_cpu / trips, 1e6 * server_cpu / trips,
+              1e6 * client_cpu / trips);
   std::printf("  paced at %.0f/s in total (%d each):\n", paced_rate, paced_each);
   std::printf("  bare Beast echo       %8.0f round trips/s  p50 %7.0f us  p99 %7.0f us  (%zu)\n",
               echo_paced.per_second, echo_paced.p50_us, echo_paced.p99_us, echo_paced.samples);

@@ -152,8 +152,9 @@ class WsConnection final : public service::ClientLink,
     });
   }
 
+  // Writes the next queued frame; stops if the connection was dropped or finished meanwhile.
   void Write() {
-    if (dropped_ || finished_) {  // meanwhile
+    if (dropped_ || finished_) {
       queue_.clear();
       writing_ = false;
       return;
@@ -167,12 +168,8 @@ class WsConnection final : public service::ClientLink,
                         return self->Drop();
                       }
                       self->queue_.pop_front();
-                      if (self->dropped_ || self->finished_) {
-                        self->queue_.clear();
-                        self->writing_ = false;
-                        return;
-                      }
-                      if (!self->queue_.empty()) return self->Write();
+                      if (!self->queue_.empty() || self->dropped_ || self->finished_)
+                        return self->Write();
                       self->writing_ = false;
                       self->Cork(false);  // sends what the cork held
                       if (self->close_requested_) self->DoClose();
