@@ -145,6 +145,25 @@ async function until(condition, what) {
 
 const dotsIn = (page, kind) => page.locator(`#strip .dot.${kind}`).count();
 
+// Records, in the page, what the evaluator sees each time the notice or the strip changes:
+// a state that lasts only until the next generation arrives cannot be missed by polling.
+async function recordScreens(page) {
+  await page.evaluate(() => {
+    window.screens = [];
+    const notice = document.getElementById('notice');
+    const strip = document.getElementById('strip');
+    const look = () => window.screens.push({
+      notice: notice.hidden ? '' : notice.textContent,
+      saved: strip.querySelectorAll('.dot.saved').length,
+      progress: document.getElementById('progress').textContent,
+    });
+    const observer = new MutationObserver(look);
+    for (const node of [notice, strip])
+      observer.observe(node, { attributes: true, childList: true, subtree: true, characterData: true });
+  });
+}
+const screensSeen = (page) => page.evaluate(() => window.screens);
+
 async function evaluatorScoresAGeneration(browser, server) {
   const proxy = new CuttableProxy(server.port);
   const proxyPort = await proxy.listen();
@@ -230,10 +249,15 @@ async function evaluatorScoresAGeneration(browser, server) {
   await page.locator('#connection[data-state="online"]').waitFor(WAIT);
   await savedCount(6);
   await page.screenshot({ path: path.join(artefacts, 'evaluator.png') });
+  // The last score finishes the generation, and this evaluator is the whole panel: the page says
+  // every candidate is scored, then shows the next generation by itself.
+  await recordScreens(page);
   await byKeyboard(4, 8);
   await byMouse(3, 10);
-  await savedCount(8);
-  await page.locator('#notice:not([hidden])').waitFor(WAIT);
+  await page.locator('#progress', { hasText: 'generation 2 of 3' }).waitFor(WAIT);
+  const screens = await screensSeen(page);
+  const done = screens.findIndex((s) => s.saved === 8 && /scored every candidate/.test(s.notice));
+  assert.ok(done >= 0, `the page said the generation was done (it showed ${JSON.stringify(screens.slice(-4))})`);
   assert.equal(scored, 8);
 
   const rows = await csvRows(server.base, 's1');
