@@ -168,13 +168,27 @@ std::vector<Genome> NextGeneration(const space::DanceSpace& space,
       // population keeps exploring.
       if (random->Unit() < s.mutation || seen.count(child)) {
         const int l = s.evolving[random->Below(s.evolving.size())];
-        const auto near = NearestElements(space, l, child[l], s.neighbours, s.below_id);
+        const auto near = s.neighbours_known
+                              ? s.neighbours_known->Of(space, l, child[l], s.neighbours, s.below_id)
+                              : NearestElements(space, l, child[l], s.neighbours, s.below_id);
         if (!near.empty()) child[l] = near[random->Below(near.size())];
       }
       return child;
     }));
   }
   return out;
+}
+
+std::vector<ElementId> NeighbourCache::Of(const space::DanceSpace& space, int limb,
+                                          ElementId element, int count, std::int64_t below_id) {
+  const auto key = std::make_tuple(limb, element, count, below_id);
+  {
+    const std::lock_guard lock(mutex_);
+    if (auto it = known_.find(key); it != known_.end()) return it->second;
+  }
+  std::vector<ElementId> near = NearestElements(space, limb, element, count, below_id);
+  const std::lock_guard lock(mutex_);
+  return known_.emplace(key, std::move(near)).first->second;
 }
 
 std::vector<std::size_t> ShuffledOrder(std::size_t n, Random* random) {

@@ -2,6 +2,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <tuple>
 #include <vector>
 
 #include "common/result.h"
@@ -22,6 +26,21 @@ struct Scored {
   double fitness = 0.0;
 };
 
+/// Each element's nearest neighbours (NearestElements), worked out once: a space's limb can
+/// have thousands of elements, and breeding asks for the same few hundred again and again.
+/// Shared by copies of the settings, from any thread.
+class NeighbourCache {
+ public:
+  [[nodiscard]] std::vector<space::ElementId> Of(const space::DanceSpace& space, int limb,
+                                                 space::ElementId element, int count,
+                                                 std::int64_t below_id);
+
+ private:
+  std::mutex mutex_;
+  std::map<std::tuple<int, space::ElementId, int, std::int64_t>, std::vector<space::ElementId>>
+      known_;
+};
+
 /// Plain interactive evolution of postures.
 struct EvolutionSettings {
   std::vector<int> evolving;  ///< limb indices that change; the others keep the base posture's
@@ -36,6 +55,8 @@ struct EvolutionSettings {
   std::int64_t below_id = 0;
   /// Genomes it refuses are drawn again (empty: every genome may be a candidate).
   CandidateScreen admissible;
+  /// Where mutation's neighbours are remembered (null: worked out each time). Only for one space.
+  std::shared_ptr<NeighbourCache> neighbours_known;
 };
 
 /// Checks the settings against the space and the base posture, naming what is wrong: limbs out

@@ -111,6 +111,7 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
   settings.below_id = config.below_id;
   settings.elite = std::max(1, config.population / 10);
   if (settings.elite >= settings.population) settings.elite = settings.population - 1;
+  settings.neighbours_known = std::make_shared<NeighbourCache>();
   ODORI_TRY(ValidateSettings(space, *base, settings));
   auto rejected = std::make_shared<int>(0);
   if (config.balance_check) {

@@ -217,6 +217,29 @@ TEST(EvolutionTest, MutationsPickNearNeighbours) {
   }
 }
 
+TEST(EvolutionTest, RememberedNeighboursBreedExactlyWhatWorkedOutOnesDo) {
+  NeighbourCache known;
+  const space::ElementId element = Space().elements(1).id(3);
+  EXPECT_EQ(known.Of(Space(), 1, element, 5, 0), NearestElements(Space(), 1, element, 5));
+  EXPECT_EQ(known.Of(Space(), 1, element, 5, 0), NearestElements(Space(), 1, element, 5))
+      << "asked again, from what it remembers";
+  EXPECT_EQ(known.Of(Space(), 1, element, 2, 0), NearestElements(Space(), 1, element, 2))
+      << "another count is another question";
+  auto breed = [](bool remember) {
+    EvolutionSettings s = AllLimbs();
+    if (remember) s.neighbours_known = std::make_shared<NeighbourCache>();
+    Random random(5);
+    std::vector<Genome> population = InitialPopulation(Space(), Base(), s, &random);
+    for (int generation = 0; generation < 6; ++generation) {
+      std::vector<Scored> scored;
+      for (const Genome& g : population) scored.push_back({g, static_cast<double>(g[0] % 5)});
+      population = NextGeneration(Space(), scored, s, &random);
+    }
+    return population;
+  };
+  EXPECT_EQ(breed(true), breed(false));
+}
+
 TEST(EvolutionTest, ConstrainedLimbsNeverTakeImaginedElements) {
   // A legs element that is imagined (say, imported from another space): never a candidate.
   DanceSpace space = Space();
