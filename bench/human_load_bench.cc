@@ -1,13 +1,13 @@
 // Human load of interactive evolution: how many human ratings it takes until the best posture
 // found reaches a target true score, for plain interactive evolution (humans score every
 // candidate) and for the semi-interactive mode (the machine evaluator chooses each generation
-// from a larger bred pool and scores what it can), on the same seeds and for as many
-// generations. The target is, per seed, `progress` of the way from the base posture's true score
-// to the best any candidate can have ("possible"); a session that never reaches it counts with
-// every rating it used, so that the count is a lower bound (marked ">"). Also: the best true
-// score each mode found, the best the semi-interactive one had found once it had spent the
-// plain session's whole human budget, and the machine's prediction error (RMSE) against the
-// panel's trimmed mean, by generation.
+// from larger pools bred several generations ahead on its estimates, and scores what it can),
+// on the same seeds and for as many generations. The target is, per seed, `progress` of the way
+// from the base posture's true score to the best any candidate can have ("possible"); a session
+// that never reaches it counts with every rating it used, so that the count is a lower bound
+// (marked ">"). Also: the best true score each mode found, the best the semi-interactive one
+// had found once it had spent the plain session's whole human budget, and the machine's
+// prediction error (RMSE) against the panel's trimmed mean, by generation.
 //
 // The humans are simulated evaluators (pseudo-IEC users) that score over the real protocol
 // against the real `odori serve`: a hidden taste that is smooth in the joint values (retention
@@ -17,7 +17,7 @@
 // trust is measured with. Target: at least 8x fewer human ratings for the same final quality.
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--panel N]
-//                    [--min-share X] [--threshold X] [--pool N] [--progress X]
+//                    [--min-share X] [--threshold X] [--pool N] [--ahead N] [--progress X]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -54,6 +54,7 @@ struct Settings {
   double min_share = 0.1;
   double threshold = 0.6;
   int pool = 4;
+  int ahead = 8;  ///< generations bred on the machine's estimates generations before each one people see
   /// The target: this share of the way from the base posture's true score to the best possible.
   double progress = 0.5;
 };
@@ -109,7 +110,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   json create{{"space", space},         {"limbs", limbs}, {"population", s.population},
               {"generations", generations}, {"seed", seed}, {"panel", s.panel}};
   if (machine) create["machine"] = {{"threshold", s.threshold}, {"min_share", s.min_share},
-                                    {"pool", s.pool}};
+                                    {"pool", s.pool}, {"ahead", s.ahead}};
   auto created = (*op)->Request("session.create", create);
   if (!created.ok()) {
     std::fprintf(stderr, "human_load_bench: %s\n", created.error().ToString().c_str());
@@ -231,9 +232,10 @@ int Bench(const Settings& s) {
 
   std::printf("human load: %d seeds, population %d, up to %d generations, %d simulated evaluators "
               "over the protocol; semi-interactive: threshold alpha >= %.2f, "
-              "humans see >= %.0f%%, each generation chosen from %dx as many\n",
+              "humans see >= %.0f%%, each generation chosen from %dx as many, bred %d "
+              "generations ahead\n",
               s.seeds, s.population, s.generations, s.panel, s.threshold,
-              100 * s.min_share, s.pool);
+              100 * s.min_share, s.pool, s.ahead);
   std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "seed", "base", "possible",
               "target", "plain ratings", "semi ratings", "plain end", "semi  ", "semi end");
   std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "", "", "", "", "", "", "",
@@ -355,6 +357,7 @@ int main(int argc, char** argv) {
     else if (flag == "--min-share") s.min_share = std::atof(v);
     else if (flag == "--threshold") s.threshold = std::atof(v);
     else if (flag == "--pool") s.pool = std::atoi(v);
+    else if (flag == "--ahead") s.ahead = std::atoi(v);
     else if (flag == "--progress") s.progress = std::atof(v);
     else {
       std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());

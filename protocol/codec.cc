@@ -209,6 +209,7 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     m.machine.threshold = g.Number("threshold", 0.01, 1.0, m.machine.threshold);
     m.machine.min_share = g.Number("min_share", 0.0, 1.0, m.machine.min_share);
     m.machine.pool = static_cast<int>(g.Integer("pool", 1, 50, true, m.machine.pool));
+    m.machine.ahead = static_cast<int>(g.Integer("ahead", 0, 50, true, m.machine.ahead));
     g.NoOthers();
   }
   if (routines) {
@@ -477,7 +478,7 @@ std::string Serialize(const ClientMessage& message) {
       if (m.repeats) j["repeats"] = m.repeats;
       if (m.machine.enabled)
         j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share},
-                        {"pool", m.machine.pool}};
+                        {"pool", m.machine.pool}, {"ahead", m.machine.ahead}};
       if (m.routines.enabled)
         j["routines"] = {{"length", m.routines.length},   {"tau", m.routines.tau},
                          {"alpha", m.routines.alpha},     {"gamma", m.routines.gamma},

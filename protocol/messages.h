@@ -76,6 +76,8 @@ struct SessionCreate {
     /// Each generation is the most promising of this many times as many bred genomes, by the
     /// machine's prediction and uncertainty (1: evolution's own).
     int pool = 4;
+    /// Generations bred on the machine's estimates alone before each one people see.
+    int ahead = 8;
   };
   Machine machine{};
   /// A routine session: candidates are routines of the space's scored postures from `base`,

@@ -943,6 +943,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   config.machine.threshold = m.machine.threshold;
   config.machine.min_share = m.machine.min_share;
   config.machine.pool = m.machine.pool;
+  config.machine.ahead = m.machine.ahead;
   config.machine.wait_for_learning = true;  // trained on the learning thread (TeachMachine)
   config.routines.enabled = m.routines.enabled;
   config.routines.length = m.routines.length;
@@ -1319,6 +1320,7 @@ json MachineJson(const session::SessionEngine& e) {
   return {{"threshold", e.config().machine.threshold},
           {"min_share", e.config().machine.min_share},
           {"pool", e.config().machine.pool},
+          {"ahead", e.config().machine.ahead},
           {"learning", e.learning()},
           {"human_ratings", ratings},
           {"generations", generations}};

@@ -62,6 +62,11 @@ struct MachineConfig {
   /// uncertainty in their favour (1: no choice, evolution's own). Cheap for humans, who see
   /// only the chosen ones.
   int pool = 1;
+  /// Generations evolution breeds ahead on the machine's upper bounds alone before each one
+  /// people see, each keeping the population the machine rates highest; the generation shown
+  /// takes, in turn, the best bred ahead and the best of the first pool, and no genome people
+  /// have scored already (0: the first pool only, as sessions journaled before this chose).
+  int ahead = 0;
   /// A generation's end waits for SessionEngine::MachineLearned, so that the server can train
   /// the machine away from its own thread (sessions journaled before that learned at once).
   bool wait_for_learning = false;

@@ -157,6 +157,7 @@ std::string ConfigToJson(const SessionConfig& c) {
                            {"threshold", c.machine.threshold},
                            {"min_share", c.machine.min_share},
                            {"pool", c.machine.pool},
+                           {"ahead", c.machine.ahead},
                            {"wait_for_learning", c.machine.wait_for_learning}}}};
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
@@ -192,6 +193,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.threshold = m.at("threshold").get<double>();
       c.machine.min_share = m.at("min_share").get<double>();
       c.machine.pool = m.value("pool", 1);  // or before the machine chose from a pool
+      c.machine.ahead = m.value("ahead", 0);  // or before it bred ahead
       c.machine.wait_for_learning = m.value("wait_for_learning", false);  // or learned at once
     }
     if (j.contains("routines")) {  // or before routine sessions

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -80,6 +82,8 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
       return Error{"machine.min_share", "must be from 0 to 1"};
     if (config.machine.pool < 1 || config.machine.pool > 50)
       return Error{"machine.pool", "must be from 1 to 50"};
+    if (config.machine.ahead < 0 || config.machine.ahead > 50)
+      return Error{"machine.ahead", "must be from 0 to 50"};
   }
   std::set<std::string> names;
   for (const protocol::Criterion& c : config.criteria) {
@@ -449,24 +453,27 @@ std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
   const int pool = scorer_ ? config_.machine.pool : 1;
   if (pool <= 1 || sample_genomes_.size() < 2)
     return NextGeneration(*space_, scored, settings_, &random_);
+  return config_.machine.ahead > 0 ? ChooseBredAhead(scored) : ChooseFromOnePool(scored);
+}
+
+double SessionEngine::UpperBound(const Genome& genome) const {
+  const auto e = scorer_->Estimate(genome);
+  if (!e) return -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (std::size_t c = 0; c < e->mean.size(); ++c) sum += e->mean[c] + e->spread[c];
+  return sum / static_cast<double>(e->mean.size());
+}
+
+std::vector<Genome> SessionEngine::ChooseFromOnePool(const std::vector<Scored>& scored) {
   EvolutionSettings wide = settings_;
-  wide.population = settings_.population * pool;
+  wide.population = settings_.population * config_.machine.pool;
   std::vector<Genome> bred = NextGeneration(*space_, scored, wide, &random_);
-  // The elite stay as evolution made them (first); the rest are ranked by an upper confidence
-  // bound, mean plus spread averaged over the criteria, so that the machine's doubt is explored
-  // rather than avoided.
+  // The elite stay as evolution made them (first); the rest are ranked by the upper bound, so
+  // that the machine's doubt is explored rather than avoided.
   const std::size_t elite = std::min<std::size_t>(static_cast<std::size_t>(settings_.elite),
                                                   bred.size());
   std::vector<std::pair<double, std::size_t>> ranked;
-  for (std::size_t i = elite; i < bred.size(); ++i) {
-    // A genome the machine cannot estimate (its features fail) comes after every other.
-    double bound = -std::numeric_limits<double>::infinity();
-    if (const auto e = scorer_->Estimate(bred[i])) {
-      bound = 0.0;
-      for (std::size_t c = 0; c < e->mean.size(); ++c) bound += e->mean[c] + e->spread[c];
-    }
-    ranked.emplace_back(-bound, i);
-  }
+  for (std::size_t i = elite; i < bred.size(); ++i) ranked.emplace_back(-UpperBound(bred[i]), i);
   std::stable_sort(ranked.begin(), ranked.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Genome> chosen(bred.begin(), bred.begin() + static_cast<std::ptrdiff_t>(elite));
@@ -474,6 +481,66 @@ std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
     if (chosen.size() >= static_cast<std::size_t>(settings_.population)) break;
     chosen.push_back(std::move(bred[i]));
   }
+  return chosen;
+}
+
+std::vector<Genome> SessionEngine::ChooseBredAhead(const std::vector<Scored>& scored) {
+  EvolutionSettings wide = settings_;
+  wide.population = settings_.population * config_.machine.pool;
+  const auto population = static_cast<std::size_t>(settings_.population);
+  // Generations bred ahead: evolution goes on with the machine's bound as fitness, each keeping
+  // the population it rates highest, so that what people see has come several steps from what
+  // they scored.
+  std::map<Genome, double> bred;  // every genome bred ahead, with its bound
+  std::vector<Scored> parents = scored, first;
+  for (int r = 0; r <= config_.machine.ahead; ++r) {
+    std::vector<Scored> next;
+    for (Genome& g : NextGeneration(*space_, parents, wide, &random_)) {
+      auto [it, added] = bred.emplace(g, 0.0);
+      if (added) it->second = UpperBound(it->first);
+      next.push_back({std::move(g), it->second});
+    }
+    if (r == 0) first = next;  // one step from what people scored
+    std::stable_sort(next.begin(), next.end(),
+                     [](const Scored& a, const Scored& b) { return a.fitness > b.fitness; });
+    next.resize(std::min(next.size(), population));
+    parents = std::move(next);
+  }
+  // Shown: the elite as people scored them; then, in turn, the best of everything bred ahead
+  // and the best one step away, so that a machine that is wrong far off does not take the whole
+  // search with it; never a genome people have scored already.
+  std::vector<Genome> chosen;
+  std::set<Genome> taken;
+  std::vector<Scored> by_panel = scored;
+  std::stable_sort(by_panel.begin(), by_panel.end(),
+                   [](const Scored& a, const Scored& b) { return a.fitness > b.fitness; });
+  for (const Scored& s : by_panel)
+    if (chosen.size() < static_cast<std::size_t>(settings_.elite) && taken.insert(s.genome).second)
+      chosen.push_back(s.genome);
+  std::vector<std::pair<double, const Genome*>> far, near;
+  for (const auto& [g, b] : bred)
+    if (!learned_.count(g)) far.emplace_back(b, &g);
+  for (const Scored& f : first)
+    if (!learned_.count(f.genome)) near.emplace_back(f.fitness, &f.genome);
+  for (auto* list : {&far, &near})
+    std::stable_sort(list->begin(), list->end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+  auto next_of = [&](const auto& list, std::size_t* k) -> const Genome* {
+    while (*k < list.size() && taken.count(*list[*k].second)) ++*k;
+    return *k < list.size() ? list[*k].second : nullptr;
+  };
+  for (std::size_t i = 0, j = 0; chosen.size() < population;) {
+    const Genome* g = chosen.size() % 2 == 1 ? next_of(near, &j) : nullptr;
+    if (!g) g = next_of(far, &i);
+    if (!g) g = next_of(near, &j);
+    if (!g) break;
+    taken.insert(*g);
+    chosen.push_back(*g);
+  }
+  // Should too few new genomes have been bred, evolution's own fill the rest.
+  if (chosen.size() < population)
+    for (Genome& g : NextGeneration(*space_, scored, settings_, &random_))
+      if (chosen.size() < population && taken.insert(g).second) chosen.push_back(std::move(g));
   return chosen;
 }
 

@@ -230,6 +230,14 @@ class SessionEngine {
   /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
   /// and a pool above 1, the most promising of a pool bred that many times larger.
   std::vector<Genome> Breed(const std::vector<Scored>& scored);
+  /// What the machine rates a genome at its most hopeful: prediction plus spread, averaged over
+  /// the criteria (-infinity when it cannot estimate it).
+  [[nodiscard]] double UpperBound(const Genome& genome) const;
+  /// Sessions journaled before `ahead`: the elite, then the highest bounds of one bred pool.
+  std::vector<Genome> ChooseFromOnePool(const std::vector<Scored>& scored);
+  /// The elite, then genomes bred `ahead` generations on the machine's bounds and one step
+  /// away, in turn.
+  std::vector<Genome> ChooseBredAhead(const std::vector<Scored>& scored);
 
   struct StoredScore {
     std::string evaluator, candidate;

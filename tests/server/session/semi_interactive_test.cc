@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "server/session/session_command.h"
@@ -379,6 +380,11 @@ TEST(SemiInteractiveTest, BadMachineSettingsAreNamed) {
   auto pool = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
   ASSERT_FALSE(pool.ok());
   EXPECT_EQ(pool.error().where, "machine.pool");
+  c.machine.pool = 4;
+  c.machine.ahead = 51;
+  auto ahead = SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false));
+  ASSERT_FALSE(ahead.ok());
+  EXPECT_EQ(ahead.error().where, "machine.ahead");
 }
 
 // The mean over a generation's candidates of what the panel's truth gives them.
@@ -422,6 +428,77 @@ TEST(SemiInteractiveTest, OnceItHasLearnedTheMachineChoosesEachGenerationFromALa
   EXPECT_EQ(pooled[0], plain[0]) << "nothing learned yet: no choice";
   EXPECT_GT(pooled[1], plain[1] + 1.0);
   EXPECT_GT(pooled[2], plain[2] + 1.0);
+}
+
+TEST(SemiInteractiveTest, BreedingAheadShowsWhatTheMachineRatesHigherAndNothingScoredAgain) {
+  // Humans score everything (threshold 1); the machine knows the panel's truth. With `ahead`,
+  // evolution goes on on its upper bounds for that many generations before one is shown.
+  struct Shown {
+    std::vector<double> best_bound;  // per generation from 1: the highest among its candidates
+    std::vector<int> seen_before;    // per generation from 1: candidates scored in an earlier one
+  };
+  auto run = [](int ahead) {
+    SessionConfig c = MachineConfigured(3);
+    c.machine.threshold = 1.0;
+    c.machine.pool = 4;
+    c.machine.ahead = ahead;
+    c.generations = 3;
+    auto scorer = std::make_shared<ScriptedScorer>(false);
+    auto engine = SessionEngine::Create("s1", Space(), c, {}, scorer);
+    EXPECT_TRUE(engine.ok()) << engine.error().ToString();
+    Shown shown;
+    std::set<Genome> scored;
+    for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+    Ok(engine->Start());
+    int n = 0;
+    while (engine->phase() == Phase::kRunning) {
+      EXPECT_EQ(engine->candidates().size(), 10u) << "breeding ahead never changes the population";
+      if (engine->generation() > 0) {
+        double best = -1e9;
+        int again = 0;
+        for (const auto& [cid, genome] : engine->candidates()) {
+          const MachineEstimate e = *scorer->Estimate(genome);
+          best = std::max(best, 0.5 * (e.mean[0] + e.spread[0] + e.mean[1] + e.spread[1]));
+          again += scored.count(genome) ? 1 : 0;
+        }
+        shown.best_bound.push_back(best);
+        shown.seen_before.push_back(again);
+      }
+      for (const auto& [cid, genome] : engine->candidates()) scored.insert(genome);
+      for (const char* e : {"ana", "ben", "chie"}) {
+        const std::vector<std::string> order = *engine->OrderOf(e);
+        for (const std::string& cid : order) {
+          const Genome& g = *engine->GenomeOf(cid);
+          Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), Truth(g, 0), Truth(g, 1))));
+        }
+      }
+    }
+    return shown;
+  };
+  const Shown one_pool = run(0), ahead = run(8);
+  ASSERT_EQ(one_pool.best_bound.size(), 2u);
+  ASSERT_EQ(ahead.best_bound.size(), 2u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    // Both start from the same first pool; what is bred ahead adds to it.
+    EXPECT_GE(ahead.best_bound[g], one_pool.best_bound[g]) << "generation " << g + 1;
+    EXPECT_LE(ahead.seen_before[g], 1) << "only the elite is shown again, generation " << g + 1;
+  }
+  EXPECT_GT(ahead.best_bound[0] + ahead.best_bound[1],
+            one_pool.best_bound[0] + one_pool.best_bound[1]);
+  EXPECT_EQ(run(8).best_bound, ahead.best_bound) << "the same seed chooses the same";
+}
+
+TEST(SemiInteractiveTest, BreedingAheadIsJournaledAndOldSessionsChoseFromOnePool) {
+  SessionConfig c = MachineConfigured(1);
+  c.machine.ahead = 8;
+  auto config = ConfigFromJson(ConfigToJson(c));
+  ASSERT_TRUE(config.ok());
+  EXPECT_EQ(config->machine.ahead, 8);
+  json old = json::parse(ConfigToJson(c));
+  old["machine"].erase("ahead");
+  auto before = ConfigFromJson(old.dump());
+  ASSERT_TRUE(before.ok());
+  EXPECT_EQ(before->machine.ahead, 0);
 }
 
 }  // namespace
