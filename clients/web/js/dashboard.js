@@ -367,7 +367,8 @@ function machine(s) {
   return h('div', { class: 'machine' },
     h('h3', {}, 'Machine evaluator', h('span', { class: 'hint' },
       ` ${s.machine.human_ratings} human ratings · scores alone once α ≥ ${fixed(s.machine.threshold)}` +
-      (s.machine.pool > 1 ? ` · picks each generation from ${s.machine.pool}× as many` : ''))),
+      (s.machine.pool > 1 ? ` · picks each generation from ${s.machine.pool}× as many` : '') +
+      (s.machine.pool > 1 && s.machine.ahead > 0 ? `, bred ${s.machine.ahead} generations ahead on its estimates` : ''))),
     h('table', {},
       h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
         h('th', {}, 'Agreement (α)'), h('th', {}, 'Error (RMSE)'))),
