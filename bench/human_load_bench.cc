@@ -54,7 +54,7 @@ struct Settings {
   double min_share = 0.1;
   double threshold = 0.6;
   int pool = 4;
-  int ahead = 8;  ///< generations bred on the machine's estimates generations before each one people see
+  int ahead = 8;  ///< generations bred on the machine's estimates before each one people see
   /// The target: this share of the way from the base posture's true score to the best possible.
   double progress = 0.5;
 };

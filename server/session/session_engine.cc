@@ -22,6 +22,9 @@ Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
   return Refusal{code, std::move(message), std::move(field)};
 }
 
+// For stable sorts, best first: equal fitness keeps the earlier genome first.
+bool FitterFirst(const Scored& a, const Scored& b) { return a.fitness > b.fitness; }
+
 // A generation's n-th item: candidates, their replacements and hidden items alike.
 std::string CandidateId(int generation, std::size_t n) {
   return "g" + std::to_string(generation) + "c" + std::to_string(n);
@@ -501,8 +504,7 @@ std::vector<Genome> SessionEngine::ChooseBredAhead(const std::vector<Scored>& sc
       next.push_back({std::move(g), it->second});
     }
     if (r == 0) first = next;  // one step from what people scored
-    std::stable_sort(next.begin(), next.end(),
-                     [](const Scored& a, const Scored& b) { return a.fitness > b.fitness; });
+    std::stable_sort(next.begin(), next.end(), FitterFirst);
     next.resize(std::min(next.size(), population));
     parents = std::move(next);
   }
@@ -512,8 +514,7 @@ std::vector<Genome> SessionEngine::ChooseBredAhead(const std::vector<Scored>& sc
   std::vector<Genome> chosen;
   std::set<Genome> taken;
   std::vector<Scored> by_panel = scored;
-  std::stable_sort(by_panel.begin(), by_panel.end(),
-                   [](const Scored& a, const Scored& b) { return a.fitness > b.fitness; });
+  std::stable_sort(by_panel.begin(), by_panel.end(), FitterFirst);
   for (const Scored& s : by_panel)
     if (chosen.size() < static_cast<std::size_t>(settings_.elite) && taken.insert(s.genome).second)
       chosen.push_back(s.genome);

@@ -228,7 +228,8 @@ class SessionEngine {
   /// After a finished generation (scored as `scored`): the next one, or the session's end.
   void BeginNextOrFinish(const std::vector<Scored>& scored, std::vector<SessionEvent>* events);
   /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
-  /// and a pool above 1, the most promising of a pool bred that many times larger.
+  /// and a pool above 1, what the machine chooses (ChooseBredAhead, or ChooseFromOnePool for
+  /// sessions journaled before `ahead`).
   std::vector<Genome> Breed(const std::vector<Scored>& scored);
   /// What the machine rates a genome at its most hopeful: prediction plus spread, averaged over
   /// the criteria (-infinity when it cannot estimate it).

@@ -155,7 +155,6 @@ async function recordScreens(page) {
     const look = () => window.screens.push({
       notice: notice.hidden ? '' : notice.textContent,
       saved: strip.querySelectorAll('.dot.saved').length,
-      progress: document.getElementById('progress').textContent,
     });
     const observer = new MutationObserver(look);
     for (const node of [notice, strip])
@@ -256,8 +255,8 @@ async function evaluatorScoresAGeneration(browser, server) {
   await byMouse(3, 10);
   await page.locator('#progress', { hasText: 'generation 2 of 3' }).waitFor(WAIT);
   const screens = await screensSeen(page);
-  const done = screens.findIndex((s) => s.saved === 8 && /scored every candidate/.test(s.notice));
-  assert.ok(done >= 0, `the page said the generation was done (it showed ${JSON.stringify(screens.slice(-4))})`);
+  const done = screens.some((s) => s.saved === 8 && /scored every candidate/.test(s.notice));
+  assert.ok(done, `the page said the generation was done (it showed ${JSON.stringify(screens.slice(-4))})`);
   assert.equal(scored, 8);
 
   const rows = await csvRows(server.base, 's1');

@@ -479,7 +479,8 @@ TEST(SemiInteractiveTest, BreedingAheadShowsWhatTheMachineRatesHigherAndNothingS
   ASSERT_EQ(one_pool.best_bound.size(), 2u);
   ASSERT_EQ(ahead.best_bound.size(), 2u);
   for (std::size_t g = 0; g < 2; ++g) {
-    // Both start from the same first pool; what is bred ahead adds to it.
+    // Generation 1 starts from the same first pool in both, and what is bred ahead adds to it;
+    // generation 2 carries that lead on.
     EXPECT_GE(ahead.best_bound[g], one_pool.best_bound[g]) << "generation " << g + 1;
     EXPECT_LE(ahead.seen_before[g], 1) << "only the elite is shown again, generation " << g + 1;
   }
