@@ -73,7 +73,30 @@ std::pair<const void*, std::size_t> Statement::Blob(int c) const {
   return {p, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, c))};
 }
 
-Database::~Database() { sqlite3_close_v2(db_); }
+Database::~Database() {
+  begins_.clear();  // statements go before their connection
+  commits_.clear();
+  sqlite3_close_v2(db_);
+}
+
+Result<void> Database::StepTransactionStatement(bool begin, int at) {
+  std::vector<Statement>& cache = begin ? begins_ : commits_;
+  const char* what = begin ? "begin transaction" : "commit";
+  const auto i = static_cast<std::size_t>(at);
+  if (cache.size() <= i) cache.resize(i + 1);
+  if (!cache[i].ok()) {
+    const std::string sql = at == 0 ? (begin ? "BEGIN IMMEDIATE" : "COMMIT")
+                                    : (begin ? "SAVEPOINT nested" : "RELEASE nested") +
+                                          std::to_string(at);
+    cache[i] = Statement(db_, sql.c_str());
+    if (!cache[i].ok()) return Failure(what);
+  }
+  const int rc = cache[i].Step();
+  Error failed = rc == SQLITE_DONE ? Error{} : Failure(what);
+  cache[i].Reset();
+  if (rc != SQLITE_DONE) return failed;
+  return {};
+}
 
 Result<void> Database::Exec(const char* sql, const std::string& what) {
   char* message = nullptr;
@@ -112,16 +135,13 @@ Result<void> Database::Checkpoint(bool every_frame) {
 }
 
 Result<void> Database::Begin() {
-  const std::string sql =
-      depth_ == 0 ? "BEGIN IMMEDIATE" : "SAVEPOINT nested" + std::to_string(depth_);
-  ODORI_TRY(Exec(sql.c_str(), "begin transaction"));
+  ODORI_TRY(StepTransactionStatement(true, depth_));
   ++depth_;
   return {};
 }
 
 Result<void> Database::Commit() {
-  const std::string sql = depth_ == 1 ? "COMMIT" : "RELEASE nested" + std::to_string(depth_ - 1);
-  ODORI_TRY(Exec(sql.c_str(), "commit"));
+  ODORI_TRY(StepTransactionStatement(false, depth_ - 1));  // if it fails, still open
   --depth_;
   return {};
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "common/result.h"
 
@@ -94,8 +95,14 @@ class Database {
 
  private:
   Database(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  /// Begins (or ends) a transaction at depth `at` with a statement prepared once per depth: a
+  /// group commit opens and closes a savepoint per write, and parsing those statements each
+  /// time was a tenth of its work.
+  Result<void> StepTransactionStatement(bool begin, int at);
   sqlite3* db_;
   std::string path_;
+  /// By depth: BEGIN IMMEDIATE or SAVEPOINT nestedN; COMMIT or RELEASE nestedN.
+  std::vector<Statement> begins_, commits_;
   int depth_ = 0;
   int wal_pages_ = 0;
 };
