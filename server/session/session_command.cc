@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_writer.h"
+
 namespace odori::session {
 namespace {
 
@@ -14,10 +16,11 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
-json ScoresJson(const std::vector<std::pair<std::string, int>>& scores) {
-  json j = json::array();
-  for (const auto& [name, value] : scores) j.push_back({name, value});
-  return j;
+// [[criterion, score], ...], in the order given.
+void WriteScores(JsonWriter& w, const std::vector<std::pair<std::string, int>>& scores) {
+  w.BeginArray();
+  for (const auto& [name, value] : scores) w.BeginArray().String(name).Int(value).EndArray();
+  w.EndArray();
 }
 
 Result<std::vector<std::pair<std::string, int>>> ScoresOf(const json& j) {
@@ -34,47 +37,45 @@ Result<std::vector<std::pair<std::string, int>>> ScoresOf(const json& j) {
 }  // namespace
 
 std::string CommandToJson(const Command& command) {
-  return std::visit(Overloaded{
-                        [](const StartCommand&) {
-                          return json{{"op", "start"}};
-                        },
-                        [](const PauseCommand&) {
-                          return json{{"op", "pause"}};
-                        },
-                        [](const ResumeCommand&) {
-                          return json{{"op", "resume"}};
-                        },
-                        [](const CloseCommand&) {
-                          return json{{"op", "close"}};
-                        },
-                        [](const JoinCommand& c) {
-                          return json{{"op", "join"}, {"evaluator", c.evaluator}};
-                        },
-                        [](const ScoreCommand& c) {
-                          return json{{"op", "score"},
-                                      {"evaluator", c.evaluator},
-                                      {"candidate", c.score.candidate},
-                                      {"score_id", c.score.score_id},
-                                      {"scores", ScoresJson(c.score.scores)},
-                                      {"comment", c.score.comment}};
-                        },
-                        [](const RoutinesCheckedCommand& c) {
-                          json checks = json::array();
-                          for (const RoutineCheck& k : c.checks)
-                            checks.push_back({{"candidate", k.candidate},
-                                              {"fell", k.fell},
-                                              {"at", k.at},
-                                              {"reason", k.reason}});
-                          return json{{"op", "routines_checked"},
-                                      {"generation", c.generation},
-                                      {"checks", checks}};
-                        },
-                        [](const MachineLearnedCommand& c) {
-                          return json{{"op", "machine_learned"}, {"generation", c.generation}};
-                        },
-                    },
-                    command)
-      .dump();
+  return std::visit(
+      Overloaded{
+          [](const StartCommand&) { return json{{"op", "start"}}.dump(); },
+          [](const PauseCommand&) { return json{{"op", "pause"}}.dump(); },
+          [](const ResumeCommand&) { return json{{"op", "resume"}}.dump(); },
+          [](const CloseCommand&) { return json{{"op", "close"}}.dump(); },
+          [](const JoinCommand& c) {
+            return json{{"op", "join"}, {"evaluator", c.evaluator}}.dump();
+          },
+          [](const ScoreCommand& c) {
+            // The one journaled per score: written directly, the same text as dump() gives.
+            JsonWriter w;
+            w.BeginObject()
+                .Key("candidate").String(c.score.candidate)
+                .Key("comment").String(c.score.comment)
+                .Key("evaluator").String(c.evaluator)
+                .Key("op").String("score")
+                .Key("score_id").String(c.score.score_id)
+                .Key("scores");
+            WriteScores(w, c.score.scores);
+            return w.EndObject().Take();
+          },
+          [](const RoutinesCheckedCommand& c) {
+            json checks = json::array();
+            for (const RoutineCheck& k : c.checks)
+              checks.push_back({{"candidate", k.candidate},
+                                {"fell", k.fell},
+                                {"at", k.at},
+                                {"reason", k.reason}});
+            return json{{"op", "routines_checked"},
+                        {"generation", c.generation},
+                        {"checks", checks}}
+                .dump();
+          },
+          [](const MachineLearnedCommand& c) {
+            return json{{"op", "machine_learned"}, {"generation", c.generation}}.dump();
+          },
+      },
+      command);
 }
 
 Result<Command> CommandFromJson(const std::string& text) {
@@ -136,7 +137,9 @@ std::variant<std::vector<SessionEvent>, Refusal> Apply(SessionEngine& engine,
 }
 
 std::string ScoresToJson(const std::vector<std::pair<std::string, int>>& scores) {
-  return ScoresJson(scores).dump();
+  JsonWriter w;
+  WriteScores(w, scores);
+  return w.Take();
 }
 
 Result<std::vector<std::pair<std::string, int>>> ScoresFromJson(const std::string& text) {

@@ -7,8 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
-#include <sstream>
 #include <utility>
+
+#include "common/json_writer.h"
 
 namespace odori::session {
 namespace {
@@ -747,13 +748,16 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
   std::vector<SessionEvent> events;
   // Only the evaluator and operators learn how far one evaluator has got.
   events.push_back(Emit("score.accepted",
-                        json({{"evaluator", evaluator},
-                              {"candidate", s.candidate},
-                              {"score_id", s.score_id},
-                              {"generation", generation_},
-                              {"done", done},
-                              {"of", order->second.size()}})
-                            .dump(),
+                        JsonWriter()
+                            .BeginObject()
+                            .Key("candidate").String(s.candidate)
+                            .Key("done").Int(static_cast<std::int64_t>(done))
+                            .Key("evaluator").String(evaluator)
+                            .Key("generation").Int(generation_)
+                            .Key("of").Int(static_cast<std::int64_t>(order->second.size()))
+                            .Key("score_id").String(s.score_id)
+                            .EndObject()
+                            .Take(),
                         evaluator));
   FinishGenerationIfComplete(&events);
   return events;
@@ -861,12 +865,15 @@ void SessionEngine::BeginNextOrFinish(const std::vector<Scored>& scored,
 std::uint64_t SessionEngine::Digest() const {
   // The position of the session, and the running hash of everything that happened to it: every
   // event (candidates, orders, results) and every score's values.
-  std::ostringstream text;
-  text << id_ << '|' << PhaseName(phase_) << '|' << generation_ << '|' << seq_ << '|'
-       << random_.state() << '|' << panel_.size() << '|' << unscored_ << '|' << scores_.size()
-       << '|' << history_hash_;
+  // Taken after every command: concatenated, not streamed (the same text, cheaper).
+  std::string text = id_;
+  for (const std::string& part :
+       {std::string(PhaseName(phase_)), std::to_string(generation_), std::to_string(seq_),
+        std::to_string(random_.state()), std::to_string(panel_.size()), std::to_string(unscored_),
+        std::to_string(scores_.size()), std::to_string(history_hash_)})
+    text += '|' + part;
   std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (unsigned char c : text.str()) {
+  for (unsigned char c : text) {
     hash ^= c;
     hash *= 0x100000001b3ull;
   }

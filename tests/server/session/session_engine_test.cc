@@ -155,7 +155,16 @@ TEST(SessionEngineTest, ScoresAreCheckedAndIdempotent) {
   EXPECT_EQ(Refused(engine->Score("ana", unknown)).field, "scores.elegance");
   EXPECT_EQ(engine->Digest(), before);  // refusals changed nothing
 
-  EXPECT_EQ(Ok(engine->Score("ana", ScoreFor(c0, "k1", 8, 3))).size(), 1u);
+  const auto accepted = Ok(engine->Score("ana", ScoreFor(c0, "k1", 8, 3)));
+  ASSERT_EQ(accepted.size(), 1u);
+  // The event's text is folded into the digest: it stays what journals were replayed with.
+  EXPECT_EQ(accepted[0].data_json, nlohmann::json({{"evaluator", "ana"},
+                                                   {"candidate", c0},
+                                                   {"score_id", "k1"},
+                                                   {"generation", 0},
+                                                   {"done", 1},
+                                                   {"of", engine->OrderOf("ana")->size()}})
+                                       .dump());
   const std::uint64_t after = engine->Digest();
   EXPECT_TRUE(Ok(engine->Score("ana", ScoreFor(c0, "k1", 8, 3))).empty());  // resent
   EXPECT_EQ(engine->Digest(), after);

@@ -5,6 +5,7 @@
 #include <sqlite3.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "server/session/session_replay.h"
 #include "server/space/imagination.h"
@@ -93,6 +94,17 @@ TEST_F(JournalTest, CommandsRoundTripThroughTheirJournalText) {
   s.score.score_id = "id:1";
   s.score.scores = {{"innovation", 9}, {"basic feature retention", 2}};  // not sorted
   s.score.comment = "ünïcode, \"quotes\"\n";
+  // Journals written before scores were journaled without a JSON tree hold this same text.
+  EXPECT_EQ(CommandToJson(s),
+            nlohmann::json({{"op", "score"},
+                            {"evaluator", "e7"},
+                            {"candidate", "g3c1"},
+                            {"score_id", "id:1"},
+                            {"scores", nlohmann::json::array(
+                                           {nlohmann::json::array({"innovation", 9}),
+                                            nlohmann::json::array({"basic feature retention", 2})})},
+                            {"comment", s.score.comment}})
+                .dump());
   auto back = CommandFromJson(CommandToJson(s));
   ASSERT_TRUE(back.ok()) << back.error().ToString();
   const auto& r = std::get<ScoreCommand>(*back);
