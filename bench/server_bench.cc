@@ -3,11 +3,13 @@
 // every score durable before it is acknowledged: closed loop (as fast as replies come: the
 // throughput) and paced (a steady 2,000 scores/s in total, ten per evaluator per second: the
 // latency a busy panel sees); then the server's memory with 1,000 idle connections. Targets: p99
-// under 5 ms, at least 30% of the echo's round trips per second. Both servers are child processes
+// under 5 ms, at least 30% of the echo's round trips per second. The closed loops run in rounds,
+// echo then odori, and the ratio is the median round's. Both servers are child processes
 // with one I/O thread; the clients share this process's one. Also measured: how long the disk
 // under the database takes to sync one write, the floor under a durable score's latency.
 //
-//   server_bench [--evaluators N] [--scores-each N] [--paced-each N] [--paced-rate R] [--idle N]
+//   server_bench [--evaluators N] [--rounds N] [--scores-each N] [--paced-each N]
+//                [--paced-rate R] [--idle N]
 //   server_bench --echo-server      (what the bench runs as its echo child)
 #include <fcntl.h>
 #include <signal.h>
@@ -312,36 +314,43 @@ Figures RunLoad(asio::io_context& io, std::vector<std::shared_ptr<LoopClient>>& 
   return Summarise(rtts, std::chrono::duration<double>(Clock::now() - start).count());
 }
 
-int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate, int idle) {
+// One closed-loop run of a set of clients: its figures and the CPU both sides used.
+struct ClosedRun {
+  Figures figures;
+  double server_cpu = 0, client_cpu = 0;  // seconds
+};
+
+ClosedRun RunClosed(asio::io_context& io, std::vector<std::shared_ptr<LoopClient>>& clients,
+                    std::vector<double>& rtts, int frames, pid_t server) {
+  ClosedRun run;
+  const double server0 = CpuSeconds(server), client0 = CpuSeconds();
+  run.figures = RunLoad(io, clients, rtts, frames, 0);
+  run.server_cpu = CpuSeconds(server) - server0;
+  run.client_cpu = CpuSeconds() - client0;
+  return run;
+}
+
+int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double paced_rate,
+             int idle) {
   const std::string self = std::filesystem::canonical("/proc/self/exe").string();
   rlimit nofile{};
   getrlimit(RLIMIT_NOFILE, &nofile);
   nofile.rlim_cur = nofile.rlim_max;
   setrlimit(RLIMIT_NOFILE, &nofile);
   const int warmup = std::min(5, scores_each / 4);
+  asio::io_context io{1};
 
-  // 1. The bare echo server.
+  // 1. The bare echo server, its clients connected.
+  Child echo_server = Spawn({self, "--echo-server"}, "echo on ");
   std::vector<double> echo_rtts;
-  Figures echo, echo_paced;
-  double echo_cpu = 0, echo_client_cpu = 0;  // CPU seconds over the closed loop
-  {
-    Child child = Spawn({self, "--echo-server"}, "echo on ");
-    asio::io_context io{1};
-    const std::string sample = ScoreFrame("s1", "g0c123", "e0123456789ab-123", 12345);
-    std::vector<std::shared_ptr<LoopClient>> clients;
-    for (int e = 0; e < evaluators; ++e)
-      clients.push_back(std::make_shared<LoopClient>(
-          Connect(io, child.port), [&](int) { return sample; },
-          [](std::string_view, int) { return true; }, warmup, &echo_rtts));
-    const double echo_cpu0 = CpuSeconds(child.pid), client_cpu0 = CpuSeconds();
-    echo = RunLoad(io, clients, echo_rtts, scores_each, 0);
-    echo_cpu = CpuSeconds(child.pid) - echo_cpu0;
-    echo_client_cpu = CpuSeconds() - client_cpu0;
-    echo_paced = RunLoad(io, clients, echo_rtts, paced_each, paced_rate);
-    Stop(child);
-  }
+  std::vector<std::shared_ptr<LoopClient>> echo_clients;
+  const std::string sample = ScoreFrame("s1", "g0c123", "e0123456789ab-123", 12345);
+  for (int e = 0; e < evaluators; ++e)
+    echo_clients.push_back(std::make_shared<LoopClient>(
+        Connect(io, echo_server.port), [&](int) { return sample; },
+        [](std::string_view, int) { return true; }, warmup, &echo_rtts));
 
-  // 2. odori serve on a fresh database with the demo space.
+  // 2. odori serve on a fresh database with the demo space, its evaluators connected.
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("odori-server-bench-" + std::to_string(getpid()));
   std::filesystem::remove_all(dir);
@@ -359,14 +368,11 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
                         "0", "--max-rate", "100000", "--max-queued", "4096"},
                        "serving on http://127.0.0.1:");
   const double rss_start = RssMiB(server.pid);
-  asio::io_context io{1};
   std::string session;
   std::vector<std::string> tokens;
   {
     auto op = Connect(io, server.port);
     Call(*op, {{"type", "hello"}, {"id", "h"}, {"protocol", 1}, {"token", kOperatorToken}});
-    auto space = Call(*op, {{"type", "session.list"}, {"id", "l"}});
-    (void)space;
     // A population large enough that no generation ends during the run.
     json limbs = json::array({"L1", "L2"});
     auto created = Call(*op, {{"type", "session.create"},
@@ -415,15 +421,23 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
     clients.push_back(
         std::make_shared<LoopClient>(std::move(ws), frame, answers, warmup, &score_rtts));
   }
-  const double server_cpu0 = CpuSeconds(server.pid), client_cpu0 = CpuSeconds();
-  const Figures scores = RunLoad(io, clients, score_rtts, scores_each, 0);
-  const double server_cpu = CpuSeconds(server.pid) - server_cpu0;
-  const double client_cpu = CpuSeconds() - client_cpu0;
+
+  // 3. Closed loops, echo and odori in turn, so that both meet the machine in the same state:
+  // on a shared machine one run of each alone swings the ratio from 18% to 42%.
+  std::vector<ClosedRun> echo_runs, score_runs;
+  for (int r = 0; r < rounds; ++r) {
+    echo_runs.push_back(RunClosed(io, echo_clients, echo_rtts, scores_each, echo_server.pid));
+    score_runs.push_back(RunClosed(io, clients, score_rtts, scores_each, server.pid));
+  }
+  // 4. Paced, the same way.
+  const Figures echo_paced = RunLoad(io, echo_clients, echo_rtts, paced_each, paced_rate);
   const Figures paced = RunLoad(io, clients, score_rtts, paced_each, paced_rate);
   const double rss_busy = RssMiB(server.pid);
+  echo_clients.clear();
   clients.clear();
+  Stop(echo_server);
 
-  // 3. Memory with many idle connections (each has said hello).
+  // 5. Memory with many idle connections (each has said hello).
   std::vector<std::unique_ptr<Stream>> idle_links;
   const double rss_before = RssMiB(server.pid);
   for (int i = 0; i < idle; ++i) {
@@ -436,21 +450,32 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
   Stop(server);
   std::filesystem::remove_all(dir);
 
-  const double share = echo.per_second > 0 ? 100.0 * scores.per_second / echo.per_second : 0;
   std::printf(
-      "server_bench: %d concurrent clients on loopback; closed loop, %d round trips each "
-      "(%d warm-up not counted):\n",
-      evaluators, scores_each, warmup);
-  std::printf("  bare Beast echo       %8.0f round trips/s  p50 %7.0f us  p99 %7.0f us  (%zu)\n",
-              echo.per_second, echo.p50_us, echo.p99_us, echo.samples);
-  std::printf("  odori score.submit    %8.0f scores/s       p50 %7.0f us  p99 %7.0f us  (%zu)\n",
-              scores.per_second, scores.p50_us, scores.p99_us, scores.samples);
+      "server_bench: %d concurrent clients on loopback; closed loop, %d rounds of %d round trips "
+      "per client (%d warm-up not counted), echo then odori in each:\n",
+      evaluators, rounds, scores_each, warmup);
   // Both closed loops made this many round trips, warm-up included, as the CPU time is.
   const double trips = static_cast<double>(evaluators) * scores_each;
-  std::printf("  CPU per round trip, closed loop: echo %.0f us + its clients %.0f us; odori %.0f us "
-              "+ its clients %.0f us (2 cores for both sides)\n",
-              1e6 * echo_cpu / trips, 1e6 * echo_client_cpu / trips, 1e6 * server_cpu / trips,
-              1e6 * client_cpu / trips);
+  std::vector<double> shares;
+  for (int r = 0; r < rounds; ++r) {
+    const ClosedRun& e = echo_runs[static_cast<std::size_t>(r)];
+    const ClosedRun& o = score_runs[static_cast<std::size_t>(r)];
+    shares.push_back(e.figures.per_second > 0
+                         ? 100.0 * o.figures.per_second / e.figures.per_second
+                         : 0.0);
+    std::printf("  round %d:\n", r + 1);
+    std::printf(
+        "    bare Beast echo     %8.0f round trips/s  p50 %7.0f us  p99 %7.0f us  (%zu)  CPU "
+        "%3.0f us + its clients %3.0f us\n",
+        e.figures.per_second, e.figures.p50_us, e.figures.p99_us, e.figures.samples,
+        1e6 * e.server_cpu / trips, 1e6 * e.client_cpu / trips);
+    std::printf(
+        "    odori score.submit  %8.0f scores/s       p50 %7.0f us  p99 %7.0f us  (%zu)  CPU "
+        "%3.0f us + its clients %3.0f us  = %.0f%% of the echo\n",
+        o.figures.per_second, o.figures.p50_us, o.figures.p99_us, o.figures.samples,
+        1e6 * o.server_cpu / trips, 1e6 * o.client_cpu / trips, shares.back());
+  }
+  std::printf("  (CPU per round trip, user and system, on 2 cores shared by both sides)\n");
   std::printf("  paced at %.0f/s in total (%d each):\n", paced_rate, paced_each);
   std::printf("  bare Beast echo       %8.0f round trips/s  p50 %7.0f us  p99 %7.0f us  (%zu)\n",
               echo_paced.per_second, echo_paced.p50_us, echo_paced.p99_us, echo_paced.samples);
@@ -460,10 +485,12 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
       "  the disk under both: a 4 KiB write and fdatasync p50 %.0f us  p99 %.0f us  max %.1f ms  "
       "(%zu in 3 s, %zu over 5 ms)\n",
       sync.p50_us, sync.p99_us, sync.max_us / 1000.0, sync.samples, sync.over_5ms);
+  std::vector<double> sorted = shares;
+  std::sort(sorted.begin(), sorted.end());
   std::printf(
-      "  durable scores at %.0f%% of the echo's rate, closed loop (target >= 30%%); paced "
-      "p99 %.2f ms (target < 5 ms)\n",
-      share, paced.p99_us / 1000.0);
+      "  durable scores at %.0f%% of the echo's rate, closed loop (median of %d rounds, lowest "
+      "%.0f%%; target >= 30%%); paced p99 %.2f ms (target < 5 ms)\n",
+      sorted[sorted.size() / 2], rounds, sorted.front(), paced.p99_us / 1000.0);
   std::printf(
       "  server memory: %.1f MiB at start, %.1f MiB after the load (a 1,000-candidate "
       "generation, %d evaluators, every score and event kept), %.1f MiB with %d more idle "
@@ -476,13 +503,15 @@ int RunBench(int evaluators, int scores_each, int paced_each, double paced_rate,
 }  // namespace
 
 int main(int argc, char** argv) {
-  int evaluators = 200, scores_each = 100, paced_each = 100, idle = 1000;
+  int evaluators = 200, rounds = 3, scores_each = 100, paced_each = 100, idle = 1000;
   double paced_rate = 2000;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--echo-server") return RunEchoServer();
     if (i + 1 < argc && a == "--evaluators")
       evaluators = std::atoi(argv[++i]);
+    else if (i + 1 < argc && a == "--rounds")
+      rounds = std::atoi(argv[++i]);
     else if (i + 1 < argc && a == "--scores-each")
       scores_each = std::atoi(argv[++i]);
     else if (i + 1 < argc && a == "--idle")
@@ -493,17 +522,18 @@ int main(int argc, char** argv) {
       paced_rate = std::atof(argv[++i]);
     else {
       std::fprintf(stderr,
-                   "usage: server_bench [--evaluators N] [--scores-each N] [--paced-each N] "
-                   "[--paced-rate PER_S] [--idle N]\n");
+                   "usage: server_bench [--evaluators N] [--rounds N] [--scores-each N] "
+                   "[--paced-each N] [--paced-rate PER_S] [--idle N]\n");
       return 2;
     }
   }
-  if (evaluators < 1 || scores_each < 8 || paced_each < 8 || scores_each + paced_each > 1000 ||
-      !(paced_rate > 0) || idle < 0) {
+  // Each evaluator scores distinct candidates of one 1,000-candidate generation.
+  if (evaluators < 1 || rounds < 1 || scores_each < 8 || paced_each < 8 ||
+      rounds * scores_each + paced_each > 1000 || !(paced_rate > 0) || idle < 0) {
     std::fprintf(stderr,
-                 "server_bench: evaluators >= 1, scores-each and paced-each >= 8 with at most "
-                 "1000 together, paced-rate > 0, idle >= 0\n");
+                 "server_bench: evaluators and rounds >= 1, scores-each and paced-each >= 8 with "
+                 "rounds x scores-each + paced-each at most 1000, paced-rate > 0, idle >= 0\n");
     return 2;
   }
-  return RunBench(evaluators, scores_each, paced_each, paced_rate, idle);
+  return RunBench(evaluators, rounds, scores_each, paced_each, paced_rate, idle);
 }
