@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/check.h"
+#include "protocol/plain_score_frame.h"
 
 namespace odori::protocol {
 namespace {
@@ -372,6 +373,13 @@ const std::string& RequestId(const ClientMessage& message) {
 
 std::variant<ClientMessage, Rejection> ParseClientMessage(std::string_view frame,
                                                           const Limits& limits) {
+  if (frame.size() <= limits.max_frame_bytes)
+    if (auto plain = ReadPlainScoreSubmit(frame)) return ClientMessage{std::move(*plain)};
+  return ParseClientMessageThroughTree(frame, limits);
+}
+
+std::variant<ClientMessage, Rejection> ParseClientMessageThroughTree(std::string_view frame,
+                                                                     const Limits& limits) {
   if (frame.size() > limits.max_frame_bytes)
     return Rejection{ErrorCode::kTooLarge,
                      "a frame is at most " + std::to_string(limits.max_frame_bytes) + " bytes, " +

@@ -13,6 +13,10 @@ namespace odori::protocol {
 /// unknown type each give a Rejection with its code and the field's name. No socket code here.
 std::variant<ClientMessage, Rejection> ParseClientMessage(std::string_view frame,
                                                           const Limits& limits = {});
+/// The same, always through a JSON tree: what ParseClientMessage does with every frame that is
+/// not a plain score.submit (plain_score_frame.h). For tests that hold the two to each other.
+std::variant<ClientMessage, Rejection> ParseClientMessageThroughTree(std::string_view frame,
+                                                                     const Limits& limits = {});
 
 /// Server messages as JSON text frames. Precondition: result_json / data_json are JSON objects
 /// (they are built by the server, not read from clients).

@@ -72,7 +72,7 @@ odori_test_binary(observe_tests
   DEPS odori_observe odori_robot odori_space)
 
 odori_test_binary(protocol_tests
-  SOURCES protocol/codec_test.cc common/json_writer_test.cc
+  SOURCES protocol/codec_test.cc protocol/plain_score_frame_test.cc common/json_writer_test.cc
   DEPS odori_protocol nlohmann_json::nlohmann_json)
 target_compile_definitions(protocol_tests PRIVATE ODORI_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

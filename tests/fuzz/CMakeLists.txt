@@ -28,7 +28,8 @@ function(odori_fuzz_objects name)
   target_compile_options(${name} PRIVATE ${FUZZ_FLAGS})
 endfunction()
 
-odori_fuzzer(codec_fuzz codec_fuzz.cc ${ODORI_ROOT}/protocol/codec.cc)
+odori_fuzzer(codec_fuzz codec_fuzz.cc ${ODORI_ROOT}/protocol/codec.cc
+  ${ODORI_ROOT}/protocol/plain_score_frame.cc)
 target_link_libraries(codec_fuzz PRIVATE nlohmann_json::nlohmann_json)
 odori_fuzzer(bvh_fuzz bvh_fuzz.cc ${ODORI_ROOT}/server/observe/bvh.cc)
 target_link_libraries(bvh_fuzz PRIVATE Eigen3::Eigen)
