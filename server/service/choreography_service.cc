@@ -6,6 +6,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
+#include "common/json_writer.h"
 #include "protocol/codec.h"
 #include "renders/render_service.h"
 #include "server/evolve/balance_screen.h"
@@ -1166,11 +1167,20 @@ void ChoreographyService::OnScoreSubmit(const std::shared_ptr<Request>& r,
   session::RawScore raw{
       s->engine->generation(), m.score_id, who.evaluator, m.candidate, m.scores, m.comment, {}};
   const std::string sid = s->id;
-  json reply{{"score_id", m.score_id}, {"candidate", m.candidate}, {"session", m.session}};
+  std::string reply = JsonWriter()
+                          .BeginObject()
+                          .Key("candidate")
+                          .String(m.candidate)
+                          .Key("score_id")
+                          .String(m.score_id)
+                          .Key("session")
+                          .String(m.session)
+                          .EndObject()
+                          .Take();
   Execute(
       r, *s, session::ScoreCommand{who.evaluator, m},
       [this, sid, raw](store::Database&) { return write_journal_->RecordScore(sid, raw); },
-      [reply](Request& req) { req.Ok(reply); });
+      [reply = std::move(reply)](Request& req) { req.OkText(reply); });
 }
 
 void ChoreographyService::OnEventsResume(const std::shared_ptr<Request>& r,
