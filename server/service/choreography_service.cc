@@ -444,7 +444,7 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
       ++s.ordinal, std::move(command), s.engine->last_seq(), s.engine->Digest(), {}};
   const std::int64_t through = entry.last_seq;
   commits_->Submit(
-      [this, id, entry = std::move(entry), extra, poisoned, postures, routines,
+      [this, id, entry = std::move(entry), extra = std::move(extra), poisoned, postures, routines,
        space_name = s.space_name](store::Database& db) -> Result<void> {
         if (*poisoned) return Error{"session " + id, "an earlier change failed to be stored"};
         auto written = write_journal_->Append(id, entry);
@@ -459,9 +459,13 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
         }
         return written;
       },
-      [this, id, through, r, then, poisoned, postures, routines, scored](Result<void> written) {
+      [this, id, through, r = std::move(r), then = std::move(then), poisoned, postures, routines,
+       scored](Result<void> written) mutable {
         if (!written.ok()) *poisoned = true;
-        Complete([this, id, through, r, then, poisoned, postures, routines, scored, written] {
+        // Runs once: what it holds moves on to the service thread.
+        Complete([this, id = std::move(id), through, r = std::move(r), then = std::move(then),
+                  poisoned = std::move(poisoned), postures = std::move(postures),
+                  routines = std::move(routines), scored, written = std::move(written)] {
           LiveSession* live = Find(id);
           if (!written.ok()) {
             r->Fail(ErrorCode::kInternal, "the change could not be stored (" +

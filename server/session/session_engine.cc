@@ -717,7 +717,8 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       std::find(order->second.begin(), order->second.end(), s.candidate) == order->second.end())
     return Refuse(ErrorCode::kForbidden,
                   "candidate " + s.candidate + " was not given to this evaluator", "candidate");
-  if (scored_.count(PairKey(evaluator, s.candidate)))
+  std::string pair = PairKey(evaluator, s.candidate);
+  if (scored_.count(pair))
     return Refuse(ErrorCode::kConflict, "candidate " + s.candidate + " is already scored",
                   "candidate");
   // Exactly the session's criteria, each within its range.
@@ -739,8 +740,9 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       return Refuse(ErrorCode::kBadRequest, "scores." + c.name + ": is missing",
                     "scores." + c.name);
 
-  scores_[s.score_id] = StoredScore{evaluator, s.candidate, s.scores, s.comment, generation_};
-  scored_[PairKey(evaluator, s.candidate)] = s.score_id;
+  scores_.emplace(s.score_id,
+                  StoredScore{evaluator, s.candidate, s.scores, s.comment, generation_});
+  scored_.emplace(std::move(pair), s.score_id);
   const std::size_t done = ++done_[evaluator];
   --unscored_;
   for (const auto& [name, value] : s.scores) Fold(name + "=" + std::to_string(value));
