@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/check.h"
+#include "protocol/field_rules.h"
 #include "protocol/plain_score_frame.h"
 
 namespace odori::protocol {
@@ -24,11 +25,6 @@ struct Reject {
 [[noreturn]] void Fail(const std::string& field, const std::string& message,
                        ErrorCode code = ErrorCode::kBadRequest) {
   throw Reject{code, field, message};
-}
-
-bool IdChar(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' ||
-         c == '_' || c == '.' || c == ':';
 }
 
 // A number as people write it (0.01, not 0.010000).
@@ -60,8 +56,8 @@ class Fields {
 
   // An identifier: 1-64 characters of letters, digits and - _ . :
   std::string Id(const std::string& name) {
-    std::string s = String(name, 1, 64);
-    if (!std::all_of(s.begin(), s.end(), IdChar))
+    std::string s = String(name, 1, kMaxIdLength);
+    if (!IsIdentifier(s))
       Fail(Path(name), "may hold only letters, digits and - _ . :");
     return s;
   }
@@ -259,16 +255,18 @@ ClientMessage ParseScoreSubmit(Fields& f, std::string id) {
   m.candidate = f.Id("candidate");
   m.score_id = f.Id("score_id");
   const json& scores = f.Object("scores");
-  if (scores.empty() || scores.size() > 8) Fail(f.Path("scores"), "must have 1 to 8 criteria");
+  if (scores.empty() || scores.size() > kMaxCriteria)
+    Fail(f.Path("scores"), "must have 1 to " + std::to_string(kMaxCriteria) + " criteria");
   for (const auto& [name, value] : scores.items()) {
     const std::string path = f.Path("scores") + "." + name;
-    if (name.empty() || name.size() > 64) Fail(path, "criterion names are 1 to 64 characters");
+    if (name.empty() || name.size() > kMaxCriterionName)
+      Fail(path, "criterion names are 1 to " + std::to_string(kMaxCriterionName) + " characters");
     if (!value.is_number_integer() || value.get<std::int64_t>() < 0 ||
-        value.get<std::int64_t>() > 100)
-      Fail(path, "must be an integer from 0 to 100");
+        value.get<std::int64_t>() > kMaxScore)
+      Fail(path, "must be an integer from 0 to " + std::to_string(kMaxScore));
     m.scores.emplace_back(name, value.get<int>());
   }
-  m.comment = f.String("comment", 0, 2000, true);
+  m.comment = f.String("comment", 0, kMaxComment, true);
   f.NoOthers();
   return m;
 }
@@ -394,11 +392,8 @@ std::variant<ClientMessage, Rejection> ParseClientMessageThroughTree(std::string
     // Name the request the error answers when its id could be read.
     if (doc.is_object()) {
       auto it = doc.find("id");
-      if (it != doc.end() && it->is_string() && !it->get_ref<const std::string&>().empty() &&
-          it->get_ref<const std::string&>().size() <= 64) {
-        const auto& id = it->get_ref<const std::string&>();
-        if (std::all_of(id.begin(), id.end(), IdChar)) out.id = id;
-      }
+      if (it != doc.end() && it->is_string() && IsIdentifier(it->get_ref<const std::string&>()))
+        out.id = it->get_ref<const std::string&>();
     }
     return out;
   } catch (const json::exception& e) {

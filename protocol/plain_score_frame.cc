@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 
+#include "protocol/field_rules.h"
+
 namespace odori::protocol {
 namespace {
 
@@ -41,7 +43,7 @@ class PlainReader {
     ++at_;  // the closing quote
     return true;
   }
-  // A JSON integer from 0 to 100 written plainly (no sign, fraction or exponent).
+  // A JSON integer from 0 to kMaxScore written plainly (no sign, fraction or exponent).
   bool Score(int* out) {
     SkipSpace();
     const std::size_t begin = at_;
@@ -53,22 +55,23 @@ class PlainReader {
       return false;
     int v = 0;
     for (std::size_t i = begin; i < at_; ++i) v = 10 * v + (text_[i] - '0');
-    if (v > 100) return false;
+    if (v > kMaxScore) return false;
     *out = v;
     return true;
   }
-  // {"criterion": n, ...} with 1 to 8 distinct criteria of 1 to 64 characters.
+  // {"criterion": n, ...}: 1 to kMaxCriteria distinct criteria of 1 to kMaxCriterionName
+  // characters.
   bool Scores(std::vector<std::pair<std::string, int>>* out) {
     if (!Take('{')) return false;
     for (;;) {
       std::string name;
       int value = 0;
       if (!String(&name) || !Take(':') || !Score(&value)) return false;
-      if (name.empty() || name.size() > 64) return false;
+      if (name.empty() || name.size() > kMaxCriterionName) return false;
       if (std::any_of(out->begin(), out->end(), [&](const auto& p) { return p.first == name; }))
         return false;
       out->emplace_back(std::move(name), value);
-      if (out->size() > 8) return false;
+      if (out->size() > kMaxCriteria) return false;
       if (Take('}')) break;
       if (!Take(',')) return false;
     }
@@ -81,13 +84,6 @@ class PlainReader {
   std::string_view text_;
   std::size_t at_ = 0;
 };
-
-bool IsId(const std::string& s) {
-  return !s.empty() && s.size() <= 64 && std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '-' || c == '_' || c == '.' || c == ':';
-  });
-}
 
 }  // namespace
 
@@ -129,8 +125,8 @@ std::optional<ScoreSubmit> ReadPlainScoreSubmit(std::string_view frame) {
   if (!in.AtEnd()) return std::nullopt;
   for (int f = kType; f < kComment; ++f)
     if (!seen[f]) return std::nullopt;
-  if (type != "score.submit" || !IsId(m.id) || !IsId(m.session) || !IsId(m.candidate) ||
-      !IsId(m.score_id) || m.comment.size() > 2000)
+  if (type != "score.submit" || !IsIdentifier(m.id) || !IsIdentifier(m.session) ||
+      !IsIdentifier(m.candidate) || !IsIdentifier(m.score_id) || m.comment.size() > kMaxComment)
     return std::nullopt;
   return m;
 }

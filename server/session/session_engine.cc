@@ -872,8 +872,10 @@ std::uint64_t SessionEngine::Digest() const {
   for (const std::string& part :
        {std::string(PhaseName(phase_)), std::to_string(generation_), std::to_string(seq_),
         std::to_string(random_.state()), std::to_string(panel_.size()), std::to_string(unscored_),
-        std::to_string(scores_.size()), std::to_string(history_hash_)})
-    text += '|' + part;
+        std::to_string(scores_.size()), std::to_string(history_hash_)}) {
+    text += '|';
+    text += part;
+  }
   std::uint64_t hash = 0xcbf29ce484222325ull;
   for (unsigned char c : text) {
     hash ^= c;
