@@ -12,6 +12,9 @@ if [[ $1 == build ]]; then
   exec cmake --build "$2" >/dev/null
 fi
 build=$1 target=$2 runs=$3
+# The leaks third-party libraries are known for (urdfdom's) are not the target's: the same
+# suppressions as the test presets, also when run by hand.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$here/../sanitizers/lsan.supp:print_suppressions=0}
 work=$(mktemp -d) crashes=$(mktemp -d) log=$(mktemp)
 trap 'rm -rf "$work" "$crashes" "$log"' EXIT
 cp -r "$here/corpus/${target%_fuzz}/." "$work/"
