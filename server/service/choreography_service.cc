@@ -1168,9 +1168,6 @@ void ChoreographyService::OnScoreSubmit(const std::shared_ptr<Request>& r,
                    "session");
   LiveSession* s = Find(m.session);
   if (!s) return r->Fail(ErrorCode::kNotFound, "session: no session " + m.session, "session");
-  session::RawScore raw{
-      s->engine->generation(), m.score_id, who.evaluator, m.candidate, m.scores, m.comment, {}};
-  const std::string sid = s->id;
   std::string reply = JsonWriter()
                           .BeginObject()
                           .Key("candidate")
@@ -1181,10 +1178,9 @@ void ChoreographyService::OnScoreSubmit(const std::shared_ptr<Request>& r,
                           .String(m.session)
                           .EndObject()
                           .Take();
-  Execute(
-      r, *s, session::ScoreCommand{who.evaluator, m},
-      [this, sid, raw](store::Database&) { return write_journal_->RecordScore(sid, raw); },
-      [reply = std::move(reply)](Request& req) { req.OkText(reply); });
+  // The journaled command is the score's only copy (the export reads it from there).
+  Execute(r, *s, session::ScoreCommand{who.evaluator, m}, nullptr,
+          [reply = std::move(reply)](Request& req) { req.OkText(reply); });
 }
 
 void ChoreographyService::OnEventsResume(const std::shared_ptr<Request>& r,

@@ -16,7 +16,7 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
-// [[criterion, score], ...], in the order given.
+// [[criterion, score], ...], in the order sent (the engine compares score lists as sent).
 void WriteScores(JsonWriter& w, const std::vector<std::pair<std::string, int>>& scores) {
   w.BeginArray();
   for (const auto& [name, value] : scores) w.BeginArray().String(name).Int(value).EndArray();
@@ -134,16 +134,6 @@ std::variant<std::vector<SessionEvent>, Refusal> Apply(SessionEngine& engine,
                         },
                     },
                     command);
-}
-
-std::string ScoresToJson(const std::vector<std::pair<std::string, int>>& scores) {
-  JsonWriter w;
-  WriteScores(w, scores);
-  return w.Take();
-}
-
-Result<std::vector<std::pair<std::string, int>>> ScoresFromJson(const std::string& text) {
-  return ScoresOf(json::parse(text, nullptr, false));
 }
 
 std::string ConfigToJson(const SessionConfig& c) {

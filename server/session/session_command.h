@@ -47,11 +47,6 @@ Result<Command> CommandFromJson(const std::string& text);
 std::variant<std::vector<SessionEvent>, Refusal> Apply(SessionEngine& engine,
                                                        const Command& command);
 
-/// Scores as the journal records them: [[criterion, score], ...] in the order they were sent
-/// (the engine compares score lists as sent), and back.
-std::string ScoresToJson(const std::vector<std::pair<std::string, int>>& scores);
-Result<std::vector<std::pair<std::string, int>>> ScoresFromJson(const std::string& text);
-
 /// A session's configuration as the journal records it, and back.
 std::string ConfigToJson(const SessionConfig& config);
 Result<SessionConfig> ConfigFromJson(const std::string& text);

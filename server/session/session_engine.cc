@@ -26,11 +26,6 @@ Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
 // For stable sorts, best first: equal fitness keeps the earlier genome first.
 bool FitterFirst(const Scored& a, const Scored& b) { return a.fitness > b.fitness; }
 
-// A generation's n-th item: candidates, their replacements and hidden items alike.
-std::string CandidateId(int generation, std::size_t n) {
-  return "g" + std::to_string(generation) + "c" + std::to_string(n);
-}
-
 std::vector<protocol::Criterion> PaperCriteria() {
   return {{"basic feature retention", 1, 10}, {"innovation", 1, 10}};
 }
@@ -60,6 +55,26 @@ std::string_view PhaseName(Phase phase) {
       return "finished";
   }
   return "created";
+}
+
+std::string CandidateId(int generation, std::size_t n) {
+  return "g" + std::to_string(generation) + "c" + std::to_string(n);
+}
+
+std::optional<int> GenerationOfCandidate(std::string_view candidate) {
+  // "g", digits, "c", digits: the digits between are the generation.
+  const std::size_t c = candidate.find('c', 1);
+  if (candidate.size() < 4 || candidate[0] != 'g' || c == std::string_view::npos || c == 1 ||
+      c + 1 == candidate.size() || c > 10)
+    return std::nullopt;
+  int generation = 0;
+  for (std::size_t i = 1; i < c; ++i) {
+    if (candidate[i] < '0' || candidate[i] > '9') return std::nullopt;
+    generation = generation * 10 + (candidate[i] - '0');
+  }
+  for (std::size_t i = c + 1; i < candidate.size(); ++i)
+    if (candidate[i] < '0' || candidate[i] > '9') return std::nullopt;
+  return generation;
 }
 
 SessionEngine::SessionEngine(std::string id, const space::DanceSpace& space, SessionConfig config,

@@ -68,6 +68,11 @@ struct EvaluatorChecks {
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
 std::string_view PhaseName(Phase phase);
 
+/// A generation's n-th item ("g3c17"): candidates, their replacements and hidden items alike.
+std::string CandidateId(int generation, std::size_t n);
+/// The generation a candidate id names; nullopt for text that is not one.
+std::optional<int> GenerationOfCandidate(std::string_view candidate);
+
 /// A refused command: the protocol's error code and a message naming what is wrong.
 struct Refusal {
   protocol::ErrorCode code = protocol::ErrorCode::kBadRequest;

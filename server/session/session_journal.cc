@@ -46,23 +46,6 @@ Result<void> SessionJournal::Append(const std::string& session, const JournalEnt
   return {};
 }
 
-Result<void> SessionJournal::RecordScore(const std::string& session, const RawScore& r) {
-  if (!score_.ok())
-    score_ = Statement(db_->handle(),
-                       "INSERT INTO score (session, generation, score_id, evaluator, candidate, "
-                       "scores, comment) VALUES (?, ?, ?, ?, ?, ?, ?)");
-  if (!score_.ok()) return db_->Failure("record score");
-  score_.Bind(1, session)
-      .Bind(2, static_cast<std::int64_t>(r.generation))
-      .Bind(3, r.score_id)
-      .Bind(4, r.evaluator)
-      .Bind(5, r.candidate)
-      .Bind(6, ScoresToJson(r.scores))
-      .Bind(7, r.comment);
-  if (!score_.Run()) return db_->Failure("record score " + r.score_id);
-  return {};
-}
-
 Result<void> SessionJournal::CreateInvitation(const Invitation& i) {
   Statement s(db_->handle(),
               "INSERT INTO invitation (id, session, name, token_hash) VALUES (?, ?, ?, ?)");
@@ -149,19 +132,28 @@ Result<std::vector<Invitation>> SessionJournal::Invitations() {
 }
 
 Result<std::vector<RawScore>> SessionJournal::Scores(const std::string& session) {
+  // A score is journaled once it is accepted, and only then: the journal's score commands are
+  // the session's raw scores, in the order they were committed.
   Statement s(db_->handle(),
-              "SELECT generation, score_id, evaluator, candidate, scores, comment, at FROM score "
-              "WHERE session = ? ORDER BY at, generation, score_id");
+              "SELECT ordinal, command, at FROM session_command WHERE session = ? ORDER BY ordinal");
   if (!s.ok()) return db_->Failure("load scores");
   s.Bind(1, session);
   std::vector<RawScore> out;
   int rc;
   while ((rc = s.Step()) == SQLITE_ROW) {
-    auto scores = ScoresFromJson(s.Text(4));
-    if (!scores.ok())
-      return Fail(db_->path() + ", score " + s.Text(1) + " of " + session, scores.error().message);
-    out.push_back({static_cast<int>(s.Int(0)), s.Text(1), s.Text(2), s.Text(3), std::move(*scores),
-                   s.Text(5), s.Text(6)});
+    auto command = CommandFromJson(s.Text(1));
+    const auto where = [&] {
+      return db_->path() + ", session " + session + " command " + std::to_string(s.Int(0));
+    };
+    if (!command.ok()) return Fail(where(), command.error().where + " " + command.error().message);
+    auto* score = std::get_if<ScoreCommand>(&*command);
+    if (!score) continue;
+    const std::optional<int> generation = GenerationOfCandidate(score->score.candidate);
+    if (!generation)
+      return Fail(where(), "scores '" + score->score.candidate + "', which is not a candidate id");
+    out.push_back({*generation, std::move(score->score.score_id), std::move(score->evaluator),
+                   std::move(score->score.candidate), std::move(score->score.scores),
+                   std::move(score->score.comment), s.Text(2)});
   }
   if (rc != SQLITE_DONE) return db_->Failure("load scores of " + session);
   return out;

@@ -40,7 +40,7 @@ struct Invitation {
   bool revoked = false;
 };
 
-/// A raw score as received, for export.
+/// A raw score as received, for export: read back from its journaled command.
 struct RawScore {
   int generation = 0;
   std::string score_id;
@@ -52,8 +52,8 @@ struct RawScore {
 };
 
 /// Sessions, their command journal, raw scores and invitations in the odori database. Writes
-/// join the caller's open transaction (Database::Begin), so a command, its journal entry and its
-/// score are committed together or not at all. One thread at a time.
+/// join the caller's open transaction (Database::Begin), so a command and its journal entry are
+/// committed together or not at all. One thread at a time.
 class SessionJournal {
  public:
   explicit SessionJournal(std::shared_ptr<store::Database> db) : db_(std::move(db)) {}
@@ -63,7 +63,6 @@ class SessionJournal {
                              const SessionConfig& config);
   /// Appends the entry; Error if its ordinal is not the next one.
   Result<void> Append(const std::string& session, const JournalEntry& entry);
-  Result<void> RecordScore(const std::string& session, const RawScore& score);
   Result<void> CreateInvitation(const Invitation& invitation);
   /// False if the session has no such invitation (or it was revoked already).
   Result<bool> RevokeInvitation(const std::string& session, const std::string& id);
@@ -72,13 +71,14 @@ class SessionJournal {
   /// nullopt if there is no such session.
   Result<std::optional<StoredSession>> LoadSession(const std::string& id);
   Result<std::vector<Invitation>> Invitations();
+  /// Every score the session accepted, in commit order, from its journal.
   Result<std::vector<RawScore>> Scores(const std::string& session);
 
   [[nodiscard]] store::Database& database() { return *db_; }
 
  private:
   std::shared_ptr<store::Database> db_;
-  store::Statement append_, score_;
+  store::Statement append_;
 };
 
 /// The digest as the journal writes it (16 hex digits) and back.

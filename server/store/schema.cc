@@ -170,6 +170,12 @@ ALTER TABLE score_log RENAME TO score;
 CREATE INDEX score_of_session ON score (session);
 DROP TABLE session_event;
 )sql",
+    // 4: each score is stored once, as its command in the journal (the same transaction has
+    // always written both, so the journal holds every row dropped here); the export reads it
+    // from there. Two inserts per score had been a third of the server's work per score.
+    R"sql(
+DROP TABLE score;
+)sql",
 };
 
 }  // namespace

@@ -186,9 +186,46 @@ TEST_F(JournalTest, InvitationsAreStoredHashedAndRevokedOnce) {
   EXPECT_TRUE(all->front().revoked);
 }
 
-// A database written before scores were kept in commit order (schema version 2) opens with
-// every score kept, in the same export order.
-TEST(JournalMigrationTest, ScoresOfAVersion2DatabaseSurviveTheirNewTable) {
+// The export's raw scores are the journal's score commands: every accepted score once, in
+// commit order, with its generation (from the candidate id) and when it was committed.
+TEST_F(JournalTest, RawScoresAreReadBackFromTheJournal) {
+  SessionJournal journal(db_);
+  const StoredSession stored = RunAndJournal(journal);
+  auto scores = journal.Scores("s1");
+  ASSERT_TRUE(scores.ok()) << scores.error().ToString();
+  std::vector<const ScoreCommand*> sent;
+  for (const JournalEntry& e : stored.commands)
+    if (auto* s = std::get_if<ScoreCommand>(&e.command)) sent.push_back(s);
+  ASSERT_EQ(scores->size(), sent.size());
+  ASSERT_GE(sent.size(), 8u);  // two generations of four
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    const RawScore& r = (*scores)[i];
+    EXPECT_EQ(r.score_id, sent[i]->score.score_id);
+    EXPECT_EQ(r.evaluator, "e1");
+    EXPECT_EQ(r.candidate, sent[i]->score.candidate);
+    EXPECT_EQ(r.scores, sent[i]->score.scores);
+    EXPECT_EQ(r.comment, sent[i]->score.comment);
+    EXPECT_EQ(r.generation, GenerationOfCandidate(r.candidate).value());
+    EXPECT_FALSE(r.at.empty());
+  }
+  EXPECT_EQ(scores->front().generation, 0);
+  EXPECT_EQ(scores->back().generation, 1);
+  auto none = journal.Scores("s9");
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
+}
+
+TEST(CandidateIdTest, NamesItsGenerationAndNothingElseParses) {
+  EXPECT_EQ(GenerationOfCandidate(CandidateId(0, 0)), 0);
+  EXPECT_EQ(GenerationOfCandidate(CandidateId(37, 1012)), 37);
+  for (const char* bad : {"", "g", "gc", "g1c", "gc1", "x1c1", "g1x1", "g-1c0", "g1c0 ",
+                          "g12345678901c0", "g1c0c1"})
+    EXPECT_FALSE(GenerationOfCandidate(bad)) << bad;
+}
+
+// A database of schema version 3 kept each score twice, in the journal and in a table of its
+// own; opened now, the table is gone and the same scores come from the journal.
+TEST(JournalMigrationTest, AVersion3DatabaseKeepsItsScoresInTheJournal) {
   const fs::path dir = fs::temp_directory_path() / "odori-journal-migration";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -196,30 +233,46 @@ TEST(JournalMigrationTest, ScoresOfAVersion2DatabaseSurviveTheirNewTable) {
   {
     sqlite3* raw = nullptr;
     ASSERT_EQ(sqlite3_open(file.c_str(), &raw), SQLITE_OK);
-    for (int v = 0; v < 2; ++v)
+    for (int v = 0; v < 3; ++v)
       ASSERT_EQ(sqlite3_exec(raw, store::Migrations()[v], nullptr, nullptr, nullptr), SQLITE_OK);
     const char* rows = R"sql(
-      PRAGMA user_version = 2; PRAGMA application_id = 1868853106;
+      PRAGMA user_version = 3; PRAGMA application_id = 1868853106;
       INSERT INTO session (id, space, config) VALUES ('s1', 'demo', '{}');
+      INSERT INTO session_command (session, ordinal, command, last_seq, digest, at) VALUES
+        ('s1', 1, '{"op":"start"}', 2, '0000000000000001', '2026-01-01T00:00:00Z'),
+        ('s1', 2, '{"candidate":"g0c1","comment":"","evaluator":"e1","op":"score","score_id":"zz","scores":[["innovation",4]]}',
+         3, '0000000000000002', '2026-01-01T00:00:01Z'),
+        ('s1', 3, '{"candidate":"g1c0","comment":"nice","evaluator":"e2","op":"score","score_id":"aa","scores":[["innovation",7]]}',
+         4, '0000000000000003', '2026-01-01T00:00:02Z');
       INSERT INTO score (session, generation, score_id, evaluator, candidate, scores, comment, at)
         VALUES ('s1', 0, 'zz', 'e1', 'g0c1', '[["innovation",4]]', '', '2026-01-01T00:00:01Z'),
-               ('s1', 0, 'aa', 'e2', 'g0c0', '[["innovation",7]]', 'nice', '2026-01-01T00:00:02Z');
+               ('s1', 1, 'aa', 'e2', 'g1c0', '[["innovation",7]]', 'nice', '2026-01-01T00:00:02Z');
     )sql";
     ASSERT_EQ(sqlite3_exec(raw, rows, nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(raw);
   }
   auto db = store::Database::Open(file);
   ASSERT_TRUE(db.ok()) << db.error().ToString();
+  sqlite3_stmt* table = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2((*db)->handle(),
+                               "SELECT count(*) FROM sqlite_schema WHERE name = 'score'", -1,
+                               &table, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(table), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(table, 0), 0);
+  sqlite3_finalize(table);
   SessionJournal journal(*db);
   auto scores = journal.Scores("s1");
   ASSERT_TRUE(scores.ok()) << scores.error().ToString();
   ASSERT_EQ(scores->size(), 2u);
   EXPECT_EQ((*scores)[0].score_id, "zz");
+  EXPECT_EQ((*scores)[0].generation, 0);
+  EXPECT_EQ((*scores)[0].at, "2026-01-01T00:00:01Z");
   EXPECT_EQ((*scores)[1].score_id, "aa");
+  EXPECT_EQ((*scores)[1].generation, 1);
+  EXPECT_EQ((*scores)[1].evaluator, "e2");
   EXPECT_EQ((*scores)[1].comment, "nice");
   EXPECT_EQ((*scores)[1].scores, (std::vector<std::pair<std::string, int>>{{"innovation", 7}}));
-  ASSERT_TRUE(journal.RecordScore("s1", {1, "mm", "e1", "g1c0", {{"innovation", 5}}, "", ""}).ok());
-  EXPECT_EQ(journal.Scores("s1")->size(), 3u);
   fs::remove_all(dir);
 }
 
