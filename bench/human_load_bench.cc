@@ -2,11 +2,13 @@
 // found reaches a target true score, for plain interactive evolution (humans score every
 // candidate) and for the semi-interactive mode (the machine evaluator chooses each generation
 // from larger pools bred several generations ahead on its estimates, and scores what it can),
-// on the same seeds and for as many generations. The target is, per seed, `progress` of the way
-// from the base posture's true score to the best any candidate can have ("possible"); a session
-// that never reaches it counts with every rating it used, so that the count is a lower bound
-// (marked ">"). Also: the best true score each mode found, the best the semi-interactive one
-// had found once it had spent the plain session's whole human budget, and the machine's
+// on the same seeds. The target is, per seed, `progress` of the way from the base posture's
+// true score to the best any candidate can have ("possible"). Each session runs `generations`
+// and, if it has not reached the target by then, on until it does, to at most `longest`
+// generations (the operator closes it once it has); a session that never reaches it counts
+// with every rating it used, so that the count is a lower bound (marked ">"). Also: the best
+// true score each mode found in the first `generations`, the best the semi-interactive one had
+// found once it had spent the plain session's human budget of those, and the machine's
 // prediction error (RMSE) against the panel's trimmed mean, by generation.
 //
 // The humans are simulated evaluators (pseudo-IEC users) that score over the real protocol
@@ -16,7 +18,7 @@
 // fatigue. Also printed: the simulated panel's own agreement, by the statistic the machine's
 // trust is measured with. Target: at least 8x fewer human ratings for the same final quality.
 //
-//   human_load_bench [--seeds N] [--population N] [--generations N] [--panel N]
+//   human_load_bench [--seeds N] [--population N] [--generations N] [--longest N] [--panel N]
 //                    [--min-share X] [--threshold X] [--pool N] [--ahead N] [--progress X]
 #include <algorithm>
 #include <chrono>
@@ -50,6 +52,9 @@ struct Settings {
   int seeds = 10;
   int population = 20;
   int generations = 24;
+  /// A session that has not reached the target after `generations` goes on, to at most this
+  /// many, so that the ratings it needed are counted rather than bounded.
+  int longest = 96;
   int panel = 3;
   double min_share = 0.1;
   double threshold = 0.6;
@@ -71,8 +76,9 @@ struct Run {
   std::vector<std::optional<double>> agreement;  ///< the machine's with the panel, pooled
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
-  int total = 0;
-  double final_best = 0.0;
+  int total = 0;     ///< human ratings in all the generations it ran
+  int generations = 0;  ///< how many it ran
+  double final_best = 0.0;  ///< the best true score found in the first `generations`
   /// The panel's own agreement (Krippendorff's alpha, interval) in each generation, by criterion.
   std::map<std::string, std::vector<double>> panel_alpha;
 };
@@ -92,11 +98,11 @@ double BestPossible(const Taste& taste, std::vector<std::int64_t> elements,
   return TrueScore(taste, elements);
 }
 
-// Runs one session to its end; `target` (if given) is the true score whose reaching counts.
+// Runs one session for `s.generations` and on, until it has reached `target`, for at most
+// `s.longest` generations: the operator closes it then, as it watches the events live.
 std::optional<Run> RunSession(const std::string& url, const std::string& space,
                               const std::vector<std::string>& limbs, const Settings& s,
-                              std::uint64_t seed, bool machine, int generations,
-                              const Taste& taste, std::optional<double> target,
+                              std::uint64_t seed, bool machine, const Taste& taste, double target,
                               const std::shared_ptr<const ElementCoordinates>& coordinates) {
   odori::client::ProtocolClient::Options o;
   o.url = url;
@@ -107,8 +113,9 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
     std::fprintf(stderr, "human_load_bench: %s\n", op.error().ToString().c_str());
     return std::nullopt;
   }
+  const int longest = std::max(s.generations, s.longest);  // the session ends itself there
   json create{{"space", space},         {"limbs", limbs}, {"population", s.population},
-              {"generations", generations}, {"seed", seed}, {"panel", s.panel}};
+              {"generations", longest}, {"seed", seed}, {"panel", s.panel}};
   if (machine) create["machine"] = {{"threshold", s.threshold}, {"min_share", s.min_share},
                                     {"pool", s.pool}, {"ahead", s.ahead}};
   auto created = (*op)->Request("session.create", create);
@@ -129,24 +136,26 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   b.count = s.panel;
   b.seed = seed;
   b.coordinates = coordinates;
-  auto reports = odori::bots::RunBots(b);
-  if (!reports.ok()) {
-    std::fprintf(stderr, "human_load_bench: %s\n", reports.error().ToString().c_str());
-    return std::nullopt;
-  }
-  for (const auto& r : *reports)
-    if (!r.error.empty()) {
-      std::fprintf(stderr, "human_load_bench: %s stopped: %s\n", r.name.c_str(), r.error.c_str());
-      return std::nullopt;
-    }
-  // Everything that happened, from the journal's events.
-  if (auto followed = (*op)->Follow(session, 0); !followed.ok()) return std::nullopt;
+  std::optional<odori::Result<std::vector<odori::bots::BotReport>>> reports;
+  std::thread panel([&] { reports = odori::bots::RunBots(b); });
+  // Everything that happens, from the session's events as they come (its creator receives
+  // them from the start; resuming from 0 makes sure of it, and what comes twice is skipped).
   Run run;
+  std::int64_t seen = 0;
   int cumulative = 0;
   double best_so_far = 0.0;
-  for (;;) {
-    auto event = (*op)->NextEvent(std::chrono::seconds(30));
-    if (!event.ok()) return std::nullopt;
+  std::size_t completed = 0;
+  bool watching = (*op)->Follow(session, 0).ok(), closing = false;
+  while (watching) {
+    auto event = (*op)->NextEvent(std::chrono::seconds(60));
+    if (!event.ok()) {
+      watching = false;
+      break;
+    }
+    if (const std::int64_t seq = (*event)["seq"].get<std::int64_t>(); seq <= seen)
+      continue;
+    else
+      seen = seq;
     const std::string name = (*event)["name"].get<std::string>();
     const json& data = (*event)["data"];
     if (name == "generation.started") {
@@ -161,9 +170,17 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
     } else if (name == "score.accepted") {
       ++run.ratings.back();
     } else if (name == "generation.completed") {
+      ++completed;
       cumulative += run.ratings.back();
       best_so_far = std::max(best_so_far, run.best.back());
-      if (target && !run.to_target && best_so_far >= *target) run.to_target = cumulative;
+      if (!run.to_target && best_so_far >= target) run.to_target = cumulative;
+      const int ran = static_cast<int>(completed);
+      if (ran <= s.generations) run.final_best = best_so_far;
+      if (run.to_target && ran >= s.generations && ran < longest && !closing) {
+        closing = true;
+        if (!(*op)->Request("session.control", {{"session", session}, {"action", "close"}}).ok())
+          watching = false;
+      }
       if (data.contains("machine") && data["machine"]["rmse"].is_number())
         run.rmse.back() = data["machine"]["rmse"].get<double>();
       if (data.contains("machine") && data["machine"]["agreement"].is_number())
@@ -172,8 +189,27 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       break;
     }
   }
+  panel.join();
+  if (!watching) {
+    std::fprintf(stderr, "human_load_bench: lost the events of session %s\n", session.c_str());
+    return std::nullopt;
+  }
+  if (!reports->ok()) {
+    std::fprintf(stderr, "human_load_bench: %s\n", reports->error().ToString().c_str());
+    return std::nullopt;
+  }
+  for (const auto& r : **reports)
+    if (!r.error.empty()) {
+      std::fprintf(stderr, "human_load_bench: %s stopped: %s\n", r.name.c_str(), r.error.c_str());
+      return std::nullopt;
+    }
+  // A generation the close cut short counts for nothing.
+  run.ratings.resize(completed);
+  run.best.resize(completed);
+  run.rmse.resize(completed);
+  run.agreement.resize(completed);
   run.total = cumulative;
-  run.final_best = best_so_far;
+  run.generations = static_cast<int>(completed);
   if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
     for (const json& g : (*got)["agreement"])
       for (const auto& [criterion, alpha] : g["alpha"].items())
@@ -230,12 +266,15 @@ int Bench(const Settings& s) {
       "odori: serving on http://127.0.0.1:");
   const std::string url = "ws://127.0.0.1:" + std::to_string(server.port) + "/ws";
 
-  std::printf("human load: %d seeds, population %d, up to %d generations, %d simulated evaluators "
-              "over the protocol; semi-interactive: threshold alpha >= %.2f, "
-              "humans see >= %.0f%%, each generation chosen from %dx as many, bred %d "
-              "generations ahead\n",
-              s.seeds, s.population, s.generations, s.panel, s.threshold,
-              100 * s.min_share, s.pool, s.ahead);
+  std::printf("human load: %d seeds, population %d, %d generations (on to at most %d until the "
+              "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
+              "threshold alpha >= %.2f, humans see >= %.0f%%, each generation chosen from %dx "
+              "as many, bred %d generations ahead\n",
+              s.seeds, s.population, s.generations, std::max(s.generations, s.longest), s.panel,
+              s.threshold, 100 * s.min_share, s.pool, s.ahead);
+  std::printf("(the \"end\" columns: the best true score found in the first %d generations; "
+              "\"semi @budget\": within the ratings plain used in them)\n",
+              s.generations);
   std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "seed", "base", "possible",
               "target", "plain ratings", "semi ratings", "plain end", "semi  ", "semi end");
   std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "", "", "", "", "", "", "",
@@ -251,14 +290,14 @@ int Bench(const Settings& s) {
     const double from = TrueScore(taste, base->elements);
     const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
     const double target = from + s.progress * (possible - from);
-    const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, s.generations, taste,
-                                  target, coordinates);
+    const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, taste, target,
+                                  coordinates);
     if (!plain) {
       odori::bench::Stop(server);
       return 1;
     }
-    const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, s.generations, taste,
-                                 target, coordinates);
+    const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, taste, target,
+                                 coordinates);
     if (!semi) {
       odori::bench::Stop(server);
       return 1;
@@ -266,11 +305,15 @@ int Bench(const Settings& s) {
     auto cell = [](const Run& r) {
       return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
     };
-    // The best the semi-interactive session had found within the plain session's budget.
+    // The best the semi-interactive session had found within the plain session's budget (of
+    // its first generations).
+    std::size_t budget = 0;
+    for (std::size_t g = 0; g < std::min(plain->ratings.size(), static_cast<std::size_t>(s.generations)); ++g)
+      budget += static_cast<std::size_t>(plain->ratings[g]);
     double at_budget = 0.0;
     for (std::size_t g = 0, cumulative = 0; g < semi->best.size(); ++g) {
       cumulative += static_cast<std::size_t>(semi->ratings[g]);
-      if (cumulative > static_cast<std::size_t>(plain->total)) break;
+      if (cumulative > budget) break;
       at_budget = std::max(at_budget, semi->best[g]);
     }
     semi_at_budget.push_back(at_budget);
@@ -298,9 +341,11 @@ int Bench(const Settings& s) {
     for (const auto& [criterion, v] : plain->panel_alpha)
       panel_alpha[criterion].insert(panel_alpha[criterion].end(), v.begin(), v.end());
     semi_end.push_back(semi->final_best);
-    for (std::size_t g = 0; g < semi->rmse.size(); ++g)
+    // By generation over the first ones, which every seed ran.
+    const auto first = std::min(semi->rmse.size(), static_cast<std::size_t>(s.generations));
+    for (std::size_t g = 0; g < first; ++g)
       if (semi->rmse[g]) rmse_by_generation[static_cast<int>(g)].push_back(*semi->rmse[g]);
-    for (std::size_t g = 0; g < semi->agreement.size(); ++g)
+    for (std::size_t g = 0; g < first; ++g)
       if (semi->agreement[g])
         agreement_by_generation[static_cast<int>(g)].push_back(*semi->agreement[g]);
   }
@@ -333,6 +378,13 @@ int Bench(const Settings& s) {
   const bool at_least = 2 * plain_missed >= s.seeds && 2 * semi_missed < s.seeds;
   std::printf("BM_HumanRatingsRatio           %s%.1fx fewer   target >= 8x\n",
               at_least ? "at least " : "", semi_median > 0 ? plain_median / semi_median : 0.0);
+  // The ratio of medians, seed by seed: where each mode needed fewer.
+  int fewer = 0, same = 0, more = 0;
+  for (std::size_t k = 0; k < semi_needed.size(); ++k)
+    (semi_needed[k] < plain_needed[k] ? fewer : semi_needed[k] == plain_needed[k] ? same : more)++;
+  std::printf("seed by seed: the semi-interactive mode needed fewer ratings on %d, as many on %d, "
+              "more on %d\n",
+              fewer, same, more);
   std::printf("machine evaluator trusted to score alone in %d of %d semi-interactive "
               "generations\n",
               trusted, semi_generations);
@@ -353,6 +405,7 @@ int main(int argc, char** argv) {
     if (flag == "--seeds") s.seeds = std::atoi(v);
     else if (flag == "--population") s.population = std::atoi(v);
     else if (flag == "--generations") s.generations = std::atoi(v);
+    else if (flag == "--longest") s.longest = std::atoi(v);
     else if (flag == "--panel") s.panel = std::atoi(v);
     else if (flag == "--min-share") s.min_share = std::atof(v);
     else if (flag == "--threshold") s.threshold = std::atof(v);
