@@ -503,7 +503,7 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
 }  // namespace
 
 int main(int argc, char** argv) {
-  int evaluators = 200, rounds = 3, scores_each = 100, paced_each = 100, idle = 1000;
+  int evaluators = 200, rounds = 5, scores_each = 100, paced_each = 100, idle = 1000;
   double paced_rate = 2000;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];

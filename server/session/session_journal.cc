@@ -1,10 +1,9 @@
-// Sessions in SQLite: the tables of schema versions 2 and 3 (server/store/schema.cc).
+// Sessions in SQLite: the tables of schema versions 2 to 4 (server/store/schema.cc).
 #include "server/session/session_journal.h"
 
 #include <sqlite3.h>
 
-#include <cinttypes>
-#include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 namespace odori::session {
@@ -16,8 +15,9 @@ using store::Statement;
 }  // namespace
 
 std::string DigestText(std::uint64_t digest) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016" PRIx64, digest);
+  // By hand: it is written once per journaled score, and snprintf parses its format each time.
+  std::string text(16, '0');
+  for (std::size_t i = 16; i-- > 0; digest >>= 4) text[i] = "0123456789abcdef"[digest & 0xf];
   return text;
 }
 

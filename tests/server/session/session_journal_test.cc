@@ -215,6 +215,13 @@ TEST_F(JournalTest, RawScoresAreReadBackFromTheJournal) {
   EXPECT_TRUE(none->empty());
 }
 
+TEST(DigestTextTest, IsSixteenLowercaseHexDigits) {
+  EXPECT_EQ(DigestText(0), "0000000000000000");
+  EXPECT_EQ(DigestText(0x0123456789abcdefull), "0123456789abcdef");
+  EXPECT_EQ(DigestText(0xfedcba9876543210ull), "fedcba9876543210");
+  EXPECT_EQ(DigestText(~0ull), "ffffffffffffffff");
+}
+
 TEST(CandidateIdTest, NamesItsGenerationAndNothingElseParses) {
   EXPECT_EQ(GenerationOfCandidate(CandidateId(0, 0)), 0);
   EXPECT_EQ(GenerationOfCandidate(CandidateId(37, 1012)), 37);
