@@ -28,6 +28,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <thread>
@@ -77,7 +78,6 @@ struct Run {
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
   int total = 0;     ///< human ratings in all the generations it ran
-  int generations = 0;  ///< how many it ran
   double final_best = 0.0;  ///< the best true score found in the first `generations`
   /// The panel's own agreement (Krippendorff's alpha, interval) in each generation, by criterion.
   std::map<std::string, std::vector<double>> panel_alpha;
@@ -148,14 +148,11 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   bool watching = (*op)->Follow(session, 0).ok(), closing = false;
   while (watching) {
     auto event = (*op)->NextEvent(std::chrono::seconds(60));
-    if (!event.ok()) {
-      watching = false;
-      break;
-    }
-    if (const std::int64_t seq = (*event)["seq"].get<std::int64_t>(); seq <= seen)
-      continue;
-    else
-      seen = seq;
+    watching = event.ok();
+    if (!watching) break;
+    const std::int64_t seq = (*event)["seq"].get<std::int64_t>();
+    if (seq <= seen) continue;
+    seen = seq;
     const std::string name = (*event)["name"].get<std::string>();
     const json& data = (*event)["data"];
     if (name == "generation.started") {
@@ -209,7 +206,6 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   run.rmse.resize(completed);
   run.agreement.resize(completed);
   run.total = cumulative;
-  run.generations = static_cast<int>(completed);
   if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
     for (const json& g : (*got)["agreement"])
       for (const auto& [criterion, alpha] : g["alpha"].items())
@@ -307,9 +303,11 @@ int Bench(const Settings& s) {
     };
     // The best the semi-interactive session had found within the plain session's budget (of
     // its first generations).
-    std::size_t budget = 0;
-    for (std::size_t g = 0; g < std::min(plain->ratings.size(), static_cast<std::size_t>(s.generations)); ++g)
-      budget += static_cast<std::size_t>(plain->ratings[g]);
+    const auto plain_first =
+        std::min(plain->ratings.size(), static_cast<std::size_t>(s.generations));
+    const auto first_of_plain = plain->ratings.begin() + static_cast<std::ptrdiff_t>(plain_first);
+    const auto budget =
+        static_cast<std::size_t>(std::accumulate(plain->ratings.begin(), first_of_plain, 0));
     double at_budget = 0.0;
     for (std::size_t g = 0, cumulative = 0; g < semi->best.size(); ++g) {
       cumulative += static_cast<std::size_t>(semi->ratings[g]);

@@ -358,7 +358,7 @@ void ChoreographyService::MachineTaught(const std::string& id, int generation,
     return;
   s->teaching = -1;
   auto r = std::make_shared<Request>(this, nullptr, "", "machine.learn", Now());
-  Execute(std::move(r), *s, session::MachineLearnedCommand{generation, std::move(lesson)}, nullptr,
+  Execute(std::move(r), *s, session::MachineLearnedCommand{generation, std::move(lesson)},
           [](Request&) {});
 }
 
@@ -406,11 +406,10 @@ void ChoreographyService::RoutineDanced(const std::string& id, int generation,
   s->checked.clear();
   // The server's own command, journaled like the others; nobody waits for its reply.
   auto r = std::make_shared<Request>(this, nullptr, "", "routines.check", Now());
-  Execute(std::move(r), *s, std::move(command), nullptr, [](Request&) {});
+  Execute(std::move(r), *s, std::move(command), [](Request&) {});
 }
 
 void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Command command,
-                                  std::function<Result<void>(store::Database&)> extra,
                                   std::function<void(Request&)> then) {
   auto outcome = session::Apply(*s.engine, command);
   if (auto* refusal = std::get_if<session::Refusal>(&outcome)) {
@@ -444,11 +443,10 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
       ++s.ordinal, std::move(command), s.engine->last_seq(), s.engine->Digest(), {}};
   const std::int64_t through = entry.last_seq;
   commits_->Submit(
-      [this, id, entry = std::move(entry), extra = std::move(extra), poisoned, postures, routines,
-       space_name = s.space_name](store::Database& db) -> Result<void> {
+      [this, id, entry = std::move(entry), poisoned, postures, routines,
+       space_name = s.space_name](store::Database&) -> Result<void> {
         if (*poisoned) return Error{"session " + id, "an earlier change failed to be stored"};
         auto written = write_journal_->Append(id, entry);
-        if (written.ok() && extra) written = extra(db);
         if (written.ok() && !postures.empty()) {
           auto added = write_spaces_->AddPostures(space_name, postures);
           if (!added.ok()) written = added.error();
@@ -910,7 +908,7 @@ void ChoreographyService::OnHello(const std::shared_ptr<Request>& r, const proto
   if (phase == session::Phase::kClosed || phase == session::Phase::kFinished)
     return r->Raw(protocol::Serialize(welcome));  // it may still look, not join
   // Joining the panel is a journaled command (the evaluator is given candidates from now on).
-  Execute(r, *s, session::JoinCommand{who->evaluator}, {},
+  Execute(r, *s, session::JoinCommand{who->evaluator},
           [frame = protocol::Serialize(welcome)](Request& req) { req.Raw(frame); });
 }
 
@@ -1038,7 +1036,7 @@ void ChoreographyService::OnSessionControl(const std::shared_ptr<Request>& r,
       break;
   }
   const std::string id = s->id;
-  Execute(r, *s, std::move(command), {}, [this, id](Request& req) {
+  Execute(r, *s, std::move(command), [this, id](Request& req) {
     if (LiveSession* live = Find(id)) req.OkText(SessionJson(*live, req.who()));
   });
 }
@@ -1179,7 +1177,7 @@ void ChoreographyService::OnScoreSubmit(const std::shared_ptr<Request>& r,
                           .EndObject()
                           .Take();
   // The journaled command is the score's only copy (the export reads it from there).
-  Execute(r, *s, session::ScoreCommand{who.evaluator, m}, nullptr,
+  Execute(r, *s, session::ScoreCommand{who.evaluator, m},
           [reply = std::move(reply)](Request& req) { req.OkText(reply); });
 }
 

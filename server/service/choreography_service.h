@@ -136,10 +136,9 @@ class ChoreographyService {
   void OnScoreSubmit(const std::shared_ptr<Request>& r, const protocol::ScoreSubmit& m);
   void OnEventsResume(const std::shared_ptr<Request>& r, const protocol::EventsResume& m);
 
-  /// Applies a command; on success journals it (with `extra` in the same transaction) and runs
-  /// `then` once durable, on the service thread. Refusals and failures reply to `r`.
+  /// Applies a command; on success journals it and runs `then` once durable, on the service
+  /// thread. Refusals and failures reply to `r`.
   void Execute(std::shared_ptr<Request> r, LiveSession& s, session::Command command,
-               std::function<Result<void>(store::Database&)> extra,
                std::function<void(Request&)> then);
   void Publish(LiveSession& s, std::int64_t through);
   /// Has the showcase dance the session's unchecked routines (each once); what it sees comes

@@ -62,7 +62,8 @@ std::string CandidateId(int generation, std::size_t n) {
 }
 
 std::optional<int> GenerationOfCandidate(std::string_view candidate) {
-  // "g", digits, "c", digits: the digits between are the generation.
+  // "g", digits, "c", digits: the digits between are the generation (at most nine of them,
+  // so that it fits an int).
   const std::size_t c = candidate.find('c', 1);
   if (candidate.size() < 4 || candidate[0] != 'g' || c == std::string_view::npos || c == 1 ||
       c + 1 == candidate.size() || c > 10)

@@ -135,7 +135,8 @@ Result<std::vector<RawScore>> SessionJournal::Scores(const std::string& session)
   // A score is journaled once it is accepted, and only then: the journal's score commands are
   // the session's raw scores, in the order they were committed.
   Statement s(db_->handle(),
-              "SELECT ordinal, command, at FROM session_command WHERE session = ? ORDER BY ordinal");
+              "SELECT ordinal, command, at FROM session_command WHERE session = ? "
+              "ORDER BY ordinal");
   if (!s.ok()) return db_->Failure("load scores");
   s.Bind(1, session);
   std::vector<RawScore> out;
