@@ -123,3 +123,9 @@ add_test(NAME observe_cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/observe_test.sh $<TARGET_FILE:odori>
     $<TARGET_FILE:make_observation_material> ${ODORI_SOURCE_DATA_DIR})
 set_tests_properties(observe_cli_test PROPERTIES TIMEOUT 600)
+
+# The layer under each WebSocket connection, on real loopback sockets.
+find_package(Boost 1.81 REQUIRED)
+odori_test_binary(net_tests
+  SOURCES server/net/coalescing_stream_test.cc
+  DEPS Boost::headers Threads::Threads)

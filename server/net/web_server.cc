@@ -2,10 +2,6 @@
 // with the protocol's limits (frame size, idle timeout with pings, bounded outgoing queue).
 #include "server/net/web_server.h"
 
-#include <netinet/in.h>
-#include <netinet/tcp.h>
-#include <sys/socket.h>
-
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -20,6 +16,8 @@
 #include <map>
 #include <optional>
 #include <sstream>
+
+#include "server/net/coalescing_stream.h"
 
 namespace odori::net {
 namespace {
@@ -87,9 +85,9 @@ namespace {
 
 // One WebSocket client. Frames out are queued; a client that lets the queue fill is dropped.
 // Writing starts once the handler that queued a frame has returned, so that what one handler
-// sends (a score's event and its reply) is queued together; several queued frames are corked
-// into as few TCP segments as they fit, because on loopback each segment sent costs the
-// sender the receiver's work too.
+// sends (a score's event and its reply) is queued together, and the queue is written into the
+// stream held, so that it leaves in one send: on loopback each segment sent costs the sender
+// the receiver's work too.
 class WsConnection final : public service::ClientLink,
                            public std::enable_shared_from_this<WsConnection> {
  public:
@@ -157,32 +155,25 @@ class WsConnection final : public service::ClientLink,
     if (dropped_ || finished_) {
       queue_.clear();
       writing_ = false;
+      ws_.next_layer().Release();
       return;
     }
-    if (queue_.size() > 1) Cork(true);
+    ws_.next_layer().Hold();
     ws_.text(true);
     ws_.async_write(asio::buffer(queue_.front()),
                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
                       if (ec) {
                         self->writing_ = false;
+                        self->ws_.next_layer().Release();
                         return self->Drop();
                       }
                       self->queue_.pop_front();
                       if (!self->queue_.empty() || self->dropped_ || self->finished_)
                         return self->Write();
                       self->writing_ = false;
-                      self->Cork(false);  // sends what the cork held
+                      self->ws_.next_layer().Release();  // sends the frames, together
                       if (self->close_requested_) self->DoClose();
                     });
-  }
-
-  void Cork(bool on) {
-    if (corked_ == on) return;
-    corked_ = on;
-    const int value = on ? 1 : 0;
-    auto& socket = beast::get_lowest_layer(ws_).socket();
-    if (socket.is_open())
-      ::setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_CORK, &value, sizeof value);
   }
 
   // The frame being written stays until its write completes: Beast reads from it.
@@ -216,13 +207,12 @@ class WsConnection final : public service::ClientLink,
   }
 
   WebServer::Impl* server_;
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<CoalescingStream> ws_;
   std::uint64_t id_;
   beast::flat_buffer buffer_;
   std::deque<std::string> queue_;
   bool writing_ = false, opened_ = false, finished_ = false, dropped_ = false;
   bool close_requested_ = false;
-  bool corked_ = false;
   websocket::close_reason close_;
 };
 
