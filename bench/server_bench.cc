@@ -22,8 +22,11 @@
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -31,6 +34,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -167,6 +171,69 @@ SyncFigures MeasureSync(const std::filesystem::path& dir, double seconds) {
   f.over_5ms = static_cast<std::size_t>(
       took.end() - std::upper_bound(took.begin(), took.end(), 5000.0));
   return f;
+}
+
+// --- the server's own account of its commits ----------------------------------------------------
+
+// A histogram read off GET /metrics: the cumulative count at each bound, "+Inf" last.
+struct Histogram {
+  std::map<double, double> at_most;  // bound (seconds) -> count
+  double count = 0;
+  // The change since `before`.
+  Histogram Since(const Histogram& before) const {
+    Histogram d = *this;
+    for (auto& [bound, n] : d.at_most) {
+      auto it = before.at_most.find(bound);
+      if (it != before.at_most.end()) n -= it->second;
+    }
+    d.count -= before.count;
+    return d;
+  }
+  // The smallest bound within which `share` of the observations fall (infinity if none).
+  double Within(double share) const {
+    for (const auto& [bound, n] : at_most)
+      if (n >= share * count) return bound;
+    return std::numeric_limits<double>::infinity();
+  }
+  double Over(double bound) const {
+    auto it = at_most.find(bound);
+    return it == at_most.end() ? count : count - it->second;
+  }
+};
+
+// Reads histogram `name` off the server's /metrics page.
+Histogram ScrapeHistogram(asio::io_context& io, int port, const std::string& name) {
+  namespace http = beast::http;
+  beast::tcp_stream stream(io);
+  stream.connect(
+      tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)));
+  http::request<http::empty_body> request(http::verb::get, "/metrics", 11);
+  request.set(http::field::host, "127.0.0.1");
+  http::write(stream, request);
+  beast::flat_buffer buffer;
+  http::response<http::string_body> response;
+  http::read(stream, buffer, response);
+  Histogram h;
+  std::istringstream lines(response.body());
+  const std::string bucket = name + "_bucket{le=\"", total = name + "_count ";
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(bucket, 0) == 0) {
+      const std::size_t quote = line.find('"', bucket.size());
+      const std::string bound = line.substr(bucket.size(), quote - bucket.size());
+      if (bound != "+Inf")
+        h.at_most[std::stod(bound)] = std::stod(line.substr(line.rfind(' ') + 1));
+    } else if (line.rfind(total, 0) == 0) {
+      h.count = std::stod(line.substr(total.size()));
+    }
+  }
+  return h;
+}
+
+std::string Bound(double seconds) {
+  if (std::isinf(seconds)) return "over 1 s";
+  char text[32];
+  std::snprintf(text, sizeof text, "%g ms", seconds * 1000.0);
+  return text;
 }
 
 // --- clients -------------------------------------------------------------------------------------
@@ -431,7 +498,14 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
   }
   // 4. Paced, the same way.
   const Figures echo_paced = RunLoad(io, echo_clients, echo_rtts, paced_each, paced_rate);
+  const Histogram commits_before = ScrapeHistogram(io, server.port, "odori_commit_seconds");
+  const Histogram writer_before =
+      ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds");
   const Figures paced = RunLoad(io, clients, score_rtts, paced_each, paced_rate);
+  const Histogram commits =
+      ScrapeHistogram(io, server.port, "odori_commit_seconds").Since(commits_before);
+  const Histogram writer_checkpoints =
+      ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds").Since(writer_before);
   const double rss_busy = RssMiB(server.pid);
   echo_clients.clear();
   clients.clear();
@@ -485,6 +559,13 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
       "  the disk under both: a 4 KiB write and fdatasync p50 %.0f us  p99 %.0f us  max %.1f ms  "
       "(%zu in 3 s, %zu over 5 ms)\n",
       sync.p50_us, sync.p99_us, sync.max_us / 1000.0, sync.samples, sync.over_5ms);
+  std::printf(
+      "  the server's commits during the paced load (its /metrics): %.0f transactions, 99%% "
+      "within %s, %.0f over 5 ms, the slowest within %s; the writer's own checkpoint work: %.0f "
+      "times, %.0f over 5 ms\n",
+      commits.count, Bound(commits.Within(0.99)).c_str(), commits.Over(0.005),
+      Bound(commits.Within(1.0)).c_str(), writer_checkpoints.count,
+      writer_checkpoints.Over(0.005));
   std::vector<double> sorted = shares;
   std::sort(sorted.begin(), sorted.end());
   std::printf(

@@ -736,6 +736,8 @@ HttpReply ChoreographyService::MetricsPage() const {
   g.commit_waiting = c.waiting;
   g.commits = c.transactions;
   g.committed_writes = c.writes;
+  g.commit_seconds = c.commit_seconds;
+  g.writer_checkpoint_seconds = c.writer_checkpoint_seconds;
   return {200, "text/plain; version=0.0.4; charset=utf-8", metrics_.Text(g)};
 }
 

@@ -19,27 +19,22 @@ void Header(std::string* out, const std::string& name, const char* type, const c
   *out += "# HELP " + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
 }
 
-}  // namespace
-
-void LatencyHistogram::Observe(double seconds) {
-  for (std::size_t i = 0; i < kBounds.size(); ++i)
-    if (seconds <= kBounds[i]) ++counts_[i];
-  ++count_;
-  sum_ += seconds;
-}
-
-void LatencyHistogram::Write(const std::string& name, const std::string& labels,
-                             std::string* out) const {
+// Appends the histogram `name` with `labels` ("" or `key="value"`) in text format.
+void WriteHistogram(const LatencyHistogram& h, const std::string& name, const std::string& labels,
+                    std::string* out) {
   const std::string sep = labels.empty() ? "" : labels + ",";
-  for (std::size_t i = 0; i < kBounds.size(); ++i) {
+  for (std::size_t i = 0; i < LatencyHistogram::kBounds.size(); ++i) {
     char bound[32];
-    std::snprintf(bound, sizeof bound, "%g", kBounds[i]);
-    Line(out, name + "_bucket", sep + "le=\"" + bound + "\"", static_cast<double>(counts_[i]));
+    std::snprintf(bound, sizeof bound, "%g", LatencyHistogram::kBounds[i]);
+    Line(out, name + "_bucket", sep + "le=\"" + bound + "\"",
+         static_cast<double>(h.counts()[i]));
   }
-  Line(out, name + "_bucket", sep + "le=\"+Inf\"", static_cast<double>(count_));
-  Line(out, name + "_sum", labels, sum_);
-  Line(out, name + "_count", labels, static_cast<double>(count_));
+  Line(out, name + "_bucket", sep + "le=\"+Inf\"", static_cast<double>(h.count()));
+  Line(out, name + "_sum", labels, h.sum());
+  Line(out, name + "_count", labels, static_cast<double>(h.count()));
 }
+
+}  // namespace
 
 void Metrics::ConnectionOpened() {
   std::lock_guard lock(mutex_);
@@ -119,16 +114,22 @@ std::string Metrics::Text(const Gauges& g) const {
   Line(&out, "odori_commits_total", "", static_cast<double>(g.commits));
   Header(&out, "odori_committed_writes_total", "counter", "Writes in those transactions.");
   Line(&out, "odori_committed_writes_total", "", static_cast<double>(g.committed_writes));
+  Header(&out, "odori_commit_seconds", "histogram",
+         "Each database transaction from its start to durable (the disk's sync included).");
+  WriteHistogram(g.commit_seconds, "odori_commit_seconds", "", &out);
+  Header(&out, "odori_writer_checkpoint_seconds", "histogram",
+         "Checkpoint work the writer does itself between transactions (commits wait meanwhile).");
+  WriteHistogram(g.writer_checkpoint_seconds, "odori_writer_checkpoint_seconds", "", &out);
   Header(&out, "odori_request_seconds", "histogram",
          "From a request's arrival to its reply, commit included, by type.");
   for (const auto& [type, h] : requests_)
-    h.Write("odori_request_seconds", "type=\"" + type + "\"", &out);
+    WriteHistogram(h, "odori_request_seconds", "type=\"" + type + "\"", &out);
   Header(&out, "odori_render_seconds", "histogram", "Time to answer a render request.");
-  renders_.Write("odori_render_seconds", "", &out);
+  WriteHistogram(renders_, "odori_render_seconds", "", &out);
   Header(&out, "odori_machine_learning_seconds", "histogram",
          "Time to train a semi-interactive session's machine evaluator, away from the service "
          "thread, at the end of a generation.");
-  learning_.Write("odori_machine_learning_seconds", "", &out);
+  WriteHistogram(learning_, "odori_machine_learning_seconds", "", &out);
   return out;
 }
 

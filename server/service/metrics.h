@@ -1,27 +1,13 @@
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
 
+#include "common/latency_histogram.h"
+
 namespace odori::service {
-
-/// Counts of seconds in Prometheus-style cumulative buckets.
-class LatencyHistogram {
- public:
-  static constexpr std::array<double, 12> kBounds = {0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005,
-                                                     0.01,   0.025,   0.05,   0.1,   0.5,    1.0};
-  void Observe(double seconds);
-  /// Appends the histogram `name` with `labels` ("" or `key="value"`) in text format.
-  void Write(const std::string& name, const std::string& labels, std::string* out) const;
-
- private:
-  std::array<std::uint64_t, kBounds.size()> counts_{};
-  std::uint64_t count_ = 0;
-  double sum_ = 0.0;
-};
 
 /// The server's counters, rendered in the Prometheus text exposition format for GET /metrics.
 /// Safe to update from any thread.
@@ -50,6 +36,8 @@ class Metrics {
     std::size_t commit_waiting = 0;
     std::uint64_t commits = 0;
     std::uint64_t committed_writes = 0;
+    LatencyHistogram commit_seconds;            ///< each transaction, its sync included
+    LatencyHistogram writer_checkpoint_seconds; ///< the writer's own share of checkpoints
   };
   [[nodiscard]] std::string Text(const Gauges& gauges) const;
   [[nodiscard]] std::uint64_t open_connections() const;

@@ -1,8 +1,17 @@
 #include "server/store/commit_queue.h"
 
+#include <chrono>
 #include <vector>
 
 namespace odori::store {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
 
 // Why the writer finishes what the checkpointer started: SQLite rewinds the WAL only when a
 // checkpoint has copied every frame in it, and under steady writes the checkpointer never
@@ -79,8 +88,11 @@ void CommitQueue::WriterLoop() {
       if (checkpoint_copied_) {
         checkpoint_copied_ = false;
         lock.unlock();
+        const auto start = Clock::now();
         (void)db_->Checkpoint();  // best effort: the checkpointer tries again at the next mark
+        const double took = SecondsSince(start);
         lock.lock();
+        stats_.writer_checkpoint_seconds.Observe(took);
       }
       batch.clear();
       while (!queue_.empty() && batch.size() < max_batch_) {
@@ -91,6 +103,7 @@ void CommitQueue::WriterLoop() {
     outcomes.assign(batch.size(), Result<void>{});
     bool any = false;
     for (const Item& item : batch) any = any || static_cast<bool>(item.write);
+    const auto started = Clock::now();
     Result<void> began = any ? db_->Begin() : Result<void>{};
     if (began.ok() && any) {
       for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -105,6 +118,7 @@ void CommitQueue::WriterLoop() {
     } else if (!began.ok()) {
       for (Result<void>& o : outcomes) o = began.error();
     }
+    const double committing = SecondsSince(started);
     std::uint64_t failed = 0;
     for (std::size_t i = 0; i < batch.size(); ++i) {
       if (!outcomes[i].ok()) ++failed;
@@ -115,6 +129,7 @@ void CommitQueue::WriterLoop() {
       std::lock_guard lock(mutex_);
       stats_.writes += batch.size();
       stats_.transactions += any ? 1 : 0;
+      if (any) stats_.commit_seconds.Observe(committing);
       stats_.failed += failed;
       if (db_->wal_pages() >= kWriterCheckpointPages) {
         copy_every_frame = true;
@@ -126,7 +141,13 @@ void CommitQueue::WriterLoop() {
       }
     }
     // Rare: the checkpointer is far behind. Waits for it, copies the rest.
-    if (copy_every_frame) (void)db_->Checkpoint(true);
+    if (copy_every_frame) {
+      const auto start = Clock::now();
+      (void)db_->Checkpoint(true);
+      const double took = SecondsSince(start);
+      std::lock_guard lock(mutex_);
+      stats_.writer_checkpoint_seconds.Observe(took);
+    }
   }
 }
 

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "common/latency_histogram.h"
 #include "common/result.h"
 #include "server/store/sqlite_database.h"
 
@@ -27,6 +28,8 @@ class CommitQueue {
     std::uint64_t transactions = 0;
     std::uint64_t failed = 0;
     std::size_t waiting = 0;
+    LatencyHistogram commit_seconds;             ///< each transaction, its sync included
+    LatencyHistogram writer_checkpoint_seconds;  ///< checkpoints the writer finished itself
   };
 
   /// A WAL of this many pages is copied back into the database file, by a thread of its own.

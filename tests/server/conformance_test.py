@@ -627,7 +627,8 @@ class Conformance(unittest.TestCase):
         text = body.decode()
         self.assertEqual(status, 200)
         for name in ("odori_connections", "odori_messages_total", "odori_errors_total",
-                     "odori_scores_total", "odori_render_queue", "odori_request_seconds_bucket"):
+                     "odori_scores_total", "odori_render_queue", "odori_request_seconds_bucket",
+                     "odori_commit_seconds_bucket", "odori_writer_checkpoint_seconds_count"):
             self.assertIn(name, text)
         # The one render worker draws in a process of its own.
         self.assertIn("\nodori_render_worker_processes 1\n", text)

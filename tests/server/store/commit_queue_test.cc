@@ -61,6 +61,8 @@ TEST_F(CommitQueueTest, EveryWriteIsDurableBeforeItsDoneRunsAndBatchesShareTrans
     const auto stats = queue.stats();
     EXPECT_EQ(stats.writes, 2000u);
     EXPECT_LT(stats.transactions, 2000u) << "no group commit happened";
+    EXPECT_EQ(stats.commit_seconds.count(), stats.transactions) << "each transaction is timed";
+    EXPECT_GT(stats.commit_seconds.sum(), 0.0);
   }
   EXPECT_EQ(failed.load(), 0);
 }
@@ -134,6 +136,8 @@ TEST_F(CommitQueueTest, TheWalStaysBoundedUnderWritesThatNeverPause) {
     };
     for (int c = 0; c < kChains; ++c) next();
     queue.Flush();
+    EXPECT_GT(queue.stats().writer_checkpoint_seconds.count(), 0u)
+        << "the writer finished no checkpoint of the checkpointer's";
   }
   EXPECT_EQ(failed.load(), 0);
   EXPECT_EQ(Count(), kWrites);
