@@ -201,20 +201,26 @@ struct Histogram {
   }
 };
 
-// Reads histogram `name` off the server's /metrics page.
-Histogram ScrapeHistogram(asio::io_context& io, int port, const std::string& name) {
+// The body of GET `target` on the server (empty unless it answers 200).
+std::string HttpGet(asio::io_context& io, int port, const std::string& target) {
   namespace http = beast::http;
   beast::tcp_stream stream(io);
   stream.connect(
       tcp::endpoint(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)));
-  http::request<http::empty_body> request(http::verb::get, "/metrics", 11);
+  http::request<http::empty_body> request(http::verb::get, target, 11);
   request.set(http::field::host, "127.0.0.1");
   http::write(stream, request);
   beast::flat_buffer buffer;
-  http::response<http::string_body> response;
-  http::read(stream, buffer, response);
+  http::response_parser<http::string_body> parser;
+  parser.body_limit(1u << 30);
+  http::read(stream, buffer, parser);
+  return parser.get().result() == http::status::ok ? parser.get().body() : std::string();
+}
+
+// Reads histogram `name` off the server's /metrics page.
+Histogram ScrapeHistogram(asio::io_context& io, int port, const std::string& name) {
   Histogram h;
-  std::istringstream lines(response.body());
+  std::istringstream lines(HttpGet(io, port, "/metrics"));
   const std::string bucket = name + "_bucket{le=\"", total = name + "_count ";
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind(bucket, 0) == 0) {
@@ -507,6 +513,13 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
   const Histogram writer_checkpoints =
       ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds").Since(writer_before);
   const double rss_busy = RssMiB(server.pid);
+  // Every raw score of the session, as an operator downloads them.
+  const auto export_start = Clock::now();
+  const std::string csv = HttpGet(
+      io, server.port, "/sessions/" + session + "/scores.csv?token=" + kOperatorToken);
+  const double export_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - export_start).count();
+  const auto csv_rows = std::count(csv.begin(), csv.end(), '\n');
   echo_clients.clear();
   clients.clear();
   Stop(echo_server);
@@ -572,6 +585,8 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
       "  durable scores at %.0f%% of the echo's rate, closed loop (median of %d rounds, lowest "
       "%.0f%%; target >= 30%%); paced p99 %.2f ms (target < 5 ms)\n",
       sorted[sorted.size() / 2], rounds, sorted.front(), paced.p99_us / 1000.0);
+  std::printf("  the export of every raw score (scores.csv): %ld rows, %.1f MiB in %.0f ms\n",
+              static_cast<long>(csv_rows) - 1, csv.size() / 1048576.0, export_ms);
   std::printf(
       "  server memory: %.1f MiB at start, %.1f MiB after the load (a 1,000-candidate "
       "generation, %d evaluators, every score and event kept), %.1f MiB with %d more idle "

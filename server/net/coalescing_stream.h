@@ -75,9 +75,11 @@ class CoalescingStream {
       using boost::beast::websocket::async_teardown;
       async_teardown(role, core->stream, std::move(h));
     };
-    Core& core = *s.core_;
-    if (!core.sending && core.waiting.empty()) return teardown();
-    core.after_sent.emplace_back(std::move(teardown));
+    Core::Send(s.core_);  // a close is no time to hold anything back
+    if (auto waiters = s.core_->in_flight_waiters.lock(); waiters && s.core_->sending)
+      waiters->after_sent.emplace_back(std::move(teardown));
+    else
+      teardown();
   }
   friend void teardown(boost::beast::role_type role, CoalescingStream& s,
                        boost::beast::error_code& ec) {
@@ -88,6 +90,18 @@ class CoalescingStream {
  private:
   using WriteHandler =
       boost::asio::any_completion_handler<void(boost::beast::error_code, std::size_t)>;
+
+  struct Blocked {
+    WriteHandler handler;
+    std::size_t bytes;
+  };
+  // What waits for the send in flight. The send owns it, not the Core: a waiting handler holds
+  // Beast's stream, which holds the Core, and a send dropped unfinished (the I/O context shut
+  // down) must take them with it.
+  struct Waiters {
+    std::vector<Blocked> blocked;
+    std::vector<boost::asio::any_completion_handler<void()>> after_sent;
+  };
 
   // Shared with the send in flight, so that it outlives a connection dropped meanwhile.
   struct Core {
@@ -106,8 +120,8 @@ class CoalescingStream {
       core->waiting.resize(at + n);
       boost::asio::buffer_copy(boost::asio::buffer(core->waiting.data() + at, n), buffers);
       if (core->sending && core->waiting.size() > kMaxWaiting) {
-        core->blocked.push_back({WriteHandler(std::move(handler)), n});
-        return;
+        if (auto waiters = core->in_flight_waiters.lock())
+          return waiters->blocked.push_back({WriteHandler(std::move(handler)), n});
       }
       boost::asio::post(core->stream.get_executor(),
                         boost::beast::bind_front_handler(std::move(handler),
@@ -120,12 +134,15 @@ class CoalescingStream {
       core->sending = true;
       core->in_flight.swap(core->waiting);
       core->waiting.clear();
-      boost::asio::async_write(
-          core->stream, boost::asio::buffer(core->in_flight),
-          [core](boost::beast::error_code ec, std::size_t) { Sent(core, ec); });
+      auto waiters = std::make_shared<Waiters>();
+      core->in_flight_waiters = waiters;
+      boost::asio::async_write(core->stream, boost::asio::buffer(core->in_flight),
+                               [core, waiters](boost::beast::error_code ec, std::size_t) {
+                                 Sent(core, std::move(*waiters), ec);
+                               });
     }
 
-    static void Sent(const std::shared_ptr<Core>& core, boost::beast::error_code ec) {
+    static void Sent(const std::shared_ptr<Core>& core, Waiters done, boost::beast::error_code ec) {
       core->sending = false;
       core->in_flight.clear();
       if (core->in_flight.capacity() > kKeptCapacity) core->in_flight.shrink_to_fit();
@@ -135,26 +152,21 @@ class CoalescingStream {
         boost::beast::error_code ignored;
         core->stream.socket().close(ignored);  // the read loop ends and the owner finishes
       }
-      auto blocked = std::move(core->blocked);
-      core->blocked.clear();
-      for (Blocked& b : blocked) std::move(b.handler)(core->failed, core->failed ? 0 : b.bytes);
+      for (Blocked& b : done.blocked)
+        std::move(b.handler)(core->failed, core->failed ? 0 : b.bytes);
       if (!core->held) Send(core);
-      if (!core->sending && core->waiting.empty()) {
-        auto after = std::move(core->after_sent);
-        core->after_sent.clear();
-        for (auto& f : after) std::move(f)();
+      auto next = core->in_flight_waiters.lock();
+      for (auto& f : done.after_sent) {
+        if (core->sending && next)
+          next->after_sent.push_back(std::move(f));  // not all sent yet: after the next send
+        else
+          std::move(f)();
       }
     }
 
-    struct Blocked {
-      WriteHandler handler;
-      std::size_t bytes;
-    };
-
     next_layer_type stream;
     std::string waiting, in_flight;
-    std::vector<Blocked> blocked;
-    std::vector<boost::asio::any_completion_handler<void()>> after_sent;
+    std::weak_ptr<Waiters> in_flight_waiters;
     boost::beast::error_code failed;
     bool held = false, sending = false;
   };

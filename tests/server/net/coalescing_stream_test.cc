@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -147,6 +148,41 @@ TEST(CoalescingStreamTest, WritesAreHeldBackWhileThePeerDoesNotRead) {
   }
   EXPECT_EQ(received, reported);
   EXPECT_TRUE(only_x);
+}
+
+// A write held back behind a send holds, as Beast's writer does, the stream it writes to. When
+// the I/O context shuts down with that send unfinished, both must go: nothing may keep the
+// other alive.
+TEST(CoalescingStreamTest, ShuttingDownWithWritesHeldBackLeavesNothingBehind) {
+  auto io = std::make_unique<asio::io_context>(1);
+  std::weak_ptr<CoalescingStream> watch;
+  {
+    tcp::acceptor acceptor(*io, tcp::endpoint(asio::ip::address_v4::loopback(), 0));
+    tcp::socket peer(*io, tcp::v4());
+    peer.set_option(asio::socket_base::receive_buffer_size(64 * 1024));
+    peer.connect(acceptor.local_endpoint());
+    tcp::socket server(*io);
+    acceptor.accept(server);
+    server.set_option(asio::socket_base::send_buffer_size(64 * 1024));
+    auto stream = std::make_shared<CoalescingStream>(std::move(server));
+    watch = stream;
+    const auto chunk = std::make_shared<std::string>(32 * 1024, 'x');
+    std::function<void(std::shared_ptr<CoalescingStream>)> next =
+        [&next, chunk](std::shared_ptr<CoalescingStream> s) {
+          CoalescingStream& target = *s;
+          asio::async_write(target, asio::buffer(*chunk),
+                            [&next, s = std::move(s)](beast::error_code ec, std::size_t) {
+                              if (!ec) next(s);
+                            });
+        };
+    next(std::move(stream));
+    for (int i = 0; i < 100000 && io->poll() > 0; ++i) {
+    }
+    ASSERT_FALSE(watch.expired()) << "a write is held back, holding the stream";
+    peer.close();
+  }
+  io.reset();  // destroys what never ran
+  EXPECT_TRUE(watch.expired()) << "the stream outlived its I/O context";
 }
 
 TEST(CoalescingStreamTest, AFailedSendFailsLaterWritesAndClosesTheSocket) {
