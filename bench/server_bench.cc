@@ -513,13 +513,6 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
   const Histogram writer_checkpoints =
       ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds").Since(writer_before);
   const double rss_busy = RssMiB(server.pid);
-  // Every raw score of the session, as an operator downloads them.
-  const auto export_start = Clock::now();
-  const std::string csv = HttpGet(
-      io, server.port, "/sessions/" + session + "/scores.csv?token=" + kOperatorToken);
-  const double export_ms =
-      std::chrono::duration<double, std::milli>(Clock::now() - export_start).count();
-  const auto csv_rows = std::count(csv.begin(), csv.end(), '\n');
   echo_clients.clear();
   clients.clear();
   Stop(echo_server);
@@ -534,6 +527,14 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
   }
   const double rss_after = RssMiB(server.pid);
   idle_links.clear();
+  // 6. Every raw score of the session, as an operator downloads them (after the memory figures:
+  // the export's buffers would be taken for connections' memory).
+  const auto export_start = Clock::now();
+  const std::string csv = HttpGet(
+      io, server.port, "/sessions/" + session + "/scores.csv?token=" + kOperatorToken);
+  const double export_ms =
+      std::chrono::duration<double, std::milli>(Clock::now() - export_start).count();
+  const auto csv_rows = std::count(csv.begin(), csv.end(), '\n');
   Stop(server);
   std::filesystem::remove_all(dir);
 
@@ -585,7 +586,8 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
       "  durable scores at %.0f%% of the echo's rate, closed loop (median of %d rounds, lowest "
       "%.0f%%; target >= 30%%); paced p99 %.2f ms (target < 5 ms)\n",
       sorted[sorted.size() / 2], rounds, sorted.front(), paced.p99_us / 1000.0);
-  std::printf("  the export of every raw score (scores.csv): %ld rows, %.1f MiB in %.0f ms\n",
+  std::printf("  the export of every raw score (scores.csv, read on a thread of its own): %ld rows, "
+              "%.1f MiB in %.0f ms\n",
               static_cast<long>(csv_rows) - 1, csv.size() / 1048576.0, export_ms);
   std::printf(
       "  server memory: %.1f MiB at start, %.1f MiB after the load (a 1,000-candidate "

@@ -265,8 +265,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       const std::size_t slash = rest.find('/');
       if (slash == std::string::npos)
         return Reply(request, {404, "text/plain; charset=utf-8", "not found: " + path + "\n"});
-      auto reply = server_->service->GetExport(token, rest.substr(0, slash), rest.substr(slash + 1));
-      return Reply(request, std::move(reply));
+      server_->service->GetExport(
+          token, rest.substr(0, slash), rest.substr(slash + 1),
+          [self = shared_from_this(), request = std::move(request)](service::HttpReply reply) {
+            self->Reply(request, std::move(reply));
+          });
+      return;
     }
     const std::string routines = "/routines/";
     if (path.rfind(routines, 0) == 0) {

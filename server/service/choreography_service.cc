@@ -169,6 +169,7 @@ ChoreographyService::ChoreographyService(Options options, Post post)
 
 ChoreographyService::~ChoreographyService() {
   learner_.reset();   // a lesson under way finishes; its result is not journaled
+  exporter_.reset();  // an export under way finishes; its reply goes nowhere
   commits_.reset();  // everything submitted is written first
   showcase_.reset();  // it draws through the renderers
   renders_.reset();
@@ -191,6 +192,9 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
   s->write_journal_ = std::make_unique<session::SessionJournal>(write_db);
   s->commits_ = std::make_unique<store::CommitQueue>(write_db);
   s->learner_ = std::make_unique<TaskThread>();
+  ODORI_ASSIGN_OR_RETURN(export_db, store::Database::Open(s->options_.db));
+  s->export_journal_ = std::make_unique<session::SessionJournal>(export_db);
+  s->exporter_ = std::make_unique<TaskThread>();
   ODORI_TRY(s->Recover());
   if (s->options_.render_workers > 0) {
     auto renders = renders::RenderService::Start({s->options_.render_workers, 128u << 20});
@@ -623,32 +627,40 @@ void ChoreographyService::Show(RoutineShowcase::Job job, bool video,
   });
 }
 
-HttpReply ChoreographyService::GetExport(std::string_view token, std::string_view session,
-                                         std::string_view file) const {
+void ChoreographyService::GetExport(std::string_view token, std::string_view session,
+                                    std::string_view file, std::function<void(HttpReply)> done) {
+  constexpr const char* kText = "text/plain; charset=utf-8";
   auto who = Authenticate(token);
-  if (!who.ok()) return {401, "text/plain; charset=utf-8", "token: " + who.error().message};
-  if (who->role != Role::kOperator)
-    return {403, "text/plain; charset=utf-8", "exports are for operators"};
+  if (!who.ok()) return done({401, kText, "token: " + who.error().message});
+  if (who->role != Role::kOperator) return done({403, kText, "exports are for operators"});
   const std::string sid(session);
   const auto found = sessions_.find(sid);
-  if (found == sessions_.end()) return {404, "text/plain; charset=utf-8", "no session " + sid};
+  if (found == sessions_.end()) return done({404, kText, "no session " + sid});
   const session::SessionEngine& engine = *found->second->engine;
   if (file == "scores.csv") {
-    auto scores = read_journal_->Scores(sid);
-    auto invitations = read_journal_->Invitations();
-    if (!scores.ok()) return {500, "text/plain; charset=utf-8", scores.error().message};
-    if (!invitations.ok()) return {500, "text/plain; charset=utf-8", invitations.error().message};
-    return {200, "text/csv; charset=utf-8",
-            session::ScoresCsv(engine.criteria(), *scores, *invitations)};
+    // Everything acknowledged is committed, so the exporter's own connection sees it all.
+    exporter_->Post([this, sid, criteria = engine.criteria(), done = std::move(done)] {
+      HttpReply reply;
+      auto scores = export_journal_->Scores(sid);
+      auto invitations = export_journal_->Invitations();
+      if (!scores.ok())
+        reply = {500, kText, scores.error().message};
+      else if (!invitations.ok())
+        reply = {500, kText, invitations.error().message};
+      else
+        reply = {200, "text/csv; charset=utf-8",
+                 session::ScoresCsv(criteria, *scores, *invitations)};
+      Complete([done, reply = std::move(reply)] { done(reply); });
+    });
+    return;
   }
   if (file == "report.json") {
     auto stored = read_journal_->LoadSession(sid);
-    if (!stored.ok()) return {500, "text/plain; charset=utf-8", stored.error().message};
-    if (!*stored) return {404, "text/plain; charset=utf-8", "session " + sid + " is not stored"};
-    return {200, "application/json", session::ReportJson(**stored, engine)};
+    if (!stored.ok()) return done({500, kText, stored.error().message});
+    if (!*stored) return done({404, kText, "session " + sid + " is not stored"});
+    return done({200, "application/json", session::ReportJson(**stored, engine)});
   }
-  return {404, "text/plain; charset=utf-8",
-          "no export " + std::string(file) + " (there are scores.csv and report.json)"};
+  done({404, kText, "no export " + std::string(file) + " (there are scores.csv and report.json)"});
 }
 
 void ChoreographyService::RenderCandidate(const LiveSession& s, const session::Genome& genome,

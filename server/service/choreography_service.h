@@ -89,9 +89,11 @@ class ChoreographyService {
   void GetRoutine(std::string_view token, std::string_view space, std::string_view routine,
                   std::string_view file, std::function<void(HttpReply)> done);
   /// GET /sessions/<session>/<file> for the operator: scores.csv (every raw score) or
-  /// report.json (configuration and every finished generation's results).
-  [[nodiscard]] HttpReply GetExport(std::string_view token, std::string_view session,
-                                    std::string_view file) const;
+  /// report.json (configuration and every finished generation's results). `done` runs on the
+  /// service thread: at once, or once the exporting thread has read every score (a long
+  /// session's are too many to read while scores wait).
+  void GetExport(std::string_view token, std::string_view session, std::string_view file,
+                 std::function<void(HttpReply)> done);
   [[nodiscard]] HttpReply Health() const;
   [[nodiscard]] HttpReply MetricsPage() const;
 
@@ -205,6 +207,8 @@ class ChoreographyService {
   std::unique_ptr<renders::RenderService> renders_;
   std::unique_ptr<RoutineShowcase> showcase_;  ///< after renders_: it draws through them
   std::unique_ptr<TaskThread> learner_;  ///< trains machine evaluators, one lesson at a time
+  std::unique_ptr<session::SessionJournal> export_journal_;  ///< exporter thread only
+  std::unique_ptr<TaskThread> exporter_;  ///< reads every raw score of a session, for its CSV
   std::map<std::string, LoadedSpace> spaces_;
   std::map<std::string, std::unique_ptr<LiveSession>> sessions_;
   std::map<std::string, session::Invitation> invitations_;  ///< by token hash, not revoked
