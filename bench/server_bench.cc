@@ -6,7 +6,9 @@
 // under 5 ms, at least 30% of the echo's round trips per second. The closed loops run in rounds,
 // echo then odori, and the ratio is the median round's. Both servers are child processes
 // with one I/O thread; the clients share this process's one. Also measured: how long the disk
-// under the database takes to sync one write, the floor under a durable score's latency.
+// under the database takes to sync one write, the floor under a durable score's latency; how
+// long the server's own commits took during the paced load (from its /metrics); and the paced
+// load again while an operator downloads every raw score (scores.csv) of the session.
 //
 //   server_bench [--evaluators N] [--rounds N] [--scores-each N] [--paced-each N]
 //                [--paced-rate R] [--idle N]
@@ -514,10 +516,9 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
       ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds").Since(writer_before);
   const double rss_busy = RssMiB(server.pid);
   echo_clients.clear();
-  clients.clear();
   Stop(echo_server);
 
-  // 5. Memory with many idle connections (each has said hello).
+  // 5. Memory with many idle connections (each has said hello), the evaluators' still open.
   std::vector<std::unique_ptr<Stream>> idle_links;
   const double rss_before = RssMiB(server.pid);
   for (int i = 0; i < idle; ++i) {
@@ -527,13 +528,21 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
   }
   const double rss_after = RssMiB(server.pid);
   idle_links.clear();
-  // 6. Every raw score of the session, as an operator downloads them (after the memory figures:
-  // the export's buffers would be taken for connections' memory).
-  const auto export_start = Clock::now();
-  const std::string csv = HttpGet(
-      io, server.port, "/sessions/" + session + "/scores.csv?token=" + kOperatorToken);
-  const double export_ms =
-      std::chrono::duration<double, std::milli>(Clock::now() - export_start).count();
+  // 6. Scoring goes on, paced as before, while an operator downloads every raw score of the
+  // session (after the memory figures: the export's freed buffers would be lent to the idle
+  // connections).
+  std::string csv;
+  double export_ms = 0;
+  std::thread exporter([&] {
+    asio::io_context own;
+    const auto start = Clock::now();
+    csv = HttpGet(own, server.port,
+                  "/sessions/" + session + "/scores.csv?token=" + kOperatorToken);
+    export_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  });
+  const Figures during_export = RunLoad(io, clients, score_rtts, paced_each, paced_rate);
+  exporter.join();
+  clients.clear();
   const auto csv_rows = std::count(csv.begin(), csv.end(), '\n');
   Stop(server);
   std::filesystem::remove_all(dir);
@@ -586,9 +595,11 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
       "  durable scores at %.0f%% of the echo's rate, closed loop (median of %d rounds, lowest "
       "%.0f%%; target >= 30%%); paced p99 %.2f ms (target < 5 ms)\n",
       sorted[sorted.size() / 2], rounds, sorted.front(), paced.p99_us / 1000.0);
-  std::printf("  the export of every raw score (scores.csv, read on a thread of its own): %ld rows, "
-              "%.1f MiB in %.0f ms\n",
-              static_cast<long>(csv_rows) - 1, csv.size() / 1048576.0, export_ms);
+  std::printf(
+      "  the export of every raw score (scores.csv, read on a thread of its own): %ld rows, "
+      "%.1f MiB in %.0f ms; meanwhile, paced as above: p50 %.0f us  p99 %.0f us  (%zu)\n",
+      static_cast<long>(csv_rows) - 1, csv.size() / 1048576.0, export_ms,
+      during_export.p50_us, during_export.p99_us, during_export.samples);
   std::printf(
       "  server memory: %.1f MiB at start, %.1f MiB after the load (a 1,000-candidate "
       "generation, %d evaluators, every score and event kept), %.1f MiB with %d more idle "
@@ -627,10 +638,11 @@ int main(int argc, char** argv) {
   }
   // Each evaluator scores distinct candidates of one 1,000-candidate generation.
   if (evaluators < 1 || rounds < 1 || scores_each < 8 || paced_each < 8 ||
-      rounds * scores_each + paced_each > 1000 || !(paced_rate > 0) || idle < 0) {
+      rounds * scores_each + 2 * paced_each > 1000 || !(paced_rate > 0) || idle < 0) {
     std::fprintf(stderr,
                  "server_bench: evaluators and rounds >= 1, scores-each and paced-each >= 8 with "
-                 "rounds x scores-each + paced-each at most 1000, paced-rate > 0, idle >= 0\n");
+                 "rounds x scores-each + 2 x paced-each at most 1000, paced-rate > 0, "
+                 "idle >= 0\n");
     return 2;
   }
   return RunBench(evaluators, rounds, scores_each, paced_each, paced_rate, idle);

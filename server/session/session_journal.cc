@@ -133,30 +133,49 @@ Result<std::vector<Invitation>> SessionJournal::Invitations() {
 
 Result<std::vector<RawScore>> SessionJournal::Scores(const std::string& session) {
   // A score is journaled once it is accepted, and only then: the journal's score commands are
-  // the session's raw scores, in the order they were committed.
-  Statement s(db_->handle(),
-              "SELECT ordinal, command, at FROM session_command WHERE session = ? "
-              "ORDER BY ordinal");
-  if (!s.ok()) return db_->Failure("load scores");
-  s.Bind(1, session);
+  // the session's raw scores, in the order they were committed. They are read a few hundred
+  // rows at a time, each batch copied out of a read transaction of its own before it is
+  // parsed: a long session's take a second to parse, and a reader that long keeps the writer
+  // from rewinding the WAL (its full checkpoint waits for readers, and commits wait for it).
+  constexpr int kRowsPerRead = 500;
+  struct Row {
+    std::int64_t ordinal;
+    std::string command, at;
+  };
   std::vector<RawScore> out;
-  int rc;
-  while ((rc = s.Step()) == SQLITE_ROW) {
-    auto command = CommandFromJson(s.Text(1));
-    const auto where = [&] {
-      return db_->path() + ", session " + session + " command " + std::to_string(s.Int(0));
-    };
-    if (!command.ok()) return Fail(where(), command.error().where + " " + command.error().message);
-    auto* score = std::get_if<ScoreCommand>(&*command);
-    if (!score) continue;
-    const std::optional<int> generation = GenerationOfCandidate(score->score.candidate);
-    if (!generation)
-      return Fail(where(), "scores '" + score->score.candidate + "', which is not a candidate id");
-    out.push_back({*generation, std::move(score->score.score_id), std::move(score->evaluator),
-                   std::move(score->score.candidate), std::move(score->score.scores),
-                   std::move(score->score.comment), s.Text(2)});
-  }
-  if (rc != SQLITE_DONE) return db_->Failure("load scores of " + session);
+  std::vector<Row> rows;
+  std::int64_t after = -1;
+  do {
+    rows.clear();
+    {
+      Statement s(db_->handle(),
+                  "SELECT ordinal, command, at FROM session_command WHERE session = ? AND "
+                  "ordinal > ? ORDER BY ordinal LIMIT ?");
+      if (!s.ok()) return db_->Failure("load scores");
+      s.Bind(1, session).Bind(2, after).Bind(3, std::int64_t{kRowsPerRead});
+      int rc;
+      while ((rc = s.Step()) == SQLITE_ROW) rows.push_back({s.Int(0), s.Text(1), s.Text(2)});
+      if (rc != SQLITE_DONE) return db_->Failure("load scores of " + session);
+    }
+    for (Row& row : rows) {
+      after = row.ordinal;
+      const auto where = [&] {
+        return db_->path() + ", session " + session + " command " + std::to_string(row.ordinal);
+      };
+      auto command = CommandFromJson(row.command);
+      if (!command.ok())
+        return Fail(where(), command.error().where + " " + command.error().message);
+      auto* score = std::get_if<ScoreCommand>(&*command);
+      if (!score) continue;
+      const std::optional<int> generation = GenerationOfCandidate(score->score.candidate);
+      if (!generation)
+        return Fail(where(),
+                    "scores '" + score->score.candidate + "', which is not a candidate id");
+      out.push_back({*generation, std::move(score->score.score_id), std::move(score->evaluator),
+                     std::move(score->score.candidate), std::move(score->score.scores),
+                     std::move(score->score.comment), std::move(row.at)});
+    }
+  } while (rows.size() == static_cast<std::size_t>(kRowsPerRead));
   return out;
 }
 

@@ -34,11 +34,11 @@ class JournalTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  SessionConfig Config() const {
+  SessionConfig Config(int population = 4, int generations = 2) const {
     SessionConfig c;
     c.limbs = {0, 1};
-    c.population = 4;
-    c.generations = 2;
+    c.population = population;
+    c.generations = generations;
     c.seed = 3;
     c.base = space_->postures().front().id;
     c.below_id = space_->next_id();
@@ -46,8 +46,8 @@ class JournalTest : public ::testing::Test {
   }
 
   // Runs a session to its end with one evaluator, journaling every command; returns them.
-  StoredSession RunAndJournal(SessionJournal& journal) {
-    StoredSession stored{"s1", space_->name(), Config(), {}, {}};
+  StoredSession RunAndJournal(SessionJournal& journal, int population = 4, int generations = 2) {
+    StoredSession stored{"s1", space_->name(), Config(population, generations), {}, {}};
     EXPECT_TRUE(journal.CreateSession("s1", space_->name(), stored.config).ok());
     auto engine = SessionEngine::Create("s1", *space_, stored.config);
     EXPECT_TRUE(engine.ok());
@@ -190,14 +190,16 @@ TEST_F(JournalTest, InvitationsAreStoredHashedAndRevokedOnce) {
 // commit order, with its generation (from the candidate id) and when it was committed.
 TEST_F(JournalTest, RawScoresAreReadBackFromTheJournal) {
   SessionJournal journal(db_);
-  const StoredSession stored = RunAndJournal(journal);
+  // More commands than one read takes, so that every score is read across several.
+  const StoredSession stored = RunAndJournal(journal, 40, 30);
+  ASSERT_GT(stored.commands.size(), 1100u);
   auto scores = journal.Scores("s1");
   ASSERT_TRUE(scores.ok()) << scores.error().ToString();
   std::vector<const ScoreCommand*> sent;
   for (const JournalEntry& e : stored.commands)
     if (auto* s = std::get_if<ScoreCommand>(&e.command)) sent.push_back(s);
   ASSERT_EQ(scores->size(), sent.size());
-  ASSERT_GE(sent.size(), 8u);  // two generations of four
+  ASSERT_EQ(sent.size(), 1200u);  // thirty generations of forty
   for (std::size_t i = 0; i < sent.size(); ++i) {
     const RawScore& r = (*scores)[i];
     EXPECT_EQ(r.score_id, sent[i]->score.score_id);
@@ -209,7 +211,7 @@ TEST_F(JournalTest, RawScoresAreReadBackFromTheJournal) {
     EXPECT_FALSE(r.at.empty());
   }
   EXPECT_EQ(scores->front().generation, 0);
-  EXPECT_EQ(scores->back().generation, 1);
+  EXPECT_EQ(scores->back().generation, 29);
   auto none = journal.Scores("s9");
   ASSERT_TRUE(none.ok());
   EXPECT_TRUE(none->empty());
