@@ -28,7 +28,6 @@
 #include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -36,6 +35,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -219,10 +219,10 @@ std::string HttpGet(asio::io_context& io, int port, const std::string& target) {
   return parser.get().result() == http::status::ok ? parser.get().body() : std::string();
 }
 
-// Reads histogram `name` off the server's /metrics page.
-Histogram ScrapeHistogram(asio::io_context& io, int port, const std::string& name) {
+// Reads histogram `name` off a /metrics page.
+Histogram ReadHistogram(const std::string& page, const std::string& name) {
   Histogram h;
-  std::istringstream lines(HttpGet(io, port, "/metrics"));
+  std::istringstream lines(page);
   const std::string bucket = name + "_bucket{le=\"", total = name + "_count ";
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind(bucket, 0) == 0) {
@@ -506,14 +506,14 @@ int RunBench(int evaluators, int rounds, int scores_each, int paced_each, double
   }
   // 4. Paced, the same way.
   const Figures echo_paced = RunLoad(io, echo_clients, echo_rtts, paced_each, paced_rate);
-  const Histogram commits_before = ScrapeHistogram(io, server.port, "odori_commit_seconds");
-  const Histogram writer_before =
-      ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds");
+  const std::string metrics_before = HttpGet(io, server.port, "/metrics");
   const Figures paced = RunLoad(io, clients, score_rtts, paced_each, paced_rate);
-  const Histogram commits =
-      ScrapeHistogram(io, server.port, "odori_commit_seconds").Since(commits_before);
+  const std::string metrics_after = HttpGet(io, server.port, "/metrics");
+  const Histogram commits = ReadHistogram(metrics_after, "odori_commit_seconds")
+                                .Since(ReadHistogram(metrics_before, "odori_commit_seconds"));
   const Histogram writer_checkpoints =
-      ScrapeHistogram(io, server.port, "odori_writer_checkpoint_seconds").Since(writer_before);
+      ReadHistogram(metrics_after, "odori_writer_checkpoint_seconds")
+          .Since(ReadHistogram(metrics_before, "odori_writer_checkpoint_seconds"));
   const double rss_busy = RssMiB(server.pid);
   echo_clients.clear();
   Stop(echo_server);

@@ -88,11 +88,8 @@ void CommitQueue::WriterLoop() {
       if (checkpoint_copied_) {
         checkpoint_copied_ = false;
         lock.unlock();
-        const auto start = Clock::now();
-        (void)db_->Checkpoint();  // best effort: the checkpointer tries again at the next mark
-        const double took = SecondsSince(start);
+        WriterCheckpoint(false);  // best effort: the checkpointer tries again at the next mark
         lock.lock();
-        stats_.writer_checkpoint_seconds.Observe(took);
       }
       batch.clear();
       while (!queue_.empty() && batch.size() < max_batch_) {
@@ -141,14 +138,16 @@ void CommitQueue::WriterLoop() {
       }
     }
     // Rare: the checkpointer is far behind. Waits for it, copies the rest.
-    if (copy_every_frame) {
-      const auto start = Clock::now();
-      (void)db_->Checkpoint(true);
-      const double took = SecondsSince(start);
-      std::lock_guard lock(mutex_);
-      stats_.writer_checkpoint_seconds.Observe(took);
-    }
+    if (copy_every_frame) WriterCheckpoint(true);
   }
+}
+
+void CommitQueue::WriterCheckpoint(bool every_frame) {
+  const auto start = Clock::now();
+  (void)db_->Checkpoint(every_frame);
+  const double took = SecondsSince(start);
+  std::lock_guard lock(mutex_);
+  stats_.writer_checkpoint_seconds.Observe(took);
 }
 
 }  // namespace odori::store

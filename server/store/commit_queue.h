@@ -58,6 +58,8 @@ class CommitQueue {
     Done done;
   };
   void WriterLoop();
+  /// Checkpoints on the writer's connection (called without the lock) and times it.
+  void WriterCheckpoint(bool every_frame);
   void CheckpointLoop();
 
   std::shared_ptr<Database> db_;
