@@ -16,7 +16,7 @@ PACKAGES=(
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev
   nlohmann-json3-dev libsqlite3-dev sqlite3 libcli11-dev libspdlog-dev
   libboost1.81-dev libbullet-dev libopencv-dev libosmesa6-dev libdeflate-dev libwebp-dev
-  libsndfile1-dev libssl-dev
+  libsndfile1-dev libssl-dev libtinyxml2-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema python3-websockets
   clang libclang-rt-14-dev
 )
