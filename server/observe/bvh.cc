@@ -91,7 +91,11 @@ class Parser {
   Result<void> Joint(BvhMotion* m, int parent, int* channels) {
     if (pos_ >= tokens_.size()) return Fail(Line(), "expected a joint name");
     BvhJoint j;
+    // The name is the rest of the line: 3ds Max writes Biped names with spaces in them.
+    const int line = tokens_[pos_].line;
     j.name = std::string(tokens_[pos_++].text);
+    while (pos_ < tokens_.size() && tokens_[pos_].line == line && tokens_[pos_].text != "{")
+      j.name += " " + std::string(tokens_[pos_++].text);
     j.parent = parent;
     if (!Accept("{")) return Fail(Line(), "expected '{' after joint " + j.name);
     ODORI_TRY(Offset(&j));

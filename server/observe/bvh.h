@@ -15,7 +15,9 @@ enum class Channel { kXposition, kYposition, kZposition, kXrotation, kYrotation,
 
 /// One joint of a BVH skeleton (End Sites included, with no channels).
 struct BvhJoint {
-  std::string name;  ///< "<parent>_end" for an End Site
+  /// The rest of its JOINT or ROOT line, words joined by one space ("Bip01 L Thigh");
+  /// "<parent>_end" for an End Site.
+  std::string name;
   int parent = -1;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< from the parent, file units
   std::vector<Channel> channels;

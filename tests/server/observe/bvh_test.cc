@@ -65,6 +65,24 @@ TEST(BvhTest, ForwardKinematicsComposesChannelsInFileOrder) {
   EXPECT_LT((moved[2].translation() - Eigen::Vector3d(-9, 2, 8)).norm(), 1e-9);
 }
 
+TEST(BvhTest, AJointsNameIsTheRestOfItsLine) {
+  // 3ds Max writes Biped names with spaces; a brace on the same line ends the name.
+  auto m = ParseBvh(Replace(Replace(kBvh, "ROOT Hips", "ROOT Bip01  Pelvis"), "JOINT Spine\n  {",
+                            "JOINT Bip01 Spine {"),
+                    "biped.bvh");
+  ASSERT_TRUE(m.ok()) << m.error().ToString();
+  EXPECT_EQ(m->joints[0].name, "Bip01 Pelvis");
+  EXPECT_EQ(m->joints[1].name, "Bip01 Spine");
+  EXPECT_EQ(m->joints[2].name, "Bip01 Spine_end");
+  EXPECT_EQ(m->Find("Bip01 Spine"), 1);
+  // A name alone on its line, its brace missing, is still refused there.
+  auto open = ParseBvh(Replace(kBvh, "JOINT Spine\n  {", "JOINT Spine\n"), "biped.bvh");
+  ASSERT_FALSE(open.ok());
+  EXPECT_EQ(open.error().where, "biped.bvh:8");  // where OFFSET came instead
+  EXPECT_NE(open.error().message.find("expected '{' after joint Spine"), std::string::npos)
+      << open.error().ToString();
+}
+
 TEST(BvhTest, MalformedFilesAreNamedByLine) {
   struct Case {
     std::string text, where, says;
