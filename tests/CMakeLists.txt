@@ -68,7 +68,8 @@ set_tests_properties(web_e2e_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 odori_test_binary(observe_tests
   SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
     server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc
-    server/observe/retarget_test.cc server/observe/observation_test.cc
+    server/observe/retarget_test.cc server/observe/skeleton_map_test.cc
+    server/observe/observation_test.cc
   DEPS odori_observe odori_robot odori_space)
 
 odori_test_binary(protocol_tests

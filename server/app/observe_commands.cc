@@ -114,6 +114,11 @@ int RunObserve(const ObserveArgs& a) {
     if (!table.ok()) return ReportError(table.error());
     options.skeleton_table = std::move(*table);
   }
+  // The skeleton's roles first, so that they show whatever fails later.
+  auto skeleton = observe::MapSkeleton(*motion, options.skeleton_table);
+  if (!skeleton.ok()) return ReportError(Fail(a.capture, skeleton.error().ToString()));
+  std::fputs(SkeletonText(*skeleton).c_str(), stdout);
+  std::fflush(stdout);
   auto o = OpenSpace(a.target);
   if (!o.ok()) return ReportError(o.error());
   const robot::RobotModel& nao = o->robot->model;
@@ -176,9 +181,9 @@ void AddObserveCommands(CLI::App& app, Action* action) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--skeleton-map", args->skeleton_map,
-                  "JSON {role: joint} for a skeleton no naming scheme fits (roles: hips, neck, "
-                  "head, left_upper_arm, left_forearm, left_hand, left_thigh, left_shin, "
-                  "left_foot and the right ones)")
+                  "JSON {role: joint} for any roles the names and the shape of the skeleton get "
+                  "wrong or miss (roles: hips, neck, head, left_upper_arm, left_forearm, "
+                  "left_hand, left_thigh, left_shin, left_foot and the right ones)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--name", args->name, "the demonstration and routine (default: the file's stem)");
   cmd->add_option("--report", args->report,

@@ -55,7 +55,8 @@ nlohmann::json ObservationJson(const observe::Observation& o, const robot::Robot
   nlohmann::json worst = nlohmann::json::object();
   for (const auto& [bone, angle] : o.retarget.worst_bone_error)
     worst[bone] = std::round(angle * kDeg * 10.0) / 10.0;
-  return {{"frames", o.frames},
+  return {{"skeleton", SkeletonJson(o.skeleton)},
+          {"frames", o.frames},
           {"frame_time", o.frame_time},
           {"duration", o.frame_time * static_cast<double>(std::max<Eigen::Index>(o.frames - 1, 0))},
           {"tempo_bpm", o.beats.bpm},
@@ -67,6 +68,64 @@ nlohmann::json ObservationJson(const observe::Observation& o, const robot::Robot
            {{"frames_at_limit", o.retarget.frames_at_limit},
             {"frames_moved_by_anti_collision", o.retarget.frames_coupled},
             {"worst_bone_error_deg", worst}}}};
+}
+
+nlohmann::json SkeletonJson(const observe::SkeletonMap& map) {
+  nlohmann::json roles = nlohmann::json::object();
+  for (int r = 0; r < observe::kRoleCount; ++r) {
+    const auto role = static_cast<observe::Role>(r);
+    roles[std::string(observe::RoleName(role))] = {
+        {"joint", map.joint(role)},
+        {"found_by", map.found[static_cast<std::size_t>(r)].Describe()}};
+  }
+  return {{"reference_pose", map.reference_frame < 0
+                                 ? std::string("rest")
+                                 : "frame " + std::to_string(map.reference_frame)},
+          {"roles", roles}};
+}
+
+std::string SkeletonText(const observe::SkeletonMap& map) {
+  using observe::Role;
+  struct Line {
+    const char* title;
+    Role first;
+    const char* parts[3];
+  };
+  static const Line kLines[] = {
+      {"trunk", Role::kHips, {"hips", "neck", "head"}},
+      {"left arm", Role::kLeftUpperArm, {"upper arm", "forearm", "hand"}},
+      {"right arm", Role::kRightUpperArm, {"upper arm", "forearm", "hand"}},
+      {"left leg", Role::kLeftThigh, {"thigh", "shin", "foot"}},
+      {"right leg", Role::kRightThigh, {"thigh", "shin", "foot"}},
+  };
+  std::string out = "skeleton (directions from the " +
+                    (map.reference_frame < 0
+                         ? std::string("rest pose")
+                         : "first standing frame, " + std::to_string(map.reference_frame)) +
+                    "):\n";
+  // Each line's joints, and how they were found when its three roles agree on it.
+  std::vector<std::pair<std::string, std::string>> rows;
+  std::size_t width = 0;
+  for (const Line& line : kLines) {
+    const auto first = static_cast<std::size_t>(line.first);
+    std::string how[3], joints;
+    for (std::size_t k = 0; k < 3; ++k) how[k] = map.found[first + k].Describe();
+    const bool agree = how[0] == how[1] && how[1] == how[2];
+    for (std::size_t k = 0; k < 3; ++k) {
+      joints += (k ? ", " : "") + std::string(line.parts[k]) + " " +
+                map.joint(static_cast<Role>(first + k));
+      if (!agree) joints += " (" + how[k] + ")";
+    }
+    std::string title = line.title;
+    title.resize(9, ' ');
+    rows.emplace_back("  " + title + "  " + joints, agree ? how[0] : "");
+    width = std::max(width, rows.back().first.size());
+  }
+  for (auto& [joints, how] : rows) {
+    if (!how.empty()) joints.resize(width + 2, ' ');
+    out += joints + how + "\n";
+  }
+  return out;
 }
 
 renders::Chart ObservationTimeline(const observe::Observation& o, const std::string& title) {

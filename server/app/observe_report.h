@@ -11,10 +11,20 @@
 
 namespace odori::app {
 
-/// The observation as report.json: tempo and beats, keyposes (time, beat, frame, leg task, NAO's
-/// joint angles in degrees), leg tasks with their skill parameters, and how much NAO could not
-/// follow (frames at a limit or moved by an anti-collision table, worst bone errors).
+/// The observation as report.json: how the skeleton was mapped, tempo and beats, keyposes (time,
+/// beat, frame, leg task, NAO's joint angles in degrees), leg tasks with their skill
+/// parameters, and how much NAO could not follow (frames at a limit or moved by an
+/// anti-collision table, worst bone errors).
 nlohmann::json ObservationJson(const observe::Observation& o, const robot::RobotModel& nao);
+
+/// The skeleton map as report.json's "skeleton": the pose its directions were read in ("rest"
+/// or "frame <n>", counted from 0) and, per role, its joint and how it was found
+/// (`{"hips": {"joint": "Hips", "found_by": "named (MotionBuilder/Mixamo)"}, ...}`).
+nlohmann::json SkeletonJson(const observe::SkeletonMap& map);
+
+/// The skeleton map for the terminal: one line for the trunk, one per limb, each role's joint
+/// and how it was found (said once per line when its roles agree).
+std::string SkeletonText(const observe::SkeletonMap& map);
 
 /// The timeline: each speed sequence over time as a share of the fastest one's typical (95th
 /// percentile) speed, its pause candidates as dashes, the beats as ticks, the keyposes as

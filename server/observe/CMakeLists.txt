@@ -5,6 +5,6 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 odori_library(odori_observe
   SOURCES audio.cc beat_tracker.cc bvh.cc keyposes.cc leg_tasks.cc leg_retarget.cc retarget.cc
-    observation.cc observed_demonstration.cc
+    skeleton_map.cc skeleton_names.cc skeleton_topology.cc observation.cc observed_demonstration.cc
   PUBLIC_DEPS odori_common odori_robot odori_motion odori_space Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::SNDFILE)

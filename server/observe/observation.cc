@@ -34,15 +34,14 @@ Result<Observation> Observe(const BvhMotion& motion, const Audio& music,
   const std::vector<Eigen::VectorXd> retargeted =
       Retarget(motion, skeleton, nao, couplings, &o.retarget);
 
-  // The ground frame (z up) and scale from the rest pose.
+  // The ground frame (z up) from the skeleton's reference pose, the scale from its rest pose.
   const int hips = motion.Find(skeleton.hips), neck = motion.Find(skeleton.neck);
   const int thigh[2] = {motion.Find(skeleton.left_thigh), motion.Find(skeleton.right_thigh)};
   const int shin[2] = {motion.Find(skeleton.left_shin), motion.Find(skeleton.right_shin)};
   const int foot[2] = {motion.Find(skeleton.left_foot), motion.Find(skeleton.right_foot)};
+  const Eigen::Matrix3d R_WG = GroundFrame(motion, skeleton);
   const auto rest = RestPoses(motion);
   auto rest_at = [&](int j) { return rest[static_cast<std::size_t>(j)].translation(); };
-  const Eigen::Matrix3d R_WG = BodyFrame(rest_at(hips), rest_at(neck), rest_at(thigh[0]),
-                                         rest_at(thigh[1]));
   const double rest_leg = (rest_at(shin[0]) - rest_at(thigh[0])).norm() +
                           (rest_at(foot[0]) - rest_at(shin[0])).norm();
   if (!(rest_leg > 0)) return Error{"skeleton", "the left leg has no length at rest"};

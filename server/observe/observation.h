@@ -22,7 +22,8 @@ struct ObserveOptions {
   BeatOptions beats;
   KeyposeOptions keyposes;  ///< hands and feet come from the skeleton map
   LegTaskOptions legs;      ///< thresholds for a dancer whose leg is `dancer_leg_length` long
-  std::map<std::string, std::string> skeleton_table;  ///< role -> joint; empty: naming schemes
+  /// role -> joint for any roles; the rest are found by their names, then by the skeleton's shape
+  std::map<std::string, std::string> skeleton_table;
   /// m: the capture is scaled so that the dancer's hip-to-ankle length at rest is this, whatever
   /// its units, before the leg tasks' thresholds apply.
   double dancer_leg_length = 0.85;

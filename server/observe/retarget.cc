@@ -3,65 +3,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 
 #include "sim/robot/inverse_kinematics.h"
 
 namespace odori::observe {
 namespace {
-
-using Roles = std::vector<std::pair<std::string, std::string SkeletonMap::*>>;
-
-const Roles& RoleFields() {
-  static const Roles roles = {
-      {"hips", &SkeletonMap::hips},
-      {"neck", &SkeletonMap::neck},
-      {"head", &SkeletonMap::head},
-      {"left_upper_arm", &SkeletonMap::left_upper_arm},
-      {"left_forearm", &SkeletonMap::left_forearm},
-      {"left_hand", &SkeletonMap::left_hand},
-      {"right_upper_arm", &SkeletonMap::right_upper_arm},
-      {"right_forearm", &SkeletonMap::right_forearm},
-      {"right_hand", &SkeletonMap::right_hand},
-      {"left_thigh", &SkeletonMap::left_thigh},
-      {"left_shin", &SkeletonMap::left_shin},
-      {"left_foot", &SkeletonMap::left_foot},
-      {"right_thigh", &SkeletonMap::right_thigh},
-      {"right_shin", &SkeletonMap::right_shin},
-      {"right_foot", &SkeletonMap::right_foot},
-  };
-  return roles;
-}
-
-// Candidate names per role, scheme by scheme.
-const std::vector<std::vector<std::string>>& Schemes() {
-  static const std::vector<std::vector<std::string>> schemes = {
-      // CMU / Mixamo
-      {"Hips", "Neck", "Head", "LeftArm", "LeftForeArm", "LeftHand", "RightArm", "RightForeArm",
-       "RightHand", "LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg", "RightLeg", "RightFoot"},
-      // Poser / MotionBuilder
-      {"hip", "neck", "head", "lShldr", "lForeArm", "lHand", "rShldr", "rForeArm", "rHand", "lThigh",
-       "lShin", "lFoot", "rThigh", "rShin", "rFoot"},
-  };
-  return schemes;
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// The capture joint called `name`, ignoring case and any "prefix:".
-int FindLoose(const BvhMotion& m, const std::string& name) {
-  const std::string want = Lower(name);
-  for (std::size_t j = 0; j < m.joints.size(); ++j) {
-    std::string have = m.joints[j].name;
-    if (auto colon = have.rfind(':'); colon != std::string::npos) have = have.substr(colon + 1);
-    if (Lower(have) == want) return static_cast<int>(j);
-  }
-  return -1;
-}
 
 // One chain of NAO joints that should make NAO's bones point along the dancer's.
 struct Chain {
@@ -126,60 +73,6 @@ void InitialAngles(const robot::RobotModel& nao, std::size_t c,
 
 }  // namespace
 
-Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
-                                const std::map<std::string, std::string>& table) {
-  SkeletonMap map;
-  if (!table.empty()) {
-    for (const auto& [role, field] : RoleFields()) {
-      auto it = table.find(role);
-      if (it == table.end()) return Error{"skeleton map", "names no joint for '" + role + "'"};
-      if (motion.Find(it->second) < 0)
-        return Error{"skeleton map, " + role, "the capture has no joint '" + it->second + "'"};
-      map.*field = it->second;
-    }
-    for (const auto& [role, name] : table)
-      if (std::none_of(RoleFields().begin(), RoleFields().end(),
-                       [&](const auto& r) { return r.first == role; }))
-        return Error{"skeleton map", "'" + role + "' is not a role"};
-    return map;
-  }
-  // Name what the closest scheme lacks.
-  std::string closest;
-  std::size_t fewest_missing = RoleFields().size() + 1;
-  for (const auto& scheme : Schemes()) {
-    std::string missing;
-    std::size_t count = 0;
-    for (std::size_t r = 0; r < RoleFields().size(); ++r) {
-      const int j = FindLoose(motion, scheme[r]);
-      if (j < 0) {
-        missing += (missing.empty() ? "" : ", ") + RoleFields()[r].first + " (" + scheme[r] + ")";
-        ++count;
-        continue;
-      }
-      map.*RoleFields()[r].second = motion.joints[static_cast<std::size_t>(j)].name;
-    }
-    if (count == 0) return map;
-    if (count < fewest_missing) {
-      fewest_missing = count;
-      closest = missing;
-    }
-  }
-  return Error{"skeleton",
-               "matches no known naming scheme (missing " + closest + "); give a skeleton map"};
-}
-
-Eigen::Matrix3d BodyFrame(const Eigen::Vector3d& hips, const Eigen::Vector3d& neck,
-                          const Eigen::Vector3d& left_thigh, const Eigen::Vector3d& right_thigh) {
-  const Eigen::Vector3d up = (neck - hips).normalized();
-  Eigen::Vector3d left = left_thigh - right_thigh;
-  left = (left - left.dot(up) * up).normalized();
-  Eigen::Matrix3d R;
-  R.col(0) = left.cross(up);
-  R.col(1) = left;
-  R.col(2) = up;
-  return R;
-}
-
 std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap& map,
                                       const robot::RobotModel& nao,
                                       const robot::CouplingLimits& couplings,
@@ -217,8 +110,11 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
     auto at = [&](int joint) { return poses[static_cast<std::size_t>(joint)].translation(); };
     return BodyFrame(at(hips), at(neck), at(lthigh), at(rthigh));
   };
-  // The face's direction at rest (every channel 0: every joint frame is the world's).
-  const Eigen::Vector3d face_at_rest = body_frame(RestPoses(motion)).col(0);
+  // The face's direction in the head's frame, from the reference pose (where the figure stands
+  // facing forward; at rest every joint frame is the world's).
+  const auto reference = ReferencePoses(motion, map);
+  const Eigen::Vector3d face_in_head =
+      reference[static_cast<std::size_t>(head)].linear().transpose() * body_frame(reference).col(0);
   const int head_yaw = Q(nao, "HeadYaw"), head_pitch = Q(nao, "HeadPitch");
   const std::vector<int> head_path = robot::PathFromRoot(nao, Link(nao, "Head"));
   for (Eigen::Index f = 0; f < motion.frames.rows(); ++f) {
@@ -227,7 +123,7 @@ std::vector<Eigen::VectorXd> Retarget(const BvhMotion& motion, const SkeletonMap
     const Eigen::Matrix3d R_WB = body_frame(poses);
     // Head: yaw then pitch (NAO's order) to look along the face.
     const Eigen::Vector3d face =
-        R_WB.transpose() * (poses[static_cast<std::size_t>(head)].linear() * face_at_rest);
+        R_WB.transpose() * (poses[static_cast<std::size_t>(head)].linear() * face_in_head);
     q[head_yaw] =
         std::clamp(std::atan2(face.y(), face.x()), limits(head_yaw).first, limits(head_yaw).second);
     q[head_pitch] = std::clamp(std::atan2(-face.z(), std::hypot(face.x(), face.y())),

@@ -9,6 +9,10 @@ data=$(realpath "$3")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$(dirname "$0")/cli_checks.sh"
+says_line() {  # says_line <label> <extended regex>: a line of the last command's stdout matches
+  if grep -qE -- "$2" "$work/out"; then passed=$((passed + 1)); else
+    failed=$((failed + 1)); echo "FAIL: $1: no stdout line matches '$2'"; cat "$work/out"; fi
+}
 m=$work/material
 "$material" "$m"
 db=$work/odori.sqlite
@@ -16,6 +20,7 @@ cd "$work" || exit 1
 
 check "init" "$odori" space init --db "$db" --config "$data/spaces/nao_tibetan_tap.json"
 check "observe" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav"
+says_line "skeleton by names" '^  left arm +upper arm LeftArm, forearm LeftForeArm, hand LeftHand +named \(MotionBuilder/Mixamo\)$'
 says "tempo" "tempo 120.0 BPM"
 says "keyposes" "6 keyposes:"
 says "squat" "SQUAT"
@@ -31,6 +36,9 @@ assert len(times) == 6 and all(abs(t - p) < 0.03 for t, p in zip(times, [1.75, 3
 assert {"SQUAT", "L-STEP"} <= {t["task"] for t in r["leg_tasks"]}
 assert r["learned"]["routine"] == "dancer" and r["learned"]["postures"] == 6
 assert "HeadYaw" in r["keyposes"][0]["joints_deg"]
+assert r["skeleton"]["reference_pose"] == "rest", r["skeleton"]
+roles = r["skeleton"]["roles"]
+assert len(roles) == 15 and roles["left_forearm"] == {"joint": "LeftForeArm", "found_by": "named (MotionBuilder/Mixamo)"}, roles
 '
 for png in timeline keyposes; do
   check "$png.png is a PNG" bash -c "head -c 8 dancer-observed/$png.png | od -An -tx1 | grep -q '89 50 4e 47'"
@@ -54,10 +62,36 @@ fails "silent music" "is silent" "$odori" observe --db "$db" "$m/dancer.bvh" --m
 fails "empty music file" "cannot read audio" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$work/empty.wav"
 printf 'not audio at all' >"$work/noise.wav"
 fails "not audio" "cannot read audio" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$work/noise.wav"
+# Every joint renamed (j1, j2, ...): the roles come from the skeleton's shape, the dance is the same.
+awk '$1 == "ROOT" || $1 == "JOINT" { $2 = "j" n++ } { print }' "$m/dancer.bvh" >"$work/renamed.bvh"
+check "renamed skeleton" "$odori" observe --db "$db" "$work/renamed.bvh" --music "$m/clicks.wav" --dry-run --report "$work/renamed"
+says_line "renamed: roles by topology" '^  trunk +hips j0, neck j2, head j3 +topology$'
+says_line "renamed: arms by topology" '^  left arm +upper arm j4, forearm j5, hand j6 +topology$'
+says "renamed: same keyposes" "6 keyposes:"
+check "renamed report" /usr/bin/python3 -c '
+import json, sys
+roles = json.load(open(sys.argv[1]))["skeleton"]["roles"]
+assert roles["right_thigh"] == {"joint": "j13", "found_by": "topology"}, roles
+' "$work/renamed/report.json"
+# A head no scheme names is found by its place; a map overrides any role, the rest found as ever.
 sed 's/JOINT Head$/JOINT Skull/' "$m/dancer.bvh" >"$work/headless.bvh"
-fails "unmappable skeleton" "head (Head)" "$odori" observe --db "$db" "$work/headless.bvh" --music "$m/clicks.wav"
-printf '{"hips": "Hips", "head": "Skull"}' >"$work/map.json"
-fails "incomplete skeleton map" "neck" "$odori" observe --db "$db" "$work/headless.bvh" --music "$m/clicks.wav" --skeleton-map "$work/map.json"
+check "renamed head" "$odori" observe --db "$db" "$work/headless.bvh" --music "$m/clicks.wav" --dry-run --no-report
+says "head by topology" "hips Hips (named (MotionBuilder/Mixamo)), neck Neck (named (MotionBuilder/Mixamo)), head Skull (topology)"
+printf '{"neck": "Spine", "head": "Skull"}' >"$work/map.json"
+check "partial skeleton map" "$odori" observe --db "$db" "$work/headless.bvh" --music "$m/clicks.wav" --dry-run --no-report --skeleton-map "$work/map.json"
+says "your map" "neck Spine (your map), head Skull (your map)"
+
+# Bad skeletons and maps: refused naming the role, and why.
+printf '{"head": "Nose"}' >"$work/nose.json"
+fails "map names a missing joint" "skeleton map, head: the capture has no joint 'Nose'" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav" --skeleton-map "$work/nose.json"
+printf '{"tail": "Hips"}' >"$work/tail.json"
+fails "map names no role" "skeleton map, tail: is not a role" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav" --skeleton-map "$work/tail.json"
+printf '{"left_hand": "Spine"}' >"$work/upside.json"
+fails "map out of order" "left_hand: 'Spine' (your map) is not below left_forearm 'LeftForeArm'" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav" --skeleton-map "$work/upside.json"
+# Renamed, with a right foot a quarter as long as the left: no pair of legs to be seen.
+awk '/OFFSET 0.000000 -40.000000 0/ && ++k == 4 { sub("-40", "-10") } { print }' "$work/renamed.bvh" >"$work/limping.bvh"
+fails "unmappable skeleton" "cannot find hips, neck, head, left_upper_arm" "$odori" observe --db "$db" "$work/limping.bvh" --music "$m/clicks.wav"
+fails "unmappable: why" "only one pair of mirrored chains" "$odori" observe --db "$db" "$work/limping.bvh" --music "$m/clicks.wav"
 check "space unchanged" cmp -s <(sqlite3 "$db" .dump) <(sqlite3 "$work/before.sqlite" .dump)
 
 summary

@@ -129,14 +129,40 @@ TEST(ObservationTest, NoPauseOnABeatIsAnErrorThatNamesWhatWasMissing) {
   auto o = Observe(*restless, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
   ASSERT_FALSE(o.ok());
   EXPECT_THAT(o.error().ToString(), HasSubstr("keyposes"));
-  // A skeleton without a head cannot be mapped.
-  std::string text = testing::DancerBvh(Scene().script);
-  text.replace(text.find("JOINT Head"), 10, "JOINT Skull");
-  auto headless = ParseBvh(text, "headless.bvh");
-  ASSERT_TRUE(headless.ok());
-  auto h = Observe(*headless, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  // A skeleton map naming a joint the capture lacks is refused, naming the role.
+  ObserveOptions options;
+  options.skeleton_table = {{"head", "Skull"}};
+  auto h = Observe(scene.motion, scene.music.audio, Nao().robot.model, Nao().robot.couplings,
+                   options);
   ASSERT_FALSE(h.ok());
-  EXPECT_THAT(h.error().ToString(), HasSubstr("head (Head)"));
+  EXPECT_THAT(h.error().ToString(), HasSubstr("skeleton map, head: the capture has no joint"));
+}
+
+TEST(ObservationTest, TheDancerRenamedBeyondRecognitionIsObservedAlike) {
+  // Every joint renamed: the roles come from the skeleton's shape, and the keyposes are the same.
+  const Scene scene;
+  std::string text = testing::DancerBvh(scene.script);
+  int n = 0;
+  for (std::size_t at = 0; (at = text.find("JOINT ", at)) != std::string::npos; at += 6) {
+    const std::size_t end = text.find('\n', at);
+    text.replace(at + 6, end - at - 6, "j" + std::to_string(++n));
+  }
+  auto renamed = ParseBvh(text, "renamed.bvh");
+  ASSERT_TRUE(renamed.ok()) << renamed.error().ToString();
+  ASSERT_EQ(renamed->Find("LeftForeArm"), -1);
+  auto named = Observe(scene.motion, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  auto shaped = Observe(*renamed, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(named.ok()) << named.error().ToString();
+  ASSERT_TRUE(shaped.ok()) << shaped.error().ToString();
+  EXPECT_EQ(shaped->skeleton.found[static_cast<std::size_t>(Role::kLeftForearm)].Describe(),
+            "topology");
+  // Joints in file order: Hips, Spine, Neck, Head, LeftArm, LeftForeArm, ...
+  EXPECT_EQ(shaped->skeleton.left_forearm, "j5");
+  ASSERT_EQ(shaped->keyposes.size(), named->keyposes.size());
+  for (std::size_t k = 0; k < named->keyposes.size(); ++k) {
+    EXPECT_EQ(shaped->keyposes[k].frame, named->keyposes[k].frame) << k;
+    EXPECT_TRUE(shaped->keyposes[k].q.isApprox(named->keyposes[k].q, 1e-9)) << k;
+  }
 }
 
 }  // namespace

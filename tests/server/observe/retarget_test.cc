@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sim/robot/coupling_limits.h"
+#include "tests/server/observe/synthetic_skeleton.h"
 #include "tests/sim/robot/test_robot.h"
 
 namespace odori::observe {
@@ -129,42 +130,35 @@ TEST(RetargetTest, TheHeadLooksWhereTheFaceDoesWithinTheAntiCollisionTable) {
   EXPECT_TRUE(NaoCouplings().Check(Nao(), q[2]).empty());
 }
 
-TEST(RetargetTest, NamingSchemesAndTables) {
-  auto mixamo = ParseBvh(Capture({{}}, "mixamorig:"), "mixamo.bvh");
-  ASSERT_TRUE(mixamo.ok()) << mixamo.error().ToString();
-  auto map = MapSkeleton(*mixamo);
+TEST(RetargetTest, ACaptureWhoseRestPoseLiesFlatFacesWhereItsStandingFrameDoes) {
+  // Rokoko's exports: every bone along x at rest, the figure stood up by frame 0's channels; in
+  // frame 1 the neck turns 30 degrees to the left. The face is read in frame 0, so the head
+  // looks ahead there and 30 degrees left in frame 1.
+  const testing::SlotNames names{{{"hips", "Hips"},
+                                  {"neck", "Neck"},
+                                  {"head", "Head"},
+                                  {"upper_arm", "LeftArm"},
+                                  {"forearm", "LeftForeArm"},
+                                  {"hand", "LeftHand"},
+                                  {"thigh", "LeftUpLeg"},
+                                  {"shin", "LeftLeg"},
+                                  {"foot", "LeftFoot"}},
+                                 [](const std::string& n) { return "Right" + n.substr(4); },
+                                 ""};
+  auto motion = ParseBvh(
+      testing::RotatedFramesBvh([&](const std::string& key, int i) { return names(key, i); }, 30),
+      "rokoko.bvh");
+  ASSERT_TRUE(motion.ok()) << motion.error().ToString();
+  auto map = MapSkeleton(*motion);
   ASSERT_TRUE(map.ok()) << map.error().ToString();
-  EXPECT_EQ(map->left_forearm, "mixamorig:LeftForeArm");
-  auto plain = ParseBvh(Capture({{}}), "plain.bvh");
-  std::map<std::string, std::string> table = {{"hips", "Hips"},
-                                              {"neck", "Neck"},
-                                              {"head", "Head"},
-                                              {"left_upper_arm", "LeftArm"},
-                                              {"left_forearm", "LeftForeArm"},
-                                              {"left_hand", "LeftHand"},
-                                              {"right_upper_arm", "RightArm"},
-                                              {"right_forearm", "RightForeArm"},
-                                              {"right_hand", "RightHand"},
-                                              {"left_thigh", "LeftUpLeg"},
-                                              {"left_shin", "LeftLeg"},
-                                              {"left_foot", "LeftFoot"},
-                                              {"right_thigh", "RightUpLeg"},
-                                              {"right_shin", "RightLeg"},
-                                              {"right_foot", "RightFoot"}};
-  EXPECT_TRUE(MapSkeleton(*plain, table).ok());
-  table["left_hand"] = "LeftPaw";
-  auto bad = MapSkeleton(*plain, table);
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find("LeftPaw"), std::string::npos);
-  // A skeleton no scheme fits says which roles are missing.
-  auto odd = ParseBvh(
-      "HIERARCHY\nROOT Pelvis\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\nMOTION\nFrames: 1\n"
-      "Frame Time: 0.01\n\n",
-      "odd.bvh");
-  ASSERT_TRUE(odd.ok()) << odd.error().ToString();
-  auto none = MapSkeleton(*odd);
-  ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().message.find("left_forearm"), std::string::npos);
+  ASSERT_EQ(map->reference_frame, 0);
+  RetargetReport report;
+  const auto q = Retarget(*motion, *map, Nao(), NaoCouplings(), &report);
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_NEAR(At(q[0], "HeadYaw"), 0.0, 1e-6);
+  EXPECT_NEAR(At(q[0], "HeadPitch"), 0.0, 1e-6);
+  EXPECT_NEAR(At(q[1], "HeadYaw"), 30 * kDeg, 1e-6);
+  EXPECT_NEAR(At(q[1], "HeadPitch"), 0.0, 1e-6);
 }
 
 }  // namespace
