@@ -31,7 +31,9 @@ endfunction()
 odori_fuzzer(codec_fuzz codec_fuzz.cc ${ODORI_ROOT}/protocol/codec.cc
   ${ODORI_ROOT}/protocol/plain_score_frame.cc)
 target_link_libraries(codec_fuzz PRIVATE nlohmann_json::nlohmann_json)
-odori_fuzzer(bvh_fuzz bvh_fuzz.cc ${ODORI_ROOT}/server/observe/bvh.cc)
+odori_fuzzer(bvh_fuzz bvh_fuzz.cc ${ODORI_ROOT}/server/observe/bvh.cc
+  ${ODORI_ROOT}/server/observe/skeleton_map.cc ${ODORI_ROOT}/server/observe/skeleton_names.cc
+  ${ODORI_ROOT}/server/observe/skeleton_topology.cc)
 target_link_libraries(bvh_fuzz PRIVATE Eigen3::Eigen)
 
 # The importers of files people bring: URDF robots, demonstrations, space exports.
