@@ -161,10 +161,14 @@ Result<SkeletonMap> MapSkeleton(const BvhMotion& motion,
   }
   const std::pair<Role, Role> chains[] = {
       {Role::kNeck, Role::kHead},
-      {Role::kLeftUpperArm, Role::kLeftForearm},   {Role::kLeftForearm, Role::kLeftHand},
-      {Role::kRightUpperArm, Role::kRightForearm}, {Role::kRightForearm, Role::kRightHand},
-      {Role::kLeftThigh, Role::kLeftShin},         {Role::kLeftShin, Role::kLeftFoot},
-      {Role::kRightThigh, Role::kRightShin},       {Role::kRightShin, Role::kRightFoot},
+      {Role::kLeftUpperArm, Role::kLeftForearm},
+      {Role::kLeftForearm, Role::kLeftHand},
+      {Role::kRightUpperArm, Role::kRightForearm},
+      {Role::kRightForearm, Role::kRightHand},
+      {Role::kLeftThigh, Role::kLeftShin},
+      {Role::kLeftShin, Role::kLeftFoot},
+      {Role::kRightThigh, Role::kRightShin},
+      {Role::kRightShin, Role::kRightFoot},
   };
   for (const auto& [upper, lower] : chains)
     if (!Below(motion, joint[Index(lower)], joint[Index(upper)]))

@@ -47,7 +47,14 @@ const std::vector<Scheme>& Schemes() {
       // Neuron's Axis exports, CMU's MotionBuilder-friendly release. Its LeftShoulder is the
       // collarbone.
       {"MotionBuilder/Mixamo",
-       {{{"Hips"}, {"Neck"}, {"Head"}, {"Arm"}, {"ForeArm"}, {"Hand"}, {"UpLeg"}, {"Leg"},
+       {{{"Hips"},
+         {"Neck"},
+         {"Head"},
+         {"Arm"},
+         {"ForeArm"},
+         {"Hand"},
+         {"UpLeg"},
+         {"Leg"},
          {"Foot"}}},
        "Left",
        "Right"},
@@ -215,10 +222,8 @@ std::vector<std::pair<char, std::string>> Readings(std::string_view name,
     name.remove_prefix(prefix.size() + 1);
   const std::string n = Normalize(name);
   std::vector<std::pair<char, std::string>> out = {{0, n}};
-  for (const auto& [word, side] : {std::pair<std::string_view, char>{"left", 'L'},
-                                   {"right", 'R'},
-                                   {"l", 'L'},
-                                   {"r", 'R'}}) {
+  for (const auto& [word, side] :
+       {std::pair<std::string_view, char>{"left", 'L'}, {"right", 'R'}, {"l", 'L'}, {"r", 'R'}}) {
     if (n.size() <= word.size()) continue;
     if (n.compare(0, word.size(), word) == 0) out.emplace_back(side, n.substr(word.size()));
     if (n.compare(n.size() - word.size(), word.size(), word) == 0)

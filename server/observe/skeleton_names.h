@@ -11,7 +11,7 @@ namespace odori::observe {
 
 /// What one naming scheme found in a capture.
 struct NamedRoles {
-  std::string scheme;                  ///< its name, e.g. "OptiTrack Motive"
+  std::string scheme;                   ///< its name, e.g. "OptiTrack Motive"
   std::array<int, kRoleCount> joint{};  ///< per Role, the joint index, or -1
   int count = 0;                        ///< roles named
   /// Per role it could not fill, the names it looked for (e.g. "LUArm"), for error messages.

@@ -208,7 +208,8 @@ Eigen::Index StandingPose(const BvhMotion& motion, int hips, int neck,
     if (!(up.norm() > 0.0)) return false;
     for (int s = 0; s < 2; ++s) {
       const Eigen::Vector3d leg = at(feet[s]) - at(thighs[s]);
-      if (!(leg.norm() > 0.0) || leg.normalized().dot(-up.normalized()) < std::cos(std::numbers::pi / 4))
+      if (!(leg.norm() > 0.0) ||
+          leg.normalized().dot(-up.normalized()) < std::cos(std::numbers::pi / 4))
         return false;
     }
     return true;
@@ -220,8 +221,7 @@ Eigen::Index StandingPose(const BvhMotion& motion, int hips, int neck,
   return -1;
 }
 
-TopologyRoles RolesFromTopology(const BvhMotion& motion,
-                                const std::array<int, kRoleCount>& known) {
+TopologyRoles RolesFromTopology(const BvhMotion& motion, const std::array<int, kRoleCount>& known) {
   TopologyRoles out;
   out.joint.fill(-1);
   if (motion.joints.empty()) {
@@ -236,16 +236,16 @@ TopologyRoles RolesFromTopology(const BvhMotion& motion,
     return out;
   }
   if (pairs.size() < 2) {
-    out.why_not = pairs.empty()
-                      ? "no two sibling chains mirror each other (legs, arms)"
-                      : "only one pair of mirrored chains hangs from it (below " +
-                            Name(t, pairs[0].parent) + "), not legs and arms";
+    out.why_not = pairs.empty() ? "no two sibling chains mirror each other (legs, arms)"
+                                : "only one pair of mirrored chains hangs from it (below " +
+                                      Name(t, pairs[0].parent) + "), not legs and arms";
     return out;
   }
   std::optional<Body> body = FindBody(t, pairs);
   if (!body) {
-    out.why_not = "its pairs of mirrored chains are not legs with arms branching above them "
-                  "and a head beside the arms";
+    out.why_not =
+        "its pairs of mirrored chains are not legs with arms branching above them "
+        "and a head beside the arms";
     return out;
   }
 
@@ -278,8 +278,8 @@ TopologyRoles RolesFromTopology(const BvhMotion& motion,
       head = path[joints[1]];
       for (std::size_t k = 1; k < joints.size(); ++k) {
         const std::size_t i = joints[k];
-        const double after = i + 1 < path.size() ? t.bone[static_cast<std::size_t>(path[i + 1])]
-                                                  : 0.0;
+        const double after =
+            i + 1 < path.size() ? t.bone[static_cast<std::size_t>(path[i + 1])] : 0.0;
         if (after >= 0.25 * length && after > 0.0) head = path[i];
       }
     }
@@ -287,13 +287,14 @@ TopologyRoles RolesFromTopology(const BvhMotion& motion,
 
   // Directions come from a pose that stands (the rest pose of most exporters).
   auto reference = [&] {
-    const Eigen::Index frame =
-        StandingPose(motion, hips, neck, {limbs[0].upper, limbs[1].upper},
-                     {limbs[0].end, limbs[1].end});
+    const Eigen::Index frame = StandingPose(motion, hips, neck, {limbs[0].upper, limbs[1].upper},
+                                            {limbs[0].end, limbs[1].end});
     return frame < 0 ? RestPoses(motion) : JointPoses(motion, frame);
   };
   std::vector<Eigen::Isometry3d> poses = reference();
-  auto at = [&](int j) -> Eigen::Vector3d { return poses[static_cast<std::size_t>(j)].translation(); };
+  auto at = [&](int j) -> Eigen::Vector3d {
+    return poses[static_cast<std::size_t>(j)].translation();
+  };
   auto centre = [&](const Limb& l) -> Eigen::Vector3d {
     return (at(l.upper) + at(l.lower) + at(l.end)) / 3.0;
   };
@@ -327,10 +328,9 @@ TopologyRoles RolesFromTopology(const BvhMotion& motion,
     for (int r = static_cast<int>(Role::kLeftUpperArm); r < kRoleCount; ++r) {
       const int j = known[static_cast<std::size_t>(r)];
       if (j < 0 || !t.Below(j, l.first)) continue;
-      const bool left = (r >= static_cast<int>(Role::kLeftUpperArm) &&
-                         r <= static_cast<int>(Role::kLeftHand)) ||
-                        (r >= static_cast<int>(Role::kLeftThigh) &&
-                         r <= static_cast<int>(Role::kLeftFoot));
+      const bool left =
+          (r >= static_cast<int>(Role::kLeftUpperArm) && r <= static_cast<int>(Role::kLeftHand)) ||
+          (r >= static_cast<int>(Role::kLeftThigh) && r <= static_cast<int>(Role::kLeftFoot));
       v += left ? 1 : -1;
     }
     return v;
@@ -383,7 +383,8 @@ TopologyRoles RolesFromTopology(const BvhMotion& motion,
           for (int s = 0; s < 2; ++s) {
             const Limb& leg = limbs[static_cast<std::size_t>(s)];
             auto p = [&](int j) { return moved[static_cast<std::size_t>(j)].translation(); };
-            const Eigen::Vector3d along = p(leg.end) - p(leg.upper), knee = p(leg.lower) - p(leg.upper);
+            const Eigen::Vector3d along = p(leg.end) - p(leg.upper),
+                                  knee = p(leg.lower) - p(leg.upper);
             if (!(along.norm() > 0.0)) continue;
             const Eigen::Vector3d off = knee - knee.dot(along.normalized()) * along.normalized();
             bent[s] += moved[static_cast<std::size_t>(leg.upper)].linear().transpose() * off;
@@ -391,9 +392,9 @@ TopologyRoles RolesFromTopology(const BvhMotion& motion,
           }
         }
         for (int s = 0; s < 2; ++s)
-          forward += flat(poses[static_cast<std::size_t>(limbs[static_cast<std::size_t>(s)].upper)]
-                              .linear() *
-                          bent[s]);
+          forward += flat(
+              poses[static_cast<std::size_t>(limbs[static_cast<std::size_t>(s)].upper)].linear() *
+              bent[s]);
         // Knees that bent at all, and mostly the one way.
         if (samples == 0 || bend < 0.002 * leg_length / 2.0 * samples ||
             forward.norm() < 0.5 * bend)

@@ -59,30 +59,67 @@ std::vector<SchemeCase> SchemeCases() {
   auto dot_lr = [](const std::string& n) { return Swap(n, ".L", ".R"); };
   return {
       {"MotionBuilder/Mixamo",
-       {{{"hips", "Hips"}, {"spine", "Spine"}, {"chest", "Spine1"}, {"chest2", "Spine2"},
-         {"neck", "Neck"}, {"upper_neck", "Neck1"}, {"head", "Head"}, {"eye", "LeftEye"},
-         {"clavicle", "LeftShoulder"}, {"upper_arm", "LeftArm"}, {"arm_roll", "LeftArmRoll"},
-         {"forearm", "LeftForeArm"}, {"forearm_roll", "LeftForeArmRoll"}, {"hand", "LeftHand"},
-         {"thumb1", "LeftHandThumb1"}, {"index1", "LeftHandIndex1"},
-         {"middle1", "LeftHandMiddle1"}, {"thigh", "LeftUpLeg"}, {"shin", "LeftLeg"},
-         {"foot", "LeftFoot"}, {"toe", "LeftToeBase"}},
+       {{{"hips", "Hips"},
+         {"spine", "Spine"},
+         {"chest", "Spine1"},
+         {"chest2", "Spine2"},
+         {"neck", "Neck"},
+         {"upper_neck", "Neck1"},
+         {"head", "Head"},
+         {"eye", "LeftEye"},
+         {"clavicle", "LeftShoulder"},
+         {"upper_arm", "LeftArm"},
+         {"arm_roll", "LeftArmRoll"},
+         {"forearm", "LeftForeArm"},
+         {"forearm_roll", "LeftForeArmRoll"},
+         {"hand", "LeftHand"},
+         {"thumb1", "LeftHandThumb1"},
+         {"index1", "LeftHandIndex1"},
+         {"middle1", "LeftHandMiddle1"},
+         {"thigh", "LeftUpLeg"},
+         {"shin", "LeftLeg"},
+         {"foot", "LeftFoot"},
+         {"toe", "LeftToeBase"}},
         left_right,
         "mixamorig:"}},
       // Perception Neuron's Axis export: the same names, no prefix, its in-hand joints.
       {"MotionBuilder/Mixamo",
-       {{{"hips", "Hips"}, {"spine", "Spine1"}, {"chest", "Spine2"}, {"chest2", "Spine3"},
-         {"neck", "Neck"}, {"upper_neck", "Neck1"}, {"head", "Head"},
-         {"clavicle", "LeftShoulder"}, {"upper_arm", "LeftArm"}, {"forearm", "LeftForeArm"},
-         {"hand", "LeftHand"}, {"index1", "LeftInHandIndex"}, {"thigh", "LeftUpLeg"},
-         {"shin", "LeftLeg"}, {"foot", "LeftFoot"}},
+       {{{"hips", "Hips"},
+         {"spine", "Spine1"},
+         {"chest", "Spine2"},
+         {"chest2", "Spine3"},
+         {"neck", "Neck"},
+         {"upper_neck", "Neck1"},
+         {"head", "Head"},
+         {"clavicle", "LeftShoulder"},
+         {"upper_arm", "LeftArm"},
+         {"forearm", "LeftForeArm"},
+         {"hand", "LeftHand"},
+         {"index1", "LeftInHandIndex"},
+         {"thigh", "LeftUpLeg"},
+         {"shin", "LeftLeg"},
+         {"foot", "LeftFoot"}},
         left_right,
         ""}},
       {"CMU cgspeed/Biovision",
-       {{{"hips", "Hips"}, {"hipjoint", "LHipJoint"}, {"thigh", "LeftHip"}, {"shin", "LeftKnee"},
-         {"foot", "LeftAnkle"}, {"toe", "LeftToe"}, {"spine", "lowerback"}, {"chest", "Chest"},
-         {"chest2", "Chest2"}, {"neck", "lowerneck"}, {"upper_neck", "Neck"}, {"head", "Head"},
-         {"clavicle", "LeftCollar"}, {"upper_arm", "LeftShoulder"}, {"forearm", "LeftElbow"},
-         {"hand", "LeftWrist"}, {"middle1", "lhand"}, {"thumb1", "LThumb"}},
+       {{{"hips", "Hips"},
+         {"hipjoint", "LHipJoint"},
+         {"thigh", "LeftHip"},
+         {"shin", "LeftKnee"},
+         {"foot", "LeftAnkle"},
+         {"toe", "LeftToe"},
+         {"spine", "lowerback"},
+         {"chest", "Chest"},
+         {"chest2", "Chest2"},
+         {"neck", "lowerneck"},
+         {"upper_neck", "Neck"},
+         {"head", "Head"},
+         {"clavicle", "LeftCollar"},
+         {"upper_arm", "LeftShoulder"},
+         {"forearm", "LeftElbow"},
+         {"hand", "LeftWrist"},
+         {"middle1", "lhand"},
+         {"thumb1", "LThumb"}},
         [](const std::string& n) {
           if (n == "lhand") return std::string("rhand");
           if (n[0] == 'L' && n.rfind("Left", 0) != 0) return "R" + n.substr(1);
@@ -90,75 +127,165 @@ std::vector<SchemeCase> SchemeCases() {
         },
         ""}},
       {"CMU ASF/Acclaim",
-       {{{"hips", "root"}, {"hipjoint", "lhipjoint"}, {"thigh", "lfemur"}, {"shin", "ltibia"},
-         {"foot", "lfoot"}, {"toe", "ltoes"}, {"spine", "lowerback"}, {"chest", "upperback"},
-         {"chest2", "thorax"}, {"neck", "lowerneck"}, {"upper_neck", "upperneck"},
-         {"head", "head"}, {"clavicle", "lclavicle"}, {"upper_arm", "lhumerus"},
-         {"forearm", "lradius"}, {"hand", "lwrist"}, {"middle1", "lhand"}, {"thumb1", "lthumb"},
+       {{{"hips", "root"},
+         {"hipjoint", "lhipjoint"},
+         {"thigh", "lfemur"},
+         {"shin", "ltibia"},
+         {"foot", "lfoot"},
+         {"toe", "ltoes"},
+         {"spine", "lowerback"},
+         {"chest", "upperback"},
+         {"chest2", "thorax"},
+         {"neck", "lowerneck"},
+         {"upper_neck", "upperneck"},
+         {"head", "head"},
+         {"clavicle", "lclavicle"},
+         {"upper_arm", "lhumerus"},
+         {"forearm", "lradius"},
+         {"hand", "lwrist"},
+         {"middle1", "lhand"},
+         {"thumb1", "lthumb"},
          {"index1", "lfingers"}},
         lower_lr,
         ""}},
       {"Xsens MVN",
-       {{{"hips", "Pelvis"}, {"spine", "L5"}, {"chest", "L3"}, {"chest2", "T8"},
-         {"neck", "Neck"}, {"head", "Head"}, {"clavicle", "LeftShoulder"},
-         {"upper_arm", "LeftUpperArm"}, {"forearm", "LeftForeArm"}, {"hand", "LeftHand"},
-         {"thigh", "LeftUpperLeg"}, {"shin", "LeftLowerLeg"}, {"foot", "LeftFoot"},
+       {{{"hips", "Pelvis"},
+         {"spine", "L5"},
+         {"chest", "L3"},
+         {"chest2", "T8"},
+         {"neck", "Neck"},
+         {"head", "Head"},
+         {"clavicle", "LeftShoulder"},
+         {"upper_arm", "LeftUpperArm"},
+         {"forearm", "LeftForeArm"},
+         {"hand", "LeftHand"},
+         {"thigh", "LeftUpperLeg"},
+         {"shin", "LeftLowerLeg"},
+         {"foot", "LeftFoot"},
          {"toe", "LeftToe"}},
         left_right,
         ""}},
       {"Unity/VRM",
-       {{{"hips", "Hips"}, {"spine", "Spine"}, {"chest", "Chest"}, {"chest2", "UpperChest"},
-         {"neck", "Neck"}, {"head", "Head"}, {"eye", "LeftEye"}, {"clavicle", "LeftShoulder"},
-         {"upper_arm", "LeftUpperArm"}, {"forearm", "LeftLowerArm"}, {"hand", "LeftHand"},
-         {"thigh", "LeftUpperLeg"}, {"shin", "LeftLowerLeg"}, {"foot", "LeftFoot"},
+       {{{"hips", "Hips"},
+         {"spine", "Spine"},
+         {"chest", "Chest"},
+         {"chest2", "UpperChest"},
+         {"neck", "Neck"},
+         {"head", "Head"},
+         {"eye", "LeftEye"},
+         {"clavicle", "LeftShoulder"},
+         {"upper_arm", "LeftUpperArm"},
+         {"forearm", "LeftLowerArm"},
+         {"hand", "LeftHand"},
+         {"thigh", "LeftUpperLeg"},
+         {"shin", "LeftLowerLeg"},
+         {"foot", "LeftFoot"},
          {"toe", "LeftToes"}},
         left_right,
         ""}},
       {"Rokoko Studio",
-       {{{"hips", "hip"}, {"spine", "spine"}, {"chest", "chest"}, {"neck", "neck"},
-         {"head", "head"}, {"clavicle", "leftShoulder"}, {"upper_arm", "leftUpperArm"},
-         {"forearm", "leftLowerArm"}, {"hand", "leftHand"}, {"thigh", "leftUpLeg"},
-         {"shin", "leftLeg"}, {"foot", "leftFoot"}, {"toe", "leftToe"}},
+       {{{"hips", "hip"},
+         {"spine", "spine"},
+         {"chest", "chest"},
+         {"neck", "neck"},
+         {"head", "head"},
+         {"clavicle", "leftShoulder"},
+         {"upper_arm", "leftUpperArm"},
+         {"forearm", "leftLowerArm"},
+         {"hand", "leftHand"},
+         {"thigh", "leftUpLeg"},
+         {"shin", "leftLeg"},
+         {"foot", "leftFoot"},
+         {"toe", "leftToe"}},
         [](const std::string& n) { return Swap(n, "left", "right"); },
         ""}},
       {"OptiTrack Motive",
-       {{{"hips", "Hip"}, {"spine", "Ab"}, {"chest", "Chest"}, {"neck", "Neck"},
-         {"head", "Head"}, {"clavicle", "LShoulder"}, {"upper_arm", "LUArm"},
-         {"forearm", "LFArm"}, {"hand", "LHand"}, {"thigh", "LThigh"}, {"shin", "LShin"},
-         {"foot", "LFoot"}, {"toe", "LToe"}},
+       {{{"hips", "Hip"},
+         {"spine", "Ab"},
+         {"chest", "Chest"},
+         {"neck", "Neck"},
+         {"head", "Head"},
+         {"clavicle", "LShoulder"},
+         {"upper_arm", "LUArm"},
+         {"forearm", "LFArm"},
+         {"hand", "LHand"},
+         {"thigh", "LThigh"},
+         {"shin", "LShin"},
+         {"foot", "LFoot"},
+         {"toe", "LToe"}},
         upper_lr,
         "Skeleton_"}},
       {"Blender Rigify",
-       {{{"hips", "spine"}, {"spine", "spine.001"}, {"chest", "spine.002"},
-         {"chest2", "spine.003"}, {"neck", "spine.004"}, {"upper_neck", "spine.005"},
-         {"head", "spine.006"}, {"hipjoint", "pelvis.L"}, {"eye", "eye.L"},
-         {"clavicle", "shoulder.L"}, {"upper_arm", "upper_arm.L"}, {"forearm", "forearm.L"},
-         {"hand", "hand.L"}, {"thigh", "thigh.L"}, {"shin", "shin.L"}, {"foot", "foot.L"},
+       {{{"hips", "spine"},
+         {"spine", "spine.001"},
+         {"chest", "spine.002"},
+         {"chest2", "spine.003"},
+         {"neck", "spine.004"},
+         {"upper_neck", "spine.005"},
+         {"head", "spine.006"},
+         {"hipjoint", "pelvis.L"},
+         {"eye", "eye.L"},
+         {"clavicle", "shoulder.L"},
+         {"upper_arm", "upper_arm.L"},
+         {"forearm", "forearm.L"},
+         {"hand", "hand.L"},
+         {"thigh", "thigh.L"},
+         {"shin", "shin.L"},
+         {"foot", "foot.L"},
          {"toe", "toe.L"}},
         dot_lr,
         ""}},
       {"Poser/DAZ",
-       {{{"hips", "hip"}, {"hipjoint", "lButtock"}, {"spine", "abdomen"}, {"chest", "chest"},
-         {"neck", "neck"}, {"head", "head"}, {"clavicle", "lCollar"}, {"upper_arm", "lShldr"},
-         {"forearm", "lForeArm"}, {"hand", "lHand"}, {"thigh", "lThigh"}, {"shin", "lShin"},
+       {{{"hips", "hip"},
+         {"hipjoint", "lButtock"},
+         {"spine", "abdomen"},
+         {"chest", "chest"},
+         {"neck", "neck"},
+         {"head", "head"},
+         {"clavicle", "lCollar"},
+         {"upper_arm", "lShldr"},
+         {"forearm", "lForeArm"},
+         {"hand", "lHand"},
+         {"thigh", "lThigh"},
+         {"shin", "lShin"},
          {"foot", "lFoot"}},
         lower_lr,
         ""}},
       // 3ds Max writes its Biped's names with spaces.
       {"3ds Max Biped/Unreal",
-       {{{"hips", "Pelvis"}, {"spine", "Spine"}, {"chest", "Spine1"}, {"chest2", "Spine2"},
-         {"neck", "Neck"}, {"head", "Head"}, {"clavicle", "L Clavicle"},
-         {"upper_arm", "L UpperArm"}, {"forearm", "L Forearm"}, {"hand", "L Hand"},
-         {"index1", "L Finger1"}, {"thigh", "L Thigh"}, {"shin", "L Calf"}, {"foot", "L Foot"},
+       {{{"hips", "Pelvis"},
+         {"spine", "Spine"},
+         {"chest", "Spine1"},
+         {"chest2", "Spine2"},
+         {"neck", "Neck"},
+         {"head", "Head"},
+         {"clavicle", "L Clavicle"},
+         {"upper_arm", "L UpperArm"},
+         {"forearm", "L Forearm"},
+         {"hand", "L Hand"},
+         {"index1", "L Finger1"},
+         {"thigh", "L Thigh"},
+         {"shin", "L Calf"},
+         {"foot", "L Foot"},
          {"toe", "L Toe0"}},
         upper_lr,
         "Bip01 "}},
       {"3ds Max Biped/Unreal",
-       {{{"hips", "pelvis"}, {"spine", "spine_01"}, {"chest", "spine_02"},
-         {"chest2", "spine_03"}, {"neck", "neck_01"}, {"head", "head"},
-         {"clavicle", "clavicle_l"}, {"upper_arm", "upperarm_l"},
-         {"arm_roll", "upperarm_twist_01_l"}, {"forearm", "lowerarm_l"}, {"hand", "hand_l"},
-         {"thigh", "thigh_l"}, {"shin", "calf_l"}, {"foot", "foot_l"}, {"toe", "ball_l"}},
+       {{{"hips", "pelvis"},
+         {"spine", "spine_01"},
+         {"chest", "spine_02"},
+         {"chest2", "spine_03"},
+         {"neck", "neck_01"},
+         {"head", "head"},
+         {"clavicle", "clavicle_l"},
+         {"upper_arm", "upperarm_l"},
+         {"arm_roll", "upperarm_twist_01_l"},
+         {"forearm", "lowerarm_l"},
+         {"hand", "hand_l"},
+         {"thigh", "thigh_l"},
+         {"shin", "calf_l"},
+         {"foot", "foot_l"},
+         {"toe", "ball_l"}},
         [](const std::string& n) { return n.substr(0, n.size() - 1) + "r"; },
         ""}},
   };
@@ -211,7 +338,8 @@ TEST(SkeletonMapTest, TopologyDoesNotCareWhichChildComesFirst) {
 TEST(SkeletonMapTest, TheGroundIsLevelUnderACrookedSpine) {
   // The spine leans 20 degrees forward at rest: up is still the world's, forward level.
   const SlotNames names = SchemeCases()[0].names;
-  BvhMotion motion = Parse(SkeletonBvh([&](const std::string& key, int i) { return names(key, i); }));
+  BvhMotion motion =
+      Parse(SkeletonBvh([&](const std::string& key, int i) { return names(key, i); }));
   motion.joints[static_cast<std::size_t>(motion.Find("mixamorig:Spine"))].offset =
       Eigen::Vector3d(0, 10, 0) + 47 * std::tan(20 * kPi / 180) * Eigen::Vector3d::UnitZ();
   auto map = MapSkeleton(motion);
@@ -239,8 +367,7 @@ TEST(SkeletonMapTest, TopologyFindsLeftWhicheverWayTheSkeletonFacesAndStands) {
   const Eigen::Matrix3d z_up_facing_minus_y =
       Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Matrix3d z_up_facing_x =
-      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-      z_up_facing_minus_y;
+      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix() * z_up_facing_minus_y;
   int turn = 0;
   for (const Eigen::Matrix3d& R :
        {y_up_facing_minus_z, y_up_facing_x, z_up_facing_minus_y, z_up_facing_x}) {
@@ -278,16 +405,18 @@ TEST(SkeletonMapTest, SidesNamedAnywhereDecideWhereTheShapeCannot) {
   // Knees bent in a frame (30 degrees about the left axis sends the feet back) show forward.
   BvhMotion kneeling = motion;
   for (const char* shin : {"l_shin", "r_shin"})
-    kneeling.frames(1, kneeling.joints[static_cast<std::size_t>(kneeling.Find(j(shin)))]
-                              .first_channel + 2) = 30.0;  // Zrotation Yrotation Xrotation
+    kneeling.frames(
+        1, kneeling.joints[static_cast<std::size_t>(kneeling.Find(j(shin)))].first_channel + 2) =
+        30.0;  // Zrotation Yrotation Xrotation
   auto bent = MapSkeleton(kneeling);
   ASSERT_TRUE(bent.ok()) << bent.error().ToString();
   EXPECT_EQ(bent->left_shin, j("l_shin"));
   EXPECT_EQ(bent->right_hand, j("r_hand"));
   // Bent the other way they would be backwards knees: the figure faces the other way.
   for (const char* shin : {"l_shin", "r_shin"})
-    kneeling.frames(1, kneeling.joints[static_cast<std::size_t>(kneeling.Find(j(shin)))]
-                              .first_channel + 2) = -30.0;
+    kneeling.frames(
+        1, kneeling.joints[static_cast<std::size_t>(kneeling.Find(j(shin)))].first_channel + 2) =
+        -30.0;
   auto backwards = MapSkeleton(kneeling);
   ASSERT_TRUE(backwards.ok()) << backwards.error().ToString();
   EXPECT_EQ(backwards->left_shin, j("r_shin"));
@@ -297,8 +426,7 @@ TEST(SkeletonMapTest, SidesNamedAnywhereDecideWhereTheShapeCannot) {
   EXPECT_EQ(anchored->right_shin, j("r_shin"));
   EXPECT_EQ(anchored->left_hand, j("l_hand"));
   EXPECT_EQ(anchored->right_upper_arm, j("r_upper_arm"));
-  EXPECT_EQ(anchored->found[static_cast<std::size_t>(Role::kRightUpperArm)].Describe(),
-            "topology");
+  EXPECT_EQ(anchored->found[static_cast<std::size_t>(Role::kRightUpperArm)].Describe(), "topology");
   // Given on the other side, the same thigh turns the whole figure round.
   auto turned = MapSkeleton(motion, {{"right_thigh", j("l_thigh")}});
   ASSERT_TRUE(turned.ok()) << turned.error().ToString();
@@ -361,16 +489,17 @@ TEST(SkeletonMapTest, AYourMapOverridesAnyRoles) {
   EXPECT_THAT(upside_down.error().message,
               HasSubstr("'mixamorig:LeftShoulder' (your map) is not below left_forearm "
                         "'mixamorig:LeftForeArm' (named (MotionBuilder/Mixamo))"));
-  auto twice = MapSkeleton(motion, {{"left_hand", "mixamorig:LeftHand"},
-                                    {"right_hand", "mixamorig:LeftHand"}});
+  auto twice = MapSkeleton(
+      motion, {{"left_hand", "mixamorig:LeftHand"}, {"right_hand", "mixamorig:LeftHand"}});
   ASSERT_FALSE(twice.ok());
   EXPECT_THAT(twice.error().message, HasSubstr("plays both left_hand and right_hand"));
 }
 
 TEST(SkeletonMapTest, WhatCannotBeMappedIsRefusedNamingTheRolesAndWhy) {
   // A root alone.
-  auto lone = MapSkeleton(Parse("HIERARCHY\nROOT Pelvis\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\n"
-                                "MOTION\nFrames: 1\nFrame Time: 0.01\n\n"));
+  auto lone =
+      MapSkeleton(Parse("HIERARCHY\nROOT Pelvis\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\n"
+                        "MOTION\nFrames: 1\nFrame Time: 0.01\n\n"));
   ASSERT_FALSE(lone.ok());
   EXPECT_EQ(lone.error().where, "skeleton");
   EXPECT_THAT(lone.error().message, HasSubstr("cannot find neck, head, left_upper_arm"));

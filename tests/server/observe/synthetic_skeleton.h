@@ -86,9 +86,9 @@ inline const std::vector<SkeletonSlot>& HumanSlots() {
 /// forearm, hand, right ..., left thigh, shin, foot, right ...).
 inline const std::vector<std::string>& RoleSlots() {
   static const std::vector<std::string> slots = {
-      "hips",        "neck",       "head",    "l_upper_arm", "l_forearm", "l_hand",
-      "r_upper_arm", "r_forearm",  "r_hand",  "l_thigh",     "l_shin",    "l_foot",
-      "r_thigh",     "r_shin",     "r_foot"};
+      "hips",   "neck",        "head",      "l_upper_arm", "l_forearm",
+      "l_hand", "r_upper_arm", "r_forearm", "r_hand",      "l_thigh",
+      "l_shin", "l_foot",      "r_thigh",   "r_shin",      "r_foot"};
   return slots;
 }
 
@@ -207,8 +207,8 @@ inline std::string SkeletonBvh(const std::function<std::string(const std::string
 /// at its first child, every such child's offset along x, so that the rest pose (all channels 0)
 /// is a heap of bones along one axis; the channels of frame 0 stand the figure in the T-pose.
 /// In frame 1 the neck turns `neck_turn` degrees about the vertical (to its left for > 0).
-inline std::string RotatedFramesBvh(
-    const std::function<std::string(const std::string&, int)>& name, double neck_turn = 0.0) {
+inline std::string RotatedFramesBvh(const std::function<std::string(const std::string&, int)>& name,
+                                    double neck_turn = 0.0) {
   const std::vector<SkeletonSlot>& slots = HumanSlots();
   std::map<std::string, std::string> names;
   std::map<std::string, Eigen::Vector3d> world;  // T-pose positions
@@ -224,8 +224,8 @@ inline std::string RotatedFramesBvh(
     if (s.parent.empty()) continue;  // the root stays square to the world
     for (const SkeletonSlot& c : slots)
       if (c.parent == s.key && c.offset.norm() > 1e-9) {
-        frame[s.key] =
-            Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), c.offset).toRotationMatrix();
+        frame[s.key] = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), c.offset)
+                           .toRotationMatrix();
         break;
       }
   }
@@ -255,8 +255,9 @@ inline std::string RotatedFramesBvh(
     b << pad << " OFFSET " << offset.x() << " " << offset.y() << " " << offset.z() << "\n";
     if (!s.end_site) {
       b << pad
-        << (s.parent.empty() ? " CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
-                             : " CHANNELS 3 Zrotation Yrotation Xrotation\n");
+        << (s.parent.empty()
+                ? " CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+                : " CHANNELS 3 Zrotation Yrotation Xrotation\n");
       for (const SkeletonSlot& c : slots)
         if (c.parent == s.key) write(c, depth + 1);
     }
@@ -268,7 +269,8 @@ inline std::string RotatedFramesBvh(
   constexpr double kDeg = 180.0 / std::numbers::pi;
   for (int f = 0; f < 2; ++f) {
     const Eigen::Matrix3d turn =
-        Eigen::AngleAxisd(f == 1 ? neck_turn / kDeg : 0.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        Eigen::AngleAxisd(f == 1 ? neck_turn / kDeg : 0.0, Eigen::Vector3d::UnitY())
+            .toRotationMatrix();
     auto posed = [&](const std::string& key) -> Eigen::Matrix3d {
       return below(key, "neck") ? Eigen::Matrix3d(turn * frame[key]) : frame[key];
     };
