@@ -27,8 +27,9 @@ using space::DanceSpace;
 using space::SpaceStore;
 
 Result<void> LearnAndReport(DanceSpace* s, const robot::RobotModel& robot,
-                            const std::vector<std::string>& files) {
-  auto learned = space::LearnFiles(s, robot, {files.begin(), files.end()});
+                            const std::vector<std::string>& files,
+                            const space::ReadOptions& options = {}) {
+  auto learned = space::LearnFiles(s, robot, {files.begin(), files.end()}, options);
   if (!learned.ok()) return learned.error();
   for (const space::LearnedFile& f : *learned) PrintLearnReport(*s, f.report, f.demonstration);
   return {};
@@ -106,12 +107,15 @@ int RunInit(const InitArgs& a) {
 struct LearnArgs {
   SpaceTarget target;
   std::vector<std::string> files;
+  bool strict = false;
 };
 
 int RunLearn(const LearnArgs& a) {
   auto o = OpenSpace(a.target);
   if (!o.ok()) return ReportError(o.error());
-  if (auto r = LearnAndReport(o->space.get(), o->robot->model, a.files); !r.ok())
+  space::ReadOptions options;
+  options.strict = a.strict;
+  if (auto r = LearnAndReport(o->space.get(), o->robot->model, a.files, options); !r.ok())
     return ReportError(r.error());
   if (auto r = Store(&*o, a.target.db); !r.ok()) return ReportError(r.error());
   return 0;
@@ -345,6 +349,9 @@ void AddSpaceCommands(CLI::App& app, Action* action) {
         space->add_subcommand("learn", "learn elements, postures and routines from demonstrations");
     AddTargetOptions(cmd, &args->target);
     cmd->add_option("files", args->files, "demonstrations (.json or Webots .motion)")->required();
+    cmd->add_flag("--strict", args->strict,
+                  "refuse values past the robot's limits or the space's domains, and joints the "
+                  "robot lacks, instead of clamping and skipping them");
     cmd->callback([=] { *action = [=] { return RunLearn(*args); }; });
   }
   {

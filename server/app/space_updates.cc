@@ -4,21 +4,38 @@
 #include <chrono>
 #include <cstdio>
 
+#include "server/space/demonstration_limits.h"
+
 namespace odori::app {
 
 void PrintLearnReport(const space::DanceSpace& s, const space::LearnReport& r,
                       const space::Demonstration& demo) {
+  // A file may hold several demonstrations (Choregraphe timelines): those are named too.
+  std::string what = demo.source;
+  if (demo.format == "choregraphe") what = "'" + demo.name + "' from " + demo.source;
   if (r.already_learned) {
     std::printf("learned %s: already in the space (same content), nothing added\n",
-                demo.source.c_str());
+                what.c_str());
     return;
   }
-  std::printf("learned %s (%zu poses):", demo.source.c_str(), demo.poses.size());
+  std::printf("learned %s (%zu poses):", what.c_str(), demo.poses.size());
   for (std::size_t l = 0; l < s.limbs().size(); ++l)
     std::printf(" %s +%lld", s.limbs()[l].name.c_str(), static_cast<long long>(r.new_elements[l]));
   std::printf(" elements, %lld postures%s\n", static_cast<long long>(r.postures),
               r.routine ? ", 1 routine" : "");
+  PrintAdjustments(demo.adjustments);
   for (const std::string& w : r.warnings) std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
+}
+
+void PrintAdjustments(const space::DemonstrationAdjustments& a) {
+  for (const space::JointClamp& c : a.clamped)
+    std::printf("  clamped %s\n", space::DescribeClamp(c).c_str());
+  if (!a.skipped_joints.empty()) {
+    std::string joints;
+    for (const std::string& j : a.skipped_joints) joints += (joints.empty() ? "" : ", ") + j;
+    std::printf("  skipped joints the robot lacks: %s\n", joints.c_str());
+  }
+  for (const std::string& n : a.notes) std::printf("  note: %s\n", n.c_str());
 }
 
 Result<void> Store(OpenedSpace* o, const std::string& db) {

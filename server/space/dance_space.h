@@ -76,14 +76,40 @@ double Psi(std::span<const double> a, std::span<const double> b);
 /// Eq. 3 (Same): S(a, b) < 2 d_i.
 bool Same(std::span<const double> a, std::span<const double> b, double neighborhood);
 
+/// The values of one joint of a demonstration that lay past the robot's limit or the space's
+/// domain and were moved onto it.
+struct JointClamp {
+  std::string joint;
+  Unit unit = Unit::kDegree;   ///< of largest_excess: degrees, percent for hands
+  std::int64_t clamped = 0;    ///< values moved onto a bound
+  std::int64_t values = 0;     ///< values the demonstration gave this joint
+  double largest_excess = 0.0;  ///< how far past its bound the farthest value lay (> 0)
+
+  bool operator==(const JointClamp&) const = default;
+};
+
+/// What was changed or left out to bring a demonstration file onto the robot and into the
+/// space: part of the demonstration's provenance, stored with it.
+struct DemonstrationAdjustments {
+  std::vector<JointClamp> clamped;          ///< in the demonstration's joint order
+  std::vector<std::string> skipped_joints;  ///< named by the file, unknown to the robot
+  std::vector<std::string> notes;           ///< e.g. a Choregraphe timeline that never plays
+
+  [[nodiscard]] bool empty() const {
+    return clamped.empty() && skipped_joints.empty() && notes.empty();
+  }
+  bool operator==(const DemonstrationAdjustments&) const = default;
+};
+
 /// A recorded demonstration: where learned elements came from.
 struct DemonstrationRecord {
   std::int64_t id = 0;
   std::string name;
-  std::string format;        ///< "odori-json" or "webots-motion"
+  std::string format;        ///< "odori-json", "webots-motion", "choregraphe" ...
   std::string source;        ///< file it was read from
   std::string content_hash;  ///< FNV-1a 64 of the file bytes, hex
   std::vector<std::string> pose_names;
+  DemonstrationAdjustments adjustments;
 };
 
 using PostureId = std::int64_t;

@@ -9,6 +9,7 @@
 #include "common/file_io.h"
 #include "common/json_fields.h"
 #include "common/text.h"
+#include "server/space/demonstration_limits.h"
 
 namespace odori::space {
 namespace {
@@ -38,43 +39,6 @@ bool ParseDouble(std::string_view s, double* out) {
   // with a message that says so.
   auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
   return ec == std::errc() && end == s.data() + s.size();
-}
-
-// Checks every pose of a parsed demonstration against the robot; `where(p)` names pose p.
-template <class Where>
-Result<void> ValidatePoses(const Demonstration& d, const robot::RobotModel& robot, Where where) {
-  if (d.poses.empty()) return Fail(d.source, "demonstration has no poses");
-  std::vector<const robot::Joint*> joints;
-  for (const std::string& name : d.joints)
-    joints.push_back(&robot.joints()[*robot.FindJoint(name)]);
-  for (std::size_t p = 0; p < d.poses.size(); ++p) {
-    const DemoPose& pose = d.poses[p];
-    if (!std::isfinite(pose.time) || pose.time < 0.0)
-      return Fail(where(p) + ", time", "must be a finite number >= 0 seconds");
-    if (p > 0 && !(pose.time > d.poses[p - 1].time))
-      return Fail(where(p) + ", time", "times must increase strictly (" + FormatNumber(pose.time) +
-                                           " s after " + FormatNumber(d.poses[p - 1].time) + " s)");
-    for (std::size_t c = 0; c < d.joints.size(); ++c) {
-      if (!pose.defined[c]) continue;
-      const double v = pose.values[c];
-      const robot::Joint& j = *joints[c];
-      if (!std::isfinite(v)) return Fail(where(p) + ", " + j.name, "value is not a finite number");
-      constexpr double kTolerance = 1e-6;  // files round to a few decimals
-      if (v < j.lower - kTolerance || v > j.upper + kTolerance)
-        return Fail(where(p) + ", " + j.name, FormatNumber(v) + " is outside the joint limits [" +
-                                                  FormatNumber(j.lower) + ", " +
-                                                  FormatNumber(j.upper) + "]");
-    }
-  }
-  return {};
-}
-
-Result<void> CheckJointName(const robot::RobotModel& robot, const std::string& name,
-                            const std::string& where) {
-  auto j = robot.FindJoint(name);
-  if (!j || !robot.joints()[*j].movable())
-    return Fail(where, "unknown joint '" + name + "' (robot '" + robot.name() + "')");
-  return {};
 }
 
 }  // namespace
@@ -112,7 +76,8 @@ std::string FormatMotionTime(double seconds) {
 }
 
 Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view source,
-                                        const robot::RobotModel& robot) {
+                                        const robot::RobotModel& robot,
+                                        const SpaceDefinition& space, const ReadOptions& options) {
   Demonstration d;
   d.format = "webots-motion";
   d.source = std::string(source);
@@ -126,7 +91,8 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
   if (header.size() < 2 || header[1] != "V1.0")
     return Fail(d.source + ":1", "unsupported motion version (only V1.0)");
 
-  // Map each header column to a robot joint; Webots phalanges all map to their hand.
+  // Map each header column to a robot joint; Webots phalanges all map to their hand. Columns
+  // of joints the robot lacks are skipped (-1).
   std::vector<int> column_of;  // header column (after the first two) -> demonstration column
   std::map<std::string, std::string, std::less<>> driven_by;
   for (std::size_t h = 2; h < header.size(); ++h) {
@@ -136,7 +102,14 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
       if (token.starts_with(std::string(side) + "Phalanx")) joint = std::string(side) + "Hand";
     const std::string where = d.source + ":1, column " + std::to_string(h + 1) + " (" + token + ")";
     if (token.empty()) return Fail(where, "empty joint name");
-    ODORI_TRY(CheckJointName(robot, joint, where));
+    ODORI_ASSIGN_OR_RETURN(known, ResolveDemonstrationJoint(robot, joint, where, options,
+                                                            &d.adjustments));
+    if (!known) {
+      if (!driven_by.try_emplace(token, "").second)
+        return Fail(where, "joint '" + token + "' appears twice");
+      column_of.push_back(-1);
+      continue;
+    }
     auto [it, inserted] = driven_by.try_emplace(token, joint);
     if (!inserted) return Fail(where, "joint '" + token + "' appears twice");
     int column = -1;
@@ -152,7 +125,10 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
     }
     column_of.push_back(column);
   }
-  if (d.joints.empty()) return Fail(d.source + ":1", "header names no joints");
+  if (d.joints.empty())
+    return Fail(d.source + ":1", column_of.empty() ? "header names no joints"
+                                                   : "header names no joint of robot '" +
+                                                         robot.name() + "'");
 
   for (std::size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].empty()) break;  // Webots: an empty line ends the data
@@ -172,7 +148,7 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
     pose.defined.assign(d.joints.size(), false);
     std::vector<int> counts(d.joints.size(), 0);
     for (std::size_t f = 2; f < fields.size(); ++f) {
-      if (fields[f] == "*") continue;
+      if (fields[f] == "*" || column_of[f - 2] < 0) continue;
       double v = 0.0;
       if (!ParseDouble(fields[f], &v))
         return Fail(where + ", " + std::string(header[f]),
@@ -186,7 +162,7 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
       if (counts[c] > 1) pose.values[c] /= counts[c];
     d.poses.push_back(std::move(pose));
   }
-  ODORI_TRY(ValidatePoses(d, robot, [&](std::size_t p) {
+  ODORI_TRY(ConformPoses(&d, robot, space, options, [&](std::size_t p) {
     return d.source + ":" + std::to_string(d.poses[p].line) + " (" + d.poses[p].name + ")";
   }));
   return d;
@@ -194,7 +170,8 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
 
 Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_view source,
                                              const robot::RobotModel& robot,
-                                             const SpaceDefinition& space) {
+                                             const SpaceDefinition& space,
+                                             const ReadOptions& options) {
   Demonstration d;
   d.format = "odori-json";
   d.source = std::string(source);
@@ -218,19 +195,31 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
 
   if (!doc.contains("joints") || !doc["joints"].is_array() || doc["joints"].empty())
     return Fail(src + ": joints", "must be a non-empty array of joint names");
+  // File column -> demonstration column, -1 for a joint the robot lacks (skipped).
+  std::vector<int> column_of;
+  std::vector<std::string> named;
   std::vector<Unit> unit_of;
   for (std::size_t c = 0; c < doc["joints"].size(); ++c) {
     const auto& j = doc["joints"][c];
     const std::string where = src + ": joints[" + std::to_string(c) + "]";
     if (!j.is_string()) return Fail(where, "must be a joint name");
     const std::string name = j.get<std::string>();
-    ODORI_TRY(CheckJointName(robot, name, where));
-    for (const std::string& seen : d.joints)
+    for (const std::string& seen : named)
       if (seen == name) return Fail(where, "joint '" + name + "' appears twice");
+    named.push_back(name);
+    ODORI_ASSIGN_OR_RETURN(known, ResolveDemonstrationJoint(robot, name, where, options,
+                                                            &d.adjustments));
+    if (!known) {
+      column_of.push_back(-1);
+      continue;
+    }
+    column_of.push_back(static_cast<int>(d.joints.size()));
     d.joints.push_back(name);
     auto k = space.FindJoint(name);
     unit_of.push_back(k ? space.joints[*k].unit : Unit::kDegree);
   }
+  if (d.joints.empty())
+    return Fail(src + ": joints", "names no joint of robot '" + robot.name() + "'");
 
   if (!doc.contains("poses") || !doc["poses"].is_array())
     return Fail(src + ": poses", "must be an array");
@@ -248,36 +237,42 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
     if (!item.contains("values") || !item["values"].is_array())
       return Fail(where + ", values", "must be an array");
     const auto& values = item["values"];
-    if (values.size() != d.joints.size())
+    if (values.size() != column_of.size())
       return Fail(where + ", values", std::to_string(values.size()) + " values for " +
-                                          std::to_string(d.joints.size()) + " joints");
+                                          std::to_string(column_of.size()) + " joints");
     pose.values.assign(d.joints.size(), 0.0);
     pose.defined.assign(d.joints.size(), false);
-    for (std::size_t c = 0; c < values.size(); ++c) {
-      if (values[c].is_null()) continue;
-      if (!values[c].is_number())
+    for (std::size_t f = 0; f < values.size(); ++f) {
+      const int c = column_of[f];
+      if (values[f].is_null() || c < 0) continue;
+      if (!values[f].is_number())
         return Fail(where + ", " + d.joints[c], "value must be a number or null");
-      const double v = values[c].get<double>();
+      const double v = values[f].get<double>();
       pose.values[c] = units == "rad" ? v : ToRobot(unit_of[c], v);
       pose.defined[c] = true;
     }
     d.poses.push_back(std::move(pose));
   }
-  ODORI_TRY(ValidatePoses(d, robot, [&](std::size_t p) {
+  ODORI_TRY(ConformPoses(&d, robot, space, options, [&](std::size_t p) {
     return src + ": poses[" + std::to_string(p) + "] (" + d.poses[p].name + ")";
   }));
   return d;
 }
 
-Result<Demonstration> LoadDemonstration(const std::filesystem::path& path,
-                                        const robot::RobotModel& robot,
-                                        const SpaceDefinition& space) {
+Result<std::vector<Demonstration>> LoadDemonstrations(const std::filesystem::path& path,
+                                                      const robot::RobotModel& robot,
+                                                      const SpaceDefinition& space,
+                                                      const ReadOptions& options) {
+  const std::string ext = LowercaseExtension(path);
   auto text = ReadTextFile(path, "demonstration file");
   if (!text.ok()) return text.error();
-  const std::string ext = path.extension().string();
-  if (ext == ".motion") return ParseWebotsMotion(*text, path.string(), robot);
-  if (ext == ".json") return ParseDemonstrationJson(*text, path.string(), robot, space);
-  return Fail(path.string(), "unknown demonstration format '" + ext + "' (use .json or .motion)");
+  Result<Demonstration> one = Fail(path.string(), "unknown demonstration format '" +
+                                                      path.extension().string() +
+                                                      "' (use .json or .motion)");
+  if (ext == "motion") one = ParseWebotsMotion(*text, path.string(), robot, space, options);
+  if (ext == "json") one = ParseDemonstrationJson(*text, path.string(), robot, space, options);
+  if (!one.ok()) return one.error();
+  return std::vector<Demonstration>{std::move(*one)};
 }
 
 }  // namespace odori::space

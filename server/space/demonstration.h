@@ -20,34 +20,51 @@ struct DemoPose {
   int line = 0;                ///< line in the source file, 0 if not line-based
 };
 
-/// A demonstration by a human dancer, validated against a robot: every joint exists, no joint
-/// appears twice, every value is a finite number within the joint's limits, times increase.
+/// A demonstration by a human dancer, checked against a robot: every joint exists, no joint
+/// appears twice, every value is a finite number within the joint's limits and the space's
+/// domain (clamped onto them unless read strictly; see `adjustments`), times increase.
 struct Demonstration {
   std::string name;
   std::string format;  ///< "odori-json" or "webots-motion"
-  std::string source;
+  std::string source;  ///< the file it was read from
   std::string content_hash;         ///< FNV-1a 64 of the bytes, 16 hex digits
   std::vector<std::string> joints;  ///< robot joint names, one per value column
   std::vector<DemoPose> poses;
+  DemonstrationAdjustments adjustments;  ///< what was clamped or skipped on the way in
+};
+
+/// How readers treat what the robot cannot do.
+struct ReadOptions {
+  /// false: a value past the robot's joint limit or the space's domain is clamped onto it and
+  /// reported per joint, and a joint the robot lacks is skipped and reported. true: both are
+  /// refused (the file then names the first such value or joint).
+  bool strict = false;
 };
 
 /// The project's JSON format (docs/FORMATS.md): {"format": "odori-demonstration", "version": 1,
 /// "name", "units": "rad" | "deg", "joints": [...], "poses": [{"name", "time", "values": [...]}]}.
 /// With "deg", joints the space declares percent are percent. Values may be null (undriven).
+/// Error naming the field for malformed input, non-finite values or times that do not increase.
 Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_view source,
                                              const robot::RobotModel& robot,
-                                             const SpaceDefinition& space);
+                                             const SpaceDefinition& space,
+                                             const ReadOptions& options = {});
 
 /// Webots `.motion` (V1.0): "#WEBOTS_MOTION,V1.0,<joints>" then "<[[MM:]SS:]mmm>,<pose>,<values>"
 /// rows in radians, "*" for undriven. Webots hand motors LPhalanx1..8 / RPhalanx1..8 read as
-/// LHand / RHand (the mean of the phalanges given).
+/// LHand / RHand (the mean of the phalanges given). Errors name the line and column.
 Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view source,
-                                        const robot::RobotModel& robot);
-
-/// Reads a file, choosing the format by extension (.json or .motion).
-Result<Demonstration> LoadDemonstration(const std::filesystem::path& path,
                                         const robot::RobotModel& robot,
-                                        const SpaceDefinition& space);
+                                        const SpaceDefinition& space,
+                                        const ReadOptions& options = {});
+
+/// Reads the demonstrations a file holds, choosing the format by extension (.json or .motion:
+/// one each). All or nothing: an Error (naming the file, and line where there is one) if
+/// anything cannot be read.
+Result<std::vector<Demonstration>> LoadDemonstrations(const std::filesystem::path& path,
+                                                      const robot::RobotModel& robot,
+                                                      const SpaceDefinition& space,
+                                                      const ReadOptions& options = {});
 
 /// FNV-1a 64-bit hash of bytes as 16 hex digits: identifies a demonstration's content.
 std::string ContentHash(std::string_view bytes);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/text.h"
+#include "server/space/demonstration_limits.h"
 
 namespace odori::space {
 Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
@@ -71,7 +72,9 @@ Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
         }
         const JointDomain& domain = def.joints[k];
         const double v = FromRobot(domain.unit, pose.values[column[k]]);
-        if (!domain.Contains(v, 1e-6))
+        // At the domain's precision: a value on the robot's limit is on the domain's bound,
+        // which LoadSpaceConfig rounded inward from that limit by up to kDomainPrecision.
+        if (!domain.Contains(v, kDomainPrecision))
           return Fail(demo.source + ": pose '" + pose.name + "', " + domain.name,
                       FormatNumber(v) + " " + std::string(UnitName(domain.unit)) +
                           " is outside the space's domain [" + FormatNumber(domain.lower) + ", " +
@@ -107,6 +110,7 @@ Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
   record.source = demo.source;
   record.content_hash = demo.content_hash;
   for (const DemoPose& pose : poses) record.pose_names.push_back(pose.name);
+  record.adjustments = demo.adjustments;
   space->AddDemonstration(record);
 
   std::vector<ElementId> planned_ids;
@@ -147,12 +151,14 @@ Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
 }
 
 Result<std::vector<LearnedFile>> LearnFiles(DanceSpace* space, const robot::RobotModel& robot,
-                                            const std::vector<std::filesystem::path>& files) {
+                                            const std::vector<std::filesystem::path>& files,
+                                            const ReadOptions& options) {
+  // Every file is read before anything is learned.
   std::vector<LearnedFile> out;
   for (const auto& f : files) {
-    auto demo = LoadDemonstration(f, robot, space->definition());
-    if (!demo.ok()) return demo.error();
-    out.push_back({std::move(*demo), {}});
+    auto demos = LoadDemonstrations(f, robot, space->definition(), options);
+    if (!demos.ok()) return demos.error();
+    for (Demonstration& d : *demos) out.push_back({std::move(d), {}});
   }
   const SpaceMark mark = space->Mark();
   for (LearnedFile& file : out) {

@@ -33,13 +33,24 @@ void WriteSpaceJson(const DanceSpace& space, std::ostream& out) {
                             {"capacity", l.capacity}});
   }
   doc["demonstrations"] = json::array();
-  for (const DemonstrationRecord& d : space.demonstrations())
+  for (const DemonstrationRecord& d : space.demonstrations()) {
+    json clamped = json::array();
+    for (const JointClamp& c : d.adjustments.clamped)
+      clamped.push_back({{"joint", c.joint},
+                         {"unit", UnitName(c.unit)},
+                         {"clamped", c.clamped},
+                         {"values", c.values},
+                         {"largest_excess", c.largest_excess}});
     doc["demonstrations"].push_back({{"id", d.id},
                                      {"name", d.name},
                                      {"format", d.format},
                                      {"source", d.source},
                                      {"content_hash", d.content_hash},
-                                     {"poses", d.pose_names}});
+                                     {"poses", d.pose_names},
+                                     {"clamped", clamped},
+                                     {"skipped_joints", d.adjustments.skipped_joints},
+                                     {"notes", d.adjustments.notes}});
+  }
   doc["elements"] = json::array();
   for (std::size_t l = 0; l < def.limbs.size(); ++l) {
     const ElementTable& t = space.elements(static_cast<int>(l));
@@ -208,6 +219,40 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     for (const json& p : *poses) {
       if (!p.is_string()) return Fail(src + ": " + at + ".poses", "must hold pose names");
       r.pose_names.push_back(p.get<std::string>());
+    }
+    // What reading the demonstration changed or left out; exports older than these have none.
+    if (j.contains("clamped")) {
+      ODORI_ASSIGN_OR_RETURN(clamped, rd.Array(j, "clamped", at));
+      for (std::size_t c = 0; c < clamped->size(); ++c) {
+        const std::string cat = at + ".clamped[" + std::to_string(c) + "]";
+        const json& item = (*clamped)[c];
+        if (!item.is_object()) return Fail(src + ": " + cat, "must be an object");
+        JointClamp jc;
+        ODORI_ASSIGN_OR_RETURN(joint, rd.String(item, "joint", cat));
+        ODORI_ASSIGN_OR_RETURN(unit_name, rd.String(item, "unit", cat));
+        ODORI_ASSIGN_OR_RETURN(count, rd.Integer(item, "clamped", cat));
+        ODORI_ASSIGN_OR_RETURN(total, rd.Integer(item, "values", cat));
+        ODORI_ASSIGN_OR_RETURN(excess, rd.Number(item, "largest_excess", cat));
+        auto unit = ParseUnit(unit_name);
+        if (!unit) return Fail(src + ": " + cat + ".unit", "must be \"deg\" or \"percent\"");
+        if (count < 1 || total < count || excess < 0)
+          return Fail(src + ": " + cat, "needs 1 <= clamped <= values and largest_excess >= 0");
+        jc.joint = joint;
+        jc.unit = *unit;
+        jc.clamped = count;
+        jc.values = total;
+        jc.largest_excess = excess;
+        r.adjustments.clamped.push_back(std::move(jc));
+      }
+    }
+    for (const char* key : {"skipped_joints", "notes"}) {
+      if (!j.contains(key)) continue;
+      ODORI_ASSIGN_OR_RETURN(texts, rd.Array(j, key, at));
+      auto& into = std::string(key) == "notes" ? r.adjustments.notes : r.adjustments.skipped_joints;
+      for (const json& t : *texts) {
+        if (!t.is_string()) return Fail(src + ": " + at + "." + key, "must hold strings");
+        into.push_back(t.get<std::string>());
+      }
     }
     demo_ids.insert(id);
     space.AddDemonstration(std::move(r));

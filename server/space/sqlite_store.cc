@@ -217,14 +217,27 @@ Result<SaveReport> SqliteStore::SaveInTransaction(std::int64_t space_id, const D
   if (!max_demo.ok()) return max_demo.error();
   Statement demo(db_->handle(),
                  "INSERT INTO demonstration (space_id, id, name, format, source, content_hash, "
-                 "pose_names) VALUES (?,?,?,?,?,?,?)");
-  if (!demo.ok()) return DbError("store demonstrations");
+                 "pose_names, skipped_joints, notes) VALUES (?,?,?,?,?,?,?,?,?)");
+  Statement clamp(db_->handle(),
+                  "INSERT INTO demonstration_clamp (space_id, demonstration_id, pos, joint, unit, "
+                  "clamped, total, largest_excess) VALUES (?,?,?,?,?,?,?,?)");
+  if (!demo.ok() || !clamp.ok()) return DbError("store demonstrations");
   for (const DemonstrationRecord& d : space.demonstrations()) {
     if (d.id <= *max_demo) continue;
     demo.Bind(1, space_id).Bind(2, d.id).Bind(3, d.name).Bind(4, d.format).Bind(5, d.source);
     demo.Bind(6, d.content_hash).Bind(7, nlohmann::json(d.pose_names).dump());
+    demo.Bind(8, nlohmann::json(d.adjustments.skipped_joints).dump());
+    demo.Bind(9, nlohmann::json(d.adjustments.notes).dump());
     if (demo.Step() != SQLITE_DONE) return DbError("store demonstration '" + d.name + "'");
     demo.Reset();
+    for (std::size_t c = 0; c < d.adjustments.clamped.size(); ++c) {
+      const JointClamp& jc = d.adjustments.clamped[c];
+      clamp.Bind(1, space_id).Bind(2, d.id).Bind(3, static_cast<std::int64_t>(c));
+      clamp.Bind(4, jc.joint).Bind(5, UnitName(jc.unit)).Bind(6, jc.clamped).Bind(7, jc.values);
+      clamp.Bind(8, jc.largest_excess);
+      if (clamp.Step() != SQLITE_DONE) return DbError("store demonstration '" + d.name + "'");
+      clamp.Reset();
+    }
     ++report.demonstrations;
   }
 
@@ -348,18 +361,37 @@ Result<DanceSpace> SqliteStore::LoadSpace(std::string_view name) {
   DanceSpace space(std::move(def));
 
   {
+    // Each demonstration's clamps, by demonstration id, in report order.
+    std::map<std::int64_t, std::vector<JointClamp>> clamps;
+    Statement c(db_->handle(),
+                "SELECT demonstration_id, joint, unit, clamped, total, largest_excess FROM "
+                "demonstration_clamp WHERE space_id = ? ORDER BY demonstration_id, pos");
+    if (!c.ok()) return DbError("load demonstrations");
+    c.Bind(1, space_id);
+    while (c.Step() == SQLITE_ROW) {
+      auto unit = ParseUnit(c.Text(2));
+      if (!unit)
+        return Fail(where, "demonstration " + std::to_string(c.Int(0)) +
+                               " has a clamp in unknown unit '" + c.Text(2) + "'");
+      clamps[c.Int(0)].push_back({c.Text(1), *unit, c.Int(3), c.Int(4), c.Real(5)});
+    }
     Statement s(db_->handle(),
-                "SELECT id, name, format, source, content_hash, pose_names FROM demonstration "
-                "WHERE space_id = ? ORDER BY id");
+                "SELECT id, name, format, source, content_hash, pose_names, skipped_joints, notes "
+                "FROM demonstration WHERE space_id = ? ORDER BY id");
     if (!s.ok()) return DbError("load demonstrations");
     s.Bind(1, space_id);
     while (s.Step() == SQLITE_ROW) {
-      DemonstrationRecord d{s.Int(0), s.Text(1), s.Text(2), s.Text(3), s.Text(4), {}};
+      DemonstrationRecord d{s.Int(0), s.Text(1), s.Text(2), s.Text(3), s.Text(4), {}, {}};
       try {
         d.pose_names = nlohmann::json::parse(s.Text(5)).get<std::vector<std::string>>();
+        d.adjustments.skipped_joints =
+            nlohmann::json::parse(s.Text(6)).get<std::vector<std::string>>();
+        d.adjustments.notes = nlohmann::json::parse(s.Text(7)).get<std::vector<std::string>>();
       } catch (const nlohmann::json::exception&) {
-        return Fail(where, "demonstration " + std::to_string(d.id) + " has unreadable pose names");
+        return Fail(where, "demonstration " + std::to_string(d.id) +
+                               " has unreadable pose names, skipped joints or notes");
       }
+      if (auto it = clamps.find(d.id); it != clamps.end()) d.adjustments.clamped = it->second;
       space.AddDemonstration(std::move(d));
     }
   }

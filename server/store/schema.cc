@@ -176,6 +176,26 @@ DROP TABLE session_event;
     R"sql(
 DROP TABLE score;
 )sql",
+    // 5: what reading a demonstration changed or left out, kept with it as provenance: the
+    // values of each joint clamped onto the robot's limit or the space's domain (how many, how
+    // far the farthest lay past), the joints the robot lacks, and notes (a Choregraphe timeline
+    // nothing plays). Older demonstrations had none of these.
+    R"sql(
+CREATE TABLE demonstration_clamp (
+  space_id         INTEGER NOT NULL,
+  demonstration_id INTEGER NOT NULL,
+  pos              INTEGER NOT NULL,  -- order within the demonstration's report
+  joint            TEXT NOT NULL,
+  unit             TEXT NOT NULL CHECK (unit IN ('deg', 'percent')),
+  clamped          INTEGER NOT NULL,  -- values moved onto a bound
+  total            INTEGER NOT NULL,  -- values the demonstration gave the joint
+  largest_excess   REAL NOT NULL,     -- past the bound, in unit
+  PRIMARY KEY (space_id, demonstration_id, pos),
+  FOREIGN KEY (space_id, demonstration_id) REFERENCES demonstration(space_id, id)
+) WITHOUT ROWID;
+ALTER TABLE demonstration ADD COLUMN skipped_joints TEXT NOT NULL DEFAULT '[]';  -- JSON array
+ALTER TABLE demonstration ADD COLUMN notes TEXT NOT NULL DEFAULT '[]';           -- JSON array
+)sql",
 };
 
 }  // namespace

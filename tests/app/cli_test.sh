@@ -22,14 +22,61 @@ says "demo paper figure" "paper 986"
 check "demo again" "$odori" space demo --db "$db" --data "$data"
 says "demo idempotent" "+0 elements"
 
+# Values past a limit: refused under --strict (nothing written, byte for byte), else clamped
+# onto the limit and reported per joint.
 bad=$work/bad.motion
 printf '#WEBOTS_MOTION,V1.0,HeadYaw,HeadPitch\n00:00:000,Pose1,0.1,0.1\n00:00:500,Pose2,0.1,2.5\n' >"$bad"
 cp "$db" "$work/before.sqlite"
-fails "bad demonstration" "bad.motion:3 (Pose2), HeadPitch: 2.5 is outside the joint limits" \
-  "$odori" space learn --db "$db" "$data/demos/tibetan_tap/tap_phrase_a.json" "$bad"
+fails "strict refuses a value past a limit" "bad.motion:3 (Pose2), HeadPitch: 2.5 is outside the joint limits" \
+  "$odori" space learn --strict --db "$db" "$data/demos/tibetan_tap/tap_phrase_a.json" "$bad"
+check "nothing written after a refusal" cmp "$db" "$work/before.sqlite"
 check "show after bad input" "$odori" space show --db "$db"
 says "nothing written" "learned 5      imagined 535"
 fails "missing file" "cannot open demonstration file" "$odori" space learn --db "$db" "$work/none.json"
+fails "one unreadable file among several" "none.motion: cannot open demonstration file" \
+  "$odori" space learn --db "$db" "$bad" "$work/none.motion"
+check "nothing written when one file cannot be read" cmp "$db" "$work/before.sqlite"
+printf '#WEBOTS_MOTION,V1.0,HeadYaw\n00:01:000,A,0.1\n00:00:500,B,0.2\n' >"$work/backwards.motion"
+fails "decreasing times stay refused" "backwards.motion:3 (B), time: times must increase" \
+  "$odori" space learn --db "$db" "$bad" "$work/backwards.motion"
+printf '#WEBOTS_MOTION,V1.0,HeadYaw\n00:00:000,A,nan\n' >"$work/nan.motion"
+fails "non-finite values stay refused" "nan.motion:2 (A), HeadYaw: value is not a finite number" \
+  "$odori" space learn --db "$db" "$work/nan.motion"
+check "nothing written after refusals" cmp "$db" "$work/before.sqlite"
+cp "$db" "$work/lenient.sqlite"
+check "a value past a limit is clamped" "$odori" space learn --db "$work/lenient.sqlite" "$bad"
+says "clamping report" "clamped HeadPitch: 1 of 2 values clamped, by up to 114 deg"
+printf '#WEBOTS_MOTION,V1.0,HipPitch,HeadYaw,HeadPitch,KneePitch\n00:00:000,A,0.2,0.5,0.1,0.1\n' >"$work/pepper.motion"
+check "joints the robot lacks are skipped" "$odori" space learn --db "$work/lenient.sqlite" "$work/pepper.motion"
+says "skipped joints reported" "skipped joints the robot lacks: HipPitch, KneePitch"
+fails "strict refuses joints the robot lacks" "pepper.motion:1, column 3 (HipPitch): unknown joint 'HipPitch'" \
+  "$odori" space learn --strict --db "$work/lenient.sqlite" "$work/pepper.motion"
+check "export keeps provenance" "$odori" space export --db "$work/lenient.sqlite" -o "$work/lenient.json"
+check "provenance in the export" /usr/bin/python3 -c "
+import json, sys
+demos = {d['name']: d for d in json.load(open(sys.argv[1]))['demonstrations']}
+c = demos['bad']['clamped']
+assert len(c) == 1 and c[0]['joint'] == 'HeadPitch' and c[0]['clamped'] == 1 and c[0]['values'] == 2, c
+assert abs(c[0]['largest_excess'] - (2.5 * 57.29577951308232 - 29.49)) < 1e-6, c
+assert demos['pepper']['skipped_joints'] == ['HipPitch', 'KneePitch'], demos['pepper']
+" "$work/lenient.json"
+check "import keeps provenance" "$odori" space import --db "$work/lenient-copy.sqlite" "$work/lenient.json"
+check "export of the import" "$odori" space export --db "$work/lenient-copy.sqlite" -o "$work/lenient-again.json"
+check "same provenance after the store" cmp "$work/lenient.json" "$work/lenient-again.json"
+
+# Webots' own NAO motions (the corpus beside the checkout, when there): all four learn.
+corpus=${ODORI_CORPUS:-$data/../../shared/corpus}
+if [ -d "$corpus/motions" ]; then
+  cp "$work/before.sqlite" "$work/corpus.sqlite"
+  check "Webots corpus motions learn" "$odori" space learn --db "$work/corpus.sqlite" \
+    "$corpus/motions/TaiChi.motion" "$corpus/motions/StandUpFromFront.motion" \
+    "$corpus/motions/Forwards.motion" "$corpus/motions/SideStepLeft.motion"
+  says "TaiChi's elbows clamped" "clamped LElbowRoll: 4 of 25 values clamped, by up to 2.01 deg"
+  says "StandUpFromFront's hips clamped" "clamped RHipPitch: 8 of 38 values clamped"
+  cp "$work/before.sqlite" "$work/strict.sqlite"
+  check "SideStepLeft's bound learns strictly" "$odori" space learn --strict --db "$work/strict.sqlite" \
+    "$corpus/motions/SideStepLeft.motion" "$corpus/motions/Forwards.motion"
+fi
 
 check "export motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
 check "motion header" grep -q '^#WEBOTS_MOTION,V1.0,HeadYaw' "$work/r.motion"

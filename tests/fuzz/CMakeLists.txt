@@ -50,6 +50,7 @@ target_link_libraries(fuzz_space PRIVATE ${ROBOT_LIBS})
 odori_fuzzer(urdf_fuzz urdf_fuzz.cc $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(urdf_fuzz PRIVATE ${ROBOT_LIBS})
 odori_fuzzer(demonstration_fuzz demonstration_fuzz.cc ${ODORI_ROOT}/server/space/demonstration.cc
+  ${ODORI_ROOT}/server/space/demonstration_limits.cc
   $<TARGET_OBJECTS:fuzz_space> $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(demonstration_fuzz PRIVATE ${ROBOT_LIBS})
 target_compile_definitions(demonstration_fuzz PRIVATE ODORI_DATA_DIR="${ODORI_ROOT}/data")

@@ -1,6 +1,6 @@
 // Any bytes as a demonstration, in both formats (odori JSON and Webots .motion), read against
-// the bundled NAO space: the parsers never crash, and what they accept has one value per joint
-// in every pose and times that never go back.
+// the bundled NAO space, clamping and strictly: the parsers never crash, and what they accept
+// has one value per joint in every pose, within the robot's limits, and times that never go back.
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
@@ -39,12 +39,25 @@ static void Check(const odori::Result<odori::space::Demonstration>& d) {
     if (pose.time < last) std::abort();
     last = pose.time;
   }
+  // Whatever was accepted lies within the robot's limits, clamped or not.
+  for (std::size_t c = 0; c < d->joints.size(); ++c) {
+    const odori::robot::Joint& j = nao->model.joints()[*nao->model.FindJoint(d->joints[c])];
+    for (const odori::space::DemoPose& pose : d->poses)
+      if (pose.defined[c] && (pose.values[c] < j.lower - 1e-6 || pose.values[c] > j.upper + 1e-6))
+        std::abort();
+  }
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > (1u << 16)) return 0;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  Check(odori::space::ParseDemonstrationJson(text, "fuzz.json", nao->model, nao->definition));
-  Check(odori::space::ParseWebotsMotion(text, "fuzz.motion", nao->model));
+  odori::space::ReadOptions strict;
+  strict.strict = true;
+  for (const odori::space::ReadOptions& options : {odori::space::ReadOptions{}, strict}) {
+    Check(odori::space::ParseDemonstrationJson(text, "fuzz.json", nao->model, nao->definition,
+                                               options));
+    Check(odori::space::ParseWebotsMotion(text, "fuzz.motion", nao->model, nao->definition,
+                                          options));
+  }
   return 0;
 }

@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
 #include "tests/server/space/test_space.h"
 
 namespace odori::space {
@@ -32,10 +35,10 @@ TEST(LearningTest, BundledSetGivesFiveSevenFiveElements) {
 TEST(LearningTest, RelearningTheSameFileAddsNothing) {
   const Bundled& b = BundledCase();
   DanceSpace s = testing::LearnedBundledSpace();
-  auto demo = LoadDemonstration(testing::DataPath("demos/tibetan_tap/tap_phrase_a.json"),
-                                b.robot.model, b.definition);
+  auto demo = LoadDemonstrations(testing::DataPath("demos/tibetan_tap/tap_phrase_a.json"),
+                                 b.robot.model, b.definition);
   ASSERT_TRUE(demo.ok());
-  auto r = Learn(&s, b.robot.model, *demo);
+  auto r = Learn(&s, b.robot.model, demo->front());
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->already_learned);
   EXPECT_EQ(s.elements(1).size(), 7u);
@@ -47,7 +50,7 @@ TEST(LearningTest, PartialPosesGiveElementsOnlyForCoveredLimbs) {
   auto demo = ParseWebotsMotion(
       "#WEBOTS_MOTION,V1.0,HeadYaw,HeadPitch,LShoulderPitch\n"
       "00:00:000,A,0.1,0.1,0.5\n00:01:000,B,0.3,0.1,*\n",
-      "head.motion", b.robot.model);
+      "head.motion", b.robot.model, b.definition);
   ASSERT_TRUE(demo.ok()) << demo.error().ToString();
   auto r = Learn(&s, b.robot.model, *demo);
   ASSERT_TRUE(r.ok());
@@ -70,7 +73,8 @@ TEST(LearningTest, MimicJointFollowsItsMasterWithAWarning) {
                                : std::string(j) == "RHipYawPitch" ? "-0.2"
                                                                   : "0");
   }
-  auto demo = ParseWebotsMotion(header + "\n" + row + "\n", "legs.motion", b.robot.model);
+  auto demo = ParseWebotsMotion(header + "\n" + row + "\n", "legs.motion", b.robot.model,
+                                b.definition);
   ASSERT_TRUE(demo.ok()) << demo.error().ToString();
   auto r = Learn(&s, b.robot.model, *demo);
   ASSERT_TRUE(r.ok());
@@ -85,16 +89,60 @@ TEST(LearningTest, ValueOutsideANarrowedDomainChangesNothing) {
   SpaceDefinition def = b.definition;
   def.joints[*def.FindJoint("HeadYaw")].upper = 10.0;  // narrower than the robot allows
   DanceSpace s(def);
-  auto demo = ParseWebotsMotion(
+  // Read strictly, as `odori space learn --strict` does: the domain is Learn's to refuse.
+  ReadOptions strict;
+  strict.strict = true;
+  const std::string text =
       "#WEBOTS_MOTION,V1.0,HeadYaw,HeadPitch\n00:00:000,A,0.0,0.0\n"
-      "00:01:000,B,0.5,0.0\n",
-      "head.motion", b.robot.model);
+      "00:01:000,B,0.5,0.0\n";
+  auto demo = ParseWebotsMotion(text, "head.motion", b.robot.model, def, strict);
   ASSERT_TRUE(demo.ok());
   auto r = Learn(&s, b.robot.model, *demo);
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error().ToString(), HasSubstr("pose 'B', HeadYaw"));
+  EXPECT_THAT(r.error().ToString(),
+              HasSubstr("pose 'B', HeadYaw: 28.6479 deg is outside the space's domain"));
   EXPECT_TRUE(s.elements(0).empty());
   EXPECT_TRUE(s.demonstrations().empty());
+  // Read by default, the value is clamped onto the narrowed domain, and reported.
+  auto clamped = ParseWebotsMotion(text, "head.motion", b.robot.model, def);
+  ASSERT_TRUE(clamped.ok()) << clamped.error().ToString();
+  ASSERT_EQ(clamped->adjustments.clamped.size(), 1u);
+  EXPECT_NEAR(clamped->adjustments.clamped[0].largest_excess, 0.5 * 180 / M_PI - 10.0, 1e-9);
+  ASSERT_TRUE(Learn(&s, b.robot.model, *clamped).ok());
+  EXPECT_DOUBLE_EQ(s.elements(0).values(1)[0], 10.0);
+  ASSERT_EQ(s.demonstrations().size(), 1u);
+  EXPECT_EQ(s.demonstrations()[0].adjustments, clamped->adjustments);
+}
+
+// The cause of SideStepLeft.motion's refusal: LoadSpaceConfig rounds the robot's limits inward
+// to 0.01 degrees, so LAnkleRoll's -0.397761 rad (-22.79005 degrees, the robot's own limit) lay
+// outside the domain [-22.79, ...] that Learn checked to 1e-6. On the bound, it is learned.
+TEST(LearningTest, AValueOnTheRobotLimitIsOnTheInwardRoundedDomainBound) {
+  const Bundled& b = BundledCase();
+  const JointDomain& ankle = b.definition.joints[*b.definition.FindJoint("LAnkleRoll")];
+  const robot::Joint& joint = b.robot.model.joints()[*b.robot.model.FindJoint("LAnkleRoll")];
+  const double limit = FromRobot(Unit::kDegree, joint.lower);
+  ASSERT_GT(ankle.lower - limit, 1e-6);  // rounded inward by more than the old tolerance
+  ASSERT_LT(ankle.lower - limit, 0.01);
+  ReadOptions strict;
+  strict.strict = true;
+  std::string header = "#WEBOTS_MOTION,V1.0", row = "00:00:000,P";
+  for (const char* j : {"LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch",
+                        "LAnkleRoll", "RHipYawPitch", "RHipRoll", "RHipPitch", "RKneePitch",
+                        "RAnklePitch", "RAnkleRoll"}) {
+    header += std::string(",") + j;
+    row += std::string(j) == "LAnkleRoll" ? ",-0.397761" : ",0";
+  }
+  auto demo =
+      ParseWebotsMotion(header + "\n" + row + "\n", "step.motion", b.robot.model, b.definition,
+                        strict);
+  ASSERT_TRUE(demo.ok()) << demo.error().ToString();
+  DanceSpace s(b.definition);
+  auto r = Learn(&s, b.robot.model, *demo);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  EXPECT_EQ(r->new_elements[2], 1);
+  EXPECT_EQ(s.elements(2).values(0)[5], ankle.lower);  // stored on the bound itself
+  EXPECT_TRUE(s.demonstrations()[0].adjustments.empty());
 }
 
 TEST(LearningTest, LearnFilesIsAllOrNothing) {
@@ -102,9 +150,12 @@ TEST(LearningTest, LearnFilesIsAllOrNothing) {
   SpaceDefinition def = b.definition;
   def.joints[*def.FindJoint("HeadYaw")].upper = 25.0;  // phrase b turns the head to 30 degrees
   DanceSpace s(def);
+  ReadOptions strict;
+  strict.strict = true;
   auto learned = LearnFiles(&s, b.robot.model,
                             {testing::DataPath("demos/tibetan_tap/tap_phrase_a.json"),
-                             testing::DataPath("demos/tibetan_tap/tap_phrase_b.motion")});
+                             testing::DataPath("demos/tibetan_tap/tap_phrase_b.motion")},
+                            strict);
   ASSERT_FALSE(learned.ok());
   EXPECT_THAT(learned.error().ToString(), HasSubstr("tap_phrase_b.motion"));
   // The first file's elements were rolled back too.

@@ -18,7 +18,7 @@ TEST(RoutineExportTest, MotionExportReadsBackToTheSameValues) {
   ASSERT_TRUE(text.ok()) << text.error().ToString();
   EXPECT_THAT(*text, HasSubstr("LPhalanx8"));
 
-  auto back = ParseWebotsMotion(*text, "exported.motion", b.robot.model);
+  auto back = ParseWebotsMotion(*text, "exported.motion", b.robot.model, b.definition);
   ASSERT_TRUE(back.ok()) << back.error().ToString();
   ASSERT_EQ(back->poses.size(), routine.steps.size());
   ASSERT_EQ(back->joints.size(), s.joints().size());
@@ -39,7 +39,7 @@ TEST(RoutineExportTest, MotionRoundTripThroughTheSpaceKeepsElements) {
   DanceSpace s = testing::LearnedBundledSpace();
   auto text = ExportWebotsMotion(s, s.routines()[1], ExportOptions{0.0});
   ASSERT_TRUE(text.ok());
-  auto demo = ParseWebotsMotion(*text, "again.motion", b.robot.model);
+  auto demo = ParseWebotsMotion(*text, "again.motion", b.robot.model, b.definition);
   ASSERT_TRUE(demo.ok());
   DanceSpace fresh(b.definition);
   ASSERT_TRUE(Learn(&fresh, b.robot.model, *demo).ok());

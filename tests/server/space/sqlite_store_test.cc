@@ -29,6 +29,13 @@ std::unique_ptr<SpaceStore> Open(const std::filesystem::path& p) {
   return std::move(*store);
 }
 
+void MakeRawDatabase(const std::filesystem::path& p, const char* sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+}
+
 TEST(SqliteStoreTest, SpaceRoundTripsWithProvenance) {
   TempDir dir;
   DanceSpace s = testing::LearnedBundledSpace();
@@ -45,6 +52,52 @@ TEST(SqliteStoreTest, SpaceRoundTripsWithProvenance) {
   auto names = store->ListSpaces();
   ASSERT_TRUE(names.ok());
   EXPECT_EQ(*names, std::vector<std::string>{"nao-tibetan-tap"});
+  auto back = store->LoadSpace("nao-tibetan-tap");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  testing::ExpectSameSpace(s, *back);
+}
+
+TEST(SqliteStoreTest, ProvenanceOfDemonstrationsSurvivesTheStore) {
+  TempDir dir;
+  DanceSpace s = testing::SpaceWithProvenance();
+  {
+    auto store = Open(dir / "space.sqlite");
+    ASSERT_TRUE(store->CreateSpace(testing::LearnedBundledSpace()).ok());
+    auto saved = store->Save(s);  // the clamped demonstration arrives in a later save
+    ASSERT_TRUE(saved.ok()) << saved.error().ToString();
+    EXPECT_EQ(saved->demonstrations, 1);
+  }
+  auto back = Open(dir / "space.sqlite")->LoadSpace(s.name());
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  testing::ExpectSameSpace(s, *back);
+  const DemonstrationAdjustments& a = back->demonstrations()[2].adjustments;
+  ASSERT_EQ(a.clamped.size(), 2u);
+  EXPECT_EQ(a.clamped[1].joint, "LHand");
+  EXPECT_EQ(a.clamped[1].unit, Unit::kPercent);
+  EXPECT_EQ(a.skipped_joints, std::vector<std::string>{"HipPitch"});
+  EXPECT_EQ(a.notes.size(), 1u);
+}
+
+// A database of schema version 4 (before demonstrations kept provenance: migration 5 only adds
+// a table and two columns, so removing them gives the older file) opens, reads with no
+// provenance, and stores new demonstrations with theirs.
+TEST(SqliteStoreTest, AVersion4DatabaseOpensAndKeepsNewProvenance) {
+  TempDir dir;
+  const auto path = dir / "old.sqlite";
+  {
+    auto store = Open(path);
+    ASSERT_TRUE(store->CreateSpace(testing::LearnedBundledSpace()).ok());
+  }
+  MakeRawDatabase(path,
+                  "DROP TABLE demonstration_clamp; ALTER TABLE demonstration DROP COLUMN notes; "
+                  "ALTER TABLE demonstration DROP COLUMN skipped_joints; PRAGMA user_version = 4;");
+  auto store = Open(path);
+  auto old = store->LoadSpace("nao-tibetan-tap");
+  ASSERT_TRUE(old.ok()) << old.error().ToString();
+  ASSERT_EQ(old->demonstrations().size(), 2u);
+  EXPECT_TRUE(old->demonstrations()[0].adjustments.empty());
+  DanceSpace s = testing::SpaceWithProvenance();
+  ASSERT_TRUE(store->Save(s).ok());
   auto back = store->LoadSpace("nao-tibetan-tap");
   ASSERT_TRUE(back.ok()) << back.error().ToString();
   testing::ExpectSameSpace(s, *back);
@@ -132,13 +185,6 @@ TEST(SqliteStoreTest, CorruptFileIsRefusedAndLeftUntouched) {
   EXPECT_THAT(store.error().ToString(), HasSubstr("left untouched"));
   EXPECT_EQ(Bytes(path), before);
   EXPECT_FALSE(std::filesystem::exists(dir / "corrupt.sqlite-wal"));
-}
-
-void MakeRawDatabase(const std::filesystem::path& p, const char* sql) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_close(db);
 }
 
 TEST(SqliteStoreTest, NewerSchemaIsRefusedAndLeftUntouched) {

@@ -101,8 +101,35 @@ inline void ExpectSameSpace(const DanceSpace& a, const DanceSpace& b) {
       EXPECT_EQ(a.routines()[r].steps[s].time, b.routines()[r].steps[s].time);
     }
   }
+  ASSERT_EQ(a.demonstrations().size(), b.demonstrations().size());
+  for (std::size_t d = 0; d < a.demonstrations().size(); ++d) {
+    const DemonstrationRecord &da = a.demonstrations()[d], &db = b.demonstrations()[d];
+    EXPECT_EQ(da.id, db.id);
+    EXPECT_EQ(da.name, db.name);
+    EXPECT_EQ(da.format, db.format);
+    EXPECT_EQ(da.source, db.source);
+    EXPECT_EQ(da.content_hash, db.content_hash);
+    EXPECT_EQ(da.pose_names, db.pose_names);
+    EXPECT_EQ(da.adjustments, db.adjustments) << da.name;
+  }
   EXPECT_EQ(a.definition().robot.urdf, b.definition().robot.urdf);
   EXPECT_EQ(a.next_id(), b.next_id());
+}
+
+/// The bundled space with, besides its two demonstrations, one whose reading clamped values
+/// (HeadYaw twice, LHand once), skipped Pepper's HipPitch and left a note.
+inline DanceSpace SpaceWithProvenance() {
+  const Bundled& b = BundledCase();
+  DanceSpace space = LearnedBundledSpace();
+  auto demo = ParseWebotsMotion(
+      "#WEBOTS_MOTION,V1.0,HeadYaw,HeadPitch,HipPitch,LPhalanx1\n"
+      "00:00:000,A,2.5,0.1,0.3,1.5\n00:00:500,B,-2.6,0.2,0.3,0.5\n",
+      "clamped.motion", b.robot.model, b.definition);
+  EXPECT_TRUE(demo.ok()) << demo.error().ToString();
+  demo->adjustments.notes.push_back("a note kept with the demonstration");
+  EXPECT_EQ(demo->adjustments.clamped.size(), 2u);
+  EXPECT_TRUE(Learn(&space, b.robot.model, *demo).ok());
+  return space;
 }
 
 /// A scratch folder removed at the end of the test.
