@@ -1,11 +1,58 @@
 #include "server/space/learning.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <span>
 
 #include "common/text.h"
 #include "server/space/demonstration_limits.h"
 
 namespace odori::space {
+namespace {
+
+// The learned elements of one limb that a pose may be Same as (Eq. 3): the stored ones, then
+// those planned from earlier poses, ranked in that order. Kept sorted along one joint of the
+// limb (the one the demonstration spreads over most), so that a query compares only elements
+// within 2 d_i of it along that joint: a long dance's thousands of poses cost what a few do,
+// and the element found is the one a scan in rank order would find first.
+class SameCandidates {
+ public:
+  SameCandidates(int axis, double neighborhood)
+      : axis_(axis), neighborhood_(neighborhood), window_(2.0 * neighborhood * (1.0 + 1e-9)) {}
+
+  void Add(std::span<const double> values, std::int64_t ref) {
+    by_axis_.emplace(values[static_cast<std::size_t>(axis_)],
+                     Candidate{{values.begin(), values.end()}, rank_++, ref});
+  }
+
+  // The reference of the lowest-ranked candidate Same as q, or 0.
+  [[nodiscard]] std::int64_t First(std::span<const double> q) const {
+    const double at = q[static_cast<std::size_t>(axis_)];
+    const Candidate* best = nullptr;
+    for (auto it = by_axis_.upper_bound(at - window_); it != by_axis_.end() && it->first < at + window_;
+         ++it)
+      if ((!best || it->second.rank < best->rank) && Same(it->second.values, q, neighborhood_))
+        best = &it->second;
+    return best ? best->ref : 0;
+  }
+
+ private:
+  struct Candidate {
+    std::vector<double> values;
+    std::int64_t rank;
+    std::int64_t ref;  // > 0 a stored element's id, < 0 -(planned index + 1)
+  };
+  int axis_;
+  double neighborhood_;
+  double window_;
+  std::int64_t rank_ = 0;
+  std::multimap<double, Candidate> by_axis_;
+};
+
+}  // namespace
+
 Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
                           const Demonstration& demo) {
   LearnReport report;
@@ -58,6 +105,26 @@ Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
   std::vector<PlannedElement> planned;
   std::vector<std::vector<std::int64_t>> pose_elements(
       poses.size());  // >0 stored id, <0 -(planned+1)
+  // Each limb's candidates, sorted along the joint whose values here spread most.
+  std::vector<SameCandidates> candidates;
+  for (std::size_t l = 0; l < num_limbs; ++l) {
+    const Limb& limb = space->limbs()[l];
+    int axis = 0;
+    double widest = -1.0;
+    for (std::size_t i = 0; i < limb.joints.size(); ++i) {
+      const int c = column[limb.joints[i]];
+      if (c < 0) continue;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const DemoPose& pose : poses)
+        if (pose.defined[c]) lo = std::min(lo, pose.values[c]), hi = std::max(hi, pose.values[c]);
+      const double spread = FromRobot(def.joints[limb.joints[i]].unit, hi - lo);
+      if (spread > widest) widest = spread, axis = static_cast<int>(i);
+    }
+    candidates.emplace_back(axis, limb.neighborhood);
+    const ElementTable& table = space->elements(static_cast<int>(l));
+    for (std::size_t r = 0; r < table.size(); ++r)
+      if (table.origin(r) == Origin::kLearned) candidates.back().Add(table.values(r), table.id(r));
+  }
   for (std::size_t p = 0; p < poses.size(); ++p) {
     const DemoPose& pose = poses[p];
     pose_elements[p].assign(num_limbs, 0);
@@ -83,19 +150,12 @@ Result<LearnReport> Learn(DanceSpace* space, const robot::RobotModel& robot,
       }
       if (!complete) continue;
       // Same as a stored element or one planned from an earlier pose: reuse it.
-      const ElementTable& table = space->elements(static_cast<int>(l));
-      std::int64_t found = 0;
-      for (std::size_t r = 0; r < table.size() && !found; ++r)
-        if (table.origin(r) == Origin::kLearned && Same(table.values(r), values, limb.neighborhood))
-          found = table.id(r);
-      for (std::size_t e = 0; e < planned.size() && !found; ++e)
-        if (planned[e].limb == static_cast<int>(l) &&
-            Same(planned[e].values, values, limb.neighborhood))
-          found = -static_cast<std::int64_t>(e + 1);
+      std::int64_t found = candidates[l].First(values);
       if (found > 0) ++report.known_elements[l];
       if (!found) {
+        found = -static_cast<std::int64_t>(planned.size() + 1);
+        candidates[l].Add(values, found);
         planned.push_back({static_cast<int>(l), std::move(values), static_cast<int>(p)});
-        found = -static_cast<std::int64_t>(planned.size());
         ++report.new_elements[l];
       }
       pose_elements[p][l] = found;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -164,6 +165,52 @@ TEST(LearningTest, LearnFilesIsAllOrNothing) {
   EXPECT_TRUE(s.routines().empty());
   EXPECT_TRUE(s.demonstrations().empty());
   EXPECT_EQ(s.next_id(), 1);
+}
+
+// A long demonstration wandering back over its own poses: each posture takes, on every limb, the
+// lowest-id learned element Same as its pose (what a scan in id order finds first).
+TEST(LearningTest, ALongDemonstrationReusesTheFirstSameElement) {
+  const Bundled& b = BundledCase();
+  DanceSpace s = testing::LearnedBundledSpace();
+  std::string header = "#WEBOTS_MOTION,V1.0", rows;
+  for (const JointDomain& k : b.definition.joints) header += "," + k.name;
+  std::uint32_t seed = 7;
+  auto next = [&seed] { return (seed = seed * 1664525u + 1013904223u) >> 8; };
+  for (int p = 0; p < 600; ++p) {
+    rows += FormatMotionTime(p * 0.04) + ",P" + std::to_string(p);
+    for (const JointDomain& k : b.definition.joints) {
+      // Each joint near the middle of its domain, 0, 0.5 or 1 degree off: about half the pairs
+      // of poses are Same, so a pose often has several earlier elements to choose from.
+      const double v = (k.lower + k.upper) / 2 + 0.5 * static_cast<double>(next() % 3);
+      rows += "," + std::to_string(ToRobot(k.unit, v));
+    }
+    rows += "\n";
+  }
+  auto demo = ParseWebotsMotion(header + "\n" + rows, "walk.motion", b.robot.model, b.definition);
+  ASSERT_TRUE(demo.ok()) << demo.error().ToString();
+  auto r = Learn(&s, b.robot.model, *demo);
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  EXPECT_LT(r->new_elements[1], 300);  // many poses come back near earlier ones
+  std::size_t checked = 0;
+  for (const Posture& posture : s.postures()) {
+    if (posture.demonstration != s.demonstrations().back().id) continue;
+    const std::size_t p = std::stoul(posture.name.substr(posture.name.find("/P") + 2));
+    for (std::size_t l = 0; l < s.limbs().size(); ++l) {
+      std::vector<double> values;
+      for (int k : s.limbs()[l].joints)
+        values.push_back(FromRobot(b.definition.joints[k].unit, demo->poses[p].values[k]));
+      if (l == 2) values[6] = values[0];  // RHipYawPitch follows LHipYawPitch
+      const ElementTable& t = s.elements(static_cast<int>(l));
+      ElementId first = 0;
+      for (std::size_t row = 0; row < t.size() && !first; ++row)
+        if (t.origin(row) == Origin::kLearned &&
+            Same(t.values(row), values, s.limbs()[l].neighborhood))
+          first = t.id(row);
+      EXPECT_EQ(posture.elements[l], first) << "pose " << p << " limb " << l;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 600u * 3);
 }
 
 }  // namespace
