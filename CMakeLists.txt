@@ -20,6 +20,7 @@ find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(tinyxml2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -13,6 +13,7 @@ odori_bench(store_bench)
 odori_bench(render_bench)
 odori_bench(playback_bench)
 odori_bench(observe_bench)
+odori_bench(choregraphe_bench)
 
 # The server against a bare Beast echo server; it drives the real `odori` binary.
 find_package(Boost 1.81 REQUIRED)

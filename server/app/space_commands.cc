@@ -348,7 +348,10 @@ void AddSpaceCommands(CLI::App& app, Action* action) {
     auto* cmd =
         space->add_subcommand("learn", "learn elements, postures and routines from demonstrations");
     AddTargetOptions(cmd, &args->target);
-    cmd->add_option("files", args->files, "demonstrations (.json or Webots .motion)")->required();
+    cmd->add_option("files", args->files,
+                    "demonstrations: .json, Webots .motion, Choregraphe .xar, .pml or project "
+                    "folder")
+        ->required();
     cmd->add_flag("--strict", args->strict,
                   "refuse values past the robot's limits or the space's domains, and joints the "
                   "robot lacks, instead of clamping and skipping them");

@@ -9,6 +9,7 @@
 #include "common/file_io.h"
 #include "common/json_fields.h"
 #include "common/text.h"
+#include "server/space/choregraphe_behavior.h"
 #include "server/space/demonstration_limits.h"
 
 namespace odori::space {
@@ -263,12 +264,18 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::filesystem::pat
                                                       const robot::RobotModel& robot,
                                                       const SpaceDefinition& space,
                                                       const ReadOptions& options) {
+  std::error_code ec;
   const std::string ext = LowercaseExtension(path);
+  if (std::filesystem::is_directory(path, ec) || ext == "pml")
+    return LoadChoregrapheProject(path, robot, space, options);
   auto text = ReadTextFile(path, "demonstration file");
   if (!text.ok()) return text.error();
+  if (ext == "xar")
+    return ReadChoregrapheBehavior(*text, path.string(), ChoregrapheBehaviorLabel(path), robot,
+                                   space, options);
   Result<Demonstration> one = Fail(path.string(), "unknown demonstration format '" +
                                                       path.extension().string() +
-                                                      "' (use .json or .motion)");
+                                                      "' (use .json, .motion, .xar or .pml)");
   if (ext == "motion") one = ParseWebotsMotion(*text, path.string(), robot, space, options);
   if (ext == "json") one = ParseDemonstrationJson(*text, path.string(), robot, space, options);
   if (!one.ok()) return one.error();

@@ -25,7 +25,7 @@ struct DemoPose {
 /// domain (clamped onto them unless read strictly; see `adjustments`), times increase.
 struct Demonstration {
   std::string name;
-  std::string format;  ///< "odori-json" or "webots-motion"
+  std::string format;  ///< "odori-json", "webots-motion" or "choregraphe"
   std::string source;  ///< the file it was read from
   std::string content_hash;         ///< FNV-1a 64 of the bytes, 16 hex digits
   std::vector<std::string> joints;  ///< robot joint names, one per value column
@@ -58,9 +58,10 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
                                         const SpaceDefinition& space,
                                         const ReadOptions& options = {});
 
-/// Reads the demonstrations a file holds, choosing the format by extension (.json or .motion:
-/// one each). All or nothing: an Error (naming the file, and line where there is one) if
-/// anything cannot be read.
+/// Reads the demonstrations a file or folder holds, choosing the format by extension: one from
+/// a .json or .motion file; one per motion timeline from a Choregraphe behavior (.xar), a
+/// project (.pml) or a project folder (holding one .pml). All or nothing: an Error (naming the
+/// file, and line where there is one) if anything cannot be read.
 Result<std::vector<Demonstration>> LoadDemonstrations(const std::filesystem::path& path,
                                                       const robot::RobotModel& robot,
                                                       const SpaceDefinition& space,

@@ -78,6 +78,43 @@ if [ -d "$corpus/motions" ]; then
     "$corpus/motions/SideStepLeft.motion" "$corpus/motions/Forwards.motion"
 fi
 
+# Choregraphe: a behavior with a chained pose box and dance timeline (written here from the
+# format) and a project folder.
+ports='<Input name="onLoad" type="1" type_size="1" nature="0" inner="1" tooltip="" id="1" /><Input name="onStart" type="1" type_size="1" nature="2" inner="0" tooltip="" id="2" /><Input name="onStop" type="1" type_size="1" nature="3" inner="0" tooltip="" id="3" /><Output name="onStopped" type="1" type_size="1" nature="1" inner="0" tooltip="" id="4" />'
+timeline_box() {  # name id curves
+  printf '<Box name="%s" id="%s" localization="8" tooltip="" x="0" y="0">%s<Timeline enable="1" fps="25" start_frame="1" end_frame="-1" size="80"><ActuatorList model="nao">%s</ActuatorList></Timeline></Box>\n' "$1" "$2" "$ports" "$3"
+}
+behavior() {  # diagram
+  printf '<?xml version="1.0" encoding="UTF-8" ?>\n<ChoregrapheProject xmlns="http://www.ald.softbankrobotics.com/schema/choregraphe/project.xsd" xar_version="3">\n<Box name="root" id="-1" localization="8" tooltip="" x="0" y="0">%s<Timeline enable="0"><BehaviorLayer name="behavior_layer1"><BehaviorKeyframe name="keyframe1" index="1"><Diagram>\n%s</Diagram></BehaviorKeyframe></BehaviorLayer></Timeline></Box>\n</ChoregrapheProject>\n' "$ports" "$1"
+}
+head_curves='<ActuatorCurve name="value" actuator="HeadYaw" mute="0" unit="0"><Key frame="10" value="0" /><Key frame="40" value="30" /><Key frame="70" value="-20" /></ActuatorCurve><ActuatorCurve name="value" actuator="HeadPitch" mute="0" unit="0"><Key frame="25" value="41" /></ActuatorCurve><ActuatorCurve name="value" actuator="HipPitch" mute="0" unit="0"><Key frame="10" value="-2" /></ActuatorCurve><ActuatorCurve name="value" actuator="LHipPitch" mute="1" unit="0"><Key frame="30" value="-20" /></ActuatorCurve>'
+pose_curves='<ActuatorCurve name="value" actuator="HeadYaw" mute="0" unit="0"><Key frame="20" value="-45" /></ActuatorCurve>'
+mkdir -p "$work/party/behavior_1"
+behavior "$(timeline_box 'Go to pose' 1 "$pose_curves")$(timeline_box Dance 2 "$head_curves")$(timeline_box Spare 3 "$pose_curves")<Link inputowner=\"2\" indexofinput=\"2\" outputowner=\"1\" indexofoutput=\"4\" /><Link inputowner=\"1\" indexofinput=\"2\" outputowner=\"0\" indexofoutput=\"2\" />" \
+  >"$work/party/behavior_1/behavior.xar"
+printf '<?xml version="1.0" encoding="UTF-8" ?>\n<Package name="Party" format_version="4"><Manifest src="manifest.xml" /><BehaviorDescriptions><BehaviorDescription name="behavior" src="behavior_1" xar="behavior.xar" /></BehaviorDescriptions></Package>\n' \
+  >"$work/party/Party.pml"
+cp "$db" "$work/before.sqlite"
+fails "strict refuses Pepper's joints in a behavior" "(box 'Dance'), ActuatorCurve HipPitch: unknown joint 'HipPitch'" \
+  "$odori" space learn --strict --db "$db" "$work/party/behavior_1/behavior.xar"
+printf '<ChoregrapheProject><Box name="root">\n<Timeline enable="1">' >"$work/broken.xar"
+fails "bad XML" "broken.xar:2: not well-formed XML" "$odori" space learn --db "$db" "$work/party" "$work/broken.xar"
+behavior "$(timeline_box Dance 1 '<ActuatorCurve name="value" actuator="HeadYaw" mute="0" unit="0"><Key frame="30" value="1" /><Key frame="20" value="2" /></ActuatorCurve>')" >"$work/unordered.xar"
+fails "keys out of order" "(box 'Dance'), Key of HeadYaw: keys out of order: frame 20 after frame 30" \
+  "$odori" space learn --db "$db" "$work/unordered.xar"
+behavior "" >"$work/still.xar"
+fails "no motion timeline" "still.xar: the behavior has no motion timeline" "$odori" space learn --db "$db" "$work/still.xar"
+check "nothing written after bad behaviors" cmp "$db" "$work/before.sqlite"
+cp "$db" "$work/choregraphe.sqlite"
+check "learn a Choregraphe project folder" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/party"
+says "timelines in play order" "learned 'Party/behavior_1/Go to pose' from"
+says "the dance timeline" "learned 'Party/behavior_1/Dance' from"
+says "behavior clamped" "clamped HeadPitch: 4 of 4 values clamped, by up to 11.5 deg"
+says "behavior skipped" "skipped joints the robot lacks: HipPitch"
+says "unlinked timeline flagged" "note: no Link from the behavior's start reaches this timeline: Choregraphe never plays it"
+check "learn the behavior again" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/party/behavior_1/behavior.xar"
+says "same timelines, nothing added" "already in the space (same content), nothing added"
+
 check "export motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
 check "motion header" grep -q '^#WEBOTS_MOTION,V1.0,HeadYaw' "$work/r.motion"
 check "export naoqi" "$odori" space export-routine --db "$db" tap-phrase-a --format naoqi -o "$work/play.py"

@@ -1,5 +1,5 @@
 # libFuzzer targets for what reads untrusted bytes: the protocol codec, and the importers of
-# BVH motion capture, URDF robots, demonstrations and space exports.
+# BVH motion capture, URDF robots, demonstrations (JSON, Webots, Choregraphe) and space exports.
 # A project of its own because libFuzzer needs clang while the rest of odori builds with gcc;
 # it compiles only the few sources each target reads, with AddressSanitizer and UBSan.
 #   cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ && cmake --build build/fuzz
@@ -49,10 +49,13 @@ odori_fuzz_objects(fuzz_space ${ODORI_ROOT}/server/space/units.cc
 target_link_libraries(fuzz_space PRIVATE ${ROBOT_LIBS})
 odori_fuzzer(urdf_fuzz urdf_fuzz.cc $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(urdf_fuzz PRIVATE ${ROBOT_LIBS})
+find_package(tinyxml2 REQUIRED)
 odori_fuzzer(demonstration_fuzz demonstration_fuzz.cc ${ODORI_ROOT}/server/space/demonstration.cc
-  ${ODORI_ROOT}/server/space/demonstration_limits.cc
+  ${ODORI_ROOT}/server/space/demonstration_limits.cc ${ODORI_ROOT}/server/space/choregraphe_xml.cc
+  ${ODORI_ROOT}/server/space/choregraphe_curve.cc
+  ${ODORI_ROOT}/server/space/choregraphe_behavior.cc
   $<TARGET_OBJECTS:fuzz_space> $<TARGET_OBJECTS:fuzz_robot>)
-target_link_libraries(demonstration_fuzz PRIVATE ${ROBOT_LIBS})
+target_link_libraries(demonstration_fuzz PRIVATE ${ROBOT_LIBS} tinyxml2::tinyxml2)
 target_compile_definitions(demonstration_fuzz PRIVATE ODORI_DATA_DIR="${ODORI_ROOT}/data")
 odori_fuzzer(space_json_fuzz space_json_fuzz.cc ${ODORI_ROOT}/server/space/space_json.cc
   $<TARGET_OBJECTS:fuzz_space> $<TARGET_OBJECTS:fuzz_robot>)
