@@ -28,6 +28,7 @@ odori_test_binary(space_tests
     server/space/learning_test.cc server/space/routine_export_test.cc
     server/space/space_json_test.cc server/space/sqlite_store_test.cc
     server/space/choregraphe_curve_test.cc server/space/choregraphe_behavior_test.cc
+    server/space/choregraphe_export_test.cc
   DEPS odori_space nlohmann_json::nlohmann_json SQLite::SQLite3)
 
 odori_test_binary(session_tests

@@ -1,5 +1,6 @@
 // `odori space ...`: create, learn, imagine, inspect, import and export memory dance spaces.
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "server/app/progress.h"
 #include "server/app/space_access.h"
 #include "server/app/space_updates.h"
+#include "server/space/choregraphe_export.h"
 #include "server/space/dance_space.h"
 #include "server/space/demonstration.h"
 #include "server/space/imagination.h"
@@ -249,6 +251,23 @@ int RunImport(const ImportArgs& a) {
   return 0;
 }
 
+// A Choregraphe project in the folder `out` (made if missing), each file written whole.
+int WriteChoregrapheProject(const DanceSpace& s, const space::Routine& r,
+                            const space::ExportOptions& options, const std::string& out) {
+  auto files = space::ExportChoregrapheProject(s, r, options);
+  if (!files.ok()) return ReportError(files.error());
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(out) / "behavior_1", ec);
+  if (ec) return ReportError(Fail(out, "cannot make the project folder: " + ec.message()));
+  for (const space::ProjectFile& f : *files)
+    if (auto w = WriteFileAtomically(std::filesystem::path(out) / f.path, f.text); !w.ok())
+      return ReportError(w.error());
+  std::printf("wrote routine '%s' (%zu steps) as a Choregraphe project to %s (open %s)\n",
+              r.name.c_str(), r.steps.size(), out.c_str(),
+              (std::filesystem::path(out) / files->front().path).string().c_str());
+  return 0;
+}
+
 struct RoutineArgs {
   SpaceTarget target;
   std::string routine;
@@ -264,6 +283,7 @@ int RunExportRoutine(const RoutineArgs& a) {
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
   space::ExportOptions options;
   options.lead_in = a.lead_in;
+  if (a.format == "choregraphe") return WriteChoregrapheProject(*o->space, *r, options, a.out);
   auto text = a.format == "naoqi" ? space::ExportNaoqiScript(*o->space, *r, options)
                                   : space::ExportWebotsMotion(*o->space, *r, options);
   if (!text.ok()) return ReportError(text.error());
@@ -407,14 +427,15 @@ void AddSpaceCommands(CLI::App& app, Action* action) {
   }
   {
     auto args = std::make_shared<RoutineArgs>();
-    auto* cmd =
-        space->add_subcommand("export-routine", "write a routine for Webots or a NAO robot");
+    auto* cmd = space->add_subcommand("export-routine",
+                                      "write a routine for Webots, a NAO robot or Choregraphe");
     AddTargetOptions(cmd, &args->target);
     cmd->add_option("routine", args->routine, "routine name")->required();
-    cmd->add_option("--format", args->format, "motion (Webots) or naoqi (Python script)")
-        ->check(CLI::IsMember({"motion", "naoqi"}))
+    cmd->add_option("--format", args->format,
+                    "motion (Webots), naoqi (Python script) or choregraphe (project folder)")
+        ->check(CLI::IsMember({"motion", "naoqi", "choregraphe"}))
         ->capture_default_str();
-    cmd->add_option("--out,-o", args->out, "output file")->required();
+    cmd->add_option("--out,-o", args->out, "output file (a folder for choregraphe)")->required();
     cmd->add_option("--lead-in", args->lead_in, "seconds before the first posture")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();

@@ -79,7 +79,7 @@ if [ -d "$corpus/motions" ]; then
 fi
 
 # Choregraphe: a behavior with a chained pose box and dance timeline (written here from the
-# format) and a project folder.
+# format), a project folder, and a routine exported as a project and learned back.
 ports='<Input name="onLoad" type="1" type_size="1" nature="0" inner="1" tooltip="" id="1" /><Input name="onStart" type="1" type_size="1" nature="2" inner="0" tooltip="" id="2" /><Input name="onStop" type="1" type_size="1" nature="3" inner="0" tooltip="" id="3" /><Output name="onStopped" type="1" type_size="1" nature="1" inner="0" tooltip="" id="4" />'
 timeline_box() {  # name id curves
   printf '<Box name="%s" id="%s" localization="8" tooltip="" x="0" y="0">%s<Timeline enable="1" fps="25" start_frame="1" end_frame="-1" size="80"><ActuatorList model="nao">%s</ActuatorList></Timeline></Box>\n' "$1" "$2" "$ports" "$3"
@@ -114,6 +114,25 @@ says "behavior skipped" "skipped joints the robot lacks: HipPitch"
 says "unlinked timeline flagged" "note: no Link from the behavior's start reaches this timeline: Choregraphe never plays it"
 check "learn the behavior again" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/party/behavior_1/behavior.xar"
 says "same timelines, nothing added" "already in the space (same content), nothing added"
+
+check "export a routine for Choregraphe" "$odori" space export-routine --db "$db" tap-phrase-a --format choregraphe -o "$work/tap-project"
+says "project written" "as a Choregraphe project to"
+check "project files" test -s "$work/tap-project/tap-phrase-a.pml" -a -s "$work/tap-project/manifest.xml" -a -s "$work/tap-project/behavior_1/behavior.xar"
+check "project is XML Choregraphe reads" /usr/bin/python3 -c "
+import sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+pml = ET.parse(d + '/tap-phrase-a.pml').getroot()
+b = pml.find('BehaviorDescriptions/BehaviorDescription')
+assert (b.get('src'), b.get('xar')) == ('behavior_1', 'behavior.xar')
+ns = {'c': 'http://www.aldebaran-robotics.com/schema/choregraphe/project.xsd'}
+xar = ET.parse(d + '/behavior_1/behavior.xar').getroot()
+curves = xar.findall('.//c:ActuatorCurve', ns)
+assert len(curves) == 26 and {c.get('unit') for c in curves if c.get('actuator').endswith('Hand')} == {'1'}
+assert [k.get('frame') for k in curves[0].findall('c:Key', ns)] == ['25', '38', '50', '63']
+" "$work/tap-project"
+check "the exported project learns back" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/tap-project"
+says "learned back" "learned 'tap-phrase-a/behavior_1/tap-phrase-a' from"
+says "same elements as the routine's" "L1 +0 L2 +0 L3 +0 elements, 4 postures, 1 routine"
 
 check "export motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
 check "motion header" grep -q '^#WEBOTS_MOTION,V1.0,HeadYaw' "$work/r.motion"
