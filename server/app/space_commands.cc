@@ -1,7 +1,7 @@
 // `odori space ...`: create, learn, imagine, inspect, import and export memory dance spaces.
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>

@@ -14,8 +14,7 @@ void PrintLearnReport(const space::DanceSpace& s, const space::LearnReport& r,
   std::string what = demo.source;
   if (demo.format == "choregraphe") what = "'" + demo.name + "' from " + demo.source;
   if (r.already_learned) {
-    std::printf("learned %s: already in the space (same content), nothing added\n",
-                what.c_str());
+    std::printf("learned %s: already in the space (same content), nothing added\n", what.c_str());
     return;
   }
   std::printf("learned %s (%zu poses):", what.c_str(), demo.poses.size());

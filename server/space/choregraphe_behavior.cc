@@ -50,8 +50,10 @@ void CollectTimelines(const XarBox& box, const std::string& path, std::vector<Fo
   for (const XarTimeline& t : box.timelines)
     if (HasMotion(t)) out->push_back({&box, &t, path});
   ForEachDiagram(box, [&](const XarDiagram& d) {
-    for (const XarBox& child : d.boxes)
-      CollectTimelines(child, path.empty() ? child.name : path + "/" + child.name, out);
+    for (const XarBox& child : d.boxes) {
+      const std::string name = child.name.empty() ? "box " + std::to_string(child.id) : child.name;
+      CollectTimelines(child, path.empty() ? name : path + "/" + name, out);
+    }
   });
 }
 
@@ -154,8 +156,8 @@ class TimelineReader {
     d.content_hash = ContentHash(file_hash_ + "/" + shown_path);
     const std::string where = At(source_, t.line, shown_path) + ", Timeline";
     if (t.fps <= 0 || t.fps > 1000)
-      return Fail(where + " fps", "must be a positive number of frames per second, not " +
-                                      std::to_string(t.fps));
+      return Fail(where + " fps",
+                  "must be a positive number of frames per second, not " + std::to_string(t.fps));
     const long long first = t.start_frame;
     const long long last = t.end_frame > 0 ? t.end_frame : std::numeric_limits<long long>::max();
 
@@ -167,11 +169,11 @@ class TimelineReader {
       const std::string at = At(source_, c.line, shown_path) + ", ActuatorCurve";
       if (c.actuator.empty()) return Fail(at, "has no actuator");
       if (c.unit < -1 || c.unit > 1)
-        return Fail(at + " " + c.actuator + " unit", std::to_string(c.unit) +
-                                                         " is not 0 (degrees), 1 (0..1) or -1");
-      ODORI_ASSIGN_OR_RETURN(joint, ResolveDemonstrationJoint(robot_, c.actuator,
-                                                              at + " " + c.actuator, options_,
-                                                              &d.adjustments));
+        return Fail(at + " " + c.actuator + " unit",
+                    std::to_string(c.unit) + " is not 0 (degrees), 1 (0..1) or -1");
+      ODORI_ASSIGN_OR_RETURN(
+          joint, ResolveDemonstrationJoint(robot_, c.actuator, at + " " + c.actuator, options_,
+                                           &d.adjustments));
       if (!joint) continue;
       if (auto [it, fresh] = curve_line.try_emplace(c.actuator, c.line); !fresh)
         return Fail(at + " " + c.actuator, "a second curve for the joint (the first is at line " +
@@ -180,14 +182,19 @@ class TimelineReader {
       // Only the keys between start_frame and end_frame play.
       long long in_range = 0, early = 0, late = 0;
       for (const CurveKey& k : curve.keys) {
-        if (k.frame < static_cast<double>(first)) ++early;
-        else if (k.frame > static_cast<double>(last)) ++late;
-        else ++in_range;
+        if (k.frame < static_cast<double>(first))
+          ++early;
+        else if (k.frame > static_cast<double>(last))
+          ++late;
+        else
+          ++in_range;
       }
       if (in_range == 0) {
-        d.adjustments.notes.push_back(c.actuator + ": no key between frames " +
-                                      std::to_string(first) + " and " + std::to_string(t.end_frame) +
-                                      ", so the curve does not play (not read)");
+        d.adjustments.notes.push_back(c.actuator +
+                                      ": every key lies outside the frames the "
+                                      "timeline plays (start_frame " +
+                                      std::to_string(first) + ", end_frame " +
+                                      std::to_string(t.end_frame) + "): not read");
         continue;
       }
       before_start += early;
@@ -261,8 +268,8 @@ class TimelineReader {
       key.frame = static_cast<double>(k.frame);
       key.value = k.value;
       if (k.left) {
-        ODORI_ASSIGN_OR_RETURN(kind, HandleOf(*k.left, At(source_, k.left->line, shown_path) +
-                                                           ", Tangent"));
+        ODORI_ASSIGN_OR_RETURN(
+            kind, HandleOf(*k.left, At(source_, k.left->line, shown_path) + ", Tangent"));
         if (!std::isfinite(k.left->abscissa) || !std::isfinite(k.left->ordinate))
           return Fail(At(source_, k.left->line, shown_path) + ", Tangent",
                       "parameters must be finite numbers");
@@ -271,8 +278,8 @@ class TimelineReader {
         key.left_dvalue = k.left->ordinate;
       }
       if (k.right) {
-        ODORI_ASSIGN_OR_RETURN(kind, HandleOf(*k.right, At(source_, k.right->line, shown_path) +
-                                                            ", Tangent"));
+        ODORI_ASSIGN_OR_RETURN(
+            kind, HandleOf(*k.right, At(source_, k.right->line, shown_path) + ", Tangent"));
         if (!std::isfinite(k.right->abscissa) || !std::isfinite(k.right->ordinate))
           return Fail(At(source_, k.right->line, shown_path) + ", Tangent",
                       "parameters must be finite numbers");
@@ -314,7 +321,7 @@ Result<BehaviorRead> ReadBehavior(std::string_view text, const std::string& sour
   BehaviorRead out;
   const std::string file_hash = ContentHash(text);
   TimelineReader reader(source, file_hash, robot, space, options);
-  std::map<std::string, int> uses;  // box path -> timelines seen under it
+  std::map<std::string, int> uses;   // box path -> timelines seen under it
   std::vector<std::string> foreign;  // joints of timelines that drive none of the robot's
   for (const auto& [f, linked] : sequence) {
     std::string path = f->path.empty() ? behavior.root.name : f->path;
@@ -333,8 +340,9 @@ Result<BehaviorRead> ReadBehavior(std::string_view text, const std::string& sour
     out.demonstrations.push_back(std::move(*d));
   }
   if (out.demonstrations.empty()) {
-    out.no_motion = "has no motion timeline (an enabled Timeline with an unmuted ActuatorCurve "
-                    "holding keys)";
+    out.no_motion =
+        "has no motion timeline (an enabled Timeline with an unmuted ActuatorCurve "
+        "holding keys)";
     if (!foreign.empty()) {
       std::string joints;
       for (const std::string& j : foreign) joints += (joints.empty() ? "" : ", ") + j;
@@ -346,12 +354,9 @@ Result<BehaviorRead> ReadBehavior(std::string_view text, const std::string& sour
 
 }  // namespace
 
-Result<std::vector<Demonstration>> ReadChoregrapheBehavior(std::string_view text,
-                                                           const std::string& source,
-                                                           const std::string& label,
-                                                           const robot::RobotModel& robot,
-                                                           const SpaceDefinition& space,
-                                                           const ReadOptions& options) {
+Result<std::vector<Demonstration>> ReadChoregrapheBehavior(
+    std::string_view text, const std::string& source, const std::string& label,
+    const robot::RobotModel& robot, const SpaceDefinition& space, const ReadOptions& options) {
   ODORI_ASSIGN_OR_RETURN(read, ReadBehavior(text, source, label, robot, space, options));
   if (read.demonstrations.empty()) return Fail(source, "the behavior " + read.no_motion);
   return std::move(read.demonstrations);
@@ -377,8 +382,7 @@ Result<std::vector<Demonstration>> LoadChoregrapheProject(const std::filesystem:
         found.push_back(entry.path());
     if (ec) return Fail(path.string(), "cannot list the folder: " + ec.message());
     std::sort(found.begin(), found.end());
-    if (found.empty())
-      return Fail(path.string(), "holds no Choregraphe project (.pml file)");
+    if (found.empty()) return Fail(path.string(), "holds no Choregraphe project (.pml file)");
     if (found.size() > 1)
       return Fail(path.string(), "holds " + std::to_string(found.size()) +
                                      " Choregraphe projects (.pml files); name one of them");

@@ -25,12 +25,9 @@ namespace odori::space {
 /// treated as ReadOptions say. Names are "<label>/<box path>" (boxes below the root, "/"
 /// between); `label` names the project and behavior. Errors name the file, line and box: bad
 /// XML, no motion timeline, keys out of order, a bad fps, unit or interpolation.
-Result<std::vector<Demonstration>> ReadChoregrapheBehavior(std::string_view text,
-                                                           const std::string& source,
-                                                           const std::string& label,
-                                                           const robot::RobotModel& robot,
-                                                           const SpaceDefinition& space,
-                                                           const ReadOptions& options = {});
+Result<std::vector<Demonstration>> ReadChoregrapheBehavior(
+    std::string_view text, const std::string& source, const std::string& label,
+    const robot::RobotModel& robot, const SpaceDefinition& space, const ReadOptions& options = {});
 
 /// The label of a behavior read alone: its file's stem, or for the usual "behavior.xar" the
 /// name of its folder ("behavior_1").

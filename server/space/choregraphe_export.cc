@@ -14,13 +14,26 @@ std::string Escaped(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      case '\n': out += "&#x0A;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      case '\n':
+        out += "&#x0A;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -81,8 +94,7 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
       return Fail("routine '" + routine.name + "', step " + std::to_string(s),
                   "posture " + std::to_string(routine.steps[s].posture) + " is not in the space");
     values.push_back(space.PostureRobotValues(*p));
-    long long frame =
-        std::llround((options.lead_in + routine.steps[s].time) * kChoregrapheFps);
+    long long frame = std::llround((options.lead_in + routine.steps[s].time) * kChoregrapheFps);
     frame = std::max(frame, frames.empty() ? 1LL : frames.back() + 1);
     frames.push_back(frame);
   }
@@ -96,8 +108,7 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
       << "    <Box name=\"root\" id=\"-1\" localization=\"8\" tooltip=\"Root box of "
          "Choregraphe&apos;s behavior. Highest level possible.\" x=\"0\" y=\"0\">\n"
       << "        <bitmap>media/images/box/root.png</bitmap>\n"
-      << EmptyScript("        ") << StandardPorts("        ")
-      << "        <Timeline enable=\"0\">\n"
+      << EmptyScript("        ") << StandardPorts("        ") << "        <Timeline enable=\"0\">\n"
       << "            <BehaviorLayer name=\"behavior_layer1\">\n"
       << "                <BehaviorKeyframe name=\"keyframe1\" index=\"1\">\n"
       << "                    <Diagram>\n"
@@ -105,7 +116,8 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
       << "\" id=\"1\" localization=\"8\" tooltip=\"The odori routine '" << title << "' ("
       << routine.steps.size() << " keyposes).\" x=\"200\" y=\"100\">\n"
       << "                            <bitmap>media/images/box/movement/move.png</bitmap>\n"
-      << EmptyScript("                            ") << StandardPorts("                            ")
+      << EmptyScript("                            ")
+      << StandardPorts("                            ")
       << "                            <Timeline enable=\"1\" fps=\"" << kChoregrapheFps
       << "\" start_frame=\"1\" end_frame=\"-1\" size=\"" << frames.back() << "\">\n"
       << "                                <BehaviorLayer name=\"behavior_layer1\">\n"
@@ -118,8 +130,8 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const bool degrees = joints[j].unit == Unit::kDegree;
     xar << "                                    <ActuatorCurve name=\"value\" actuator=\""
-        << Escaped(joints[j].name) << "\" recordable=\"0\" mute=\"0\" unit=\""
-        << (degrees ? 0 : 1) << "\">\n";
+        << Escaped(joints[j].name) << "\" recordable=\"0\" mute=\"0\" unit=\"" << (degrees ? 0 : 1)
+        << "\">\n";
     for (std::size_t s = 0; s < frames.size(); ++s) {
       // Degrees, or the robot's own 0..1 for hands.
       const double v = degrees ? FromRobot(Unit::kDegree, values[s][j]) : values[s][j];
@@ -145,9 +157,9 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
   // The package id: lower case letters, digits and dashes, as Choregraphe makes them.
   std::string uuid = "odori-";
   for (char c : name)
-    uuid += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a')
+    uuid += (c >= 'A' && c <= 'Z')                               ? static_cast<char>(c - 'A' + 'a')
             : ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9')) ? c
-                                                                  : '-';
+                                                                 : '-';
   std::ostringstream manifest;
   manifest << "<?xml version='1.0' encoding='UTF-8'?>\n"
            << "<package uuid=\"" << uuid << "\" version=\"0.0.1\">\n"
@@ -174,7 +186,8 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
       << "<Package name=\"" << Escaped(name) << "\" format_version=\"4\">\n"
       << "    <Manifest src=\"manifest.xml\" />\n"
       << "    <BehaviorDescriptions>\n"
-      << "        <BehaviorDescription name=\"behavior\" src=\"behavior_1\" xar=\"behavior.xar\" />\n"
+      << "        <BehaviorDescription name=\"behavior\" src=\"behavior_1\" xar=\"behavior.xar\" "
+         "/>\n"
       << "    </BehaviorDescriptions>\n"
       << "    <Dialogs />\n"
       << "    <Resources />\n"

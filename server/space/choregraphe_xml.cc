@@ -24,8 +24,10 @@ bool Is(const XMLElement& e, std::string_view local) { return LocalName(e) == lo
 
 std::string_view Trimmed(const char* text) {
   std::string_view s(text);
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\n')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\n')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\n'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\n'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -96,11 +98,12 @@ class XarReader {
     box.line = e.GetLineNum();
     const char* name = e.Attribute("name");
     box.name = name ? name : "";
-    const std::string path = parent_path.empty() ? box.name : parent_path + "/" + box.name;
-    const std::string inside = root ? "" : path;
-    const Attributes a(e, source_, path);
-    ODORI_ASSIGN_OR_RETURN(id, a.Integer("id", 0));
+    ODORI_ASSIGN_OR_RETURN(id, Attributes(e, source_, parent_path).Integer("id", 0));
     box.id = id;
+    // Named as demonstration names name it; a box without a name by its id.
+    const std::string label = box.name.empty() ? "box " + std::to_string(box.id) : box.name;
+    const std::string path = parent_path.empty() ? label : parent_path + "/" + label;
+    const std::string inside = root ? "" : path;
     for (const XMLElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement()) {
       if (Is(*c, "Input") || Is(*c, "Output")) {
         const Attributes pa(*c, source_, path);
@@ -173,8 +176,9 @@ class XarReader {
       XarKey key;
       key.line = k->GetLineNum();
       const Attributes ka(*k, source_, path);
-      if (!ka.Has("frame")) return Fail(source_ + ":" + std::to_string(key.line) + " (box '" +
-                                            path + "'), Key", "has no frame");
+      if (!ka.Has("frame"))
+        return Fail(source_ + ":" + std::to_string(key.line) + " (box '" + path + "'), Key",
+                    "has no frame");
       ODORI_ASSIGN_OR_RETURN(frame, ka.Integer("frame", 0));
       ODORI_ASSIGN_OR_RETURN(value, ka.Real("value"));
       key.frame = frame;
@@ -195,8 +199,8 @@ class XarReader {
           tangent.ordinate = y;
         }
         const std::string side = ta.Text("side");
-        const std::string where = source_ + ":" + std::to_string(tangent.line) + " (box '" +
-                                  path + "'), Tangent";
+        const std::string where =
+            source_ + ":" + std::to_string(tangent.line) + " (box '" + path + "'), Tangent";
         if (side == "left") {
           if (key.left) return Fail(where, "a key has one left tangent at most");
           key.left = std::move(tangent);
@@ -246,8 +250,8 @@ Result<const XMLElement*> ParseDocument(XMLDocument* doc, std::string_view text,
   if (doc->Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
     std::string problem = doc->ErrorName();
     if (const char* detail = doc->ErrorStr()) problem = detail;
-    return Fail(source + ":" + std::to_string(doc->ErrorLineNum()), "not well-formed XML (" +
-                                                                        problem + ")");
+    return Fail(source + ":" + std::to_string(doc->ErrorLineNum()),
+                "not well-formed XML (" + problem + ")");
   }
   const XMLElement* top = doc->RootElement();
   if (!top || !Is(*top, root))

@@ -80,9 +80,9 @@ bool Same(std::span<const double> a, std::span<const double> b, double neighborh
 /// domain and were moved onto it.
 struct JointClamp {
   std::string joint;
-  Unit unit = Unit::kDegree;   ///< of largest_excess: degrees, percent for hands
-  std::int64_t clamped = 0;    ///< values moved onto a bound
-  std::int64_t values = 0;     ///< values the demonstration gave this joint
+  Unit unit = Unit::kDegree;    ///< of largest_excess: degrees, percent for hands
+  std::int64_t clamped = 0;     ///< values moved onto a bound
+  std::int64_t values = 0;      ///< values the demonstration gave this joint
   double largest_excess = 0.0;  ///< how far past its bound the farthest value lay (> 0)
 
   bool operator==(const JointClamp&) const = default;

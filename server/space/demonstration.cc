@@ -103,8 +103,8 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
       if (token.starts_with(std::string(side) + "Phalanx")) joint = std::string(side) + "Hand";
     const std::string where = d.source + ":1, column " + std::to_string(h + 1) + " (" + token + ")";
     if (token.empty()) return Fail(where, "empty joint name");
-    ODORI_ASSIGN_OR_RETURN(known, ResolveDemonstrationJoint(robot, joint, where, options,
-                                                            &d.adjustments));
+    ODORI_ASSIGN_OR_RETURN(known,
+                           ResolveDemonstrationJoint(robot, joint, where, options, &d.adjustments));
     if (!known) {
       if (!driven_by.try_emplace(token, "").second)
         return Fail(where, "joint '" + token + "' appears twice");
@@ -127,9 +127,9 @@ Result<Demonstration> ParseWebotsMotion(std::string_view text, std::string_view 
     column_of.push_back(column);
   }
   if (d.joints.empty())
-    return Fail(d.source + ":1", column_of.empty() ? "header names no joints"
-                                                   : "header names no joint of robot '" +
-                                                         robot.name() + "'");
+    return Fail(d.source + ":1", column_of.empty()
+                                     ? "header names no joints"
+                                     : "header names no joint of robot '" + robot.name() + "'");
 
   for (std::size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].empty()) break;  // Webots: an empty line ends the data
@@ -208,8 +208,8 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
     for (const std::string& seen : named)
       if (seen == name) return Fail(where, "joint '" + name + "' appears twice");
     named.push_back(name);
-    ODORI_ASSIGN_OR_RETURN(known, ResolveDemonstrationJoint(robot, name, where, options,
-                                                            &d.adjustments));
+    ODORI_ASSIGN_OR_RETURN(known,
+                           ResolveDemonstrationJoint(robot, name, where, options, &d.adjustments));
     if (!known) {
       column_of.push_back(-1);
       continue;
@@ -229,7 +229,8 @@ Result<Demonstration> ParseDemonstrationJson(std::string_view text, std::string_
     std::string where = src + ": poses[" + std::to_string(p) + "]";
     if (!item.is_object()) return Fail(where, "must be an object");
     DemoPose pose;
-    ODORI_ASSIGN_OR_RETURN(pose_name, OptionalString(item, "name", "Pose" + std::to_string(p + 1), where));
+    ODORI_ASSIGN_OR_RETURN(pose_name,
+                           OptionalString(item, "name", "Pose" + std::to_string(p + 1), where));
     pose.name = pose_name;
     where += " (" + pose.name + ")";
     if (!item.contains("time") || !item["time"].is_number())
@@ -273,9 +274,9 @@ Result<std::vector<Demonstration>> LoadDemonstrations(const std::filesystem::pat
   if (ext == "xar")
     return ReadChoregrapheBehavior(*text, path.string(), ChoregrapheBehaviorLabel(path), robot,
                                    space, options);
-  Result<Demonstration> one = Fail(path.string(), "unknown demonstration format '" +
-                                                      path.extension().string() +
-                                                      "' (use .json, .motion, .xar or .pml)");
+  Result<Demonstration> one =
+      Fail(path.string(), "unknown demonstration format '" + path.extension().string() +
+                              "' (use .json, .motion, .xar or .pml)");
   if (ext == "motion") one = ParseWebotsMotion(*text, path.string(), robot, space, options);
   if (ext == "json") one = ParseDemonstrationJson(*text, path.string(), robot, space, options);
   if (!one.ok()) return one.error();

@@ -25,8 +25,8 @@ struct DemoPose {
 /// domain (clamped onto them unless read strictly; see `adjustments`), times increase.
 struct Demonstration {
   std::string name;
-  std::string format;  ///< "odori-json", "webots-motion" or "choregraphe"
-  std::string source;  ///< the file it was read from
+  std::string format;               ///< "odori-json", "webots-motion" or "choregraphe"
+  std::string source;               ///< the file it was read from
   std::string content_hash;         ///< FNV-1a 64 of the bytes, 16 hex digits
   std::vector<std::string> joints;  ///< robot joint names, one per value column
   std::vector<DemoPose> poses;

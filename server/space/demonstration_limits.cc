@@ -77,7 +77,8 @@ Result<void> ConformPoses(Demonstration* d, const robot::RobotModel& robot,
       const robot::Joint& j = *b.joint;
       if (!std::isfinite(v)) return Fail(where(p) + ", " + j.name, "value is not a finite number");
       ++clamps[c].values;
-      const bool past_robot = v < j.lower - kRobotLimitTolerance || v > j.upper + kRobotLimitTolerance;
+      const bool past_robot =
+          v < j.lower - kRobotLimitTolerance || v > j.upper + kRobotLimitTolerance;
       if (options.strict) {
         if (past_robot)
           return Fail(where(p) + ", " + j.name, FormatNumber(v) + " is outside the joint limits [" +

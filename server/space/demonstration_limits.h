@@ -21,8 +21,9 @@ inline constexpr double kDomainPrecision = 0.01;
 inline constexpr double kRobotLimitTolerance = 1e-6;
 
 /// Resolves a joint a file names: its index among the robot's joints, or nullopt when the robot
-/// lacks it and `options` allow skipping (the name is added to `adjustments->skipped_joints`,
-/// once). Error naming `where` under ReadOptions::strict, or for a joint that is not movable.
+/// has no movable joint of that name and `options` allow skipping (the name is added to
+/// `adjustments->skipped_joints`, once). Error "unknown joint" naming `where` under
+/// ReadOptions::strict.
 Result<std::optional<int>> ResolveDemonstrationJoint(const robot::RobotModel& robot,
                                                      const std::string& name,
                                                      const std::string& where,

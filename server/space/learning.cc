@@ -31,8 +31,8 @@ class SameCandidates {
   [[nodiscard]] std::int64_t First(std::span<const double> q) const {
     const double at = q[static_cast<std::size_t>(axis_)];
     const Candidate* best = nullptr;
-    for (auto it = by_axis_.upper_bound(at - window_); it != by_axis_.end() && it->first < at + window_;
-         ++it)
+    for (auto it = by_axis_.upper_bound(at - window_);
+         it != by_axis_.end() && it->first < at + window_; ++it)
       if ((!best || it->second.rank < best->rank) && Same(it->second.values, q, neighborhood_))
         best = &it->second;
     return best ? best->ref : 0;

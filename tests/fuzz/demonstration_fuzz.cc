@@ -66,8 +66,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const odori::space::ReadOptions& options : {odori::space::ReadOptions{}, strict}) {
     Check(odori::space::ParseDemonstrationJson(text, "fuzz.json", nao->model, nao->definition,
                                                options));
-    Check(odori::space::ParseWebotsMotion(text, "fuzz.motion", nao->model, nao->definition,
-                                          options));
+    Check(
+        odori::space::ParseWebotsMotion(text, "fuzz.motion", nao->model, nao->definition, options));
     auto behavior = odori::space::ReadChoregrapheBehavior(text, "fuzz.xar", "fuzz", nao->model,
                                                           nao->definition, options);
     if (behavior.ok()) {

@@ -14,13 +14,13 @@ namespace odori::space {
 namespace {
 
 using testing::BundledCase;
+using ::testing::HasSubstr;
 using testing::XarBehavior;
 using testing::XarCurves;
 using testing::XarCurveSpec;
 using testing::XarFlowBox;
 using testing::XarLink;
 using testing::XarTimelineBox;
-using ::testing::HasSubstr;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -42,13 +42,13 @@ int Column(const Demonstration& d, const std::string& joint) {
 }
 
 // One Timeline box started by the root, with the given curves.
-std::string OneTimeline(const std::string& curves,
-                        const std::string& attributes =
-                            R"(enable="1" fps="25" start_frame="1" end_frame="-1")",
-                        const std::string& ns = testing::kOldNamespace) {
-  return XarBehavior(XarTimelineBox("Dance", 1, curves, attributes) + XarLink(0, 2, 1, 2) +
-                         XarLink(1, 4, 0, 4),
-                     ns);
+std::string OneTimeline(
+    const std::string& curves,
+    const std::string& attributes = R"(enable="1" fps="25" start_frame="1" end_frame="-1")",
+    const std::string& ns = testing::kOldNamespace) {
+  return XarBehavior(
+      XarTimelineBox("Dance", 1, curves, attributes) + XarLink(0, 2, 1, 2) + XarLink(1, 4, 0, 4),
+      ns);
 }
 
 TEST(ChoregrapheBehaviorTest, APoseAtEveryKeyedFrameWithTheOtherCurvesInterpolated) {
@@ -92,11 +92,11 @@ TEST(ChoregrapheBehaviorTest, ExplicitTangentsOfEachKind) {
   <Tangent side="right" interpType="bezier" abscissaParam="5" ordinateParam="0" />
 </Key>
 )";
-  auto read = Read(OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, keys},
-                                          {"HeadPitch", {{15, 5.0}, {30, 6.0}}}})));
+  auto read = Read(OneTimeline(
+      XarCurves({{"HeadYaw", {}, 0, false, keys}, {"HeadPitch", {{15, 5.0}, {30, 6.0}}}})));
   ASSERT_TRUE(read.ok()) << read.error().ToString();
   const Demonstration& d = read->front();
-  ASSERT_EQ(d.poses.size(), 5u);  // frames 10, 15, 20, 30, 40
+  ASSERT_EQ(d.poses.size(), 5u);                         // frames 10, 15, 20, 30, 40
   EXPECT_NEAR(d.poses[1].values[0], 15.0 * kDeg, 1e-9);  // straight line at frame 15
   EXPECT_NEAR(d.poses[3].values[0], 30.0 * kDeg, 1e-9);  // held at frame 30
   EXPECT_NEAR(d.poses[4].values[0], -10.0 * kDeg, 1e-9);
@@ -115,13 +115,13 @@ TEST(ChoregrapheBehaviorTest, MutedCurvesAndKeysPastTheEndFrameAreNotRead) {
   EXPECT_THAT(d.adjustments.notes,
               ::testing::Contains(HasSubstr("1 key(s) past end_frame 60 do not play")));
   EXPECT_THAT(d.adjustments.notes,
-              ::testing::Contains(HasSubstr("LShoulderPitch: no key between frames 1 and 60")));
+              ::testing::Contains(HasSubstr("LShoulderPitch: every key lies outside the frames the "
+                                            "timeline plays (start_frame 1, end_frame 60)")));
 }
 
 TEST(ChoregrapheBehaviorTest, UndefinedUnitReadsHandsAsFractionsAndTheRestAsDegrees) {
-  auto read = Read(OneTimeline(
-      XarCurves({{"LHand", {{5, 0.5}}, -1}, {"HeadYaw", {{5, 30.0}}, -1},
-                 {"RHand", {{5, 0.7}}, 1}})));
+  auto read = Read(OneTimeline(XarCurves(
+      {{"LHand", {{5, 0.5}}, -1}, {"HeadYaw", {{5, 30.0}}, -1}, {"RHand", {{5, 0.7}}, 1}})));
   ASSERT_TRUE(read.ok()) << read.error().ToString();
   const Demonstration& d = read->front();
   EXPECT_NEAR(d.poses[0].values[Column(d, "LHand")], 0.5, 1e-12);
@@ -143,11 +143,11 @@ TEST(ChoregrapheBehaviorTest, BothNamespacesReadAlike) {
 // another order: the links decide.
 TEST(ChoregrapheBehaviorTest, TimelinesComeInTheOrderTheLinksPlayThemUnlinkedOnesLast) {
   const std::string head = XarCurves({{"HeadYaw", {{5, 10.0}}}});
-  const std::string diagram =
-      XarTimelineBox("Spare", 4, head) + XarTimelineBox("Bow", 3, head) +
-      XarTimelineBox("Dance", 2, head) + XarTimelineBox("Go to pose", 1, head) +
-      XarFlowBox("Play Sound", 5) + XarLink(2, 4, 3, 2) + XarLink(0, 2, 1, 2) +
-      XarLink(0, 2, 5, 2) + XarLink(1, 4, 2, 2) + XarLink(3, 4, 0, 4) + XarLink(4, 4, 0, 4);
+  const std::string diagram = XarTimelineBox("Spare", 4, head) + XarTimelineBox("Bow", 3, head) +
+                              XarTimelineBox("Dance", 2, head) +
+                              XarTimelineBox("Go to pose", 1, head) + XarFlowBox("Play Sound", 5) +
+                              XarLink(2, 4, 3, 2) + XarLink(0, 2, 1, 2) + XarLink(0, 2, 5, 2) +
+                              XarLink(1, 4, 2, 2) + XarLink(3, 4, 0, 4) + XarLink(4, 4, 0, 4);
   auto read = Read(XarBehavior(diagram));
   ASSERT_TRUE(read.ok()) << read.error().ToString();
   ASSERT_EQ(read->size(), 4u);
@@ -165,15 +165,14 @@ TEST(ChoregrapheBehaviorTest, TimelinesComeInTheOrderTheLinksPlayThemUnlinkedOne
 // A Timeline box whose BehaviorLayer keyframe holds a nested motion box, and a flow box whose
 // diagram holds another: both read, after their parents, named by their box path.
 TEST(ChoregrapheBehaviorTest, NestedBoxesAreReadUnderTheirBoxPath) {
-  const std::string arms = XarTimelineBox(
-      "Arms", 1, XarCurves({{"LShoulderPitch", {{3, 40.0}, {9, 50.0}}}}));
-  const std::string dance =
-      XarTimelineBox("Dance", 1, XarCurves({{"HeadYaw", {{5, 10.0}, {45, 0.0}}}}),
-                     R"(enable="1" fps="25" start_frame="1" end_frame="-1")",
-                     arms + XarLink(0, 2, 1, 2));
-  const std::string group =
-      XarFlowBox("Group", 2, XarTimelineBox("Kick", 7, XarCurves({{"LKneePitch", {{4, 30.0}}}})) +
-                                 XarLink(0, 2, 7, 2));
+  const std::string arms =
+      XarTimelineBox("Arms", 1, XarCurves({{"LShoulderPitch", {{3, 40.0}, {9, 50.0}}}}));
+  const std::string dance = XarTimelineBox(
+      "Dance", 1, XarCurves({{"HeadYaw", {{5, 10.0}, {45, 0.0}}}}),
+      R"(enable="1" fps="25" start_frame="1" end_frame="-1")", arms + XarLink(0, 2, 1, 2));
+  const std::string group = XarFlowBox(
+      "Group", 2,
+      XarTimelineBox("Kick", 7, XarCurves({{"LKneePitch", {{4, 30.0}}}})) + XarLink(0, 2, 7, 2));
   auto read = Read(XarBehavior(dance + group + XarLink(0, 2, 1, 2) + XarLink(1, 4, 2, 2)));
   ASSERT_TRUE(read.ok()) << read.error().ToString();
   ASSERT_EQ(read->size(), 3u);
@@ -184,8 +183,8 @@ TEST(ChoregrapheBehaviorTest, NestedBoxesAreReadUnderTheirBoxPath) {
 }
 
 TEST(ChoregrapheBehaviorTest, ADisabledTimelineCarriesNoMotion) {
-  const std::string off = XarTimelineBox("Off", 1, XarCurves({{"HeadYaw", {{5, 10.0}}}}),
-                                         R"(enable="0" fps="25")");
+  const std::string off =
+      XarTimelineBox("Off", 1, XarCurves({{"HeadYaw", {{5, 10.0}}}}), R"(enable="0" fps="25")");
   auto read = Read(XarBehavior(off + XarLink(0, 2, 1, 2)));
   ASSERT_FALSE(read.ok());
   EXPECT_THAT(read.error().ToString(), HasSubstr("dance/behavior.xar: the behavior has no motion"));
@@ -215,9 +214,8 @@ TEST(ChoregrapheBehaviorTest, PepperJointsAreSkippedUnlessReadStrictly) {
 // Real dances exceed NAO's limits (ElbowRoll 0 and 95 degrees, HeadPitch 41): clamped and
 // reported, or refused when read strictly.
 TEST(ChoregrapheBehaviorTest, ValuesPastTheLimitsAreClampedAndReported) {
-  const std::string xar =
-      OneTimeline(XarCurves({{"LElbowRoll", {{10, 0.0}, {20, -95.0}, {30, -40.0}}},
-                             {"HeadPitch", {{20, 41.0}}}}));
+  const std::string xar = OneTimeline(XarCurves(
+      {{"LElbowRoll", {{10, 0.0}, {20, -95.0}, {30, -40.0}}}, {"HeadPitch", {{20, 41.0}}}}));
   auto read = Read(xar);
   ASSERT_TRUE(read.ok()) << read.error().ToString();
   const DemonstrationAdjustments& a = read->front().adjustments;
@@ -232,8 +230,7 @@ TEST(ChoregrapheBehaviorTest, ValuesPastTheLimitsAreClampedAndReported) {
   EXPECT_EQ(a.clamped[1].clamped, 3);  // held at 41 on every pose
   auto strict = Read(xar, Strict());
   ASSERT_FALSE(strict.ok());
-  EXPECT_THAT(strict.error().ToString(),
-              HasSubstr("dance/behavior.xar:"));
+  EXPECT_THAT(strict.error().ToString(), HasSubstr("dance/behavior.xar:"));
   EXPECT_THAT(strict.error().ToString(), HasSubstr("(box 'Dance') frame 10, LElbowRoll: 0 is "
                                                    "outside the joint limits"));
 }
@@ -260,21 +257,26 @@ TEST(ChoregrapheBehaviorTest, BadBehaviorsAreRefusedNamingFileLineAndBox) {
        "the behavior has no motion timeline"},
       {"keys out of order", OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, out_of_order}})),
        "(box 'Dance'), Key of HeadYaw", "keys out of order: frame 20 after frame 30"},
-      {"duplicate frame",
-       OneTimeline(XarCurves({{"HeadYaw", {{10, 1.0}, {10, 2.0}}}})), "Key of HeadYaw",
-       "keys out of order: frame 10 after frame 10"},
-      {"value", OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, "<Key frame=\"3\" value=\"x\" />"}})),
+      {"duplicate frame", OneTimeline(XarCurves({{"HeadYaw", {{10, 1.0}, {10, 2.0}}}})),
+       "Key of HeadYaw", "keys out of order: frame 10 after frame 10"},
+      {"value",
+       OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, "<Key frame=\"3\" value=\"x\" />"}})),
        "(box 'Dance'), Key value", "'x' is not a number"},
-      {"nan", OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, "<Key frame=\"3\" value=\"nan\" />"}})),
+      {"nan",
+       OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, "<Key frame=\"3\" value=\"nan\" />"}})),
        "Key of HeadYaw", "not a finite number"},
-      {"frame", OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, "<Key frame=\"2.5\" value=\"1\" />"}})),
+      {"frame",
+       OneTimeline(XarCurves({{"HeadYaw", {}, 0, false, "<Key frame=\"2.5\" value=\"1\" />"}})),
        "Key frame", "'2.5' is not an integer"},
       {"fps", OneTimeline(XarCurves({{"HeadYaw", {{3, 1.0}}}}), R"(enable="1" fps="0")"),
        "(box 'Dance'), Timeline fps", "must be a positive number"},
-      {"unit", OneTimeline(XarCurves({{"HeadYaw", {{3, 1.0}}, 7}})),
-       "ActuatorCurve HeadYaw unit", "7 is not 0 (degrees)"},
+      {"unit", OneTimeline(XarCurves({{"HeadYaw", {{3, 1.0}}, 7}})), "ActuatorCurve HeadYaw unit",
+       "7 is not 0 (degrees)"},
       {"interpolation",
-       OneTimeline(XarCurves({{"HeadYaw", {}, 0, false,
+       OneTimeline(XarCurves({{"HeadYaw",
+                               {},
+                               0,
+                               false,
                                "<Key frame=\"3\" value=\"1\"><Tangent side=\"left\" "
                                "interpType=\"spline\" abscissaParam=\"-1\" ordinateParam=\"0\" "
                                "/></Key>"}})),
@@ -294,9 +296,8 @@ TEST(ChoregrapheBehaviorTest, AProjectFolderListsItsBehaviors) {
   testing::TempDir dir;
   std::filesystem::create_directories(dir / "party/behavior_1");
   std::filesystem::create_directories(dir / "party/greeting");
-  std::ofstream(dir / "party/party.pml")
-      << testing::PmlProjectFile("Party", {{"behavior_1", "behavior.xar"},
-                                           {"greeting", "behavior.xar"}});
+  std::ofstream(dir / "party/party.pml") << testing::PmlProjectFile(
+      "Party", {{"behavior_1", "behavior.xar"}, {"greeting", "behavior.xar"}});
   std::ofstream(dir / "party/behavior_1/behavior.xar")
       << OneTimeline(XarCurves({{"HeadYaw", {{5, 10.0}, {15, 0.0}}}}));
   std::ofstream(dir / "party/greeting/behavior.xar") << XarBehavior(XarFlowBox("Say", 1));
@@ -309,16 +310,16 @@ TEST(ChoregrapheBehaviorTest, AProjectFolderListsItsBehaviors) {
     EXPECT_EQ(read->front().source, (dir / "party/behavior_1/behavior.xar").string());
   }
   // The behavior read alone is labelled by its folder; its content is the same demonstration.
-  auto alone = LoadDemonstrations(dir / "party/behavior_1/behavior.xar", b.robot.model,
-                                  b.definition);
+  auto alone =
+      LoadDemonstrations(dir / "party/behavior_1/behavior.xar", b.robot.model, b.definition);
   ASSERT_TRUE(alone.ok()) << alone.error().ToString();
   EXPECT_EQ(alone->front().name, "behavior_1/Dance");
   auto project = LoadDemonstrations(dir / "party", b.robot.model, b.definition);
   EXPECT_EQ(alone->front().content_hash, project->front().content_hash);
 
   // A listed behavior that is missing fails the whole project.
-  std::ofstream(dir / "party/party.pml")
-      << testing::PmlProjectFile("Party", {{"behavior_1", "behavior.xar"}, {"gone", "behavior.xar"}});
+  std::ofstream(dir / "party/party.pml") << testing::PmlProjectFile(
+      "Party", {{"behavior_1", "behavior.xar"}, {"gone", "behavior.xar"}});
   auto missing = LoadDemonstrations(dir / "party", b.robot.model, b.definition);
   ASSERT_FALSE(missing.ok());
   EXPECT_THAT(missing.error().ToString(), HasSubstr("party.pml:"));
@@ -332,18 +333,33 @@ TEST(ChoregrapheBehaviorTest, AProjectFolderListsItsBehaviors) {
 TEST(ChoregrapheBehaviorTest, LearningATimelineMakesARoutine) {
   const auto& b = BundledCase();
   testing::TempDir dir;
-  std::ofstream(dir / "dance.xar") << OneTimeline(XarCurves(
-      {{"HeadYaw", {{10, 0.0}, {40, 30.0}, {70, -30.0}}}, {"HeadPitch", {{10, 0.0}}},
-       {"LShoulderPitch", {{10, 80.0}, {70, 20.0}}}, {"RShoulderPitch", {{10, 80.0}}},
-       {"LShoulderRoll", {{10, 10.0}}}, {"RShoulderRoll", {{10, -10.0}}},
-       {"LElbowYaw", {{10, -70.0}}}, {"RElbowYaw", {{10, 70.0}}},
-       {"LElbowRoll", {{10, -30.0}}}, {"RElbowRoll", {{10, 30.0}}},
-       {"LWristYaw", {{10, 0.0}}}, {"RWristYaw", {{10, 0.0}}}, {"LHand", {{10, 0.3}}, 1},
-       {"RHand", {{10, 0.3}}, 1}, {"LHipYawPitch", {{10, 0.0}}}, {"LHipRoll", {{10, 0.0}}},
-       {"LHipPitch", {{10, -25.0}}}, {"LKneePitch", {{10, 40.0}}}, {"LAnklePitch", {{10, -20.0}}},
-       {"LAnkleRoll", {{10, 0.0}}}, {"RHipRoll", {{10, 0.0}}}, {"RHipPitch", {{10, -25.0}}},
-       {"RKneePitch", {{10, 40.0}}}, {"RAnklePitch", {{10, -20.0}}}, {"RAnkleRoll", {{10, 0.0}}},
-       {"RHipYawPitch", {{10, 0.0}}}}));
+  std::ofstream(dir / "dance.xar")
+      << OneTimeline(XarCurves({{"HeadYaw", {{10, 0.0}, {40, 30.0}, {70, -30.0}}},
+                                {"HeadPitch", {{10, 0.0}}},
+                                {"LShoulderPitch", {{10, 80.0}, {70, 20.0}}},
+                                {"RShoulderPitch", {{10, 80.0}}},
+                                {"LShoulderRoll", {{10, 10.0}}},
+                                {"RShoulderRoll", {{10, -10.0}}},
+                                {"LElbowYaw", {{10, -70.0}}},
+                                {"RElbowYaw", {{10, 70.0}}},
+                                {"LElbowRoll", {{10, -30.0}}},
+                                {"RElbowRoll", {{10, 30.0}}},
+                                {"LWristYaw", {{10, 0.0}}},
+                                {"RWristYaw", {{10, 0.0}}},
+                                {"LHand", {{10, 0.3}}, 1},
+                                {"RHand", {{10, 0.3}}, 1},
+                                {"LHipYawPitch", {{10, 0.0}}},
+                                {"LHipRoll", {{10, 0.0}}},
+                                {"LHipPitch", {{10, -25.0}}},
+                                {"LKneePitch", {{10, 40.0}}},
+                                {"LAnklePitch", {{10, -20.0}}},
+                                {"LAnkleRoll", {{10, 0.0}}},
+                                {"RHipRoll", {{10, 0.0}}},
+                                {"RHipPitch", {{10, -25.0}}},
+                                {"RKneePitch", {{10, 40.0}}},
+                                {"RAnklePitch", {{10, -20.0}}},
+                                {"RAnkleRoll", {{10, 0.0}}},
+                                {"RHipYawPitch", {{10, 0.0}}}}));
   DanceSpace s(b.definition);
   auto learned = LearnFiles(&s, b.robot.model, {dir / "dance.xar"});
   ASSERT_TRUE(learned.ok()) << learned.error().ToString();

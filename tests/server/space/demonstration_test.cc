@@ -84,8 +84,8 @@ TEST(DemonstrationTest, ReadsTheBundledJsonInDegrees) {
 struct BadInput {
   const char* label;
   std::string text;
-  const char* field;    // the message must name this
-  const char* problem;  // and say this
+  const char* field;         // the message must name this
+  const char* problem;       // and say this
   bool strict_only = false;  // refused only when read strictly; clamped or skipped otherwise
 };
 

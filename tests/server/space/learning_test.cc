@@ -74,8 +74,8 @@ TEST(LearningTest, MimicJointFollowsItsMasterWithAWarning) {
                                : std::string(j) == "RHipYawPitch" ? "-0.2"
                                                                   : "0");
   }
-  auto demo = ParseWebotsMotion(header + "\n" + row + "\n", "legs.motion", b.robot.model,
-                                b.definition);
+  auto demo =
+      ParseWebotsMotion(header + "\n" + row + "\n", "legs.motion", b.robot.model, b.definition);
   ASSERT_TRUE(demo.ok()) << demo.error().ToString();
   auto r = Learn(&s, b.robot.model, *demo);
   ASSERT_TRUE(r.ok());
@@ -128,15 +128,14 @@ TEST(LearningTest, AValueOnTheRobotLimitIsOnTheInwardRoundedDomainBound) {
   ReadOptions strict;
   strict.strict = true;
   std::string header = "#WEBOTS_MOTION,V1.0", row = "00:00:000,P";
-  for (const char* j : {"LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch",
-                        "LAnkleRoll", "RHipYawPitch", "RHipRoll", "RHipPitch", "RKneePitch",
-                        "RAnklePitch", "RAnkleRoll"}) {
+  for (const char* j :
+       {"LHipYawPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "LAnkleRoll",
+        "RHipYawPitch", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll"}) {
     header += std::string(",") + j;
     row += std::string(j) == "LAnkleRoll" ? ",-0.397761" : ",0";
   }
-  auto demo =
-      ParseWebotsMotion(header + "\n" + row + "\n", "step.motion", b.robot.model, b.definition,
-                        strict);
+  auto demo = ParseWebotsMotion(header + "\n" + row + "\n", "step.motion", b.robot.model,
+                                b.definition, strict);
   ASSERT_TRUE(demo.ok()) << demo.error().ToString();
   DanceSpace s(b.definition);
   auto r = Learn(&s, b.robot.model, *demo);

@@ -91,7 +91,10 @@ TEST(SpaceJsonTest, BadDocumentsNameTheField) {
                                                   "values":2,"largest_excess":1}])"_json;
        },
        "demonstrations[0].clamped[0]"},
-      {"notes", [](auto& j) { j["demonstrations"][0]["notes"] = {1, 2}; },
+      {"notes",
+       [](auto& j) {
+         j["demonstrations"][0]["notes"] = {1, 2};
+       },
        "demonstrations[0].notes"},
   };
   for (const Case& c : cases) {

@@ -88,8 +88,7 @@ inline std::string XarLink(int output_owner, int output, int input_owner, int in
 }
 
 /// A behavior file whose root box's diagram holds `diagram` (boxes and links).
-inline std::string XarBehavior(const std::string& diagram,
-                               const std::string& ns = kOldNamespace) {
+inline std::string XarBehavior(const std::string& diagram, const std::string& ns = kOldNamespace) {
   return "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<ChoregrapheProject xmlns=\"" + ns +
          "\" xar_version=\"3\">\n"
          "<Box name=\"root\" id=\"-1\" localization=\"8\" tooltip=\"Root box\" x=\"0\" y=\"0\">\n"
