@@ -258,12 +258,13 @@ class TimelineReader {
     const bool hand = c.actuator == "LHand" || c.actuator == "RHand";
     curve.to_robot = c.unit == 1 || (c.unit == -1 && hand) ? 1.0 : std::numbers::pi / 180.0;
     for (const choregraphe::XarKey& k : c.keys) {
-      const std::string at = At(source_, k.line, shown_path) + ", Key of " + c.actuator;
-      if (k.frame < 0) return Fail(at, "frame " + std::to_string(k.frame) + " is negative");
+      // Made only for an error: a dance has tens of thousands of keys.
+      auto at = [&] { return At(source_, k.line, shown_path) + ", Key of " + c.actuator; };
+      if (k.frame < 0) return Fail(at(), "frame " + std::to_string(k.frame) + " is negative");
       if (!curve.keys.empty() && static_cast<double>(k.frame) <= curve.keys.back().frame)
-        return Fail(at, "keys out of order: frame " + std::to_string(k.frame) + " after frame " +
-                            std::to_string(static_cast<long long>(curve.keys.back().frame)));
-      if (!std::isfinite(k.value)) return Fail(at, "value is not a finite number");
+        return Fail(at(), "keys out of order: frame " + std::to_string(k.frame) + " after frame " +
+                              std::to_string(static_cast<long long>(curve.keys.back().frame)));
+      if (!std::isfinite(k.value)) return Fail(at(), "value is not a finite number");
       CurveKey key;
       key.frame = static_cast<double>(k.frame);
       key.value = k.value;
