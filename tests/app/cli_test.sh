@@ -22,14 +22,117 @@ says "demo paper figure" "paper 986"
 check "demo again" "$odori" space demo --db "$db" --data "$data"
 says "demo idempotent" "+0 elements"
 
+# Values past a limit: refused under --strict (nothing written, byte for byte), else clamped
+# onto the limit and reported per joint.
 bad=$work/bad.motion
 printf '#WEBOTS_MOTION,V1.0,HeadYaw,HeadPitch\n00:00:000,Pose1,0.1,0.1\n00:00:500,Pose2,0.1,2.5\n' >"$bad"
 cp "$db" "$work/before.sqlite"
-fails "bad demonstration" "bad.motion:3 (Pose2), HeadPitch: 2.5 is outside the joint limits" \
-  "$odori" space learn --db "$db" "$data/demos/tibetan_tap/tap_phrase_a.json" "$bad"
+fails "strict refuses a value past a limit" "bad.motion:3 (Pose2), HeadPitch: 2.5 is outside the joint limits" \
+  "$odori" space learn --strict --db "$db" "$data/demos/tibetan_tap/tap_phrase_a.json" "$bad"
+check "nothing written after a refusal" cmp "$db" "$work/before.sqlite"
 check "show after bad input" "$odori" space show --db "$db"
 says "nothing written" "learned 5      imagined 535"
 fails "missing file" "cannot open demonstration file" "$odori" space learn --db "$db" "$work/none.json"
+fails "one unreadable file among several" "none.motion: cannot open demonstration file" \
+  "$odori" space learn --db "$db" "$bad" "$work/none.motion"
+check "nothing written when one file cannot be read" cmp "$db" "$work/before.sqlite"
+printf '#WEBOTS_MOTION,V1.0,HeadYaw\n00:01:000,A,0.1\n00:00:500,B,0.2\n' >"$work/backwards.motion"
+fails "decreasing times stay refused" "backwards.motion:3 (B), time: times must increase" \
+  "$odori" space learn --db "$db" "$bad" "$work/backwards.motion"
+printf '#WEBOTS_MOTION,V1.0,HeadYaw\n00:00:000,A,nan\n' >"$work/nan.motion"
+fails "non-finite values stay refused" "nan.motion:2 (A), HeadYaw: value is not a finite number" \
+  "$odori" space learn --db "$db" "$work/nan.motion"
+check "nothing written after refusals" cmp "$db" "$work/before.sqlite"
+cp "$db" "$work/lenient.sqlite"
+check "a value past a limit is clamped" "$odori" space learn --db "$work/lenient.sqlite" "$bad"
+says "clamping report" "clamped HeadPitch: 1 of 2 values clamped, by up to 114 deg"
+printf '#WEBOTS_MOTION,V1.0,HipPitch,HeadYaw,HeadPitch,KneePitch\n00:00:000,A,0.2,0.5,0.1,0.1\n' >"$work/pepper.motion"
+check "joints the robot lacks are skipped" "$odori" space learn --db "$work/lenient.sqlite" "$work/pepper.motion"
+says "skipped joints reported" "skipped joints the robot lacks: HipPitch, KneePitch"
+fails "strict refuses joints the robot lacks" "pepper.motion:1, column 3 (HipPitch): unknown joint 'HipPitch'" \
+  "$odori" space learn --strict --db "$work/lenient.sqlite" "$work/pepper.motion"
+check "export keeps provenance" "$odori" space export --db "$work/lenient.sqlite" -o "$work/lenient.json"
+check "provenance in the export" /usr/bin/python3 -c "
+import json, sys
+demos = {d['name']: d for d in json.load(open(sys.argv[1]))['demonstrations']}
+c = demos['bad']['clamped']
+assert len(c) == 1 and c[0]['joint'] == 'HeadPitch' and c[0]['clamped'] == 1 and c[0]['values'] == 2, c
+assert abs(c[0]['largest_excess'] - (2.5 * 57.29577951308232 - 29.49)) < 1e-6, c
+assert demos['pepper']['skipped_joints'] == ['HipPitch', 'KneePitch'], demos['pepper']
+" "$work/lenient.json"
+check "import keeps provenance" "$odori" space import --db "$work/lenient-copy.sqlite" "$work/lenient.json"
+check "export of the import" "$odori" space export --db "$work/lenient-copy.sqlite" -o "$work/lenient-again.json"
+check "same provenance after the store" cmp "$work/lenient.json" "$work/lenient-again.json"
+
+# Webots' own NAO motions (the corpus beside the checkout, when there): all four learn.
+corpus=${ODORI_CORPUS:-$data/../../shared/corpus}
+if [ -d "$corpus/motions" ]; then
+  cp "$work/before.sqlite" "$work/corpus.sqlite"
+  check "Webots corpus motions learn" "$odori" space learn --db "$work/corpus.sqlite" \
+    "$corpus/motions/TaiChi.motion" "$corpus/motions/StandUpFromFront.motion" \
+    "$corpus/motions/Forwards.motion" "$corpus/motions/SideStepLeft.motion"
+  says "TaiChi's elbows clamped" "clamped LElbowRoll: 4 of 25 values clamped, by up to 2.01 deg"
+  says "StandUpFromFront's hips clamped" "clamped RHipPitch: 8 of 38 values clamped"
+  cp "$work/before.sqlite" "$work/strict.sqlite"
+  check "SideStepLeft's bound learns strictly" "$odori" space learn --strict --db "$work/strict.sqlite" \
+    "$corpus/motions/SideStepLeft.motion" "$corpus/motions/Forwards.motion"
+fi
+
+# Choregraphe: a behavior with a chained pose box and dance timeline (written here from the
+# format), a project folder, and a routine exported as a project and learned back.
+ports='<Input name="onLoad" type="1" type_size="1" nature="0" inner="1" tooltip="" id="1" /><Input name="onStart" type="1" type_size="1" nature="2" inner="0" tooltip="" id="2" /><Input name="onStop" type="1" type_size="1" nature="3" inner="0" tooltip="" id="3" /><Output name="onStopped" type="1" type_size="1" nature="1" inner="0" tooltip="" id="4" />'
+timeline_box() {  # name id curves
+  printf '<Box name="%s" id="%s" localization="8" tooltip="" x="0" y="0">%s<Timeline enable="1" fps="25" start_frame="1" end_frame="-1" size="80"><ActuatorList model="nao">%s</ActuatorList></Timeline></Box>\n' "$1" "$2" "$ports" "$3"
+}
+behavior() {  # diagram
+  printf '<?xml version="1.0" encoding="UTF-8" ?>\n<ChoregrapheProject xmlns="http://www.ald.softbankrobotics.com/schema/choregraphe/project.xsd" xar_version="3">\n<Box name="root" id="-1" localization="8" tooltip="" x="0" y="0">%s<Timeline enable="0"><BehaviorLayer name="behavior_layer1"><BehaviorKeyframe name="keyframe1" index="1"><Diagram>\n%s</Diagram></BehaviorKeyframe></BehaviorLayer></Timeline></Box>\n</ChoregrapheProject>\n' "$ports" "$1"
+}
+head_curves='<ActuatorCurve name="value" actuator="HeadYaw" mute="0" unit="0"><Key frame="10" value="0" /><Key frame="40" value="30" /><Key frame="70" value="-20" /></ActuatorCurve><ActuatorCurve name="value" actuator="HeadPitch" mute="0" unit="0"><Key frame="25" value="41" /></ActuatorCurve><ActuatorCurve name="value" actuator="HipPitch" mute="0" unit="0"><Key frame="10" value="-2" /></ActuatorCurve><ActuatorCurve name="value" actuator="LHipPitch" mute="1" unit="0"><Key frame="30" value="-20" /></ActuatorCurve>'
+pose_curves='<ActuatorCurve name="value" actuator="HeadYaw" mute="0" unit="0"><Key frame="20" value="-45" /></ActuatorCurve>'
+mkdir -p "$work/party/behavior_1"
+behavior "$(timeline_box 'Go to pose' 1 "$pose_curves")$(timeline_box Dance 2 "$head_curves")$(timeline_box Spare 3 "$pose_curves")<Link inputowner=\"2\" indexofinput=\"2\" outputowner=\"1\" indexofoutput=\"4\" /><Link inputowner=\"1\" indexofinput=\"2\" outputowner=\"0\" indexofoutput=\"2\" />" \
+  >"$work/party/behavior_1/behavior.xar"
+printf '<?xml version="1.0" encoding="UTF-8" ?>\n<Package name="Party" format_version="4"><Manifest src="manifest.xml" /><BehaviorDescriptions><BehaviorDescription name="behavior" src="behavior_1" xar="behavior.xar" /></BehaviorDescriptions></Package>\n' \
+  >"$work/party/Party.pml"
+cp "$db" "$work/before.sqlite"
+fails "strict refuses Pepper's joints in a behavior" "(box 'Dance'), ActuatorCurve HipPitch: unknown joint 'HipPitch'" \
+  "$odori" space learn --strict --db "$db" "$work/party/behavior_1/behavior.xar"
+printf '<ChoregrapheProject><Box name="root">\n<Timeline enable="1">' >"$work/broken.xar"
+fails "bad XML" "broken.xar:2: not well-formed XML" "$odori" space learn --db "$db" "$work/party" "$work/broken.xar"
+behavior "$(timeline_box Dance 1 '<ActuatorCurve name="value" actuator="HeadYaw" mute="0" unit="0"><Key frame="30" value="1" /><Key frame="20" value="2" /></ActuatorCurve>')" >"$work/unordered.xar"
+fails "keys out of order" "(box 'Dance'), Key of HeadYaw: keys out of order: frame 20 after frame 30" \
+  "$odori" space learn --db "$db" "$work/unordered.xar"
+behavior "" >"$work/still.xar"
+fails "no motion timeline" "still.xar: the behavior has no motion timeline" "$odori" space learn --db "$db" "$work/still.xar"
+check "nothing written after bad behaviors" cmp "$db" "$work/before.sqlite"
+cp "$db" "$work/choregraphe.sqlite"
+check "learn a Choregraphe project folder" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/party"
+says "timelines in play order" "learned 'Party/behavior_1/Go to pose' from"
+says "the dance timeline" "learned 'Party/behavior_1/Dance' from"
+says "behavior clamped" "clamped HeadPitch: 4 of 4 values clamped, by up to 11.5 deg"
+says "behavior skipped" "skipped joints the robot lacks: HipPitch"
+says "unlinked timeline flagged" "note: no Link from the behavior's start reaches this timeline: Choregraphe never plays it"
+check "learn the behavior again" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/party/behavior_1/behavior.xar"
+says "same timelines, nothing added" "already in the space (same content), nothing added"
+
+check "export a routine for Choregraphe" "$odori" space export-routine --db "$db" tap-phrase-a --format choregraphe -o "$work/tap-project"
+says "project written" "as a Choregraphe project to"
+check "project files" test -s "$work/tap-project/tap-phrase-a.pml" -a -s "$work/tap-project/manifest.xml" -a -s "$work/tap-project/behavior_1/behavior.xar"
+check "project is XML Choregraphe reads" /usr/bin/python3 -c "
+import sys, xml.etree.ElementTree as ET
+d = sys.argv[1]
+pml = ET.parse(d + '/tap-phrase-a.pml').getroot()
+b = pml.find('BehaviorDescriptions/BehaviorDescription')
+assert (b.get('src'), b.get('xar')) == ('behavior_1', 'behavior.xar')
+ns = {'c': 'http://www.aldebaran-robotics.com/schema/choregraphe/project.xsd'}
+xar = ET.parse(d + '/behavior_1/behavior.xar').getroot()
+curves = xar.findall('.//c:ActuatorCurve', ns)
+assert len(curves) == 26 and {c.get('unit') for c in curves if c.get('actuator').endswith('Hand')} == {'1'}
+assert [k.get('frame') for k in curves[0].findall('c:Key', ns)] == ['25', '38', '50', '63']
+" "$work/tap-project"
+check "the exported project learns back" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/tap-project"
+says "learned back" "learned 'tap-phrase-a/behavior_1/tap-phrase-a' from"
+says "same elements as the routine's" "L1 +0 L2 +0 L3 +0 elements, 4 postures, 1 routine"
 
 check "export motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
 check "motion header" grep -q '^#WEBOTS_MOTION,V1.0,HeadYaw' "$work/r.motion"
