@@ -127,6 +127,13 @@ add_test(NAME observe_cli_test
     $<TARGET_FILE:make_observation_material> ${ODORI_SOURCE_DATA_DIR})
 set_tests_properties(observe_cli_test PROPERTIES TIMEOUT 600)
 
+# Every file of the shared corpus (files other people made for other tools, beside the checkout
+# as ../shared/corpus, or $ODORI_CORPUS) through the command a user would run.
+add_test(NAME corpus_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/corpus_test.py $<TARGET_FILE:odori>
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(corpus_test PROPERTIES TIMEOUT 1200)
+
 # The layer under each WebSocket connection, on real loopback sockets.
 find_package(Boost 1.81 REQUIRED)
 odori_test_binary(net_tests

@@ -64,20 +64,6 @@ check "import keeps provenance" "$odori" space import --db "$work/lenient-copy.s
 check "export of the import" "$odori" space export --db "$work/lenient-copy.sqlite" -o "$work/lenient-again.json"
 check "same provenance after the store" cmp "$work/lenient.json" "$work/lenient-again.json"
 
-# Webots' own NAO motions (the corpus beside the checkout, when there): all four learn.
-corpus=${ODORI_CORPUS:-$data/../../shared/corpus}
-if [ -d "$corpus/motions" ]; then
-  cp "$work/before.sqlite" "$work/corpus.sqlite"
-  check "Webots corpus motions learn" "$odori" space learn --db "$work/corpus.sqlite" \
-    "$corpus/motions/TaiChi.motion" "$corpus/motions/StandUpFromFront.motion" \
-    "$corpus/motions/Forwards.motion" "$corpus/motions/SideStepLeft.motion"
-  says "TaiChi's elbows clamped" "clamped LElbowRoll: 4 of 25 values clamped, by up to 2.01 deg"
-  says "StandUpFromFront's hips clamped" "clamped RHipPitch: 8 of 38 values clamped"
-  cp "$work/before.sqlite" "$work/strict.sqlite"
-  check "SideStepLeft's bound learns strictly" "$odori" space learn --strict --db "$work/strict.sqlite" \
-    "$corpus/motions/SideStepLeft.motion" "$corpus/motions/Forwards.motion"
-fi
-
 # Choregraphe: a behavior with a chained pose box and dance timeline (written here from the
 # format), a project folder, and a routine exported as a project and learned back.
 ports='<Input name="onLoad" type="1" type_size="1" nature="0" inner="1" tooltip="" id="1" /><Input name="onStart" type="1" type_size="1" nature="2" inner="0" tooltip="" id="2" /><Input name="onStop" type="1" type_size="1" nature="3" inner="0" tooltip="" id="3" /><Output name="onStopped" type="1" type_size="1" nature="1" inner="0" tooltip="" id="4" />'
