@@ -11,10 +11,21 @@ function(odori_test_binary name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Material made by other people for other tools (docs: /work/shared/corpus/SOURCES.md) is
+# beside the checkout in CI, or beside the folder holding it; tests that read it skip without.
+set(ODORI_TEST_CORPUS_DIR "")
+foreach(candidate ${PROJECT_SOURCE_DIR}/../shared/corpus ${PROJECT_SOURCE_DIR}/../../shared/corpus)
+  if(NOT ODORI_TEST_CORPUS_DIR AND EXISTS ${candidate}/SOURCES.md)
+    get_filename_component(ODORI_TEST_CORPUS_DIR ${candidate} ABSOLUTE)
+  endif()
+endforeach()
+
 odori_test_binary(robot_tests
   SOURCES sim/robot/urdf_loader_test.cc sim/robot/kinematics_test.cc sim/robot/coupling_limits_test.cc
-    sim/robot/inverse_kinematics_test.cc
+    sim/robot/inverse_kinematics_test.cc sim/robot/mesh_file_test.cc sim/robot/urdf_meshes_test.cc
+    sim/robot/ros_nao_test.cc
   DEPS odori_robot)
+target_compile_definitions(robot_tests PRIVATE ODORI_TEST_CORPUS_DIR="${ODORI_TEST_CORPUS_DIR}")
 
 odori_test_binary(sim_tests
   SOURCES sim/physics/physics_world_test.cc sim/motion/trajectory_planner_test.cc

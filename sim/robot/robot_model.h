@@ -1,12 +1,14 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "common/result.h"
+#include "sim/robot/triangle_mesh.h"
 
 namespace odori::robot {
 
@@ -18,15 +20,28 @@ struct Shape {
   enum class Kind { kBox, kCylinder, kSphere, kMesh };
   Kind kind = Kind::kBox;
   /// Box: full extents (x, y, z). Cylinder: (radius, length along local z, 0). Sphere: (radius, 0,
-  /// 0). Mesh: the scale.
+  /// 0). Mesh: the URDF's scale along the mesh's own axes.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
-  /// Mesh only: the resolved file path (absent from disk means the shape was dropped on load).
+  /// Mesh only: the file it was read from, and its triangles (shared with every other shape,
+  /// link and model using that file). A mesh that could not be found or read is not a shape.
   std::string mesh_path;
+  std::shared_ptr<const TriangleMesh> mesh;
   /// Pose of the shape in its link frame.
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();
-  /// Colour as RGBA in 0..1 and the URDF material name ("left", "right", "body" in odori's NAO).
+  /// Colour as RGBA in 0..1 and the URDF material name ("left", "right", "body" in odori's NAO);
+  /// no name: the URDF gave no material (a mesh then shows its own colours).
   Eigen::Vector4d rgba{0.8, 0.8, 0.8, 1.0};
   std::string material;
+};
+
+/// Where the shapes a picture draws for a link come from. A URDF's visuals are drawn when all of
+/// them can be; a link whose visual meshes are missing falls back to its collision shapes, and
+/// without those to a skeleton: capsules from its frame to its children's joints.
+enum class Appearance {
+  kNone,        ///< the URDF gives the link no visual (a frame, a sensor): nothing is drawn
+  kVisuals,     ///< its visual shapes
+  kCollisions,  ///< its collision shapes, standing in for visual meshes that are missing
+  kSkeleton,    ///< capsules and spheres in its colour, standing in for both
 };
 
 /// Mass properties of a link: mass (kg), centre of mass in the link frame (m) and the rotational
@@ -43,8 +58,15 @@ struct Link {
   int parent_joint = -1;  ///< index into RobotModel::joints(), -1 for the root
   std::vector<int> child_joints;
   Inertial inertial;
+  /// The shapes the URDF gives that could be loaded (a missing mesh is counted below instead).
   std::vector<Shape> visuals;
   std::vector<Shape> collisions;
+  /// Visual and collision meshes of the URDF that could not be found or read.
+  int missing_visual_meshes = 0;
+  int missing_collision_meshes = 0;
+  /// What pictures draw for this link, in the link frame, and where it comes from.
+  Appearance appearance = Appearance::kNone;
+  std::vector<Shape> drawn;
 };
 
 /// The joint follows another: q_this = multiplier * q_master + offset.

@@ -1,5 +1,5 @@
 // The only file that sees urdfdom (and its console_bridge logger): everything leaves as odori
-// types.
+// types. Meshes are found here and read through the mesh library.
 #include "sim/robot/urdf_loader.h"
 
 #include <console_bridge/console.h>
@@ -12,6 +12,8 @@
 #include <mutex>
 
 #include "common/file_io.h"
+#include "sim/robot/link_appearance.h"
+#include "sim/robot/mesh_paths.h"
 
 namespace odori::robot {
 namespace {
@@ -48,72 +50,89 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X_AB;
 }
 
-std::filesystem::path ResolveMesh(const std::string& filename, const std::filesystem::path& base) {
-  std::string_view name = filename;
-  if (name.starts_with("file://")) {
-    name.remove_prefix(7);
-  } else if (name.starts_with("package://")) {
-    // package://<pkg>/<rest>: without ROS, look for <rest> next to the URDF.
-    name.remove_prefix(10);
-    auto slash = name.find('/');
-    name = slash == std::string_view::npos ? std::string_view{} : name.substr(slash + 1);
-  }
-  std::filesystem::path p{std::string(name)};
-  return p.is_absolute() ? p : base / p;
-}
+// What became of one mesh filename of the URDF (each is looked up once a load).
+struct MeshLookup {
+  std::shared_ptr<const TriangleMesh> mesh;  // null: not found or unreadable
+  std::string path;                          // where it was found
+  std::string error;                         // why a file found could not be read
+};
 
-// Converts one urdf visual/collision; returns false when the shape is dropped (with a warning).
-template <class UrdfShape>
-bool ConvertShape(const UrdfShape& in, const std::string& link, const std::filesystem::path& base,
-                  Shape* out, std::vector<std::string>* warnings) {
-  if (!in.geometry) return false;
-  out->X_LS = ToIsometry(in.origin);
-  switch (in.geometry->type) {
+// Primitives become shapes; returns false when the geometry is missing or of no known kind.
+bool ConvertPrimitive(const urdf::Geometry& geometry, Shape* out) {
+  switch (geometry.type) {
     case urdf::Geometry::BOX: {
-      const auto& b = static_cast<const urdf::Box&>(*in.geometry);
+      const auto& b = static_cast<const urdf::Box&>(geometry);
       out->kind = Shape::Kind::kBox;
       out->size = {b.dim.x, b.dim.y, b.dim.z};
-      break;
+      return true;
     }
     case urdf::Geometry::CYLINDER: {
-      const auto& c = static_cast<const urdf::Cylinder&>(*in.geometry);
+      const auto& c = static_cast<const urdf::Cylinder&>(geometry);
       out->kind = Shape::Kind::kCylinder;
       out->size = {c.radius, c.length, 0.0};
-      break;
+      return true;
     }
     case urdf::Geometry::SPHERE: {
-      const auto& s = static_cast<const urdf::Sphere&>(*in.geometry);
+      const auto& sp = static_cast<const urdf::Sphere&>(geometry);
       out->kind = Shape::Kind::kSphere;
-      out->size = {s.radius, 0.0, 0.0};
-      break;
-    }
-    case urdf::Geometry::MESH: {
-      const auto& m = static_cast<const urdf::Mesh&>(*in.geometry);
-      auto path = ResolveMesh(m.filename, base);
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(path, ec)) {
-        warnings->push_back("link '" + link + "': mesh '" + m.filename + "' not found (looked at " +
-                            path.string() + "); shape dropped");
-        return false;
-      }
-      out->kind = Shape::Kind::kMesh;
-      out->mesh_path = path.string();
-      out->size = {m.scale.x, m.scale.y, m.scale.z};
-      break;
+      out->size = {sp.radius, 0.0, 0.0};
+      return true;
     }
     default:
       return false;
   }
-  return true;
 }
 
 struct Builder {
   std::string source;
   std::filesystem::path base_dir;
+  std::vector<std::filesystem::path> package_roots;
+  MeshLibrary* library = nullptr;
   std::vector<Link> links;
+  std::vector<LinkColour> colours;
   std::vector<Joint> joints;
   std::vector<std::string> warnings;
   std::map<std::string, std::string, std::less<>> mimic_master_names;  // joint -> master name
+  std::map<std::string, MeshLookup, std::less<>> meshes;               // by URDF filename
+
+  const MeshLookup& FindMesh(const std::string& filename) {
+    auto [it, fresh] = meshes.try_emplace(filename);
+    if (!fresh) return it->second;
+    MeshLookup& found = it->second;
+    for (const std::filesystem::path& candidate :
+         MeshCandidates(filename, base_dir, package_roots)) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(candidate, ec)) continue;
+      found.path = candidate.string();
+      auto mesh = library->Get(candidate);
+      if (mesh.ok()) {
+        found.mesh = std::move(*mesh);
+      } else {
+        found.error = mesh.error().ToString();
+      }
+      break;
+    }
+    return found;
+  }
+
+  // One <visual> or <collision>: its shape, or false (counting a mesh that is missing).
+  template <class UrdfShape>
+  bool Convert(const UrdfShape& in, Shape* out, int* missing_meshes) {
+    if (!in.geometry) return false;
+    out->X_LS = ToIsometry(in.origin);
+    if (in.geometry->type != urdf::Geometry::MESH) return ConvertPrimitive(*in.geometry, out);
+    const auto& m = static_cast<const urdf::Mesh&>(*in.geometry);
+    const MeshLookup& found = FindMesh(m.filename);
+    if (!found.mesh) {
+      ++*missing_meshes;
+      return false;
+    }
+    out->kind = Shape::Kind::kMesh;
+    out->mesh_path = found.path;
+    out->mesh = found.mesh;
+    out->size = {m.scale.x, m.scale.y, m.scale.z};
+    return true;
+  }
 
   Result<void> AddLink(const urdf::Link& in, int parent_joint) {
     Link link;
@@ -133,24 +152,77 @@ struct Builder {
       // The URDF tensor is given in the inertial frame; re-express it in the link frame.
       link.inertial.I_Com = X_LI.linear() * I_I * X_LI.linear().transpose();
     }
+    LinkColour colour;
+    bool coloured = false;
     for (const auto& v : in.visual_array) {
       if (!v) continue;
       Shape shape;
-      if (!ConvertShape(*v, in.name, base_dir, &shape, &warnings)) continue;
-      shape.material = v->material_name;
-      if (v->material)
+      // A material that gives only a texture gives no colour odori draws.
+      if (v->material && (v->material->texture_filename.empty() || v->material->color.r != 0.0f ||
+                          v->material->color.g != 0.0f || v->material->color.b != 0.0f)) {
+        shape.material = v->material_name;
         shape.rgba = {v->material->color.r, v->material->color.g, v->material->color.b,
                       v->material->color.a};
-      link.visuals.push_back(std::move(shape));
+      }
+      if (!coloured) colour = {shape.material, shape.rgba};
+      coloured = true;
+      if (Convert(*v, &shape, &link.missing_visual_meshes))
+        link.visuals.push_back(std::move(shape));
     }
     for (const auto& c : in.collision_array) {
       if (!c) continue;
       Shape shape;
-      if (ConvertShape(*c, in.name, base_dir, &shape, &warnings))
+      if (Convert(*c, &shape, &link.missing_collision_meshes))
         link.collisions.push_back(std::move(shape));
     }
     links.push_back(std::move(link));
+    colours.push_back(std::move(colour));
     return {};
+  }
+
+  // The one line about missing meshes, and the counts behind it.
+  MeshReport Report(const AppearanceCounts& stand_ins) const {
+    MeshReport report;
+    report.files = static_cast<int>(meshes.size());
+    report.links_from_collisions = stand_ins.from_collisions;
+    report.links_as_skeleton = stand_ins.skeleton;
+    std::string first_missing, unreadable;
+    for (const auto& [filename, found] : meshes) {
+      if (found.mesh) {
+        report.triangles += found.mesh->triangle_count();
+      } else if (found.path.empty()) {
+        if (report.not_found++ == 0) first_missing = filename;
+        if (auto package = PackageOf(filename)) report.missing_packages.insert(*package);
+      } else if (report.unreadable++ < 3) {
+        unreadable += (unreadable.empty() ? "" : "; ") + found.error;
+      }
+    }
+    if (report.not_found == 0 && report.unreadable == 0) return report;
+    std::vector<std::string> parts;
+    if (report.not_found > 0) {
+      std::string searched;
+      for (const std::filesystem::path& root : package_roots)
+        searched += (searched.empty() ? "" : ", ") + root.string();
+      searched += (searched.empty() ? "" : ", ") + std::string("the URDF's folder ") +
+                  (base_dir.empty() ? std::string(".") : base_dir.string());
+      parts.push_back(std::to_string(report.not_found) + " of " + std::to_string(report.files) +
+                      " mesh files not found (" + first_missing +
+                      (report.not_found > 1 ? ", ..." : "") + "; searched: " + searched + ")");
+    }
+    if (report.unreadable > 0)
+      parts.push_back(std::to_string(report.unreadable) + " of " + std::to_string(report.files) +
+                      " mesh files could not be read (" + unreadable +
+                      (report.unreadable > 3 ? "; ..." : "") + ")");
+    parts.push_back("drawing collision shapes for " + std::to_string(stand_ins.from_collisions) +
+                    " links and a skeleton for " + std::to_string(stand_ins.skeleton));
+    int without_collisions = 0;
+    for (const Link& link : links) without_collisions += link.missing_collision_meshes > 0 ? 1 : 0;
+    if (without_collisions > 0)
+      parts.push_back("physics leaves out the collision meshes of " +
+                      std::to_string(without_collisions) + " links");
+    for (const std::string& part : parts)
+      report.summary += (report.summary.empty() ? "" : "; ") + part;
+    return report;
   }
 
   Result<void> AddJoint(const urdf::Joint& in, int parent_link) {
@@ -246,7 +318,8 @@ struct Builder {
 }  // namespace
 
 Result<LoadedRobot> LoadUrdfString(std::string_view xml, std::string_view source_name,
-                                   const std::filesystem::path& base_dir) {
+                                   const std::filesystem::path& base_dir,
+                                   const UrdfOptions& options) {
   const std::string source(source_name);
   urdf::ModelInterfaceSharedPtr parsed;
   std::string log;
@@ -266,20 +339,29 @@ Result<LoadedRobot> LoadUrdfString(std::string_view xml, std::string_view source
   if (!parsed) return Fail(source, "malformed URDF: " + (log.empty() ? "parse failed" : log));
   if (!parsed->getRoot()) return Fail(source, "URDF has no root link");
 
-  Builder b{source, base_dir, {}, {}, {}, {}};
+  Builder b;
+  b.source = source;
+  b.base_dir = base_dir;
+  b.package_roots = options.mesh_paths;
+  if (options.ros_package_path)
+    for (std::filesystem::path& root : RosPackagePath()) b.package_roots.push_back(std::move(root));
+  b.library = options.meshes ? options.meshes : &SharedMeshLibrary();
   ODORI_TRY(b.Walk(*parsed->getRoot(), -1));
   ODORI_TRY(b.ResolveMimics());
   for (const Link& link : b.links)
     if (link.inertial.mass == 0.0 && !link.visuals.empty())
       b.warnings.push_back("link '" + link.name + "' has shapes but no mass");
+  const AppearanceCounts stand_ins = ChooseAppearance(b.joints, b.colours, &b.links);
+  MeshReport report = b.Report(stand_ins);
+  if (!report.summary.empty()) b.warnings.push_back(report.summary);
   return LoadedRobot{RobotModel(parsed->getName(), std::move(b.links), std::move(b.joints)),
-                     std::move(b.warnings)};
+                     std::move(b.warnings), std::move(report)};
 }
 
-Result<LoadedRobot> LoadUrdfFile(const std::filesystem::path& path) {
+Result<LoadedRobot> LoadUrdfFile(const std::filesystem::path& path, const UrdfOptions& options) {
   auto text = ReadTextFile(path, "URDF file");
   if (!text.ok()) return text.error();
-  return LoadUrdfString(*text, path.string(), path.parent_path());
+  return LoadUrdfString(*text, path.string(), path.parent_path(), options);
 }
 
 }  // namespace odori::robot
