@@ -35,8 +35,7 @@ std::string Describe(int status) {
 std::optional<std::filesystem::path> RenderProcess::WorkerProgram() {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (const char* env = std::getenv("ODORI_RENDER_WORKER"); env && *env)
-    return fs::path(env);
+  if (const char* env = std::getenv("ODORI_RENDER_WORKER"); env && *env) return fs::path(env);
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path beside = self.parent_path() / "odori-render-worker";
@@ -76,7 +75,8 @@ Result<std::unique_ptr<RenderProcess>> RenderProcess::Start(const Options& optio
               fd_string = std::to_string(kWorkerSocketFd);
   char* argv[] = {program_string.data(), flag.data(), fd_string.data(), nullptr};
   pid_t pid = -1;
-  const int spawned = ::posix_spawn(&pid, program_string.c_str(), &actions, nullptr, argv, env.data());
+  const int spawned =
+      ::posix_spawn(&pid, program_string.c_str(), &actions, nullptr, argv, env.data());
   posix_spawn_file_actions_destroy(&actions);
   ::close(fds[1]);
   if (spawned != 0) {
@@ -128,10 +128,13 @@ Result<Image> RenderProcess::Render(const Scene& scene, const Camera& camera,
                                     const RenderSettings& settings) {
   Result<Image> image = [&]() -> Result<Image> {
     if (fd_ < 0) return Fail("render worker", "is not running");
-    ODORI_TRY(SendFrame(fd_, EncodeRenderRequest(scene, camera, settings)));
+    ODORI_TRY(SendFrame(fd_, EncodeRenderRequest(scene, camera, settings, &sent_)));
     return ReceiveRenderReply(fd_);
   }();
-  if (image.ok() || image.error().where != "render worker") return image;
+  if (image.ok()) return image;
+  // A request the worker misread leaves what it holds unknown: start over with the next one.
+  if (image.error().where == "render request") sent_.Clear();
+  if (image.error().where != "render worker") return image;
 
   // The worker is gone (or talking nonsense): reap it, say how it ended, start another.
   std::string how = "stopped answering";
@@ -145,13 +148,15 @@ Result<Image> RenderProcess::Render(const Scene& scene, const Camera& camera,
     if (::waitpid(pid_, &status, 0) == pid_ && how == "stopped answering") how = Describe(status);
     pid_ = -1;
   }
+  sent_.Clear();
   auto fresh = Start(options_);
   if (fresh.ok()) {
     std::swap(pid_, (*fresh)->pid_);
     std::swap(fd_, (*fresh)->fd_);
   }
-  return Fail("render worker", "the worker " + how + " while drawing (" + image.error().message +
-                                   (fresh.ok() ? "); a new one is ready" : "); none could be restarted"));
+  return Fail("render worker",
+              "the worker " + how + " while drawing (" + image.error().message +
+                  (fresh.ok() ? "); a new one is ready" : "); none could be restarted"));
 }
 
 }  // namespace odori::renders

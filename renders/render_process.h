@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "common/result.h"
+#include "renders/render_wire.h"
 #include "renders/scene_renderer.h"
 
 namespace odori::renders {
@@ -40,7 +41,9 @@ class RenderProcess final : public SceneRenderer {
   RenderProcess& operator=(const RenderProcess&) = delete;
 
   /// Errors from the renderer come back as they are. If the worker dies or is stuck while
-  /// drawing, the error says so and a new worker is started for the next picture.
+  /// drawing, the error says so and a new worker is started for the next picture. A mesh's
+  /// triangles are sent to the worker the first time a scene draws it; later scenes refer to
+  /// it by id (within SentMeshes' budget).
   Result<Image> Render(const Scene& scene, const Camera& camera,
                        const RenderSettings& settings) override;
 
@@ -49,6 +52,8 @@ class RenderProcess final : public SceneRenderer {
   static std::optional<std::filesystem::path> WorkerProgram();
 
   [[nodiscard]] pid_t pid() const { return pid_; }
+  /// What the worker holds of the meshes sent to it.
+  [[nodiscard]] const SentMeshes& sent_meshes() const { return sent_; }
 
  private:
   RenderProcess(Options options, pid_t pid, int fd);
@@ -57,6 +62,7 @@ class RenderProcess final : public SceneRenderer {
   Options options_;
   pid_t pid_ = -1;
   int fd_ = -1;  // our end of the socket pair
+  SentMeshes sent_;
 };
 
 }  // namespace odori::renders

@@ -33,11 +33,14 @@ int main(int argc, char** argv) {
   if (!SendFrame(fd, {reinterpret_cast<const std::uint8_t*>(hello.data()), hello.size()}).ok() ||
       !renderer.ok())
     return 1;
-  constexpr std::size_t kMaxRequestBytes = 64u << 20;
+  // A request brings the meshes this worker does not hold yet: the first of a large robot's is
+  // large.
+  constexpr std::size_t kMaxRequestBytes = std::size_t{1} << 30;
+  ReceivedMeshes meshes;
   while (true) {
     auto request = ReceiveFrame(fd, kMaxRequestBytes);
     if (!request.ok()) return 0;  // the parent closed the socket: done
-    auto decoded = DecodeRenderRequest(*request);
+    auto decoded = DecodeRenderRequest(*request, &meshes);
     const Result<Image> image =
         decoded.ok() ? (*renderer)->Render(decoded->scene, decoded->camera, decoded->settings)
                      : Result<Image>(decoded.error());

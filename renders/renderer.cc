@@ -6,8 +6,10 @@
 #include <GL/glext.h>
 
 #include <cmath>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "renders/gl_context.h"
 #include "renders/mesh.h"
@@ -175,20 +177,20 @@ struct Primitive {
   GLsizei count = 0;  // indices
 };
 
-Primitive Upload(const Mesh& mesh) {
+// Interleaved positions and normals (6 floats a vertex) and triangle indices into GL buffers.
+Primitive Upload(std::span<const float> vertices, std::span<const unsigned> indices) {
   Primitive p;
-  p.count = static_cast<GLsizei>(mesh.indices.size());
+  p.count = static_cast<GLsizei>(indices.size());
   glGenVertexArrays(1, &p.vao);
   glGenBuffers(1, &p.vbo);
   glGenBuffers(1, &p.ebo);
   glBindVertexArray(p.vao);
   glBindBuffer(GL_ARRAY_BUFFER, p.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(float)),
-               mesh.vertices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)),
+               vertices.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, p.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(unsigned)), mesh.indices.data(),
-               GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
+               indices.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
@@ -197,6 +199,25 @@ Primitive Upload(const Mesh& mesh) {
   glBindVertexArray(0);
   return p;
 }
+
+Primitive Upload(const Mesh& mesh) { return Upload(mesh.vertices, mesh.indices); }
+
+void Delete(Primitive* p) {
+  glDeleteBuffers(1, &p->vbo);
+  glDeleteBuffers(1, &p->ebo);
+  glDeleteVertexArrays(1, &p->vao);
+}
+
+// A mesh item without its triangles draws nothing.
+bool Drawable(const DrawItem& item) {
+  return item.kind != robot::Shape::Kind::kMesh || item.mesh != nullptr;
+}
+
+// A mesh's buffers, kept while the mesh exists anywhere in this process.
+struct UploadedMesh {
+  Primitive gl;
+  std::weak_ptr<const robot::TriangleMesh> source;
+};
 
 // Screen rectangle [x0, x1) x [y0, y1) in pixels, rows from the top.
 struct PixelBox {
@@ -255,16 +276,14 @@ struct Renderer::Gl {
   GLuint resolve_fbo = 0, resolve_color = 0;
   GLuint shadow_fbo = 0, shadow_texture = 0;  // the floor's shadow, seen from above
   std::vector<std::uint8_t> robot_rgba;
+  std::unordered_map<std::uint64_t, UploadedMesh> meshes;  // by TriangleMesh::id
 
   ~Gl() {
     if (!context) return;
     context->MakeCurrent();
     DeleteFramebuffers();
-    for (Primitive* p : {&box, &cylinder, &sphere, &quad}) {
-      glDeleteBuffers(1, &p->vbo);
-      glDeleteBuffers(1, &p->ebo);
-      glDeleteVertexArrays(1, &p->vao);
-    }
+    for (Primitive* p : {&box, &cylinder, &sphere, &quad}) Delete(p);
+    for (auto& [id, mesh] : meshes) Delete(&mesh.gl);
     glDeleteFramebuffers(1, &shadow_fbo);
     glDeleteTextures(1, &shadow_texture);
     for (GLuint program : {robot, shadow, floor}) glDeleteProgram(program);
@@ -309,17 +328,59 @@ struct Renderer::Gl {
     return {};
   }
 
-  const Primitive& PrimitiveFor(robot::Shape::Kind kind) const {
-    switch (kind) {
+  // What an item draws: a unit primitive, or its mesh's buffers (uploaded on first sight).
+  // Precondition: Drawable(item).
+  const Primitive& PrimitiveFor(const DrawItem& item) {
+    switch (item.kind) {
       case robot::Shape::Kind::kCylinder:
         return cylinder;
       case robot::Shape::Kind::kSphere:
         return sphere;
-      default:
-        return box;
+      case robot::Shape::Kind::kMesh: {
+        UploadedMesh& m = meshes[item.mesh->id];
+        if (m.gl.vao == 0) m.gl = Upload(item.mesh->vertices, item.mesh->indices);
+        m.source = item.mesh;  // whoever holds it now
+        return m.gl;
+      }
+      case robot::Shape::Kind::kBox:
+        break;
+    }
+    return box;
+  }
+
+  // Frees the buffers of meshes that no longer exist (no model or scene holds them).
+  void ForgetDeadMeshes() {
+    for (auto it = meshes.begin(); it != meshes.end();) {
+      if (it->second.source.expired()) {
+        Delete(&it->second.gl);
+        it = meshes.erase(it);
+      } else {
+        ++it;
+      }
     }
   }
 };
+
+namespace {
+
+// Draws an item's triangles; a mesh in its own colours one part at a time, through `colour`
+// (called with each part's colour before its draw).
+template <class SetColour>
+void DrawTriangles(const DrawItem& item, const Primitive& p, SetColour set_colour) {
+  glBindVertexArray(p.vao);
+  if (item.kind == robot::Shape::Kind::kMesh && item.mesh && item.mesh_colors) {
+    for (const robot::TriangleMesh::Part& part : item.mesh->parts) {
+      set_colour(part.diffuse.value_or(item.color));
+      glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(part.index_count), GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(part.first_index * sizeof(unsigned)));
+    }
+    return;
+  }
+  set_colour(item.color);
+  glDrawElements(GL_TRIANGLES, p.count, GL_UNSIGNED_INT, nullptr);
+}
+
+}  // namespace
 
 Renderer::Renderer(std::unique_ptr<Gl> gl) : gl_(std::move(gl)) {}
 Renderer::~Renderer() = default;
@@ -398,7 +459,8 @@ Result<Image> Renderer::Render(const Scene& scene, const Camera& camera, const R
     glUniform1f(glGetUniformLocation(gl.shadow, "u_shadow_half"), shadow_half);
     const GLint model = glGetUniformLocation(gl.shadow, "u_model");
     for (const DrawItem& item : scene.items) {
-      const Primitive& p = gl.PrimitiveFor(item.kind);
+      if (!Drawable(item)) continue;
+      const Primitive& p = gl.PrimitiveFor(item);
       glUniformMatrix4fv(model, 1, GL_FALSE, item.X_WS.data());
       glBindVertexArray(p.vao);
       glDrawElements(GL_TRIANGLES, p.count, GL_UNSIGNED_INT, nullptr);
@@ -455,25 +517,26 @@ Result<Image> Renderer::Render(const Scene& scene, const Camera& camera, const R
   const GLint normal = glGetUniformLocation(gl.robot, "u_normal_matrix");
   const GLint color = glGetUniformLocation(gl.robot, "u_color");
   const GLint emissive = glGetUniformLocation(gl.robot, "u_emissive");
-  auto draw = [&](const Primitive& p, const Eigen::Matrix4f& X_WS, const Eigen::Vector3f& c,
-                  float glow) {
-    const Eigen::Matrix3f normal_matrix = X_WS.block<3, 3>(0, 0).inverse().transpose();
-    glUniformMatrix4fv(model, 1, GL_FALSE, X_WS.data());
+  auto set_colour = [&](const Eigen::Vector3f& c) { glUniform3f(color, c.x(), c.y(), c.z()); };
+  auto draw = [&](const DrawItem& item, const Primitive& p, float glow) {
+    const Eigen::Matrix3f normal_matrix = item.X_WS.block<3, 3>(0, 0).inverse().transpose();
+    glUniformMatrix4fv(model, 1, GL_FALSE, item.X_WS.data());
     glUniformMatrix3fv(normal, 1, GL_FALSE, normal_matrix.data());
-    glUniform3f(color, c.x(), c.y(), c.z());
     glUniform1f(emissive, glow);
-    glBindVertexArray(p.vao);
-    glDrawElements(GL_TRIANGLES, p.count, GL_UNSIGNED_INT, nullptr);
+    DrawTriangles(item, p, set_colour);
   };
   for (const DrawItem& item : scene.items)
-    draw(gl.PrimitiveFor(item.kind), item.X_WS, item.color, item.highlighted ? 0.25f : 0.0f);
+    if (Drawable(item)) draw(item, gl.PrimitiveFor(item), item.highlighted ? 0.25f : 0.0f);
   if (!scene.markers.empty()) {
     glDisable(GL_DEPTH_TEST);
+    DrawItem marker;
+    marker.kind = robot::Shape::Kind::kSphere;
+    marker.color = Eigen::Vector3f(1.0f, 0.25f, 0.1f);
     for (const Eigen::Vector3f& m : scene.markers) {
-      Eigen::Matrix4f X = Eigen::Matrix4f::Identity();
-      X.block<3, 3>(0, 0) *= 0.014f;
-      X.block<3, 1>(0, 3) = m;
-      draw(gl.sphere, X, Eigen::Vector3f(1.0f, 0.25f, 0.1f), 0.5f);
+      marker.X_WS.setIdentity();
+      marker.X_WS.block<3, 3>(0, 0) *= 0.014f;
+      marker.X_WS.block<3, 1>(0, 3) = m;
+      draw(marker, gl.sphere, 0.5f);
     }
   }
   glBindVertexArray(0);
@@ -500,6 +563,7 @@ Result<Image> Renderer::Render(const Scene& scene, const Camera& camera, const R
   if (box.width() > 0)
     glReadPixels(box.x0, box.y0, box.width(), box.height(), GL_RGBA, GL_UNSIGNED_BYTE,
                  gl.robot_rgba.data());
+  gl.ForgetDeadMeshes();
   if (const GLenum error = glGetError(); error != GL_NO_ERROR)
     return Fail("renderer", "OpenGL error " + std::to_string(error));
 

@@ -1,6 +1,7 @@
 #include "renders/scene.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "common/text.h"
@@ -19,6 +20,20 @@ Eigen::Vector3f ColorOf(const robot::Shape& s) {
   if (s.material == "right") return kRight;
   if (s.material == "body" || s.material.empty()) return kBody;
   return s.rgba.head<3>().cast<float>();
+}
+
+// Exact world bounding box of a mesh: its vertices through X_WS (scale included).
+Eigen::AlignedBox3d MeshBounds(const robot::TriangleMesh& mesh, const Eigen::Affine3d& X_WS) {
+  const Eigen::Matrix3f R = X_WS.linear().cast<float>();
+  const Eigen::Vector3f t = X_WS.translation().cast<float>();
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f hi = -lo;
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+    const Eigen::Vector3f p = R * mesh.position(i) + t;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo.cast<double>(), hi.cast<double>()};
 }
 
 Eigen::Vector3d ShapeScale(const robot::Shape& s) {
@@ -202,8 +217,9 @@ Result<Scene> BuildScene(const robot::RobotModel& model, const Eigen::VectorXd& 
 
   Scene scene;
   for (std::size_t l = 0; l < model.links().size(); ++l) {
-    for (const robot::Shape& s : model.links()[l].visuals) {
-      if (s.kind == robot::Shape::Kind::kMesh) continue;
+    for (const robot::Shape& s : model.links()[l].drawn) {
+      const bool mesh = s.kind == robot::Shape::Kind::kMesh;
+      if (mesh && !s.mesh) continue;
       Eigen::Affine3d X(data.X_WL[l] * s.X_LS);
       X.scale(ShapeScale(s));
       DrawItem item;
@@ -211,12 +227,17 @@ Result<Scene> BuildScene(const robot::RobotModel& model, const Eigen::VectorXd& 
       item.X_WS = X.matrix().cast<float>();
       item.highlighted = highlighted_links.count(static_cast<int>(l)) > 0;
       item.color = item.highlighted ? kHighlight : ColorOf(s);
-      scene.bounds.extend(WorldBounds(s, data.X_WL[l] * s.X_LS));
-      scene.items.push_back(item);
+      if (mesh) {
+        item.mesh = s.mesh;
+        item.mesh_colors = !item.highlighted && s.material.empty();
+        scene.bounds.extend(MeshBounds(*s.mesh, X));
+      } else {
+        scene.bounds.extend(WorldBounds(s, data.X_WL[l] * s.X_LS));
+      }
+      scene.items.push_back(std::move(item));
     }
   }
-  if (scene.items.empty())
-    return Fail("robot '" + model.name() + "'", "has no visual primitives to draw");
+  if (scene.items.empty()) return Fail("robot '" + model.name() + "'", "has nothing to draw");
 
   // Stand the robot on the floor: its lowest point at z = 0 (a given root pose stays put).
   const double lift = options.root_pose ? 0.0 : -scene.bounds.min().z();

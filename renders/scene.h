@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -42,16 +43,21 @@ Eigen::Matrix4f ViewProjection(const Camera& camera, double aspect,
 Eigen::Vector2d ProjectToPixel(const Camera& camera, int width, int height,
                                const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& p_W);
 
-/// One primitive to draw: a unit box / cylinder / sphere mapped into the world by `X_WS`
-/// (which includes the shape's scale), with its colour.
+/// One shape to draw: a unit box / cylinder / sphere, or a mesh, mapped into the world by `X_WS`
+/// (which includes the shape's size or the mesh's scale), with its colour.
 struct DrawItem {
   robot::Shape::Kind kind = robot::Shape::Kind::kBox;
+  /// kMesh: its triangles, shared with the model (a renderer uploads each mesh once).
+  std::shared_ptr<const robot::TriangleMesh> mesh;
   Eigen::Matrix4f X_WS = Eigen::Matrix4f::Identity();
   Eigen::Vector3f color{0.8f, 0.8f, 0.8f};
+  /// kMesh: each part in the mesh's own diffuse colour where it has one, `color` elsewhere (the
+  /// URDF gave the mesh no material).
+  bool mesh_colors = false;
   bool highlighted = false;
 };
 
-/// What a renderer draws: the robot's primitives standing on the floor plane z = 0.
+/// What a renderer draws: the robot's shapes standing on the floor plane z = 0.
 struct Scene {
   std::vector<DrawItem> items;
   Eigen::AlignedBox3d bounds;            ///< world bounding box of the items
@@ -71,7 +77,8 @@ struct SceneOptions {
 };
 
 /// Poses the robot at configuration q (radians; hands as fractions), lowers it so that its lowest
-/// point touches the floor, and lists its visual primitives. Meshes are skipped (primitives only).
+/// point touches the floor, and lists what each link's picture is made of (Link::drawn: its
+/// visuals, or the stand-ins for visual meshes that are missing), meshes included.
 /// Errors: q of the wrong size, non-finite, or outside a joint's limits (naming the joint);
 /// a highlight naming a joint the model lacks.
 Result<Scene> BuildScene(const robot::RobotModel& model, const Eigen::VectorXd& q,
