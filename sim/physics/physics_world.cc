@@ -11,6 +11,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <numbers>
 
 namespace odori::physics {
 namespace {
@@ -72,6 +73,35 @@ Result<PrincipalInertia> Principal(const robot::Link& link, double min_mass) {
   out.X_LI.linear() = axes;
   out.diagonal = eig.eigenvalues();
   return out;
+}
+
+// A collision mesh as a convex hull of at most kHullPoints of its vertices (scaled): the
+// farthest vertex along each of kHullPoints directions spread evenly over the sphere (a
+// Fibonacci lattice). A box keeps its eight corners exactly: every octant holds directions.
+constexpr int kHullPoints = 64;
+
+std::unique_ptr<btConvexHullShape> HullOf(const robot::TriangleMesh& mesh,
+                                          const Eigen::Vector3d& scale) {
+  std::vector<Eigen::Vector3d> points(mesh.vertex_count());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    points[i] = mesh.position(i).cast<double>().cwiseProduct(scale);
+  std::vector<std::size_t> chosen;
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (int k = 0; k < kHullPoints; ++k) {
+    const double z = 1.0 - (2.0 * k + 1.0) / kHullPoints;
+    const double r = std::sqrt(1.0 - z * z);
+    const Eigen::Vector3d direction(r * std::cos(golden * k), r * std::sin(golden * k), z);
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < points.size(); ++i)
+      if (points[i].dot(direction) > points[best].dot(direction)) best = i;
+    chosen.push_back(best);
+  }
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+  auto hull = std::make_unique<btConvexHullShape>();
+  for (std::size_t i : chosen) hull->addPoint(ToBt(points[i]), /*recalculateLocalAabb=*/false);
+  hull->recalcLocalAabb();
+  return hull;
 }
 
 // Whether link i or any link below it has mass worth simulating or collision shapes.
@@ -280,7 +310,9 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::Create(const RobotModel& mod
           shape = std::make_unique<btSphereShape>(s.size.x());
           break;
         case Shape::Kind::kMesh:
-          continue;  // meshes are for pictures; contact uses primitives only
+          if (!s.mesh || s.mesh->vertex_count() == 0) continue;
+          shape = HullOf(*s.mesh, s.size);
+          break;
       }
       shape->setMargin(0.001);
       compound->addChildShape(ToBt(w.X_LI_of_model_link[l].inverse() * s.X_LS), shape.get());

@@ -52,9 +52,11 @@ struct RobotState {
 class PhysicsWorld {
  public:
   /// Builds a btMultiBody from the model (floating root; inertials diagonalised into principal
-  /// frames; the URDF collision primitives; joint limits; one motor per simulated joint whose
-  /// torque is bounded by the URDF effort and whose commanded speed by the URDF velocity), with
-  /// the robot at configuration q0 and root pose X_WR0, at rest.
+  /// frames; the URDF collision primitives, and collision meshes as convex hulls of at most 64 of
+  /// their vertices (a link whose collision mesh is missing has no shape for it); joint limits;
+  /// one motor per simulated joint whose torque is bounded by the URDF effort and whose
+  /// commanded speed by the URDF velocity), with the robot at configuration q0 and root pose
+  /// X_WR0, at rest.
   /// Error if the model has no movable joints, a link with a non-positive-definite inertia, or
   /// settings that cannot be simulated (non-positive step or iterations, negative friction).
   static Result<std::unique_ptr<PhysicsWorld>> Create(const robot::RobotModel& model,
