@@ -1,8 +1,8 @@
 // Off-screen rendering throughput: postures per second through the render service (1 and 2
 // workers, each in a worker process of its own, and for comparison 2 workers in this process),
-// the three-view sheet, the time to the first image, and a bare loop drawing the same primitives
-// without shading, floor, shadow or antialiasing (in this process's threads, and in worker
-// processes), all at 640x480 PNG.
+// the same NAO with every shape a mesh, the three-view sheet, the time to the first image, and a
+// bare loop drawing the same primitives without shading, floor, shadow or antialiasing (in this
+// process's threads, and in worker processes), all at 640x480 PNG.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -14,6 +14,7 @@
 
 #include "bench/bench_robot.h"
 #include "renders/image_io.h"
+#include "renders/mesh.h"
 #include "renders/render_process.h"
 #include "renders/render_service.h"
 #include "renders/renderer.h"
@@ -36,10 +37,53 @@ Eigen::VectorXd Posture(int n) {
   return q;
 }
 
-renders::RenderJob Job(int n, bool sheet, renders::Antialiasing aa) {
+// NAO with each of its shapes a mesh of its own: the same triangles as the unit primitives the
+// renderer draws, with the shape's size baked in, so each link's mesh is distinct (as a robot's
+// mesh files are) and the picture is NAO's.
+const robot::RobotModel& MeshNao() {
+  static const robot::RobotModel model = [] {
+    std::vector<robot::Link> links = Nao().links();
+    for (robot::Link& link : links)
+      for (robot::Shape& s : link.drawn) {
+        renders::Mesh unit;
+        Eigen::Vector3f scale;
+        switch (s.kind) {
+          case robot::Shape::Kind::kCylinder:
+            unit = renders::UnitCylinder();
+            scale = Eigen::Vector3d(s.size.x(), s.size.x(), s.size.y()).cast<float>();
+            break;
+          case robot::Shape::Kind::kSphere:
+            unit = renders::UnitSphere();
+            scale = Eigen::Vector3f::Constant(static_cast<float>(s.size.x()));
+            break;
+          default:
+            unit = renders::UnitBox();
+            scale = s.size.cast<float>();
+        }
+        auto mesh = std::make_shared<robot::TriangleMesh>();
+        mesh->vertices = unit.vertices;
+        for (std::size_t v = 0; v < mesh->vertex_count(); ++v) {
+          Eigen::Vector3f::Map(&mesh->vertices[6 * v]) =
+              Eigen::Vector3f::Map(&mesh->vertices[6 * v]).cwiseProduct(scale);
+          Eigen::Vector3f::Map(&mesh->vertices[6 * v + 3]) =
+              Eigen::Vector3f::Map(&mesh->vertices[6 * v + 3]).cwiseQuotient(scale).normalized();
+        }
+        mesh->indices.assign(unit.indices.begin(), unit.indices.end());
+        mesh->parts = {{0, static_cast<std::uint32_t>(mesh->indices.size()), std::nullopt}};
+        robot::FinishMesh(mesh.get());
+        s.kind = robot::Shape::Kind::kMesh;
+        s.size = Eigen::Vector3d::Ones();
+        s.mesh = std::move(mesh);
+      }
+    return robot::RobotModel(Nao().name(), std::move(links), Nao().joints());
+  }();
+  return model;
+}
+
+renders::RenderJob Job(int n, bool sheet, renders::Antialiasing aa, bool meshes = false) {
   renders::RenderJob job;
-  job.robot_key = "nao";
-  job.model = &Nao();
+  job.robot_key = meshes ? "nao-meshes" : "nao";
+  job.model = meshes ? &MeshNao() : &Nao();
   job.q = Posture(n);
   job.view.settings.width = sheet ? 1920 : 640;
   job.view.settings.height = 480;
@@ -53,7 +97,7 @@ int next_posture = 0;
 
 void ServiceThroughput(benchmark::State& state, bool sheet, const char* target,
                        renders::Antialiasing aa = renders::Antialiasing::kMsaa4,
-                       bool worker_processes = true) {
+                       bool worker_processes = true, bool meshes = false) {
   renders::RenderService::Options options;
   options.workers = static_cast<int>(state.range(0));
   options.cache_bytes = 64u << 20;
@@ -67,7 +111,7 @@ void ServiceThroughput(benchmark::State& state, bool sheet, const char* target,
   for (auto _ : state) {
     std::vector<std::future<Result<renders::RenderedImage>>> futures;
     for (int i = 0; i < kBatch; ++i)
-      futures.push_back((*service)->Submit(Job(next_posture++, sheet, aa)));
+      futures.push_back((*service)->Submit(Job(next_posture++, sheet, aa, meshes)));
     for (auto& f : futures)
       if (!f.get().ok()) state.SkipWithError("render failed");
   }
@@ -81,6 +125,18 @@ void BM_Posture640x480Png(benchmark::State& state) {
 BENCHMARK(BM_Posture640x480Png)
     ->ArgName("workers")
     ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The same robot with every shape a mesh (sent to each worker once, then named by id).
+void BM_MeshNao640x480Png(benchmark::State& state) {
+  ServiceThroughput(state, false,
+                    "NAO's shapes as meshes: target within 10% of BM_Posture640x480Png",
+                    renders::Antialiasing::kMsaa4, /*worker_processes=*/true, /*meshes=*/true);
+}
+BENCHMARK(BM_MeshNao640x480Png)
+    ->ArgName("workers")
     ->Arg(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

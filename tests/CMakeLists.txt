@@ -123,7 +123,8 @@ endif()
 
 # The command line as a user meets it: the real binary, real files.
 add_test(NAME cli_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR}
+    "${ODORI_TEST_CORPUS_DIR}")
 
 # `odori observe` on synthetic material (a dancer and its music, written by the tool below).
 add_executable(make_observation_material server/observe/make_observation_material.cc)

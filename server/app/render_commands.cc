@@ -14,6 +14,7 @@
 #include "server/app/commands.h"
 #include "server/app/joint_settings.h"
 #include "server/app/picture_options.h"
+#include "server/app/robot_files.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
 #include "sim/balance/support.h"
@@ -39,15 +40,14 @@ int Picture(const robot::RobotModel& model, const Eigen::VectorXd& q, const Pict
 
 struct PoseArgs {
   std::string urdf;
+  std::vector<std::string> mesh_paths;
   std::vector<std::string> set;
   PictureArgs picture;
 };
 
 int RunPose(const PoseArgs& a) {
-  auto loaded = robot::LoadUrdfFile(a.urdf);
+  auto loaded = LoadRobotFile(a.urdf, a.mesh_paths);
   if (!loaded.ok()) return ReportError(loaded.error());
-  for (const std::string& w : loaded->warnings)
-    std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
   const robot::RobotModel& model = loaded->model;
   auto q = ConfigurationFromSettings(model, a.set, /*inside_limits=*/true);
   if (!q.ok()) return ReportError(q.error());
@@ -263,6 +263,7 @@ void AddRenderCommands(CLI::App& app, Action* action) {
     auto args = std::make_shared<PoseArgs>();
     auto* cmd = render->add_subcommand("pose", "any URDF at a pose");
     cmd->add_option("urdf", args->urdf, "URDF file")->required();
+    AddMeshPathOption(cmd, &args->mesh_paths);
     cmd->add_option("--set", args->set, "JOINT=DEGREES (hands: JOINT=FRACTION), repeatable");
     AddPictureOptions(cmd, &args->picture);
     cmd->callback([=] { *action = [=] { return RunPose(*args); }; });

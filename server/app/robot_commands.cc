@@ -5,6 +5,7 @@
 
 #include "server/app/commands.h"
 #include "server/app/joint_settings.h"
+#include "server/app/robot_files.h"
 #include "sim/robot/coupling_limits.h"
 #include "sim/robot/kinematics.h"
 #include "sim/robot/urdf_loader.h"
@@ -14,15 +15,14 @@ namespace {
 
 struct RobotArgs {
   std::string urdf;
+  std::vector<std::string> mesh_paths;
   std::string couplings;
   std::vector<std::string> set;  // NAME=DEGREES
 };
 
 int RunInfo(const RobotArgs& a) {
-  auto loaded = robot::LoadUrdfFile(a.urdf);
+  auto loaded = LoadRobotFile(a.urdf, a.mesh_paths);
   if (!loaded.ok()) return ReportError(loaded.error());
-  for (const std::string& w : loaded->warnings)
-    std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
   const robot::RobotModel& model = loaded->model;
 
   // Configuration: the zero pose, with JOINT=DEGREES overrides (hands: JOINT=FRACTION).
@@ -39,6 +39,15 @@ int RunInfo(const RobotArgs& a) {
                 joint.upper, joint.velocity, joint.effort,
                 joint.mimic ? (" mimics " + model.joints()[joint.mimic->master].name).c_str() : "");
   }
+  // What its pictures are made of: the meshes read, and the stand-ins for those missing.
+  const robot::MeshReport& meshes = loaded->meshes;
+  if (meshes.files > 0)
+    std::printf(
+        "meshes: %d files, %d read (%zu triangles), %d not found, %d unreadable; "
+        "links drawn from collision shapes %d, as a skeleton %d\n",
+        meshes.files, meshes.files - meshes.not_found - meshes.unreadable, meshes.triangles,
+        meshes.not_found, meshes.unreadable, meshes.links_from_collisions,
+        meshes.links_as_skeleton);
   robot::KinematicsData data(model);
   robot::ForwardKinematics(model, q, &data);
   std::printf("centre of mass (root frame): % .4f % .4f % .4f m\n", data.p_WCom.x(),
@@ -68,6 +77,7 @@ void AddRobotCommands(CLI::App& app, Action* action) {
   auto* cmd =
       robot->add_subcommand("info", "joints, mass, centre of mass and key frames at a pose");
   cmd->add_option("urdf", args->urdf, "URDF file")->required();
+  AddMeshPathOption(cmd, &args->mesh_paths);
   cmd->add_option("--coupling-limits", args->couplings, "odori-coupling-limits JSON to check");
   cmd->add_option("--set", args->set, "JOINT=DEGREES (hands: JOINT=FRACTION), repeatable");
   cmd->callback([=] { *action = [=] { return RunInfo(*args); }; });

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The odori command line as a user meets it: real binary, real database files, exit codes and
-# messages. Usage: cli_test.sh <odori binary> <data dir>
+# messages. Usage: cli_test.sh <odori binary> <data dir> [<shared corpus dir>]
 set -u
 odori=$1
 data=$2
+corpus=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$(dirname "$0")/cli_checks.sh"
@@ -85,6 +86,74 @@ fails "unknown routine to play" "no routine 'nope'" "$odori" play --db "$db" nop
 fails "plot not png" "the plot is a .png" "$odori" play --db "$db" tap_phrase_b --plot "$work/m.jpg"
 fails "video not mp4" "renders to .mp4 or .webp" "$odori" play --db "$db" tap_phrase_b --video "$work/v.avi"
 fails "bad tempo" "--bpm" "$odori" play --db "$db" tap_phrase_b --bpm 1000
+
+# A robot with meshes: one beside its URDF, one in a package found through --mesh-path or
+# ROS_PACKAGE_PATH.
+stl_cube() {  # stl_cube <half size>: an ASCII STL cube centred on the origin, 12 triangles
+  awk -v h="$1" 'BEGIN {
+    print "solid cube"
+    # Each face: a fixed axis and side, then two triangles over the other two axes.
+    split("0 0 1 1 0 1 1 0", u, " "); split("0 1 1 0 0 1 0 1", v, " ")
+    for (axis = 0; axis < 3; ++axis) for (side = -1; side <= 1; side += 2) {
+      for (t = 0; t < 2; ++t) {
+        print " facet normal 0 0 0"; print "  outer loop"
+        for (k = 0; k < 3; ++k) {
+          i = (t == 0 ? k : (k == 0 ? 0 : k + 1)) + 1
+          p[axis] = side * h; p[(axis + 1) % 3] = (2 * u[i] - 1) * h; p[(axis + 2) % 3] = (2 * v[i] - 1) * h
+          printf "   vertex %g %g %g\n", p[0], p[1], p[2]
+        }
+        print "  endloop"; print " endfacet"
+      }
+    }
+    print "endsolid cube"
+  }'
+}
+mkdir -p "$work/bot/meshes" "$work/pkgs/bot_meshes"
+stl_cube 0.1 >"$work/bot/meshes/cube.stl"
+stl_cube 0.05 >"$work/pkgs/bot_meshes/top.stl"
+bot=$work/bot/meshbot.urdf
+cat >"$bot" <<'URDF'
+<?xml version="1.0"?>
+<robot name="meshbot">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
+    <visual><geometry><mesh filename="meshes/cube.stl"/></geometry></visual></link>
+  <link name="top"><inertial><mass value="1"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial>
+    <visual><geometry><mesh filename="package://bot_meshes/top.stl"/></geometry></visual></link>
+  <joint name="neck" type="revolute"><parent link="base"/><child link="top"/><origin xyz="0 0 0.2"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+URDF
+check "mesh robot, package missing" env -u ROS_PACKAGE_PATH "$odori" render pose "$bot" -o "$work/mesh.png"
+cp "$work/err" "$work/mesh.err"
+check "missing meshes in one line" test "$(grep -c 'warning' "$work/mesh.err")" -eq 1
+check "summary line" grep -qF "1 of 2 mesh files not found (package://bot_meshes/top.stl; searched: the URDF's folder" "$work/mesh.err"
+check "summary stand-ins" grep -qF "drawing collision shapes for 0 links and a skeleton for 1" "$work/mesh.err"
+check "note names the package" grep -qF "give --mesh-path DIR with DIR holding bot_meshes/" "$work/mesh.err"
+check "mesh robot with --mesh-path" env -u ROS_PACKAGE_PATH "$odori" render pose "$bot" --mesh-path "$work/pkgs" -o "$work/mesh.png" --set neck=30
+cp "$work/err" "$work/mesh.err"
+check "every mesh found: no warning" test ! -s "$work/mesh.err"
+check "mesh png written" test -s "$work/mesh.png"
+check "robot info through ROS_PACKAGE_PATH" env ROS_PACKAGE_PATH="$work/nowhere:$work/pkgs" "$odori" robot info "$bot"
+says "robot info counts meshes" "meshes: 2 files, 2 read (24 triangles), 0 not found"
+check "robot info, package missing" env -u ROS_PACKAGE_PATH "$odori" robot info "$bot"
+says "robot info stand-ins" "as a skeleton 1"
+fails "--mesh-path must exist" "--mesh-path" "$odori" robot info "$bot" --mesh-path "$work/nowhere"
+
+# The NAO URDF ROS users load (meshes not included): drawn as a skeleton, NAO's mass.
+if [ -n "$corpus" ] && [ -f "$corpus/robots/nao_ros_v50.urdf" ]; then
+  ros=$corpus/robots/nao_ros_v50.urdf
+  check "ros nao renders" env -u ROS_PACKAGE_PATH "$odori" render pose "$ros" -o "$work/ros.png" --set LShoulderPitch=-60
+  cp "$work/err" "$work/ros.err"
+  check "ros nao: one summary line" test "$(grep -c 'warning' "$work/ros.err")" -eq 1
+  check "ros nao: meshes missing" grep -qE "([0-9]+) of \1 mesh files not found" "$work/ros.err"
+  check "ros nao: skeleton" grep -qF "drawing collision shapes for 0 links and a skeleton for" "$work/ros.err"
+  check "ros nao png" test -s "$work/ros.png"
+  check "ros nao info" env -u ROS_PACKAGE_PATH "$odori" robot info "$ros"
+  says "ros nao mass" "mass 5.3054"
+  says "ros nao sole" "l_sole"
+else
+  echo "skipped: no shared corpus beside the checkout"
+fi
 
 printf 'garbage that is not sqlite, long enough to hold a header page...' >"$work/junk.sqlite"
 fails "corrupt database" "left untouched" "$odori" space show --db "$work/junk.sqlite"
