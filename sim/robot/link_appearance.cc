@@ -120,7 +120,7 @@ AppearanceCounts ChooseAppearance(const std::vector<Joint>& joints,
   }
   Skeleton skeleton;
   const double size = extent.sizes().maxCoeff();
-  if (size > 1e-3) skeleton.radius = kRadiusShare * size;
+  if (size > 1e-3 && std::isfinite(size)) skeleton.radius = kRadiusShare * size;
   if (massive > 0) skeleton.mean_mass = mass / massive;
 
   // A URDF without any visual is drawn as if every visual were missing.

@@ -37,11 +37,14 @@ target_link_libraries(bvh_fuzz PRIVATE Eigen3::Eigen)
 # The importers of files people bring: URDF robots, demonstrations, space exports.
 find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
+find_package(assimp 5.2 REQUIRED)
 set(ROBOT_LIBS Eigen3::Eigen urdfdom::urdfdom_model console_bridge::console_bridge
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json assimp::assimp)
 odori_fuzz_objects(fuzz_robot ${ODORI_ROOT}/sim/robot/robot_model.cc
   ${ODORI_ROOT}/sim/robot/urdf_loader.cc ${ODORI_ROOT}/sim/robot/kinematics.cc
-  ${ODORI_ROOT}/sim/robot/coupling_limits.cc)
+  ${ODORI_ROOT}/sim/robot/coupling_limits.cc ${ODORI_ROOT}/sim/robot/triangle_mesh.cc
+  ${ODORI_ROOT}/sim/robot/mesh_file.cc ${ODORI_ROOT}/sim/robot/mesh_library.cc
+  ${ODORI_ROOT}/sim/robot/mesh_paths.cc ${ODORI_ROOT}/sim/robot/link_appearance.cc)
 target_link_libraries(fuzz_robot PRIVATE ${ROBOT_LIBS})
 odori_fuzz_objects(fuzz_space ${ODORI_ROOT}/server/space/units.cc
   ${ODORI_ROOT}/server/space/element_table.cc ${ODORI_ROOT}/server/space/dance_space.cc
@@ -49,6 +52,7 @@ odori_fuzz_objects(fuzz_space ${ODORI_ROOT}/server/space/units.cc
 target_link_libraries(fuzz_space PRIVATE ${ROBOT_LIBS})
 odori_fuzzer(urdf_fuzz urdf_fuzz.cc $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(urdf_fuzz PRIVATE ${ROBOT_LIBS})
+target_compile_definitions(urdf_fuzz PRIVATE ODORI_FUZZ_MESH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/meshes")
 odori_fuzzer(demonstration_fuzz demonstration_fuzz.cc ${ODORI_ROOT}/server/space/demonstration.cc
   $<TARGET_OBJECTS:fuzz_space> $<TARGET_OBJECTS:fuzz_robot>)
 target_link_libraries(demonstration_fuzz PRIVATE ${ROBOT_LIBS})
