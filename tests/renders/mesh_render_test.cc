@@ -219,10 +219,13 @@ TEST(MeshRenderTest, AHighlightedMeshIsTinted) {
   SceneOptions options;
   options.highlight_joints = {"side_joint"};
   const Shot shot = Take(options);
-  const Eigen::Vector3i side = ColourAt(shot, "side", {0.05, 0, 0});
+  // Beside the joint's marker, which is drawn over the face's centre.
+  const Eigen::Vector3i side = ColourAt(shot, "side", {0.05, 0.03, 0.03});
   EXPECT_GT(side.x(), 180) << side.transpose();
-  EXPECT_GT(side.y(), 140) << side.transpose();
-  EXPECT_LT(side.z(), side.y() - 60) << "yellow, not the OBJ's blue: " << side.transpose();
+  EXPECT_GT(side.y(), 150) << side.transpose();
+  EXPECT_LT(side.z(), side.y() - 80) << "yellow, not the OBJ's blue: " << side.transpose();
+  const Eigen::Vector3i marker = ColourAt(shot, "side", {0.05, 0, 0});
+  EXPECT_GT(marker.x(), marker.y() + 60) << "the joint's orange marker: " << marker.transpose();
   // The others keep their colours.
   EXPECT_TRUE(Dominant(ColourAt(shot, "top", {0.05, 0, 0.05}), 1, 40));
 }
