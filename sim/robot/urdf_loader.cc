@@ -115,13 +115,19 @@ struct Builder {
     return found;
   }
 
-  // One <visual> or <collision>: its shape, or false (counting a mesh that is missing).
+  // One <visual> or <collision> of a link: its shape, or false (counting a mesh that is
+  // missing). Error for a mesh scale that is zero or not a number.
   template <class UrdfShape>
-  bool Convert(const UrdfShape& in, Shape* out, int* missing_meshes) {
+  Result<bool> Convert(const UrdfShape& in, const std::string& link, Shape* out,
+                       int* missing_meshes) {
     if (!in.geometry) return false;
     out->X_LS = ToIsometry(in.origin);
     if (in.geometry->type != urdf::Geometry::MESH) return ConvertPrimitive(*in.geometry, out);
     const auto& m = static_cast<const urdf::Mesh&>(*in.geometry);
+    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+    if (!scale.allFinite() || scale.cwiseAbs().minCoeff() == 0.0)
+      return Fail(source, "link '" + link + "': mesh '" + m.filename +
+                              "' has a scale that is zero or not a number");
     const MeshLookup& found = FindMesh(m.filename);
     if (!found.mesh) {
       ++*missing_meshes;
@@ -130,7 +136,7 @@ struct Builder {
     out->kind = Shape::Kind::kMesh;
     out->mesh_path = found.path;
     out->mesh = found.mesh;
-    out->size = {m.scale.x, m.scale.y, m.scale.z};
+    out->size = scale;
     return true;
   }
 
@@ -166,14 +172,14 @@ struct Builder {
       }
       if (!coloured) colour = {shape.material, shape.rgba};
       coloured = true;
-      if (Convert(*v, &shape, &link.missing_visual_meshes))
-        link.visuals.push_back(std::move(shape));
+      ODORI_ASSIGN_OR_RETURN(drawn, Convert(*v, in.name, &shape, &link.missing_visual_meshes));
+      if (drawn) link.visuals.push_back(std::move(shape));
     }
     for (const auto& c : in.collision_array) {
       if (!c) continue;
       Shape shape;
-      if (Convert(*c, &shape, &link.missing_collision_meshes))
-        link.collisions.push_back(std::move(shape));
+      ODORI_ASSIGN_OR_RETURN(kept, Convert(*c, in.name, &shape, &link.missing_collision_meshes));
+      if (kept) link.collisions.push_back(std::move(shape));
     }
     links.push_back(std::move(link));
     colours.push_back(std::move(colour));

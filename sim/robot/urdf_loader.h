@@ -52,7 +52,7 @@ struct LoadedRobot {
 /// the link's shapes and counted in `meshes`; one warning sums them all up, and the links it
 /// leaves without a picture get stand-ins (see ChooseAppearance). Returns an Error naming the
 /// file and the problem when the XML is malformed, a joint type is unsupported (floating,
-/// planar), a limit or mass is inconsistent, or a mimic master is missing.
+/// planar), a limit, mass or mesh scale is inconsistent, or a mimic master is missing.
 Result<LoadedRobot> LoadUrdfFile(const std::filesystem::path& path,
                                  const UrdfOptions& options = {});
 

@@ -256,6 +256,17 @@ TEST(UrdfMeshesTest, AnUnreadableMeshIsCountedAndNamed) {
   EXPECT_EQ(LinkOf(loaded->model, "upper").appearance, Appearance::kCollisions);
 }
 
+TEST(UrdfMeshesTest, AMeshScaleOfZeroIsAnError) {
+  const std::string urdf = R"(<?xml version="1.0"?>
+<robot name="flat">
+  <link name="a"><visual><geometry><mesh filename="a.stl" scale="1 0 1"/></geometry></visual></link>
+</robot>)";
+  auto loaded = LoadUrdfString(urdf, "flat.urdf", "/nonexistent");
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(loaded.error().ToString(), HasSubstr("flat.urdf"));
+  EXPECT_THAT(loaded.error().ToString(), HasSubstr("link 'a': mesh 'a.stl' has a scale"));
+}
+
 TEST(UrdfMeshesTest, SkeletonsAreSizedForTheRobotAndEndInSpheres) {
   // A 1 m chain whose every mesh is missing and that has no collision shapes.
   const std::string urdf =
