@@ -363,8 +363,8 @@ struct Renderer::Gl {
 
 namespace {
 
-// Draws an item's triangles; a mesh in its own colours one part at a time, through `colour`
-// (called with each part's colour before its draw).
+// Draws an item's triangles in its colour, or a mesh in its own colours one part at a time;
+// `set_colour` is called with each colour before its draw.
 template <class SetColour>
 void DrawTriangles(const DrawItem& item, const Primitive& p, SetColour set_colour) {
   glBindVertexArray(p.vao);
