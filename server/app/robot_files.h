@@ -19,4 +19,9 @@ void AddMeshPathOption(CLI::App* cmd, std::vector<std::string>* mesh_paths);
 Result<robot::LoadedRobot> LoadRobotFile(const std::string& urdf,
                                          const std::vector<std::string>& mesh_paths);
 
+/// The same for a URDF's text as a stored space keeps it (`name` names it in messages; relative
+/// mesh paths are taken from the current folder).
+Result<robot::LoadedRobot> LoadRobotText(const std::string& urdf_text, const std::string& name,
+                                         const std::vector<std::string>& mesh_paths);
+
 }  // namespace odori::app

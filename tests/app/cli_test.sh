@@ -138,6 +138,9 @@ says "robot info counts meshes" "meshes: 2 files, 2 read (24 triangles), 0 not f
 check "robot info, package missing" env -u ROS_PACKAGE_PATH "$odori" robot info "$bot"
 says "robot info stand-ins" "as a skeleton 1"
 fails "--mesh-path must exist" "--mesh-path" "$odori" robot info "$bot" --mesh-path "$work/nowhere"
+# A stored space's robot rebuilt with --mesh-path draws the same (odori's NAO has no meshes).
+check "render posture with --mesh-path" "$odori" render posture --db "$db" 13 -o "$work/p_mesh.png" --view three-quarter --mesh-path "$work/pkgs"
+check "same picture" cmp "$work/p.png" "$work/p_mesh.png"
 
 # The NAO URDF ROS users load (meshes not included): drawn as a skeleton, NAO's mass.
 if [ -n "$corpus" ] && [ -f "$corpus/robots/nao_ros_v50.urdf" ]; then
