@@ -11,10 +11,22 @@ function(odori_test_binary name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Material made by other people for other tools (its SOURCES.md says what and whence) is beside
+# the checkout in CI, or beside the folder holding it. Unit tests that read it skip without it;
+# corpus_test fails, naming where it looked.
+set(ODORI_TEST_CORPUS_DIR "")
+foreach(candidate ${PROJECT_SOURCE_DIR}/../shared/corpus ${PROJECT_SOURCE_DIR}/../../shared/corpus)
+  if(NOT ODORI_TEST_CORPUS_DIR AND EXISTS ${candidate}/SOURCES.md)
+    get_filename_component(ODORI_TEST_CORPUS_DIR ${candidate} ABSOLUTE)
+  endif()
+endforeach()
+
 odori_test_binary(robot_tests
   SOURCES sim/robot/urdf_loader_test.cc sim/robot/kinematics_test.cc sim/robot/coupling_limits_test.cc
-    sim/robot/inverse_kinematics_test.cc
+    sim/robot/inverse_kinematics_test.cc sim/robot/mesh_file_test.cc sim/robot/urdf_meshes_test.cc
+    sim/robot/ros_nao_test.cc
   DEPS odori_robot)
+target_compile_definitions(robot_tests PRIVATE ODORI_TEST_CORPUS_DIR="${ODORI_TEST_CORPUS_DIR}")
 
 odori_test_binary(sim_tests
   SOURCES sim/physics/physics_world_test.cc sim/motion/trajectory_planner_test.cc
@@ -92,7 +104,7 @@ add_test(NAME protocol_schema_test
 find_package(OpenCV 4 REQUIRED COMPONENTS core videoio)
 odori_test_binary(renders_tests
   SOURCES renders/renderer_test.cc renders/render_service_test.cc renders/routine_render_test.cc
-    renders/render_process_test.cc
+    renders/render_process_test.cc renders/mesh_render_test.cc
   DEPS odori_renders ${OpenCV_LIBS})
 target_include_directories(renders_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -131,7 +143,7 @@ set_tests_properties(observe_cli_test PROPERTIES TIMEOUT 600)
 # as ../shared/corpus, or $ODORI_CORPUS) through the command a user would run.
 add_test(NAME corpus_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/app/corpus_test.py $<TARGET_FILE:odori>
-    ${PROJECT_SOURCE_DIR})
+    ${PROJECT_SOURCE_DIR} "${ODORI_TEST_CORPUS_DIR}")
 set_tests_properties(corpus_test PROPERTIES TIMEOUT 1200)
 
 # The layer under each WebSocket connection, on real loopback sockets.

@@ -16,7 +16,8 @@ goes through the command a user would run, and the result is checked for what it
 Any other file (but the corpus's own notes, *.md) fails the test: a new kind of material needs a
 check of its own. A corpus that is not there fails too, naming where it was looked for.
 
-usage: corpus_test.py ODORI SOURCE_DIR
+usage: corpus_test.py ODORI SOURCE_DIR [CORPUS_DIR]   (empty or absent: $ODORI_CORPUS, else
+       SOURCE_DIR/../shared/corpus)
 """
 
 import json
@@ -34,7 +35,8 @@ ODORI, SOURCE = sys.argv[1], sys.argv[2]
 DATA = os.path.join(SOURCE, "data")
 SPACE_CONFIG = os.path.join(DATA, "spaces", "nao_tibetan_tap.json")
 NAO_URDF = os.path.join(DATA, "robots", "nao", "nao.urdf")
-CORPUS = os.path.abspath(os.environ.get("ODORI_CORPUS") or os.path.join(SOURCE, "..", "shared", "corpus"))
+CORPUS = os.path.abspath((sys.argv[3] if len(sys.argv) > 3 else "") or os.environ.get("ODORI_CORPUS")
+                         or os.path.join(SOURCE, "..", "shared", "corpus"))
 
 failures = []
 checked = 0
