@@ -66,8 +66,8 @@ add_test(NAME web_e2e_test
 set_tests_properties(web_e2e_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
 odori_test_binary(observe_tests
-  SOURCES server/observe/beat_tracker_test.cc server/observe/bvh_test.cc
-    server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc
+  SOURCES server/observe/audio_test.cc server/observe/beat_tracker_test.cc
+    server/observe/bvh_test.cc server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc
     server/observe/retarget_test.cc server/observe/observation_test.cc
   DEPS odori_observe odori_robot odori_space)
 

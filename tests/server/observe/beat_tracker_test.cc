@@ -1,10 +1,6 @@
 #include "server/observe/beat_tracker.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
 
 #include "tests/server/observe/synthetic_audio.h"
 
@@ -73,30 +69,7 @@ TEST(BeatTrackerTest, FMeasure) {
   EXPECT_DOUBLE_EQ(BeatFMeasure({1.0, 1.01}, {1.0}), 2 * 0.5 * 1.0 / 1.5);
 }
 
-TEST(AudioTest, WavRoundTripAndBadFiles) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("odori-audio-" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  const auto r = Clicks(120, 120, 4.0);
-  ASSERT_TRUE(SaveWav(dir / "clicks.wav", r.audio).ok());
-  auto back = LoadAudio(dir / "clicks.wav");
-  ASSERT_TRUE(back.ok()) << back.error().ToString();
-  EXPECT_EQ(back->rate, r.audio.rate);
-  EXPECT_EQ(back->samples.size(), r.audio.samples.size());
-  EXPECT_NEAR(back->samples[static_cast<std::size_t>(0.25 * r.audio.rate) + 40],
-              r.audio.samples[static_cast<std::size_t>(0.25 * r.audio.rate) + 40], 1e-3);
-  Audio silence{22050, std::vector<float>(22050, 0.0f)};
-  ASSERT_TRUE(SaveWav(dir / "silence.wav", silence).ok());
-  auto quiet = LoadAudio(dir / "silence.wav");
-  ASSERT_FALSE(quiet.ok());
-  EXPECT_NE(quiet.error().message.find("silent"), std::string::npos);
-  std::ofstream(dir / "noise.wav") << "not a RIFF file at all";
-  auto junk = LoadAudio(dir / "noise.wav");
-  ASSERT_FALSE(junk.ok());
-  EXPECT_NE(junk.error().where.find("noise.wav"), std::string::npos);
-  EXPECT_FALSE(LoadAudio(dir / "missing.flac").ok());
-  std::filesystem::remove_all(dir);
-  // Too short to hold four slow beats.
+TEST(BeatTrackerTest, TooShortForFourSlowBeats) {
   EXPECT_FALSE(TrackBeats(Clicks(120, 120, 2.0).audio).ok());
 }
 
