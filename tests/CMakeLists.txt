@@ -67,9 +67,11 @@ set_tests_properties(web_e2e_test PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 
 odori_test_binary(observe_tests
   SOURCES server/observe/audio_test.cc server/observe/beat_tracker_test.cc
-    server/observe/bvh_test.cc server/observe/keyposes_test.cc server/observe/leg_tasks_test.cc
+    server/observe/bvh_test.cc server/observe/keyposes_test.cc
+    server/observe/motion_beats_test.cc server/observe/rhythm_test.cc
+    server/observe/leg_tasks_test.cc server/observe/leg_retarget_test.cc
     server/observe/retarget_test.cc server/observe/observation_test.cc
-  DEPS odori_observe odori_robot odori_space)
+  DEPS odori_observe odori_robot odori_space odori_balance)
 
 odori_test_binary(protocol_tests
   SOURCES protocol/codec_test.cc protocol/plain_score_frame_test.cc common/json_writer_test.cc

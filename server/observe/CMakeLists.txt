@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 odori_library(odori_observe
-  SOURCES audio.cc beat_tracker.cc bvh.cc keyposes.cc leg_tasks.cc leg_retarget.cc retarget.cc
+  SOURCES audio.cc beat_tracker.cc bvh.cc keyposes.cc motion_beats.cc rhythm.cc leg_tasks.cc leg_retarget.cc retarget.cc
     observation.cc observed_demonstration.cc
   PUBLIC_DEPS odori_common odori_robot odori_motion odori_space Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::SNDFILE)

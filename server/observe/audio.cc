@@ -36,8 +36,8 @@ Result<Audio> LoadAudio(const std::filesystem::path& path) {
   SF_INFO info{};
   std::unique_ptr<SNDFILE, FileCloser> f(sf_open(file.c_str(), SFM_READ, &info));
   if (!f)
-    return Error{file, std::string("cannot read audio (WAV, FLAC, OGG or MP3): ") +
-                           sf_strerror(nullptr)};
+    return Error{file,
+                 std::string("cannot read audio (WAV, FLAC, OGG or MP3): ") + sf_strerror(nullptr)};
   if (info.channels <= 0 || info.samplerate <= 0) return Error{file, "has no audio samples"};
   // Read to the end in blocks: an MPEG stream's frame count is only an estimate.
   constexpr sf_count_t kBlock = 1 << 15;

@@ -48,6 +48,65 @@ std::size_t ArgMax(const std::vector<double>& v, std::ptrdiff_t from, std::ptrdi
 
 }  // namespace
 
+std::vector<double> FollowBeats(const std::vector<double>& novelty, double hop, double lag,
+                                double latency, double search_share) {
+  const std::size_t frames = novelty.size();
+  if (frames == 0 || !(lag >= 1.0)) return {};
+  // Phase: the offset whose pulse train of that interval collects the most novelty, over five
+  // beats in the middle, where the average interval is closest to the local one when the tempo
+  // drifts; then the strongest novelty within a quarter beat of it.
+  const auto period = static_cast<std::size_t>(std::lround(lag));
+  const double middle = std::max(0.0, static_cast<double>(frames) / 2 - 2.5 * lag);
+  double best_sum = -1.0;
+  double anchor = middle;
+  for (std::size_t start = 0; start < period; ++start) {
+    double sum = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      const double t = middle + static_cast<double>(start) + k * lag;
+      if (t < static_cast<double>(frames)) sum += novelty[static_cast<std::size_t>(t)];
+    }
+    if (sum > best_sum) {
+      best_sum = sum;
+      anchor = middle + static_cast<double>(start);
+    }
+  }
+  anchor = static_cast<double>(
+      ArgMax(novelty, std::lround(anchor - 0.25 * lag), std::lround(anchor + 0.25 * lag)));
+
+  // Beats: from that anchor forwards, then backwards, each searched for around where the
+  // previous one predicts it, the interval following the beats found.
+  const double search = search_share * lag;
+  auto track = [&](double direction, std::vector<double>* found_frames) {
+    double interval = lag;
+    double expected = anchor;
+    double previous = -1.0;
+    while (expected < static_cast<double>(frames) - 1 && expected > -search) {
+      const std::size_t at =
+          ArgMax(novelty, std::lround(std::max(0.0, expected - search)),
+                 std::lround(expected + search));
+      double found = novelty[at] > 0.05 ? static_cast<double>(at) : expected;
+      // Always a beat on: never the previous one again, whatever the novelty.
+      if (previous >= 0 && direction * (found - previous) < 0.5 * lag) found = expected;
+      if (found < 0) break;
+      if (previous >= 0)
+        interval = std::clamp(0.8 * interval + 0.2 * std::abs(found - previous), 0.7 * lag,
+                              1.3 * lag);
+      found_frames->push_back(found);
+      previous = found;
+      expected = found + direction * interval;
+    }
+  };
+  std::vector<double> forward, backward;
+  track(1.0, &forward);
+  track(-1.0, &backward);
+  std::vector<double> beat_frames(backward.rbegin(), backward.rend());
+  if (!beat_frames.empty()) beat_frames.pop_back();  // the anchor, in both passes
+  beat_frames.insert(beat_frames.end(), forward.begin(), forward.end());
+  std::vector<double> times;
+  for (double f : beat_frames) times.push_back(std::max(0.0, f * hop + latency));
+  return times;
+}
+
 Result<Beats> TrackBeats(const Audio& audio, const BeatOptions& o) {
   if (audio.rate <= 0 || audio.samples.empty()) return Error{"audio", "has no samples"};
   if (o.window < 256 || (o.window & (o.window - 1)) != 0)
@@ -116,60 +175,10 @@ Result<Beats> TrackBeats(const Audio& audio, const BeatOptions& o) {
   out.interval = lag * frame_time;
   out.bpm = 60.0 / out.interval;
 
-  // Phase: the offset whose pulse train of that interval collects the most onset, over five
-  // beats in the middle of the music, where the average interval is closest to the local one
-  // when the tempo drifts; then the strongest onset within a quarter beat of it.
-  const auto period = static_cast<std::size_t>(std::lround(lag));
-  const double middle = std::max(0.0, static_cast<double>(frames) / 2 - 2.5 * lag);
-  double best_sum = -1.0;
-  double anchor = middle;
-  for (std::size_t start = 0; start < period; ++start) {
-    double sum = 0.0;
-    for (int k = 0; k < 5; ++k) {
-      const double t = middle + static_cast<double>(start) + k * lag;
-      if (t < static_cast<double>(frames)) sum += out.onset[static_cast<std::size_t>(t)];
-    }
-    if (sum > best_sum) {
-      best_sum = sum;
-      anchor = middle + static_cast<double>(start);
-    }
-  }
-  anchor = static_cast<double>(
-      ArgMax(out.onset, std::lround(anchor - 0.25 * lag), std::lround(anchor + 0.25 * lag)));
-
-  // Beats: from that anchor forwards, then backwards, each searched for around where the
-  // previous one predicts it, the interval following the beats found.
-  const double search = o.search * lag;
   // Frame t covers samples [t hop, t hop + window) under a Hann window: the power of a sound
   // rises fastest, and d(t) peaks, when it is a quarter of a window from the frame's end.
   const double latency = 0.75 * static_cast<double>(o.window) / audio.rate;
-  auto track = [&](double direction, std::vector<double>* found_frames) {
-    double interval = lag;
-    double expected = anchor;
-    double previous = -1.0;
-    while (expected < static_cast<double>(frames) - 1 && expected > -search) {
-      const std::size_t at =
-          ArgMax(out.onset, std::lround(std::max(0.0, expected - search)),
-                 std::lround(expected + search));
-      double found = out.onset[at] > 0.05 ? static_cast<double>(at) : expected;
-      // Always a beat on: never the previous one again, whatever the onsets.
-      if (previous >= 0 && direction * (found - previous) < 0.5 * lag) found = expected;
-      if (found < 0) break;
-      if (previous >= 0)
-        interval = std::clamp(0.8 * interval + 0.2 * std::abs(found - previous), 0.7 * lag,
-                              1.3 * lag);
-      found_frames->push_back(found);
-      previous = found;
-      expected = found + direction * interval;
-    }
-  };
-  std::vector<double> forward, backward;
-  track(1.0, &forward);
-  track(-1.0, &backward);
-  std::vector<double> beat_frames(backward.rbegin(), backward.rend());
-  if (!beat_frames.empty()) beat_frames.pop_back();  // the anchor, in both passes
-  beat_frames.insert(beat_frames.end(), forward.begin(), forward.end());
-  for (double f : beat_frames) out.times.push_back(std::max(0.0, f * frame_time + latency));
+  out.times = FollowBeats(out.onset, frame_time, lag, latency, o.search);
   return out;
 }
 

@@ -32,6 +32,16 @@ struct Beats {
 /// Error if the audio is shorter than four beats at the slowest tempo or has no onsets.
 Result<Beats> TrackBeats(const Audio& audio, const BeatOptions& options = {});
 
+/// The beat train of a novelty curve (D(t) for music, how still the body is for motion; peak 1)
+/// sampled every `hop` s with an average interval of `lag` samples: the phase from a pulse train
+/// over five beats in the middle anchored on the strongest novelty near it, then each beat
+/// searched for within `search_share` of an interval (e.g. 0.12) around where the previous one
+/// predicts it, forwards and backwards from there, the interval following the beats found (a
+/// beat where nothing stands out stays where it was predicted). Beat times are shifted by
+/// `latency` s. Empty for an empty curve or a lag under one sample.
+std::vector<double> FollowBeats(const std::vector<double>& novelty, double hop, double lag,
+                                double latency, double search_share);
+
 /// F-measure of detected beats against reference beats, each matched at most once within
 /// +/- tolerance (s).
 double BeatFMeasure(const std::vector<double>& detected, const std::vector<double>& reference,

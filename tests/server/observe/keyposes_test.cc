@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -28,9 +29,10 @@ TEST(PauseTest, BeatsNeedTwoEffectorsAndTheCentreOfMass) {
   EXPECT_EQ(keyposes, (std::vector<double>{1.0}));
 }
 
-// A synthetic dancer: arms and legs sweep between poses and hold still for 0.15 s on the
-// "pause" beats; the other beats pass mid-motion.
-std::string Dancer(const std::vector<double>& pauses, double seconds, double fps) {
+// A synthetic dancer: arms and legs sweep between poses and hold still for 2 hold s (0.15 s by
+// default) on the "pause" beats; the other beats pass mid-motion.
+std::string Dancer(const std::vector<double>& pauses, double seconds, double fps,
+                   double hold = 0.075) {
   std::ostringstream bvh;
   bvh << "HIERARCHY\nROOT Hips\n{\n OFFSET 0 90 0\n CHANNELS 6 Xposition Yposition Zposition "
          "Zrotation Xrotation Yrotation\n";
@@ -51,8 +53,8 @@ std::string Dancer(const std::vector<double>& pauses, double seconds, double fps
     // 0 while holding at a pause; between pauses a smoothstep from k to k + 1.
     std::vector<double> edges = {0.0};
     for (double p : pauses) {
-      edges.push_back(p - 0.075);
-      edges.push_back(p + 0.075);
+      edges.push_back(p - hold);
+      edges.push_back(p + hold);
     }
     edges.push_back(seconds);
     for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
@@ -96,6 +98,66 @@ TEST(KeyposeTest, ASyntheticDancerPausesOnItsBeats) {
   auto missing = DetectKeyposes(*motion, beats, other);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("l_wrist"), std::string::npos);
+}
+
+TEST(KeyposeTest, AHoldOfTheWholeBodyIsAKeyposeOnEveryBeatInIt) {
+  // Held for 1.2 s around 3 s: each part's slowest moment lands anywhere in the hold, but every
+  // beat inside it is a keypose, as are the brief pauses at 1 and 5 s.
+  const double fps = 120;
+  auto motion = ParseBvh(Dancer({1.0, 3.0, 5.0}, 6.0, fps, 0.6), "holder.bvh");
+  ASSERT_TRUE(motion.ok()) << motion.error().ToString();
+  std::vector<double> beats;
+  for (double t = 0.25; t < 6.0; t += 0.25) beats.push_back(t);
+  auto d = DetectKeyposes(*motion, beats);
+  ASSERT_TRUE(d.ok()) << d.error().ToString();
+  ASSERT_FALSE(d->holds.empty());
+  const auto hold = std::find_if(d->holds.begin(), d->holds.end(),
+                                 [](const Hold& h) { return h.from < 3.0 && h.to > 3.0; });
+  ASSERT_NE(hold, d->holds.end());
+  EXPECT_LE(hold->from, 2.41);
+  EXPECT_GE(hold->to, 3.59);
+  EXPECT_LT(hold->to - hold->from, 1.2 + 0.6);
+  for (double t : {2.5, 2.75, 3.0, 3.25, 3.5})
+    EXPECT_NE(std::find(d->times.begin(), d->times.end(), t), d->times.end()) << t;
+  EXPECT_NE(std::find(d->times.begin(), d->times.end(), 1.0), d->times.end());
+  EXPECT_EQ(std::find(d->times.begin(), d->times.end(), 2.0), d->times.end());  // mid-motion
+  // Holds alone, on beats given by hand.
+  KeyposeDetection by_hand;
+  by_hand.holds = {{1.0, 2.1}};
+  EXPECT_EQ(KeyposesOnBeats(by_hand, {0.5, 1.0, 1.5, 2.0, 2.5}),
+            (std::vector<double>{1.0, 1.5, 2.0}));
+}
+
+TEST(KeyposeTest, TheCentreOfMassComesFromTheBodysSegments) {
+  // The dancer's hips never move: a centre of mass of the hips alone stays put, while the mean
+  // of every joint swings with the limbs.
+  auto motion = ParseBvh(Dancer({1.0, 2.0}, 3.0, 120), "dancer.bvh");
+  ASSERT_TRUE(motion.ok());
+  KeyposeOptions hips_only;
+  hips_only.body = {{"Hips", "Hips", 1.0}};
+  auto still = DetectKeyposes(*motion, {}, hips_only);
+  ASSERT_TRUE(still.ok());
+  auto mean = DetectKeyposes(*motion, {});
+  ASSERT_TRUE(mean.ok());
+  EXPECT_LT(TypicalSpeed(still->speeds.back()), 1e-9);
+  EXPECT_GT(TypicalSpeed(mean->speeds.back()), 1.0);
+  // Halfway between two joints, weighted: the hips and a hand at a quarter of the mass moves a
+  // quarter as fast as the hand, which the body frame does not hold still here.
+  KeyposeOptions hand_share;
+  hand_share.body = {{"Hips", "Hips", 0.75}, {"LeftHand", "LeftHand", 0.25}};
+  auto quarter = DetectKeyposes(*motion, {}, hand_share);
+  ASSERT_TRUE(quarter.ok());
+  KeyposeOptions hand_only;
+  hand_only.body = {{"LeftHand", "LeftHand", 1.0}};
+  auto whole = DetectKeyposes(*motion, {}, hand_only);
+  ASSERT_TRUE(whole.ok());
+  EXPECT_NEAR(TypicalSpeed(quarter->speeds.back()), 0.25 * TypicalSpeed(whole->speeds.back()),
+              1e-6);
+  KeyposeOptions missing;
+  missing.body = {{"Hips", "Pelvis", 1.0}};
+  auto bad = DetectKeyposes(*motion, {}, missing);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("Pelvis"), std::string::npos);
 }
 
 }  // namespace

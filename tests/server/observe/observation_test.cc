@@ -7,6 +7,7 @@
 
 #include "server/observe/observed_demonstration.h"
 #include "server/space/learning.h"
+#include "tests/server/observe/nao_feet.h"
 #include "tests/server/observe/synthetic_audio.h"
 #include "tests/server/observe/synthetic_dancer.h"
 #include "tests/server/space/test_space.h"
@@ -73,14 +74,22 @@ TEST(ObservationTest, ASyntheticDancerGivesItsPausesAsKeyposesWithTheirLegTasks)
   // 40 cm of an 80 cm leg, as 0.85 m; Eq. 1 leaves out the slow start and end of the swing.
   EXPECT_NEAR(step->stride.x(), 0.40 * 0.85 / 0.80, 0.05);
   EXPECT_EQ(find(LegTaskKind::kRightStep), o->leg_tasks.end());
-  // Before the step NAO stands straight; after it the left leg is ahead and the right behind.
+  // Before the step NAO stands over both feet, its legs alike and a little bent as it stands to
+  // dance; after it the left foot is ahead and the right behind, as far as NAO slides them.
   const Eigen::VectorXd& before = o->keyposes[2].q;
   const Eigen::VectorXd& after = o->keyposes[3].q;
-  EXPECT_NEAR(At(before, "LHipPitch"), 0.0, 0.02);
-  EXPECT_NEAR(At(before, "LKneePitch"), 0.0, 0.02);
-  EXPECT_LT(At(after, "LHipPitch"), -0.15);
-  EXPECT_GT(At(after, "RHipPitch"), 0.15);
+  EXPECT_NEAR(At(before, "LHipPitch"), At(before, "RHipPitch"), 0.02);
+  EXPECT_NEAR(At(before, "LKneePitch"), At(before, "RKneePitch"), 0.02);
+  EXPECT_GT(At(before, "LKneePitch"), 0.2);
+  EXPECT_LT(At(before, "LKneePitch"), 0.8);
+  EXPECT_LT(At(after, "LHipPitch"), At(after, "RHipPitch") - 0.15);
   EXPECT_EQ(o->leg_tasks[o->keyposes[3].leg_task].kind, LegTaskKind::kStand);
+  // Every keypose stands on both feet with its centre of mass over them.
+  for (std::size_t k = 0; k < o->keyposes.size(); ++k) {
+    const balance::Stance stance = testing::StandOnGround(Nao().robot.model, o->keyposes[k].q);
+    EXPECT_EQ(stance.support.size(), 2u) << k;
+    EXPECT_GT(stance.com_margin(), 0.0) << k;
+  }
 }
 
 TEST(ObservationTest, KeyposesBecomeElementsWithProvenanceAndARoutineOnTheBeats) {
@@ -122,13 +131,15 @@ TEST(ObservationTest, KeyposesBecomeElementsWithProvenanceAndARoutineOnTheBeats)
 }
 
 TEST(ObservationTest, NoPauseOnABeatIsAnErrorThatNamesWhatWasMissing) {
+  // A dancer who never slows down, with music: nothing pauses on its beats, and the motion has
+  // no rhythm of its own to fall back on.
   Scene scene;
-  scene.script.pauses = {};
-  auto restless = ParseBvh(testing::DancerBvh(scene.script), "restless.bvh");
+  auto restless = ParseBvh(testing::RestlessDancerBvh(12.0, 120.0), "restless.bvh");
   ASSERT_TRUE(restless.ok());
   auto o = Observe(*restless, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
   ASSERT_FALSE(o.ok());
   EXPECT_THAT(o.error().ToString(), HasSubstr("keyposes"));
+  EXPECT_THAT(o.error().ToString(), HasSubstr("music beats"));
   // A skeleton without a head cannot be mapped.
   std::string text = testing::DancerBvh(Scene().script);
   text.replace(text.find("JOINT Head"), 10, "JOINT Skull");

@@ -41,12 +41,14 @@ inline void Noise(Audio* a, double t, double decay_s, double amplitude, double l
   }
 }
 
-/// Clicks on every beat of a tempo that goes linearly from bpm_start to bpm_end.
-inline Rhythm Clicks(double bpm_start, double bpm_end, double seconds, int rate = 22050) {
+/// Clicks on every beat of a tempo that goes linearly from bpm_start to bpm_end, the first at
+/// `first` s.
+inline Rhythm Clicks(double bpm_start, double bpm_end, double seconds, int rate = 22050,
+                     double first = 0.25) {
   Rhythm r;
   r.audio.rate = rate;
   r.audio.samples.assign(static_cast<std::size_t>(seconds * rate), 0.0f);
-  for (double t = 0.25; t < seconds - 0.1;) {
+  for (double t = first; t < seconds - 0.1;) {
     r.beats.push_back(t);
     Burst(&r.audio, t, 1500.0, 0.01, 0.8, 0.05);
     const double bpm = bpm_start + (bpm_end - bpm_start) * t / seconds;

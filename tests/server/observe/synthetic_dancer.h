@@ -39,13 +39,13 @@ inline double DancerPhase(const DancerScript& d, double t) {
   return static_cast<double>(d.pauses.size()) + u * u * (3 - 2 * u);
 }
 
-/// The script as BVH: CMU names (Hips, Spine, Neck, Head, LeftArm, LeftForeArm, LeftHand,
-/// LeftUpLeg, LeftLeg, LeftFoot and the right side), y up, facing +z, centimetres, legs of
-/// 40 + 40 cm. The arms swing, the head turns and nods; in the step the hips travel half the
-/// stride and the legs tilt so that the right foot stays where it is and the left one lands a
-/// stride ahead; in the squat the knees bend with the feet planted.
-inline std::string DancerBvh(const DancerScript& d) {
-  constexpr double kLeg = 40.0, kDeg = 180.0 / std::numbers::pi;
+/// The dancer's skeleton as a BVH HIERARCHY section, open for MOTION: CMU names (Hips, Spine,
+/// Neck, Head, LeftArm, LeftForeArm, LeftHand, LeftUpLeg, LeftLeg, LeftFoot and the right side),
+/// y up, facing +z, centimetres, arms of 25 + 22 cm along x, legs of 40 + 40 cm. 51 channels a
+/// frame: the hips' position and rotation, then three rotations (Z, X, Y) per joint in the order
+/// Spine, Neck, Head, the left arm's three, the right arm's, the left leg's, the right leg's.
+inline std::string DancerHierarchy() {
+  constexpr double kLeg = 40.0;
   std::ostringstream b;
   auto joint = [](const std::string& name, double x, double y, const std::string& body) {
     return "JOINT " + name + "\n{\nOFFSET " + std::to_string(x) + " " + std::to_string(y) +
@@ -65,9 +65,21 @@ inline std::string DancerBvh(const DancerScript& d) {
   for (const auto& [side, s] : {std::pair<std::string, double>{"Left", 1}, {"Right", -1}})
     b << joint(side + "UpLeg", 9 * s, 0,
                joint(side + "Leg", 0, -kLeg, joint(side + "Foot", 0, -kLeg, end(0, -5))));
+  b << "}\n";
+  return b.str();
+}
+
+/// The script as BVH on DancerHierarchy's skeleton. The arms swing, the head turns and nods; in
+/// the step the hips travel half the stride and the legs tilt so that the right foot stays where
+/// it is and the left one lands a stride ahead; in the squat the knees bend with the feet
+/// planted.
+inline std::string DancerBvh(const DancerScript& d) {
+  constexpr double kLeg = 40.0, kDeg = 180.0 / std::numbers::pi;
+  std::ostringstream b;
+  b << DancerHierarchy();
   const int frames = static_cast<int>(std::lround(d.seconds * d.fps)) + 1;
   b.precision(9);
-  b << "}\nMOTION\nFrames: " << frames << "\nFrame Time: " << 1.0 / d.fps << "\n";
+  b << "MOTION\nFrames: " << frames << "\nFrame Time: " << 1.0 / d.fps << "\n";
   for (int f = 0; f < frames; ++f) {
     const double s = DancerPhase(d, f / d.fps);
     const int k = static_cast<int>(std::floor(s));
@@ -101,6 +113,36 @@ inline std::string DancerBvh(const DancerScript& d) {
     for (double tilt : {left_tilt, right_tilt})                              // thigh, shin, foot
       b << "  0 " << (tilt - bend) * kDeg << " 0  0 " << 2 * bend * kDeg << " 0  0 0 0";
     b << "\n";
+  }
+  return b.str();
+}
+
+/// Pauses every `60 / bpm` s from `first` to the end of `seconds`: a dancer on a tempo.
+inline DancerScript OnTempo(double bpm, double seconds, double first = 1.0) {
+  DancerScript d;
+  d.seconds = seconds;
+  for (double t = first; t < seconds - 0.3; t += 60.0 / bpm) d.pauses.push_back(t);
+  return d;
+}
+
+/// A dancer who never slows down, as BVH on DancerHierarchy's skeleton: the hips glide round a
+/// circle of 30 cm at a steady speed, both arms sweep round the shoulders about the vertical in
+/// step (so that the centre of mass glides with the hips), legs and head held. Every part moves
+/// at a constant speed.
+inline std::string RestlessDancerBvh(double seconds, double fps) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  std::ostringstream b;
+  b << DancerHierarchy();
+  const int frames = static_cast<int>(std::lround(seconds * fps)) + 1;
+  b.precision(9);
+  b << "MOTION\nFrames: " << frames << "\nFrame Time: " << 1.0 / fps << "\n";
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / fps, glide = 1.3 * t, sweep = 2.1 * t * kDeg;
+    b << 30 * std::cos(glide) << ' ' << 85 << ' ' << 30 * std::sin(glide) << " 0 0 0";
+    b << "  0 0 0  0 0 0  0 0 0";                     // spine, neck, head
+    b << "  0 0 " << sweep << "  0 0 0  0 0 0";       // left arm
+    b << "  0 0 " << sweep << "  0 0 0  0 0 0";       // right arm
+    b << "  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0  0 0 0\n";  // legs
   }
   return b.str();
 }
