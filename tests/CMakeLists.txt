@@ -121,9 +121,13 @@ add_executable(make_observation_material server/observe/make_observation_materia
 target_link_libraries(make_observation_material PRIVATE odori_observe)
 target_include_directories(make_observation_material PRIVATE ${PROJECT_SOURCE_DIR})
 odori_target_defaults(make_observation_material)
+# The corpus of real files other tools made (beside the checkout); its captures are skipped
+# when it is not there.
+set(ODORI_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH
+  "the shared corpus of real files (captures, motions, robots)")
 add_test(NAME observe_cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/observe_test.sh $<TARGET_FILE:odori>
-    $<TARGET_FILE:make_observation_material> ${ODORI_SOURCE_DATA_DIR})
+    $<TARGET_FILE:make_observation_material> ${ODORI_SOURCE_DATA_DIR} ${ODORI_CORPUS_DIR})
 set_tests_properties(observe_cli_test PROPERTIES TIMEOUT 600)
 
 # The layer under each WebSocket connection, on real loopback sockets.

@@ -1,9 +1,11 @@
-// `odori observe`: a dancer's motion capture and music in; tempo, beats, keyposes and leg tasks
-// out, the keyposes learned into the space as elements, postures and a routine on the beats.
+// `odori observe`: a dancer's motion capture (and its music, when there is any) in; tempo, beats,
+// keyposes and leg tasks out, the keyposes learned into the space as elements, postures and a
+// routine on the beats (the music's, or the motion's own).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "common/file_io.h"
 #include "renders/image_io.h"
@@ -47,14 +49,28 @@ Result<std::map<std::string, std::string>> LoadSkeletonMap(const std::string& pa
 
 void PrintObservation(const observe::Observation& o, const robot::RobotModel& nao,
                       const ObserveArgs& a, double music_seconds) {
-  std::printf("observed %s: %lld frames at %.0f fps (%.2f s), music %s (%.2f s)\n",
-              a.capture.c_str(), static_cast<long long>(o.frames), 1.0 / o.frame_time,
-              o.frame_time * static_cast<double>(o.frames - 1), a.music.c_str(), music_seconds);
+  std::printf("observed %s: %lld frames at %.0f fps (%.2f s), ", a.capture.c_str(),
+              static_cast<long long>(o.frames), 1.0 / o.frame_time,
+              o.frame_time * static_cast<double>(o.frames - 1));
+  if (a.music.empty())
+    std::printf("no music\n");
+  else
+    std::printf("music %s (%.2f s)\n", a.music.c_str(), music_seconds);
+  if (o.rhythm.music && o.rhythm.motion)
+    std::printf("the music's tempo %.1f BPM, the motion's own %.1f BPM\n", o.rhythm.music->bpm,
+                o.rhythm.motion->bpm);
+  std::printf("rhythm: the %s's (%s)\n", observe::RhythmSourceName(o.rhythm.source),
+              RhythmReason(o.rhythm).c_str());
   std::printf("tempo %.1f BPM (a beat every %.3f s), %zu beats:", o.beats.bpm, o.beats.interval,
               o.beats.times.size());
   for (double t : o.beats.times) std::printf(" %.2f", t);
-  std::printf("\n%zu keyposes:\n   #   time s  beat  frame  leg task  head yaw, pitch (deg)\n",
-              o.keyposes.size());
+  std::printf("\n%zu keyposes", o.keyposes.size());
+  if (!o.rhythm.filled.empty())
+    std::printf(
+        " (%zu on the beat where the whole body nearly stops, in stretches of more than "
+        "%.0f s where it never quite does)",
+        o.rhythm.filled.size(), observe::RhythmOptions{}.max_gap);
+  std::printf(":\n   #   time s  beat  frame  leg task  head yaw, pitch (deg)\n");
   const int yaw = *nao.FindPosition("HeadYaw"), pitch = *nao.FindPosition("HeadPitch");
   for (std::size_t k = 0; k < o.keyposes.size(); ++k) {
     const observe::ObservedKeypose& key = o.keyposes[k];
@@ -104,11 +120,16 @@ int RunObserve(const ObserveArgs& a) {
   if (!capture_bytes.ok()) return ReportError(capture_bytes.error());
   auto motion = observe::ParseBvh(*capture_bytes, a.capture);
   if (!motion.ok()) return ReportError(motion.error());
-  auto music = observe::LoadAudio(a.music);
-  if (!music.ok()) return ReportError(music.error());
+  std::optional<observe::Audio> music;
+  if (!a.music.empty()) {
+    auto loaded = observe::LoadAudio(a.music);
+    if (!loaded.ok()) return ReportError(loaded.error());
+    music = std::move(*loaded);
+  }
   observe::ObserveOptions options;
   options.dancer_leg_length = a.leg_length;
   options.beats.preferred_bpm = a.preferred_bpm;
+  options.rhythm.motion.preferred_bpm = a.preferred_bpm;
   if (!a.skeleton_map.empty()) {
     auto table = LoadSkeletonMap(a.skeleton_map);
     if (!table.ok()) return ReportError(table.error());
@@ -117,20 +138,26 @@ int RunObserve(const ObserveArgs& a) {
   auto o = OpenSpace(a.target);
   if (!o.ok()) return ReportError(o.error());
   const robot::RobotModel& nao = o->robot->model;
-  auto observation = observe::Observe(*motion, *music, nao, o->robot->couplings, options);
+  auto observation = music ? observe::Observe(*motion, *music, nao, o->robot->couplings, options)
+                           : observe::Observe(*motion, nao, o->robot->couplings, options);
   if (!observation.ok())
-    return ReportError(Fail(a.capture + " with " + a.music, observation.error().ToString()));
-  PrintObservation(*observation, nao, a, music->duration());
+    return ReportError(
+        Fail(music ? a.capture + " with " + a.music : a.capture, observation.error().ToString()));
+  PrintObservation(*observation, nao, a, music ? music->duration() : 0.0);
 
-  // The same capture with the same music is the same demonstration.
-  auto music_bytes = ReadTextFile(a.music, "music");
-  if (!music_bytes.ok()) return ReportError(music_bytes.error());
+  // The same capture with the same music (or none) is the same demonstration.
+  std::string identity = *capture_bytes;
+  if (music) {
+    auto music_bytes = ReadTextFile(a.music, "music");
+    if (!music_bytes.ok()) return ReportError(music_bytes.error());
+    identity += "\n" + *music_bytes;
+  }
   const std::string name =
       a.name.empty() ? std::filesystem::path(a.capture).stem().string() : a.name;
   std::vector<std::string> clamped;
-  const space::Demonstration demo = observe::ObservedDemonstration(
-      *observation, nao, o->space->definition(), name, a.capture,
-      space::ContentHash(*capture_bytes + "\n" + *music_bytes), &clamped);
+  const space::Demonstration demo =
+      observe::ObservedDemonstration(*observation, nao, o->space->definition(), name, a.capture,
+                                     space::ContentHash(identity), &clamped);
   for (const std::string& c : clamped) std::fprintf(stderr, "odori: warning: %s\n", c.c_str());
   auto learned = space::Learn(o->space.get(), nao, demo);
   if (!learned.ok()) return ReportError(learned.error());
@@ -139,7 +166,7 @@ int RunObserve(const ObserveArgs& a) {
   if (!a.no_report) {
     nlohmann::json json = ObservationJson(*observation, nao);
     json["capture"] = a.capture;
-    json["music"] = a.music;
+    json["music"] = a.music.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.music);
     json["demonstration"] = name;
     json["learned"] = {{"already_learned", learned->already_learned},
                        {"new_elements", learned->new_elements},
@@ -147,8 +174,8 @@ int RunObserve(const ObserveArgs& a) {
                        {"routine", learned->routine ? name : ""},
                        {"clamped_into_space", clamped}};
     const std::string dir = a.report.empty() ? name + "-observed" : a.report;
-    if (auto w = WriteReport(*observation, nao, std::move(json), dir, "observed " + a.capture);
-        !w.ok())
+    const std::string title = "observed " + std::filesystem::path(a.capture).filename().string();
+    if (auto w = WriteReport(*observation, nao, std::move(json), dir, title); !w.ok())
       return ReportError(w.error());
   }
   if (a.dry_run) {
@@ -157,8 +184,9 @@ int RunObserve(const ObserveArgs& a) {
   }
   if (auto r = Store(&*o, a.target.db); !r.ok()) return ReportError(r.error());
   if (learned->routine)
-    std::printf("the keyposes on the beats are routine '%s': odori play %s --db %s\n",
-                name.c_str(), name.c_str(), a.target.db.c_str());
+    std::printf("the keyposes on the %s's beats are routine '%s': odori play %s --db %s\n",
+                observe::RhythmSourceName(observation->rhythm.source), name.c_str(), name.c_str(),
+                a.target.db.c_str());
   return 0;
 }
 
@@ -167,13 +195,17 @@ int RunObserve(const ObserveArgs& a) {
 void AddObserveCommands(CLI::App& app, Action* action) {
   auto args = std::make_shared<ObserveArgs>();
   auto* cmd = app.add_subcommand(
-      "observe", "learn dance elements from a dancer's motion capture (BVH) and its music");
+      "observe",
+      "learn dance elements from a dancer's motion capture (BVH), on its music's beats or on the "
+      "motion's own rhythm");
   AddTargetOptions(cmd, &args->target);
   cmd->add_option("capture", args->capture, "motion capture (.bvh)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--music,-m", args->music, "the music it was danced to (.wav, .flac, .ogg)")
-      ->required()
+  cmd->add_option("--music,-m", args->music,
+                  "the music it was danced to (.wav, .flac, .ogg, .mp3); without it, or when the "
+                  "dancer's pauses do not fall on its beats, the keyposes are on the motion's own "
+                  "rhythm")
       ->check(CLI::ExistingFile);
   cmd->add_option("--skeleton-map", args->skeleton_map,
                   "JSON {role: joint} for a skeleton no naming scheme fits (roles: hips, neck, "
@@ -189,7 +221,8 @@ void AddObserveCommands(CLI::App& app, Action* action) {
       ->check(CLI::Range(0.3, 1.5))
       ->capture_default_str();
   cmd->add_option("--preferred-bpm", args->preferred_bpm,
-                  "the tempo to prefer between octaves (half or double time)")
+                  "the tempo to prefer between octaves (half or double time), the music's and "
+                  "the motion's")
       ->check(CLI::Range(40.0, 240.0))
       ->capture_default_str();
   cmd->add_flag("--dry-run", args->dry_run, "observe and report without writing the space");

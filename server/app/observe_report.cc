@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "renders/image_io.h"
 #include "renders/posture_render.h"
@@ -18,13 +20,28 @@ constexpr double kGap = std::numeric_limits<double>::quiet_NaN();
 
 nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-double Typical(std::vector<double> speeds) {
-  if (speeds.empty()) return 0.0;
-  std::sort(speeds.begin(), speeds.end());
-  return speeds[static_cast<std::size_t>(0.95 * static_cast<double>(speeds.size() - 1))];
+nlohmann::json BeatsJson(const observe::Beats& beats) {
+  return {{"tempo_bpm", beats.bpm}, {"beat_interval", beats.interval}, {"beats", beats.times}};
 }
 
+std::string Percent(double share) { return std::to_string(std::lround(100 * share)) + "%"; }
+
 }  // namespace
+
+std::string RhythmReason(const observe::RhythmChoice& r) {
+  if (!r.music) return "no music given";
+  const std::string counted = std::to_string(r.pauses_on_music) + " of " +
+                              std::to_string(r.pauses) + " pauses fell on its beats (" +
+                              Percent(r.needed) + " needed, " + Percent(r.chance) +
+                              " would by chance)";
+  if (r.source == observe::RhythmSource::kMusic) {
+    if (!r.motion) return "the motion has no rhythm of its own (" + r.no_motion_rhythm + ")";
+    if (r.pauses == 0) return "the motion alone gives no whole-body pause to compare";
+    return counted;
+  }
+  if (r.fits) return "music given, but no keypose fell on its beats";
+  return "music given, but only " + counted;
+}
 
 nlohmann::json ObservationJson(const observe::Observation& o, const robot::RobotModel& nao) {
   nlohmann::json keyposes = nlohmann::json::array();
@@ -55,9 +72,26 @@ nlohmann::json ObservationJson(const observe::Observation& o, const robot::Robot
   nlohmann::json worst = nlohmann::json::object();
   for (const auto& [bone, angle] : o.retarget.worst_bone_error)
     worst[bone] = std::round(angle * kDeg * 10.0) / 10.0;
+  nlohmann::json rhythm = {{"source", observe::RhythmSourceName(o.rhythm.source)},
+                           {"reason", RhythmReason(o.rhythm)},
+                           {"music_given", o.rhythm.music.has_value()}};
+  if (o.rhythm.music) {
+    rhythm["pauses"] = o.rhythm.pauses;
+    rhythm["pauses_on_music_beats"] = o.rhythm.pauses_on_music;
+    rhythm["share_needed"] = o.rhythm.needed;
+    rhythm["share_by_chance"] = o.rhythm.chance;
+    rhythm["music"] = BeatsJson(*o.rhythm.music);
+  }
+  if (o.rhythm.motion) {
+    rhythm["motion"] = BeatsJson(*o.rhythm.motion);
+    rhythm["gap_filling_keyposes"] = o.rhythm.filled;
+  } else {
+    rhythm["motion_error"] = o.rhythm.no_motion_rhythm;
+  }
   return {{"frames", o.frames},
           {"frame_time", o.frame_time},
           {"duration", o.frame_time * static_cast<double>(std::max<Eigen::Index>(o.frames - 1, 0))},
+          {"rhythm", rhythm},
           {"tempo_bpm", o.beats.bpm},
           {"beat_interval", o.beats.interval},
           {"beats", o.beats.times},
@@ -72,7 +106,11 @@ nlohmann::json ObservationJson(const observe::Observation& o, const robot::Robot
 renders::Chart ObservationTimeline(const observe::Observation& o, const std::string& title) {
   renders::Chart chart;
   chart.title = title;
-  chart.x_label = "time (s)";
+  char rhythm[64];
+  std::snprintf(rhythm, sizeof rhythm,
+                "%s's beats, %.1f BPM: ", observe::RhythmSourceName(o.rhythm.source), o.beats.bpm);
+  chart.x_label = "time (s); keyposes on the " + std::string(rhythm) + RhythmReason(o.rhythm);
+  if (!o.rhythm.filled.empty()) chart.x_label += "; * where the body only nearly stops";
   chart.y_label = "speed / fastest typical speed; pauses, beats, leg tasks below 0";
   chart.width = 1600;
   chart.height = 640;
@@ -82,7 +120,8 @@ renders::Chart ObservationTimeline(const observe::Observation& o, const std::str
   // One scale for all, the fastest sequence's typical speed: a foot that stays put reads as
   // still rather than as its noise magnified.
   double typical = 0.0;
-  for (const auto& speeds : o.detection.speeds) typical = std::max(typical, Typical(speeds));
+  for (const auto& speeds : o.detection.speeds)
+    typical = std::max(typical, observe::TypicalSpeed(speeds));
   for (std::size_t s = 0; s < o.detection.sequences.size(); ++s) {
     renders::ChartSeries series;
     series.name = o.detection.sequences[s];
@@ -104,26 +143,50 @@ renders::Chart ObservationTimeline(const observe::Observation& o, const std::str
     }
     if (!pauses.x.empty()) chart.series.push_back(std::move(pauses));
   }
-  renders::ChartSeries beats;
-  beats.name = "beats";
-  beats.rgb = {150, 150, 150};
-  for (double t : o.beats.times) {
-    beats.x.insert(beats.x.end(), {t, t, t});
-    beats.y.insert(beats.y.end(), {-0.3, -0.26, kGap});
+  // Holds of the whole body: a bar under the pauses.
+  renders::ChartSeries holds;
+  holds.name = "holds";
+  holds.rgb = {170, 120, 60};
+  for (const observe::Hold& h : o.detection.holds) {
+    const double y = -0.05 - 0.04 * static_cast<double>(o.detection.sequences.size());
+    holds.x.insert(holds.x.end(), {h.from, h.to, h.to});
+    holds.y.insert(holds.y.end(), {y, y, kGap});
   }
-  chart.series.push_back(std::move(beats));
+  if (!holds.x.empty()) chart.series.push_back(std::move(holds));
+  // The beats used, and below them the other rhythm's when there are two.
+  auto ticks = [&](const observe::Beats& b, const std::string& name,
+                   std::array<std::uint8_t, 3> rgb, double low, double high) {
+    renders::ChartSeries beats;
+    beats.name = name;
+    beats.rgb = rgb;
+    for (double t : b.times) {
+      beats.x.insert(beats.x.end(), {t, t, t});
+      beats.y.insert(beats.y.end(), {low, high, kGap});
+    }
+    chart.series.push_back(std::move(beats));
+  };
+  const bool by_music = o.rhythm.source == observe::RhythmSource::kMusic;
+  ticks(o.beats, by_music ? "music beats" : "motion beats", {110, 110, 110}, -0.3, -0.26);
+  const std::optional<observe::Beats>& other = by_music ? o.rhythm.motion : o.rhythm.music;
+  if (other)
+    ticks(*other, by_music ? "motion beats, not used" : "music beats, not used",
+          {190, 190, 190}, -0.33, -0.3);
   renders::ChartSeries tasks;
   tasks.name = "leg tasks (squat, steps)";
   tasks.rgb = {120, 40, 160};
   for (const observe::LegTask& t : o.leg_tasks) {
     if (t.kind == observe::LegTaskKind::kStand) continue;
-    const double y = t.kind == observe::LegTaskKind::kSquat ? -0.36 : -0.4;
+    const double y = t.kind == observe::LegTaskKind::kSquat ? -0.37 : -0.41;
     tasks.x.insert(tasks.x.end(), {t.t0, t.tf, t.tf});
     tasks.y.insert(tasks.y.end(), {y, y, kGap});
   }
   if (!tasks.x.empty()) chart.series.push_back(std::move(tasks));
-  for (std::size_t k = 0; k < o.keyposes.size(); ++k)
-    chart.markers.push_back({o.keyposes[k].time, std::to_string(k + 1)});
+  // Keyposes numbered, a star on those where the body only nearly stops.
+  for (std::size_t k = 0; k < o.keyposes.size(); ++k) {
+    const bool filled = std::find(o.rhythm.filled.begin(), o.rhythm.filled.end(),
+                                  o.keyposes[k].time) != o.rhythm.filled.end();
+    chart.markers.push_back({o.keyposes[k].time, std::to_string(k + 1) + (filled ? "*" : "")});
+  }
   return chart;
 }
 

@@ -11,14 +11,21 @@
 
 namespace odori::app {
 
-/// The observation as report.json: tempo and beats, keyposes (time, beat, frame, leg task, NAO's
+/// Why the keyposes are on the rhythm they are on, as a sentence: no music given; the music
+/// followed, or not, with how many of the dancer's pauses fell on its beats out of how many.
+std::string RhythmReason(const observe::RhythmChoice& rhythm);
+
+/// The observation as report.json: the rhythm used (music or motion, its tempo and why, both
+/// rhythms' beats), tempo and beats, keyposes (time, beat, frame, leg task, NAO's
 /// joint angles in degrees), leg tasks with their skill parameters, and how much NAO could not
 /// follow (frames at a limit or moved by an anti-collision table, worst bone errors).
 nlohmann::json ObservationJson(const observe::Observation& o, const robot::RobotModel& nao);
 
 /// The timeline: each speed sequence over time as a share of the fastest one's typical (95th
-/// percentile) speed, its pause candidates as dashes, the beats as ticks, the keyposes as
-/// numbered lines and the leg tasks as bars.
+/// percentile) speed, its pause candidates as dashes, the whole body's holds as bars, the beats of
+/// the rhythm used as ticks (the other rhythm's, when there are two, as fainter ticks below them),
+/// the keyposes as numbered lines (a star where a long stretch without a pause was filled) and the
+/// leg tasks as bars; under it, which rhythm, its tempo and why.
 renders::Chart ObservationTimeline(const observe::Observation& o, const std::string& title);
 
 /// Each keypose rendered on NAO (three-quarter view), captioned with its number, time, beat and
