@@ -1,6 +1,7 @@
 // Learning from observation, what it costs: beat tracking of one minute of music (22.05 kHz
-// mono) and keypose detection on one minute of 120 fps capture. Target for the whole pipeline:
-// one minute of 120 fps capture with its music in under 1 s (BM_ObserveOneMinute120fps).
+// mono), the motion's own beats and keypose detection on one minute of 120 fps capture. Target
+// for the whole pipeline: one minute of 120 fps capture in under 1 s, with its music
+// (BM_ObserveOneMinute120fps) and without (BM_ObserveOneMinute120fpsWithoutMusic).
 #include <benchmark/benchmark.h>
 
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "bench/bench_robot.h"
 #include "server/observe/beat_tracker.h"
 #include "server/observe/keyposes.h"
+#include "server/observe/motion_beats.h"
 #include "server/observe/observation.h"
 #include "server/observe/retarget.h"
 #include "sim/robot/coupling_limits.h"
@@ -100,15 +102,51 @@ void BM_RetargetOneMinute120fps(benchmark::State& state) {
 }
 BENCHMARK(BM_RetargetOneMinute120fps)->Unit(benchmark::kMillisecond);
 
-void BM_ObserveOneMinute120fps(benchmark::State& state) {
-  // A band at 120 BPM; the dancer pauses on every fourth beat, squats once and steps once.
-  const auto music = observe::testing::DriftingBand(120, 120, 60.0);
+// A minute of the synthetic dancer: pausing on every fourth beat of 120 BPM (the band's), a
+// squat and a step.
+observe::testing::DancerScript MinuteOfDancing(const std::vector<double>& beats) {
   observe::testing::DancerScript script;
-  for (std::size_t b = 3; b + 2 < music.beats.size(); b += 4) script.pauses.push_back(music.beats[b]);
+  for (std::size_t b = 3; b + 2 < beats.size(); b += 4) script.pauses.push_back(beats[b]);
   script.seconds = 60.0;
   script.fps = 120.0;
   script.squat_after = 2;
   script.step_after = 5;
+  return script;
+}
+
+void BM_MotionBeatsOneMinute120fps(benchmark::State& state) {
+  const auto music = observe::testing::DriftingBand(120, 120, 60.0);
+  const auto script = MinuteOfDancing(music.beats);
+  auto motion = observe::ParseBvh(observe::testing::DancerBvh(script), "dancer.bvh");
+  if (!motion.ok()) {
+    state.SkipWithError(motion.error().ToString().c_str());
+    return;
+  }
+  auto detection = observe::DetectKeyposes(*motion, {});
+  if (!detection.ok()) {
+    state.SkipWithError(detection.error().ToString().c_str());
+    return;
+  }
+  double bpm = 0;
+  for (auto _ : state) {
+    auto beats = observe::TrackMotionBeats(detection->speeds, motion->frame_time);
+    if (!beats.ok()) {
+      state.SkipWithError(beats.error().ToString().c_str());
+      return;
+    }
+    bpm = beats->bpm;
+  }
+  state.counters["bpm"] = bpm;
+  state.SetLabel(
+      "the motion's own beats (pause curve, comb filter, beat train), 7200 frames; "
+      "part of the < 1 s per minute target");
+}
+BENCHMARK(BM_MotionBeatsOneMinute120fps)->Unit(benchmark::kMillisecond);
+
+// The whole observation of a minute of the synthetic dancer, with its music or without.
+void ObserveOneMinute(benchmark::State& state, bool with_music) {
+  const auto music = observe::testing::DriftingBand(120, 120, 60.0);
+  const auto script = MinuteOfDancing(music.beats);
   const std::string text = observe::testing::DancerBvh(script);
   auto couplings = robot::CouplingLimits::LoadFile(std::string(ODORI_BENCH_DATA_DIR) +
                                                    "/robots/nao/coupling_limits.json");
@@ -117,26 +155,38 @@ void BM_ObserveOneMinute120fps(benchmark::State& state) {
     return;
   }
   std::size_t keyposes = 0;
+  double bpm = 0;
   for (auto _ : state) {
     auto motion = observe::ParseBvh(text, "dancer.bvh");
     if (!motion.ok()) {
       state.SkipWithError(motion.error().ToString().c_str());
       return;
     }
-    auto o = observe::Observe(*motion, music.audio, Nao(), *couplings);
+    auto o = with_music ? observe::Observe(*motion, music.audio, Nao(), *couplings)
+                        : observe::Observe(*motion, Nao(), *couplings);
     if (!o.ok()) {
       state.SkipWithError(o.error().ToString().c_str());
       return;
     }
     keyposes = o->keyposes.size();
+    bpm = o->beats.bpm;
   }
   state.counters["keyposes"] = static_cast<double>(keyposes);
   state.counters["pauses"] = static_cast<double>(script.pauses.size());
-  state.SetLabel(
-      "the whole observation: parse, beats, keyposes, leg tasks, retargeting and leg IK of one "
-      "minute of 120 fps capture with its music; target < 1000 ms");
+  state.counters["bpm"] = bpm;
+  state.SetLabel(std::string("the whole observation: parse, ") +
+                 (with_music ? "the music's beats" : "the motion's own beats (no music)") +
+                 ", keyposes, leg tasks, retargeting and leg IK of one minute of 120 fps "
+                 "capture; target < 1000 ms");
 }
+
+void BM_ObserveOneMinute120fps(benchmark::State& state) { ObserveOneMinute(state, true); }
 BENCHMARK(BM_ObserveOneMinute120fps)->Unit(benchmark::kMillisecond);
+
+void BM_ObserveOneMinute120fpsWithoutMusic(benchmark::State& state) {
+  ObserveOneMinute(state, false);
+}
+BENCHMARK(BM_ObserveOneMinute120fpsWithoutMusic)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace odori::bench
