@@ -92,6 +92,19 @@ TEST(MotionBeatsTest, PausesOnSomeBeatsOfATempoStillGiveThatTempo) {
   }
 }
 
+TEST(MotionBeatsTest, ThePreferredTempoDecidesBetweenOctaves) {
+  // Pauses every 0.8 s: 75 BPM, or 150 with a beat between every two pauses; both fit them.
+  const testing::DancerScript script = testing::OnTempo(75, 16.0);
+  const KeyposeDetection d = Watch(testing::DancerBvh(script));
+  for (double preferred : {75.0, 150.0}) {
+    MotionBeatOptions options;
+    options.preferred_bpm = preferred;
+    auto beats = TrackMotionBeats(d.speeds, 1.0 / script.fps, options);
+    ASSERT_TRUE(beats.ok()) << beats.error().ToString();
+    EXPECT_NEAR(beats->bpm, preferred, 1.5);
+  }
+}
+
 TEST(MotionBeatsTest, ADriftingTempoIsFollowed) {
   // Pauses from 100 BPM speeding up to 115 over 24 s.
   testing::DancerScript script;

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "server/observe/observed_demonstration.h"
 #include "server/space/learning.h"
@@ -90,6 +92,52 @@ TEST(ObservationTest, ASyntheticDancerGivesItsPausesAsKeyposesWithTheirLegTasks)
     EXPECT_EQ(stance.support.size(), 2u) << k;
     EXPECT_GT(stance.com_margin(), 0.0) << k;
   }
+}
+
+// The same capture recorded with z up: the hips' position turned a quarter about x and the root
+// turned with it, the skeleton's offsets (its rest pose) still standing along y.
+std::string ZUp(const std::string& bvh) {
+  std::istringstream in(bvh);
+  std::ostringstream out;
+  bool motion = false;
+  for (std::string line; std::getline(in, line);) {
+    if (motion && !line.empty() && line.rfind("Frame", 0) != 0) {
+      std::istringstream values(line);
+      double x, y, z, rz, rx, ry;
+      values >> x >> y >> z >> rz >> rx >> ry;
+      std::string rest;
+      std::getline(values, rest);
+      out << x << ' ' << -z << ' ' << y << " 0 90 0" << rest << '\n';
+      continue;
+    }
+    motion = motion || line == "MOTION";
+    out << line << '\n';
+  }
+  return out.str();
+}
+
+TEST(ObservationTest, TheGroundIsWhereTheDancerStandsWhateverTheRestPose) {
+  const Scene scene;
+  auto upright = Observe(scene.motion, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(upright.ok()) << upright.error().ToString();
+  auto z_up = ParseBvh(ZUp(testing::DancerBvh(scene.script)), "z-up.bvh");
+  ASSERT_TRUE(z_up.ok()) << z_up.error().ToString();
+  auto lying = Observe(*z_up, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(lying.ok()) << lying.error().ToString();
+  // The same squat and step at the same times, NAO's legs and head the same in every keypose
+  // (an arm's elbow yaw is free where the elbow is straight, and may flip).
+  ASSERT_EQ(lying->leg_tasks.size(), upright->leg_tasks.size());
+  for (std::size_t i = 0; i < upright->leg_tasks.size(); ++i) {
+    EXPECT_EQ(lying->leg_tasks[i].kind, upright->leg_tasks[i].kind) << i;
+    EXPECT_NEAR(lying->leg_tasks[i].t0, upright->leg_tasks[i].t0, 0.02) << i;
+  }
+  ASSERT_EQ(lying->keyposes.size(), upright->keyposes.size());
+  for (std::size_t k = 0; k < upright->keyposes.size(); ++k)
+    for (const char* joint :
+         {"HeadYaw", "HeadPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch",
+          "LAnkleRoll", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll"})
+      EXPECT_NEAR(At(lying->keyposes[k].q, joint), At(upright->keyposes[k].q, joint), 1e-3)
+          << k << " " << joint;
 }
 
 TEST(ObservationTest, KeyposesBecomeElementsWithProvenanceAndARoutineOnTheBeats) {
