@@ -102,8 +102,8 @@ std::vector<double> PauseCurve(const std::vector<double>& body_speed, double fra
 
 Result<Beats> TrackMotionBeats(const std::vector<std::vector<double>>& speeds, double frame_time,
                                const MotionBeatOptions& o) {
-  if (!(o.min_bpm > 0 && o.min_bpm < o.max_bpm))
-    return Error{"motion beats", "need 0 < min BPM < max BPM"};
+  if (!(o.min_bpm > 0 && o.min_bpm < o.max_bpm && o.preferred_bpm > 0))
+    return Error{"motion beats", "need 0 < min BPM < max BPM and a preferred BPM above 0"};
   if (!(frame_time > 0) || speeds.empty() || speeds.front().empty())
     return Error{"motion", "has no frames"};
   const std::size_t frames = speeds.front().size();
@@ -122,8 +122,9 @@ Result<Beats> TrackMotionBeats(const std::vector<std::vector<double>>& speeds, d
     return Error{"motion", "never slows down: no pause to find a rhythm in"};
 
   // Windows of the comb filter: overlapping by half, the last one ending with the motion.
-  const std::size_t length =
-      std::min(frames, static_cast<std::size_t>(std::lround(o.window / frame_time)));
+  const std::size_t length = std::min(
+      frames,
+      std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(o.window / frame_time))));
   std::vector<double> hann(length);
   for (std::size_t i = 0; i < length; ++i)
     hann[i] = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * (static_cast<double>(i) + 0.5) /
@@ -142,12 +143,6 @@ Result<Beats> TrackMotionBeats(const std::vector<std::vector<double>>& speeds, d
     score.push_back(CombStrength(out.onset, starts, hann, bpm, frame_time) *
                     std::exp(-0.5 * octaves * octaves));
   }
-  if (false)
-    for (std::size_t i = 0; i < score.size(); i += 4)
-      std::fprintf(stderr, "bpm %.1f score %.3f\n", o.min_bpm + kStep * i, score[i]);
-  if (false)
-    for (std::size_t i = 0; i < out.onset.size(); i += 6)
-      std::fprintf(stderr, "t %.2f curve %.3f\n", i * frame_time, out.onset[i]);
   const auto best =
       static_cast<std::size_t>(std::max_element(score.begin(), score.end()) - score.begin());
   double bpm = o.min_bpm + kStep * static_cast<double>(best);

@@ -6,7 +6,7 @@
 namespace odori::observe {
 namespace {
 
-// How many times have a beat within the window.
+// How many of the times have a beat within the window.
 std::size_t OnBeats(const std::vector<double>& times, const std::vector<double>& beats,
                     double window) {
   return static_cast<std::size_t>(std::count_if(times.begin(), times.end(), [&](double t) {
