@@ -220,15 +220,26 @@ Eigen::Matrix3d BodyFrame(const Eigen::Vector3d& hips, const Eigen::Vector3d& ne
 }
 
 Eigen::Matrix3d GroundFrame(const BvhMotion& motion, const SkeletonMap& map) {
-  const auto poses = ReferencePoses(motion, map);
-  auto at = [&](const std::string& joint) {
-    return poses[static_cast<std::size_t>(motion.Find(joint))].translation();
+  const int hips = motion.Find(map.hips), neck = motion.Find(map.neck);
+  auto at = [](const std::vector<Eigen::Isometry3d>& poses, int joint) {
+    return poses[static_cast<std::size_t>(joint)].translation();
   };
-  const Eigen::Matrix3d R_WB =
-      BodyFrame(at(map.hips), at(map.neck), at(map.left_thigh), at(map.right_thigh));
-  // Up is the world axis the spine is nearest: a figure that stands a little crooked, as in a
-  // posed reference frame, stands on level ground.
-  Eigen::Vector3d z = R_WB.col(2);
+  // Up is where the spine points over the whole motion, not in the rest pose alone: a capture
+  // may keep its offsets y-up and stand the dancer along z through the root's rotation.
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  const Eigen::Index frames = motion.frames.rows();
+  const Eigen::Index step = std::max<Eigen::Index>(1, frames / 200);
+  for (Eigen::Index f = 0; f < frames; f += step) {
+    const auto poses = JointPoses(motion, f);
+    z += (at(poses, neck) - at(poses, hips)).normalized();
+  }
+  if (!(z.norm() > 1e-9)) {
+    const auto rest = ReferencePoses(motion, map);
+    z = at(rest, neck) - at(rest, hips);
+  }
+  z.normalize();
+  // Then the world axis it is nearest: a figure that stands a little crooked stands on level
+  // ground.
   Eigen::Index axis = 0;
   z.cwiseAbs().maxCoeff(&axis);
   if (std::abs(z[axis]) >= std::cos(std::numbers::pi / 6)) {
@@ -236,6 +247,15 @@ Eigen::Matrix3d GroundFrame(const BvhMotion& motion, const SkeletonMap& map) {
     z.setZero();
     z[axis] = sign;
   }
+  // Left from the thighs where the motion starts (or in the reference frame, when the rest
+  // pose does not stand), level.
+  const auto poses = map.reference_frame >= 0 && map.reference_frame < frames
+                         ? JointPoses(motion, map.reference_frame)
+                     : frames > 0 ? JointPoses(motion, 0)
+                                  : RestPoses(motion);
+  const Eigen::Matrix3d R_WB = BodyFrame(at(poses, hips), at(poses, neck),
+                                         at(poses, motion.Find(map.left_thigh)),
+                                         at(poses, motion.Find(map.right_thigh)));
   Eigen::Vector3d y = R_WB.col(1) - R_WB.col(1).dot(z) * z;
   if (!(y.norm() > 1e-9)) y = z.cross(R_WB.col(0));  // the thighs in line with up: keep forward
   y.normalize();

@@ -96,8 +96,10 @@ std::vector<Eigen::Isometry3d> ReferencePoses(const BvhMotion& motion, const Ske
 Eigen::Matrix3d BodyFrame(const Eigen::Vector3d& hips, const Eigen::Vector3d& neck,
                           const Eigen::Vector3d& left_thigh, const Eigen::Vector3d& right_thigh);
 
-/// The capture's ground frame: the body frame in the reference pose with z turned onto the
-/// world axis nearest it (within 30 degrees; captures are y- or z-up), x level and forward.
+/// The capture's ground frame: z up along the dancer's mean hips-to-neck direction over the
+/// motion, turned onto the world axis nearest it (within 30 degrees; captures are y- or z-up),
+/// y left from the thighs in the first frame (the reference frame when the rest pose does not
+/// stand), level; x forward.
 Eigen::Matrix3d GroundFrame(const BvhMotion& motion, const SkeletonMap& map);
 
 }  // namespace odori::observe

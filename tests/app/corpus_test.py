@@ -146,23 +146,14 @@ def png_pixels(path):
 
 
 def robot_share(path):
-    """Share of the picture's pixels that are neither the background (the top corners' colour)
-    nor the floor (the bottom corners'): the robot and its shadow."""
+    """Share of the picture's pixels that are dark enough to be the robot or its shadow: the sky
+    and the floor with its grid are lighter than that (their darkest channel stays above 185 in
+    odori's pictures). The caption strip at the bottom is left out."""
     width, height, channels, rows = png_pixels(path)
-    def pixel(x, y):
-        return rows[y][x * channels:x * channels + 3]
-    plain = {pixel(0, 0), pixel(width - 1, 0)}
-    floor = [pixel(0, height - 1), pixel(width - 1, height - 1)]
-    def near(p, q):
-        return sum(abs(a - b) for a, b in zip(p, q)) < 40
-    count = 0
-    for y in range(0, height, 2):
-        for x in range(0, width, 2):
-            p = pixel(x, y)
-            if p in plain or any(near(p, q) for q in floor) or any(near(p, q) for q in plain):
-                continue
-            count += 1
-    return count / ((width // 2) * (height // 2))
+    top = int(height * 0.9)
+    dark = sum(1 for y in range(top) for x in range(width)
+               if max(rows[y][x * channels:x * channels + 3]) < 170)
+    return dark / (width * top)
 
 
 # --- the checks, by kind of file ------------------------------------------------------------------
@@ -239,10 +230,16 @@ def check_capture(path, work):
         return fail(path, f"odori observe (no music) refused it: {err.strip()}")
     with open(os.path.join(report_dir, "report.json")) as f:
         report = json.load(f)
-    keyposes = len(report["keyposes"])
-    seconds = bvh_seconds(path)
+    if "rhythm: the motion's (no music given)" not in out:
+        fail(path, "the report does not say the motion's own rhythm was used")
+    times = [k["time"] for k in report["keyposes"]]
+    keyposes, seconds = len(times), bvh_seconds(path)
     if keyposes < seconds / 4.0:
         return fail(path, f"{keyposes} keyposes in {seconds:.1f} s of motion: fewer than one per 4 s")
+    edges = [0.0] + times + [seconds]
+    gap = max(b - a for a, b in zip(edges, edges[1:]))
+    if gap > 4.0 + 1e-6:
+        fail(path, f"{gap:.1f} s without a keypose")
     code, out, err = run("play", "--db", db, name, "--json", "--fail-on-fall")
     if code not in (0, 3):
         return fail(path, f"odori play could not dance routine '{name}': {err.strip()}")
@@ -271,7 +268,7 @@ def check_robot(path, work):
     if len(notes) > 2:
         fail(path, f"render prints {len(notes)} lines of notes, not a summary:\n" + "\n".join(notes[:5]))
     share = robot_share(picture)
-    if share < 0.02:
+    if share < 0.01:
         fail(path, f"the picture shows almost nothing of a robot ({share:.1%} of its pixels)")
     info, err = robot_info(path)
     if info is None:

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `odori observe` as a user meets it: synthetic capture and music files, a real database, the
-# report files, and bad input that leaves the space as it was.
+# report files, and bad input that leaves the space as it was; with music, with music the dancer
+# did not dance to, and without. (The corpus's real captures are tests/app/corpus_test.py's.)
 # Usage: observe_test.sh <odori binary> <make_observation_material binary> <data dir>
 set -u
 odori=$(realpath "$1")
@@ -22,6 +23,7 @@ check "init" "$odori" space init --db "$db" --config "$data/spaces/nao_tibetan_t
 check "observe" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav"
 says_line "skeleton by names" '^  left arm +upper arm LeftArm, forearm LeftForeArm, hand LeftHand +named \(MotionBuilder/Mixamo\)$'
 says "tempo" "tempo 120.0 BPM"
+says "music followed" "rhythm: the music's (6 of 6 pauses fell on its beats"
 says "keyposes" "6 keyposes:"
 says "squat" "SQUAT"
 says "step" "L-STEP"
@@ -50,6 +52,54 @@ says "idempotent" "already in the space"
 check "dry run" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/band.wav" --dry-run --report "$work/band"
 says "dry run writes nothing" "left as it was"
 check "dry run report" test -f "$work/band/report.json"
+check "mp3 music" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/band.mp3" --dry-run --report "$work/mp3"
+says "mp3 music followed" "rhythm: the music's (6 of 6 pauses fell on its beats"
+check "mp3 report json" /usr/bin/python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["music"].endswith("band.mp3") and r["rhythm"]["source"] == "music", r["rhythm"]
+assert abs(r["tempo_bpm"] - 120) < 1, r["tempo_bpm"]
+times = [k["time"] for k in r["keyposes"]]
+assert all(any(abs(t - p) < 0.1 for t in times) for p in [1.75, 3.75, 5.25, 7.25, 8.75, 10.75]), times
+' "$work/mp3/report.json"
+
+# Without music: the motion's own rhythm, the keyposes on its pauses, a routine that dances.
+check "observe without music" "$odori" observe --db "$db" "$m/dancer.bvh" --name alone --report "$work/alone"
+says "the motion's rhythm" "rhythm: the motion's (no music given)"
+says "no music" "no music"
+says "alone keyposes" "6 keyposes:"
+says "alone routine" "the keyposes on the motion's beats are routine 'alone'"
+check "alone report json" /usr/bin/python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["music"] is None, r["music"]
+rhythm = r["rhythm"]
+assert rhythm["source"] == "motion" and rhythm["reason"] == "no music given" and not rhythm["music_given"], rhythm
+assert abs(rhythm["motion"]["tempo_bpm"] - 120) < 1.5 and r["tempo_bpm"] == rhythm["motion"]["tempo_bpm"], rhythm
+times = [k["time"] for k in r["keyposes"]]
+assert len(times) == 6 and all(abs(t - p) < 0.04 for t, p in zip(times, [1.75, 3.75, 5.25, 7.25, 8.75, 10.75])), times
+assert r["learned"]["routine"] == "alone"
+' "$work/alone/report.json"
+for png in timeline keyposes; do
+  check "alone $png.png is a PNG" bash -c "head -c 8 $work/alone/$png.png | od -An -tx1 | grep -q '89 50 4e 47'"
+done
+check "alone dances" "$odori" play --db "$db" alone --fail-on-fall
+says "alone stays up" "stayed up"
+
+# Music the dancer did not dance to: said so, with the counts, and the motion's rhythm used.
+check "observe off the beat" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/offbeat.wav" --dry-run --report "$work/offbeat"
+says "both tempi" "the music's tempo 1"
+says "music not followed" "rhythm: the motion's (music given, but only 0 of 6 pauses fell on its beats"
+says "offbeat keyposes" "6 keyposes:"
+check "offbeat report json" /usr/bin/python3 -c '
+import json, sys
+rhythm = json.load(open(sys.argv[1]))["rhythm"]
+assert rhythm["source"] == "motion" and rhythm["music_given"], rhythm
+assert rhythm["pauses"] == 6 and rhythm["pauses_on_music_beats"] == 0, rhythm
+assert 0 < rhythm["share_by_chance"] < rhythm["share_needed"] <= 1, rhythm
+assert abs(rhythm["music"]["tempo_bpm"] - 120) < 1 and abs(rhythm["motion"]["tempo_bpm"] - 120) < 1.5, rhythm
+assert rhythm["reason"].startswith("music given, but only 0 of 6 pauses"), rhythm["reason"]
+' "$work/offbeat/report.json"
 
 # Bad input: a clear message, and the space as it was.
 cp "$db" "$work/before.sqlite"

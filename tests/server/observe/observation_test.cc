@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "server/observe/observed_demonstration.h"
 #include "server/space/learning.h"
+#include "tests/server/observe/nao_feet.h"
 #include "tests/server/observe/synthetic_audio.h"
 #include "tests/server/observe/synthetic_dancer.h"
 #include "tests/server/space/test_space.h"
@@ -73,14 +76,68 @@ TEST(ObservationTest, ASyntheticDancerGivesItsPausesAsKeyposesWithTheirLegTasks)
   // 40 cm of an 80 cm leg, as 0.85 m; Eq. 1 leaves out the slow start and end of the swing.
   EXPECT_NEAR(step->stride.x(), 0.40 * 0.85 / 0.80, 0.05);
   EXPECT_EQ(find(LegTaskKind::kRightStep), o->leg_tasks.end());
-  // Before the step NAO stands straight; after it the left leg is ahead and the right behind.
+  // Before the step NAO stands over both feet, its legs alike and a little bent as it stands to
+  // dance; after it the left foot is ahead and the right behind, as far as NAO slides them.
   const Eigen::VectorXd& before = o->keyposes[2].q;
   const Eigen::VectorXd& after = o->keyposes[3].q;
-  EXPECT_NEAR(At(before, "LHipPitch"), 0.0, 0.02);
-  EXPECT_NEAR(At(before, "LKneePitch"), 0.0, 0.02);
-  EXPECT_LT(At(after, "LHipPitch"), -0.15);
-  EXPECT_GT(At(after, "RHipPitch"), 0.15);
+  EXPECT_NEAR(At(before, "LHipPitch"), At(before, "RHipPitch"), 0.02);
+  EXPECT_NEAR(At(before, "LKneePitch"), At(before, "RKneePitch"), 0.02);
+  EXPECT_GT(At(before, "LKneePitch"), 0.2);
+  EXPECT_LT(At(before, "LKneePitch"), 0.8);
+  EXPECT_LT(At(after, "LHipPitch"), At(after, "RHipPitch") - 0.15);
   EXPECT_EQ(o->leg_tasks[o->keyposes[3].leg_task].kind, LegTaskKind::kStand);
+  // Every keypose stands on both feet with its centre of mass over them.
+  for (std::size_t k = 0; k < o->keyposes.size(); ++k) {
+    const balance::Stance stance = testing::StandOnGround(Nao().robot.model, o->keyposes[k].q);
+    EXPECT_EQ(stance.support.size(), 2u) << k;
+    EXPECT_GT(stance.com_margin(), 0.0) << k;
+  }
+}
+
+// The same capture recorded with z up: the hips' position turned a quarter about x and the root
+// turned with it, the skeleton's offsets (its rest pose) still standing along y.
+std::string ZUp(const std::string& bvh) {
+  std::istringstream in(bvh);
+  std::ostringstream out;
+  bool motion = false;
+  for (std::string line; std::getline(in, line);) {
+    if (motion && !line.empty() && line.rfind("Frame", 0) != 0) {
+      std::istringstream values(line);
+      double x, y, z, rz, rx, ry;
+      values >> x >> y >> z >> rz >> rx >> ry;
+      std::string rest;
+      std::getline(values, rest);
+      out << x << ' ' << -z << ' ' << y << " 0 90 0" << rest << '\n';
+      continue;
+    }
+    motion = motion || line == "MOTION";
+    out << line << '\n';
+  }
+  return out.str();
+}
+
+TEST(ObservationTest, TheGroundIsWhereTheDancerStandsWhateverTheRestPose) {
+  const Scene scene;
+  auto upright = Observe(scene.motion, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(upright.ok()) << upright.error().ToString();
+  auto z_up = ParseBvh(ZUp(testing::DancerBvh(scene.script)), "z-up.bvh");
+  ASSERT_TRUE(z_up.ok()) << z_up.error().ToString();
+  auto lying = Observe(*z_up, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
+  ASSERT_TRUE(lying.ok()) << lying.error().ToString();
+  // The same squat and step at the same times, NAO's legs and head the same in every keypose
+  // (an arm's elbow yaw is free where the elbow is straight, and may flip).
+  ASSERT_EQ(lying->leg_tasks.size(), upright->leg_tasks.size());
+  for (std::size_t i = 0; i < upright->leg_tasks.size(); ++i) {
+    EXPECT_EQ(lying->leg_tasks[i].kind, upright->leg_tasks[i].kind) << i;
+    EXPECT_NEAR(lying->leg_tasks[i].t0, upright->leg_tasks[i].t0, 0.02) << i;
+  }
+  ASSERT_EQ(lying->keyposes.size(), upright->keyposes.size());
+  for (std::size_t k = 0; k < upright->keyposes.size(); ++k)
+    for (const char* joint :
+         {"HeadYaw", "HeadPitch", "LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch",
+          "LAnkleRoll", "RHipRoll", "RHipPitch", "RKneePitch", "RAnklePitch", "RAnkleRoll"})
+      EXPECT_NEAR(At(lying->keyposes[k].q, joint), At(upright->keyposes[k].q, joint), 1e-3)
+          << k << " " << joint;
 }
 
 TEST(ObservationTest, KeyposesBecomeElementsWithProvenanceAndARoutineOnTheBeats) {
@@ -122,13 +179,15 @@ TEST(ObservationTest, KeyposesBecomeElementsWithProvenanceAndARoutineOnTheBeats)
 }
 
 TEST(ObservationTest, NoPauseOnABeatIsAnErrorThatNamesWhatWasMissing) {
+  // A dancer who never slows down, with music: nothing pauses on its beats, and the motion has
+  // no rhythm of its own to fall back on.
   Scene scene;
-  scene.script.pauses = {};
-  auto restless = ParseBvh(testing::DancerBvh(scene.script), "restless.bvh");
+  auto restless = ParseBvh(testing::RestlessDancerBvh(12.0, 120.0), "restless.bvh");
   ASSERT_TRUE(restless.ok());
   auto o = Observe(*restless, scene.music.audio, Nao().robot.model, Nao().robot.couplings);
   ASSERT_FALSE(o.ok());
   EXPECT_THAT(o.error().ToString(), HasSubstr("keyposes"));
+  EXPECT_THAT(o.error().ToString(), HasSubstr("music beats"));
   // A skeleton map naming a joint the capture lacks is refused, naming the role.
   ObserveOptions options;
   options.skeleton_table = {{"head", "Skull"}};
