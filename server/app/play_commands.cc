@@ -209,6 +209,7 @@ void AddPlayCommands(CLI::App& app, Action* action) {
   auto* cmd = app.add_subcommand(
       "play", "dance a stored routine in physics (Bullet), headless, and report its balance");
   AddTargetOptions(cmd, &args->target);
+  AddRobotMeshOptions(cmd, &args->target);
   cmd->add_option("routine", args->routine, "routine name")->required();
   cmd->add_option("--bpm", args->bpm, "retime the keyposes to this tempo (beats per minute)")
       ->check(CLI::Range(1.0, 400.0));

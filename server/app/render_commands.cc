@@ -38,26 +38,6 @@ int Picture(const robot::RobotModel& model, const Eigen::VectorXd& q, const Pict
   return 0;
 }
 
-// The robot that pictures of a stored space draw: with --mesh-path, rebuilt from the space's
-// URDF text with the meshes found there (the same joints, so the space's configurations fit);
-// else the space's own model, its meshes found through ROS_PACKAGE_PATH only.
-struct PictureRobot {
-  std::unique_ptr<robot::LoadedRobot> rebuilt;
-  const robot::RobotModel* model = nullptr;
-};
-
-Result<PictureRobot> RobotForPictures(const OpenedSpace& o,
-                                      const std::vector<std::string>& mesh_paths) {
-  PictureRobot out;
-  out.model = &o.robot->model;
-  if (mesh_paths.empty()) return out;
-  const space::RobotSource& source = o.space->definition().robot;
-  ODORI_ASSIGN_OR_RETURN(loaded, LoadRobotText(source.urdf, source.name, mesh_paths));
-  out.rebuilt = std::make_unique<robot::LoadedRobot>(std::move(loaded));
-  out.model = &out.rebuilt->model;
-  return out;
-}
-
 struct PoseArgs {
   std::string urdf;
   std::vector<std::string> mesh_paths;
@@ -78,7 +58,6 @@ int RunPose(const PoseArgs& a) {
 
 struct StoredArgs {
   SpaceTarget target;
-  std::vector<std::string> mesh_paths;
   std::int64_t id = 0;
   std::int64_t base = 0;
   PictureArgs picture;
@@ -97,9 +76,7 @@ int RunPosture(const StoredArgs& a) {
   if (p->aesthetic) caption += "  B = " + std::to_string(*p->aesthetic);
   auto view = ToView(a.picture, caption);
   if (!view.ok()) return ReportError(view.error());
-  auto pictured = RobotForPictures(*o, a.mesh_paths);
-  if (!pictured.ok()) return ReportError(pictured.error());
-  return Picture(*pictured->model, *q, a.picture, *view);
+  return Picture(o->robot->model, *q, a.picture, *view);
 }
 
 // What a picture of one element shows: the element's limb in a base posture, its changes
@@ -150,14 +127,11 @@ int RunElement(const StoredArgs& a) {
   auto view = ToView(a.picture, shot->caption);
   if (!view.ok()) return ReportError(view.error());
   view->scene.highlight_joints = shot->highlight;
-  auto pictured = RobotForPictures(*o, a.mesh_paths);
-  if (!pictured.ok()) return ReportError(pictured.error());
-  return Picture(*pictured->model, shot->q, a.picture, *view);
+  return Picture(o->robot->model, shot->q, a.picture, *view);
 }
 
 struct RoutineArgs {
   SpaceTarget target;
-  std::vector<std::string> mesh_paths;
   std::string routine;
   double fps = 25.0;
   int workers = 0;
@@ -179,16 +153,13 @@ int RunRoutine(const RoutineArgs& a) {
   if (!plan.ok()) return ReportError(plan.error());
   std::vector<renders::VideoFrame> frames;
   for (Eigen::VectorXd& q : plan->trajectory.Frames(a.fps)) frames.push_back({std::move(q), {}});
-  auto pictured = RobotForPictures(*o, a.mesh_paths);
-  if (!pictured.ok()) return ReportError(pictured.error());
-  auto written = WriteVideo(*pictured->model, o->space->name(), frames, a.fps, a.picture,
+  auto written = WriteVideo(o->robot->model, o->space->name(), frames, a.fps, a.picture,
                             "routine " + r->name, a.workers);
   return written.ok() ? 0 : ReportError(written.error());
 }
 
 struct SheetArgs {
   SpaceTarget target;
-  std::vector<std::string> mesh_paths;
   std::vector<std::int64_t> postures;
   std::vector<std::int64_t> elements;
   std::string limb;
@@ -211,8 +182,6 @@ int RunSheet(const SheetArgs& a) {
   cell.caption.clear();
   auto base_view = ToView(cell, "");
   if (!base_view.ok()) return ReportError(base_view.error());
-  auto pictured = RobotForPictures(*o, a.mesh_paths);
-  if (!pictured.ok()) return ReportError(pictured.error());
 
   // What goes on the sheet: postures by id, elements by id, or a limb's elements.
   std::vector<renders::RenderJob> jobs;
@@ -220,7 +189,7 @@ int RunSheet(const SheetArgs& a) {
                  std::set<std::string, std::less<>> highlight) {
     renders::RenderJob job;
     job.robot_key = s.name();
-    job.model = pictured->model;
+    job.model = &o->robot->model;
     job.q = std::move(q);
     job.view = *base_view;
     job.view.caption = std::move(caption);
@@ -277,7 +246,7 @@ void AddRenderCommands(CLI::App& app, Action* action) {
     auto* cmd = render->add_subcommand("posture", "a stored posture");
     AddTargetOptions(cmd, &args->target);
     cmd->add_option("id", args->id, "posture id")->required();
-    AddMeshPathOption(cmd, &args->mesh_paths);
+    AddRobotMeshOptions(cmd, &args->target);
     AddPictureOptions(cmd, &args->picture);
     cmd->callback([=] { *action = [=] { return RunPosture(*args); }; });
   }
@@ -288,7 +257,7 @@ void AddRenderCommands(CLI::App& app, Action* action) {
     AddTargetOptions(cmd, &args->target);
     cmd->add_option("id", args->id, "element id")->required();
     cmd->add_option("--base", args->base, "posture whose other limbs to show (default: the first)");
-    AddMeshPathOption(cmd, &args->mesh_paths);
+    AddRobotMeshOptions(cmd, &args->target);
     AddPictureOptions(cmd, &args->picture);
     cmd->callback([=] { *action = [=] { return RunElement(*args); }; });
   }
@@ -311,7 +280,7 @@ void AddRenderCommands(CLI::App& app, Action* action) {
         ->check(CLI::Range(1.0, 120.0))
         ->capture_default_str();
     cmd->add_option("--workers", args->workers, "render threads (default: one per core)");
-    AddMeshPathOption(cmd, &args->mesh_paths);
+    AddRobotMeshOptions(cmd, &args->target);
     AddPictureOptions(cmd, &args->picture);
     cmd->callback([=] { *action = [=] { return RunRoutine(*args); }; });
   }
@@ -335,7 +304,7 @@ void AddRenderCommands(CLI::App& app, Action* action) {
     cmd->add_option("--cell", args->cell, "size of each picture, WIDTHxHEIGHT")
         ->capture_default_str();
     cmd->add_option("--workers", args->workers, "render threads (default: one per core)");
-    AddMeshPathOption(cmd, &args->mesh_paths);
+    AddRobotMeshOptions(cmd, &args->target);
     AddPictureOptions(cmd, &args->picture);
     cmd->callback([=] { *action = [=] { return RunSheet(*args); }; });
   }

@@ -8,25 +8,24 @@ namespace odori::app {
 void AddMeshPathOption(CLI::App* cmd, std::vector<std::string>* mesh_paths) {
   cmd->add_option("--mesh-path", *mesh_paths,
                   "folder holding (or being) the packages of package:// meshes, repeatable; "
-                  "searched before $ROS_PACKAGE_PATH")
+                  "searched before $ROS_PACKAGE_PATH (relative mesh paths too, after the "
+                  "URDF's folder)")
       ->check(CLI::ExistingDirectory);
 }
 
-namespace {
-
-robot::UrdfOptions OptionsFor(const std::vector<std::string>& mesh_paths) {
+robot::UrdfOptions UrdfOptionsFor(const std::vector<std::string>& mesh_paths) {
   robot::UrdfOptions options;
   options.mesh_paths.assign(mesh_paths.begin(), mesh_paths.end());
   return options;
 }
 
-// What loading noticed, on stderr, and where to look for missing packages.
-void PrintWarnings(const robot::LoadedRobot& loaded) {
-  for (const std::string& w : loaded.warnings)
-    std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
-  if (loaded.meshes.missing_packages.empty()) return;
+namespace {
+
+// Where to look for the packages whose meshes were not found.
+void PrintPackageNote(const robot::MeshReport& meshes) {
+  if (meshes.missing_packages.empty()) return;
   std::string packages;
-  for (const std::string& p : loaded.meshes.missing_packages)
+  for (const std::string& p : meshes.missing_packages)
     packages += (packages.empty() ? "" : ", ") + p + "/";
   std::fprintf(stderr,
                "odori: note: give --mesh-path DIR with DIR holding %s (or add it to "
@@ -34,11 +33,23 @@ void PrintWarnings(const robot::LoadedRobot& loaded) {
                packages.c_str());
 }
 
+// What loading noticed (the meshes' summary among it), on stderr.
+void PrintWarnings(const robot::LoadedRobot& loaded) {
+  for (const std::string& w : loaded.warnings)
+    std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
+  PrintPackageNote(loaded.meshes);
+}
+
 }  // namespace
+
+void PrintMeshNotes(const robot::MeshReport& meshes) {
+  if (!meshes.summary.empty()) std::fprintf(stderr, "odori: warning: %s\n", meshes.summary.c_str());
+  PrintPackageNote(meshes);
+}
 
 Result<robot::LoadedRobot> LoadRobotFile(const std::string& urdf,
                                          const std::vector<std::string>& mesh_paths) {
-  ODORI_ASSIGN_OR_RETURN(loaded, robot::LoadUrdfFile(urdf, OptionsFor(mesh_paths)));
+  ODORI_ASSIGN_OR_RETURN(loaded, robot::LoadUrdfFile(urdf, UrdfOptionsFor(mesh_paths)));
   PrintWarnings(loaded);
   return loaded;
 }
@@ -46,7 +57,7 @@ Result<robot::LoadedRobot> LoadRobotFile(const std::string& urdf,
 Result<robot::LoadedRobot> LoadRobotText(const std::string& urdf_text, const std::string& name,
                                          const std::vector<std::string>& mesh_paths) {
   ODORI_ASSIGN_OR_RETURN(loaded, robot::LoadUrdfString(urdf_text, "robot '" + name + "'", ".",
-                                                       OptionsFor(mesh_paths)));
+                                                       UrdfOptionsFor(mesh_paths)));
   PrintWarnings(loaded);
   return loaded;
 }

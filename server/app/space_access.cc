@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "server/app/robot_files.h"
 #include "server/space/sqlite_store.h"
 
 namespace odori::app {
@@ -29,6 +30,11 @@ void AddTargetOptions(CLI::App* cmd, SpaceTarget* t) {
   cmd->add_option("--space", t->space, "space name (default: the only space in the database)");
 }
 
+void AddRobotMeshOptions(CLI::App* cmd, SpaceTarget* t) {
+  AddMeshPathOption(cmd, &t->mesh_paths);
+  t->shows_robot = true;
+}
+
 Result<std::unique_ptr<SpaceStore>> OpenStore(const std::string& db) {
   const std::filesystem::path path(db);
   std::error_code ec;
@@ -46,8 +52,9 @@ Result<OpenedSpace> OpenSpace(const SpaceTarget& t) {
   auto loaded = out.store->LoadSpace(*name);
   if (!loaded.ok()) return loaded.error();
   out.space = std::make_unique<DanceSpace>(std::move(*loaded));
-  auto robot = space::LoadRobotContext(out.space->definition().robot);
+  auto robot = space::LoadRobotContext(out.space->definition().robot, UrdfOptionsFor(t.mesh_paths));
   if (!robot.ok()) return robot.error();
+  if (t.shows_robot) PrintMeshNotes(robot->meshes);
   out.robot = std::make_unique<space::RobotContext>(std::move(*robot));
   return out;
 }

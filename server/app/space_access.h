@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/result.h"
 #include "server/space/dance_space.h"
@@ -15,10 +16,18 @@ namespace odori::app {
 struct SpaceTarget {
   std::string db = "odori.sqlite";
   std::string space;
+  /// Where the robot's `package://` meshes are (--mesh-path), before $ROS_PACKAGE_PATH.
+  std::vector<std::string> mesh_paths;
+  /// The command draws or dances the robot: what became of its meshes is worth a line.
+  bool shows_robot = false;
 };
 
 /// Adds --db (or $ODORI_DB) and --space to a command.
 void AddTargetOptions(CLI::App* cmd, SpaceTarget* target);
+
+/// Adds --mesh-path to a command that draws or dances the space's robot, and has OpenSpace say
+/// (one line, and where to look) when its meshes are not all found.
+void AddRobotMeshOptions(CLI::App* cmd, SpaceTarget* target);
 
 /// A store with one space loaded and its robot rebuilt.
 struct OpenedSpace {

@@ -10,6 +10,7 @@
 #include "server/app/commands.h"
 #include "server/app/data_paths.h"
 #include "server/app/progress.h"
+#include "server/app/robot_files.h"
 #include "server/app/space_access.h"
 #include "server/app/space_updates.h"
 #include "server/space/choregraphe_export.h"
@@ -88,7 +89,7 @@ struct InitArgs {
 };
 
 int RunInit(const InitArgs& a) {
-  auto def = space::LoadSpaceConfig(a.config);
+  auto def = space::LoadSpaceConfig(a.config, UrdfOptionsFor(a.target.mesh_paths));
   if (!def.ok()) return ReportError(def.error());
   for (const std::string& w : def->warnings)
     std::fprintf(stderr, "odori: warning: %s\n", w.c_str());
@@ -294,8 +295,14 @@ int RunExportRoutine(const RoutineArgs& a) {
 }
 
 struct DemoArgs {
-  SpaceTarget target{"var/odori.sqlite", ""};
+  SpaceTarget target = DemoTarget();
   std::string data;
+
+  static SpaceTarget DemoTarget() {
+    SpaceTarget t;
+    t.db = "var/odori.sqlite";
+    return t;
+  }
 };
 
 // The main job until the server exists: the paper's case end to end.
@@ -361,6 +368,7 @@ void AddSpaceCommands(CLI::App& app, Action* action) {
                     "odori-space-config JSON (e.g. data/spaces/nao_tibetan_tap.json)")
         ->required()
         ->check(CLI::ExistingFile);
+    AddMeshPathOption(cmd, &args->target.mesh_paths);
     cmd->callback([=] { *action = [=] { return RunInit(*args); }; });
   }
   {

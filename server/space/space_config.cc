@@ -10,8 +10,8 @@
 
 namespace odori::space {
 
-Result<RobotContext> LoadRobotContext(const RobotSource& source) {
-  auto loaded = robot::LoadUrdfString(source.urdf, "robot '" + source.name + "'", ".");
+Result<RobotContext> LoadRobotContext(const RobotSource& source, const robot::UrdfOptions& urdf) {
+  auto loaded = robot::LoadUrdfString(source.urdf, "robot '" + source.name + "'", ".", urdf);
   if (!loaded.ok()) return loaded.error();
   robot::CouplingLimits couplings;
   if (!source.coupling_limits.empty()) {
@@ -21,10 +21,11 @@ Result<RobotContext> LoadRobotContext(const RobotSource& source) {
     ODORI_TRY(parsed->Validate(loaded->model));
     couplings = std::move(*parsed);
   }
-  return RobotContext{std::move(loaded->model), std::move(couplings)};
+  return RobotContext{std::move(loaded->model), std::move(couplings), std::move(loaded->meshes)};
 }
 
-Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path) {
+Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path,
+                                         const robot::UrdfOptions& urdf_options) {
   const std::string file = path.string();
   auto text = ReadTextFile(path, "space config");
   if (!text.ok()) return text.error();
@@ -51,7 +52,7 @@ Result<LoadedDefinition> LoadSpaceConfig(const std::filesystem::path& path) {
     return Fail(file + ": robot.urdf", "must name the robot's URDF file");
   const std::filesystem::path base = path.parent_path();
   const auto urdf_path = base / doc["robot"]["urdf"].get<std::string>();
-  auto urdf = robot::LoadUrdfFile(urdf_path);
+  auto urdf = robot::LoadUrdfFile(urdf_path, urdf_options);
   if (!urdf.ok()) return urdf.error();
   out.warnings = urdf->warnings;
   const robot::RobotModel& model = urdf->model;

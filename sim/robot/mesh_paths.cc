@@ -33,7 +33,8 @@ std::optional<std::string> PackageOf(std::string_view filename) {
 
 std::vector<std::filesystem::path> MeshCandidates(
     std::string_view filename, const std::filesystem::path& urdf_dir,
-    const std::vector<std::filesystem::path>& package_roots) {
+    const std::vector<std::filesystem::path>& package_roots,
+    const std::vector<std::filesystem::path>& mesh_folders) {
   std::vector<std::filesystem::path> out;
   if (filename.starts_with(kPackage)) {
     std::string_view name = filename.substr(kPackage.size());
@@ -61,7 +62,9 @@ std::vector<std::filesystem::path> MeshCandidates(
   }
   if (name.empty()) return out;
   const std::filesystem::path p{std::string(name)};
-  out.push_back(p.is_absolute() ? p : urdf_dir / p);
+  if (p.is_absolute()) return {p};
+  out.push_back(urdf_dir / p);
+  for (const std::filesystem::path& folder : mesh_folders) out.push_back(folder / p);
   return out;
 }
 

@@ -19,10 +19,12 @@ std::optional<std::string> PackageOf(std::string_view filename);
 ///   itself the folder `pkg`, else `root/pkg/rest` (the ROS 1 convention); then `rest` beside
 ///   the URDF (`urdf_dir/rest`), where odori looked before it knew packages;
 /// - `file:///abs/path` and absolute paths: that file; `file://rel` and relative paths: that file
-///   in `urdf_dir`.
+///   in `urdf_dir`, then in each of `mesh_folders` (where a stored space's URDF, whose own
+///   folder is forgotten, finds them: `--mesh-path`).
 /// Other schemes (http://) and `package://pkg` without a path name no file.
 std::vector<std::filesystem::path> MeshCandidates(
     std::string_view filename, const std::filesystem::path& urdf_dir,
-    const std::vector<std::filesystem::path>& package_roots);
+    const std::vector<std::filesystem::path>& package_roots,
+    const std::vector<std::filesystem::path>& mesh_folders = {});
 
 }  // namespace odori::robot

@@ -87,6 +87,7 @@ struct Builder {
   std::string source;
   std::filesystem::path base_dir;
   std::vector<std::filesystem::path> package_roots;
+  std::vector<std::filesystem::path> mesh_folders;  // --mesh-path: relative meshes too
   MeshLibrary* library = nullptr;
   std::vector<Link> links;
   std::vector<LinkColour> colours;
@@ -100,7 +101,7 @@ struct Builder {
     if (!fresh) return it->second;
     MeshLookup& found = it->second;
     for (const std::filesystem::path& candidate :
-         MeshCandidates(filename, base_dir, package_roots)) {
+         MeshCandidates(filename, base_dir, package_roots, mesh_folders)) {
       std::error_code ec;
       if (!std::filesystem::is_regular_file(candidate, ec)) continue;
       found.path = candidate.string();
@@ -349,6 +350,7 @@ Result<LoadedRobot> LoadUrdfString(std::string_view xml, std::string_view source
   b.source = source;
   b.base_dir = base_dir;
   b.package_roots = options.mesh_paths;
+  b.mesh_folders = options.mesh_paths;
   if (options.ros_package_path)
     for (std::filesystem::path& root : RosPackagePath()) b.package_roots.push_back(std::move(root));
   b.library = options.meshes ? options.meshes : &SharedMeshLibrary();

@@ -15,7 +15,8 @@ namespace odori::robot {
 /// Where a URDF's meshes are looked for, and read.
 struct UrdfOptions {
   /// Folders for `package://pkg/...` meshes, searched first, in order: each holds `pkg/` or is
-  /// it (`odori ... --mesh-path DIR`).
+  /// it (`odori ... --mesh-path DIR`); relative mesh paths are looked for in them too, after
+  /// the URDF's own folder.
   std::vector<std::filesystem::path> mesh_paths;
   /// Then the folders of $ROS_PACKAGE_PATH, the same way.
   bool ros_package_path = true;

@@ -229,6 +229,31 @@ fails "--mesh-path must exist" "--mesh-path" "$odori" robot info "$bot" --mesh-p
 # A stored space's robot rebuilt with --mesh-path draws the same (odori's NAO has no meshes).
 check "render posture with --mesh-path" "$odori" render posture --db "$db" 13 -o "$work/p_mesh.png" --view three-quarter --mesh-path "$work/pkgs"
 check "same picture" cmp "$work/p.png" "$work/p_mesh.png"
+# A space made for a mesh robot: the space keeps the URDF's text, so every command that draws
+# it says again where its meshes are; those that do not draw it say nothing of them.
+cat >"$work/bot/meshbot-space.json" <<'JSON'
+{"format": "odori-space-config", "version": 1, "name": "meshbot",
+ "robot": {"urdf": "meshbot.urdf"},
+ "limbs": [{"name": "N", "joints": ["neck"], "constraint": 0, "neighborhood": 1}]}
+JSON
+cat >"$work/bot/turns.json" <<'JSON'
+{"format": "odori-demonstration", "version": 1, "name": "turns", "units": "deg",
+ "joints": ["neck"], "poses": [{"time": 0, "values": [0]}, {"time": 1, "values": [40]}]}
+JSON
+mdb=$work/meshbot.sqlite
+check "mesh space init with --mesh-path" env -u ROS_PACKAGE_PATH "$odori" space init --db "$mdb" --config "$work/bot/meshbot-space.json" --mesh-path "$work/pkgs"
+cp "$work/err" "$work/m.err"; check "init: every mesh found" test ! -s "$work/m.err"
+check "mesh space learns" env -u ROS_PACKAGE_PATH "$odori" space learn --db "$mdb" "$work/bot/turns.json"
+cp "$work/err" "$work/m.err"; check "learning does not draw: no mesh note" test ! -s "$work/m.err"
+mposture=$(sqlite3 "$mdb" "SELECT max(id) FROM posture")
+check "mesh posture without --mesh-path" env -u ROS_PACKAGE_PATH "$odori" render posture --db "$mdb" "$mposture" -o "$work/mp.png"
+cp "$work/err" "$work/m.err"
+check "stored robot: one summary line" test "$(grep -c 'warning' "$work/m.err")" -eq 1
+check "stored robot: both missing" grep -qF "2 of 2 mesh files not found" "$work/m.err"
+check "stored robot: the note" grep -qF "give --mesh-path DIR with DIR holding bot_meshes/" "$work/m.err"
+check "mesh posture with --mesh-path" env -u ROS_PACKAGE_PATH "$odori" render posture --db "$mdb" "$mposture" -o "$work/mp2.png" --mesh-path "$work/pkgs" --mesh-path "$work/bot"
+cp "$work/err" "$work/m.err"; check "stored robot, meshes found: no warning" test ! -s "$work/m.err"
+check "the meshes change the picture" bash -c "! cmp -s '$work/mp.png' '$work/mp2.png'"
 
 printf 'garbage that is not sqlite, long enough to hold a header page...' >"$work/junk.sqlite"
 fails "corrupt database" "left untouched" "$odori" space show --db "$work/junk.sqlite"

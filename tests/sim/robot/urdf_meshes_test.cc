@@ -123,6 +123,11 @@ TEST(MeshPathsTest, CandidatesFollowTheRosConvention) {
                 "/opt/nao_meshes/nao_meshes/meshes/a.dae", "/r/urdf/meshes/a.dae"}));
   EXPECT_EQ(MeshCandidates("meshes/a.stl", urdf_dir, roots),
             std::vector<std::filesystem::path>{"/r/urdf/meshes/a.stl"});
+  // A stored space's URDF has forgotten its folder: relative meshes in the --mesh-path folders.
+  EXPECT_EQ(MeshCandidates("meshes/a.stl", ".", roots, {"/bot"}),
+            (std::vector<std::filesystem::path>{"./meshes/a.stl", "/bot/meshes/a.stl"}));
+  EXPECT_EQ(MeshCandidates("/m/a.stl", urdf_dir, roots, {"/bot"}),
+            std::vector<std::filesystem::path>{"/m/a.stl"});
   EXPECT_EQ(MeshCandidates("file:///m/a.stl", urdf_dir, roots),
             std::vector<std::filesystem::path>{"/m/a.stl"});
   EXPECT_EQ(MeshCandidates("file://m/a.stl", urdf_dir, roots),
