@@ -113,6 +113,12 @@ struct Reader {
       return Fail(source + ": " + at + "." + key, "must be an integer");
     return o[key].get<std::int64_t>();
   }
+  Result<Unit> UnitOf(const json& o, const std::string& at) const {
+    ODORI_ASSIGN_OR_RETURN(name, String(o, "unit", at));
+    auto unit = ParseUnit(name);
+    if (!unit) return Fail(source + ": " + at + ".unit", "must be \"deg\" or \"percent\"");
+    return *unit;
+  }
   Result<const json*> Array(const json& o, const char* key, const std::string& at) const {
     if (!o.contains(key) || !o[key].is_array())
       return Fail(source + ": " + at + (at.empty() ? "" : ".") + key, "must be an array");
@@ -153,10 +159,8 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
     ODORI_ASSIGN_OR_RETURN(jname, rd.String(j, "name", at));
     ODORI_ASSIGN_OR_RETURN(lower, rd.Number(j, "lower", at));
     ODORI_ASSIGN_OR_RETURN(upper, rd.Number(j, "upper", at));
-    ODORI_ASSIGN_OR_RETURN(unit_name, rd.String(j, "unit", at));
-    auto unit = ParseUnit(unit_name);
-    if (!unit) return Fail(src + ": " + at + ".unit", "must be \"deg\" or \"percent\"");
-    def.joints.push_back({jname, lower, upper, *unit});
+    ODORI_ASSIGN_OR_RETURN(unit, rd.UnitOf(j, at));
+    def.joints.push_back({jname, lower, upper, unit});
   }
   ODORI_ASSIGN_OR_RETURN(limbs, rd.Array(doc, "limbs", ""));
   for (std::size_t i = 0; i < limbs->size(); ++i) {
@@ -229,16 +233,14 @@ Result<DanceSpace> ReadSpaceJson(std::string_view text, std::string_view source_
         if (!item.is_object()) return Fail(src + ": " + cat, "must be an object");
         JointClamp jc;
         ODORI_ASSIGN_OR_RETURN(joint, rd.String(item, "joint", cat));
-        ODORI_ASSIGN_OR_RETURN(unit_name, rd.String(item, "unit", cat));
+        ODORI_ASSIGN_OR_RETURN(unit, rd.UnitOf(item, cat));
         ODORI_ASSIGN_OR_RETURN(count, rd.Integer(item, "clamped", cat));
         ODORI_ASSIGN_OR_RETURN(total, rd.Integer(item, "values", cat));
         ODORI_ASSIGN_OR_RETURN(excess, rd.Number(item, "largest_excess", cat));
-        auto unit = ParseUnit(unit_name);
-        if (!unit) return Fail(src + ": " + cat + ".unit", "must be \"deg\" or \"percent\"");
         if (count < 1 || total < count || excess < 0)
           return Fail(src + ": " + cat, "needs 1 <= clamped <= values and largest_excess >= 0");
         jc.joint = joint;
-        jc.unit = *unit;
+        jc.unit = unit;
         jc.clamped = count;
         jc.values = total;
         jc.largest_excess = excess;

@@ -12,6 +12,7 @@
 #include "renders/renderer.h"
 #include "sim/robot/kinematics.h"
 #include "sim/robot/urdf_loader.h"
+#include "tests/renders/shared_renderer.h"
 #include "tests/sim/robot/mesh_files.h"
 
 namespace odori::renders {
@@ -97,14 +98,7 @@ const Files& Bot() {
 }
 const robot::RobotModel& Model() { return Bot().loaded.model; }
 
-Renderer& SharedRenderer() {
-  static std::unique_ptr<Renderer> renderer = [] {
-    auto r = Renderer::Create();
-    EXPECT_TRUE(r.ok()) << r.error().ToString();
-    return std::move(*r);
-  }();
-  return *renderer;
-}
+using testing::SharedRenderer;
 
 RenderSettings Plain() {
   RenderSettings s;

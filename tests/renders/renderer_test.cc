@@ -9,6 +9,7 @@
 #include "renders/image_io.h"
 #include "renders/posture_render.h"
 #include "sim/robot/kinematics.h"
+#include "tests/renders/shared_renderer.h"
 #include "tests/sim/robot/test_robot.h"
 
 namespace odori::renders {
@@ -33,14 +34,7 @@ Eigen::VectorXd Standing() {
   return q;
 }
 
-Renderer& SharedRenderer() {
-  static std::unique_ptr<Renderer> renderer = [] {
-    auto r = Renderer::Create();
-    EXPECT_TRUE(r.ok()) << r.error().ToString();
-    return std::move(*r);
-  }();
-  return *renderer;
-}
+using testing::SharedRenderer;
 
 struct Shot {
   Eigen::VectorXd q;
