@@ -114,6 +114,11 @@ endif()
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR})
 
+# Journals an earlier build wrote replay to the digests they recorded, and are served again.
+add_test(NAME recorded_journals_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/recorded_journals_test.sh $<TARGET_FILE:odori>)
+set_tests_properties(recorded_journals_test PROPERTIES TIMEOUT 600)
+
 # `odori observe` on synthetic material (a dancer and its music, written by the tool below).
 add_executable(make_observation_material server/observe/make_observation_material.cc)
 target_link_libraries(make_observation_material PRIVATE odori_observe)
