@@ -3,7 +3,9 @@
 # orders, the session itself as a deterministic state machine (commands in, events out), and
 # its journal in the database.
 odori_library(odori_session
-  SOURCES panel_score.cc panel_agreement.cc evolution.cc routine_rounds.cc session_engine.cc
+  SOURCES panel_score.cc panel_agreement.cc evolution.cc routine_rounds.cc candidates.cc
+    score_sheet.cc hidden_items.cc
+    session_engine.cc
     session_command.cc session_journal.cc
     session_replay.cc session_export.cc
   PUBLIC_DEPS odori_common odori_space odori_protocol odori_store odori_learn

@@ -32,15 +32,6 @@ std::vector<protocol::Criterion> PaperCriteria() {
 
 }  // namespace
 
-std::string SessionEngine::PairKey(const std::string& evaluator, const std::string& candidate) {
-  std::string key;
-  key.reserve(evaluator.size() + candidate.size() + 1);
-  key += evaluator;
-  key += '\x1f';  // not allowed in either id
-  key += candidate;
-  return key;
-}
-
 std::string_view PhaseName(Phase phase) {
   switch (phase) {
     case Phase::kCreated:
@@ -55,27 +46,6 @@ std::string_view PhaseName(Phase phase) {
       return "finished";
   }
   return "created";
-}
-
-std::string CandidateId(int generation, std::size_t n) {
-  return "g" + std::to_string(generation) + "c" + std::to_string(n);
-}
-
-std::optional<int> GenerationOfCandidate(std::string_view candidate) {
-  // "g", digits, "c", digits: the digits between are the generation (at most nine of them,
-  // so that it fits an int).
-  const std::size_t c = candidate.find('c', 1);
-  if (candidate.size() < 4 || candidate[0] != 'g' || c == std::string_view::npos || c == 1 ||
-      c + 1 == candidate.size() || c > 10)
-    return std::nullopt;
-  int generation = 0;
-  for (std::size_t i = 1; i < c; ++i) {
-    if (candidate[i] < '0' || candidate[i] > '9') return std::nullopt;
-    generation = generation * 10 + (candidate[i] - '0');
-  }
-  for (std::size_t i = c + 1; i < candidate.size(); ++i)
-    if (candidate[i] < '0' || candidate[i] > '9') return std::nullopt;
-  return generation;
 }
 
 SessionEngine::SessionEngine(std::string id, const space::DanceSpace& space, SessionConfig config,
@@ -229,11 +199,9 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   ++generation_;
   candidates_.clear();
   orders_.clear();
-  scored_.clear();
-  done_.clear();
+  scores_.BeginGeneration();
   candidate_index_.clear();
-  hidden_count_ = 0;
-  unscored_ = 0;
+  hidden_.BeginGeneration();
   unchecked_.clear();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
     const std::string cid = CandidateId(generation_, i);
@@ -390,7 +358,9 @@ void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEven
   }
   json data{{"evaluator", evaluator}, {"generation", generation_}};
   if (config_.reference || config_.repeats > 0) {
-    AddHiddenItems(evaluator, &order);
+    hidden_.HideIn(&order, evaluator, generation_, candidates_.size(),
+                   config_.reference ? &base_.elements : nullptr, config_.repeats, scores_,
+                   history_, &random_);
     // Hidden items are not in generation.started: the evaluator learns what each item is here.
     json elements = json::array();
     for (const std::string& c : order) elements.push_back(*GenomeOf(c));
@@ -398,33 +368,8 @@ void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEven
   }
   data["order"] = order;
   events->push_back(Emit("candidates.assigned", data.dump(), evaluator));
-  unscored_ += order.size();
+  scores_.Give(order.size());
   orders_[evaluator] = std::move(order);
-}
-
-void SessionEngine::AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order) {
-  // Hidden items are numbered on from the generation's candidates, so nothing tells them apart.
-  auto hide = [&](Genome genome, std::string original) {
-    const std::string id =
-        CandidateId(generation_, candidates_.size() + static_cast<std::size_t>(hidden_count_++));
-    hidden_[id] = HiddenItem{evaluator, std::move(genome), generation_, std::move(original)};
-    order->insert(order->begin() + static_cast<std::ptrdiff_t>(random_.Below(order->size() + 1)), id);
-  };
-  if (config_.reference) hide(base_.elements, "");
-  if (config_.repeats <= 0) return;
-  // What this evaluator scored in earlier generations, in an order that does not depend on
-  // how the scores are stored.
-  std::vector<std::pair<int, std::string>> earlier;
-  for (const auto& [score_id, s] : scores_)
-    if (s.evaluator == evaluator && s.generation < generation_ && !hidden_.count(s.candidate))
-      earlier.emplace_back(s.generation, s.candidate);
-  std::sort(earlier.begin(), earlier.end());
-  for (int k = 0; k < config_.repeats && !earlier.empty(); ++k) {
-    const std::size_t pick = random_.Below(earlier.size());
-    const std::string original = earlier[pick].second;
-    earlier.erase(earlier.begin() + static_cast<std::ptrdiff_t>(pick));
-    hide(*GenomeOf(original), original);
-  }
 }
 
 void SessionEngine::RouteGeneration() {
@@ -646,7 +591,7 @@ Outcome SessionEngine::MachineLearned(int generation,
 const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
   if (auto it = candidate_index_.find(candidate); it != candidate_index_.end())
     return &candidates_[it->second].second;
-  if (auto it = hidden_.find(candidate); it != hidden_.end()) return &it->second.genome;
+  if (const HiddenItem* hidden = hidden_.Find(candidate)) return &hidden->genome;
   if (auto it = fallen_.find(candidate); it != fallen_.end()) return &it->second;
   for (const auto& generation : history_)
     for (const CandidateResult& r : generation)
@@ -655,45 +600,7 @@ const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
 }
 
 EvaluatorChecks SessionEngine::ChecksOf(const std::string& evaluator) const {
-  EvaluatorChecks checks;
-  std::size_t retention = 0;  // the paper's retention criterion, else the first
-  for (std::size_t c = 0; c < config_.criteria.size(); ++c)
-    if (config_.criteria[c].name == "basic feature retention") retention = c;
-  const protocol::Criterion& r = config_.criteria[retention];
-  std::unordered_map<std::string, const StoredScore*> mine;
-  for (const auto& [score_id, s] : scores_)
-    if (s.evaluator == evaluator) mine[s.candidate] = &s;
-  auto value = [](const StoredScore& s, const std::string& name) {
-    for (const auto& [n, v] : s.scores)
-      if (n == name) return v;
-    return 0;
-  };
-  double difference = 0.0;
-  for (const auto& [candidate, s] : mine) {
-    const auto hidden = hidden_.find(candidate);
-    if (hidden == hidden_.end()) continue;
-    if (hidden->second.original.empty()) {
-      ++checks.reference_shown;
-      if (2 * value(*s, r.name) < r.min + r.max) ++checks.reference_low;
-      continue;
-    }
-    const auto first = mine.find(hidden->second.original);
-    if (first == mine.end()) continue;
-    ++checks.repeats;
-    for (const protocol::Criterion& c : config_.criteria)
-      difference += std::abs(value(*s, c.name) - value(*first->second, c.name)) /
-                    static_cast<double>(config_.criteria.size());
-  }
-  if (checks.repeats > 0) checks.repeat_difference = difference / checks.repeats;
-  if (checks.reference_shown > 0 && checks.reference_low * 100 > 15 * checks.reference_shown)
-    checks.flags.push_back("scored the hidden reference low on retention in " +
-                           std::to_string(checks.reference_low) + " of " +
-                           std::to_string(checks.reference_shown) + " showings (over 15%)");
-  if (checks.repeats >= 2 && checks.repeat_difference > 2.0)
-    checks.flags.push_back("scores a repeated candidate " +
-                           std::to_string(checks.repeat_difference).substr(0, 4) +
-                           " points apart on average (over 2)");
-  return checks;
+  return hidden_.ChecksOf(evaluator, scores_, config_.criteria);
 }
 
 std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string& evaluator) const {
@@ -703,8 +610,8 @@ std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string
 }
 
 Outcome SessionEngine::Score(const std::string& evaluator, const protocol::ScoreSubmit& s) {
-  if (auto used = scores_.find(s.score_id); used != scores_.end()) {
-    const StoredScore& prior = used->second;
+  if (const StoredScore* used = scores_.Find(s.score_id)) {
+    const StoredScore& prior = *used;
     if (prior.evaluator == evaluator && prior.candidate == s.candidate &&
         prior.scores == s.scores && prior.comment == s.comment)
       return std::vector<SessionEvent>{};  // the same score again: already counted
@@ -717,9 +624,9 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
   const auto order = orders_.find(evaluator);
   if (order == orders_.end())
     return Refuse(ErrorCode::kForbidden, "this evaluator has no candidates in this generation");
-  const auto hidden = hidden_.find(s.candidate);
-  const bool is_hidden = hidden != hidden_.end() && hidden->second.generation == generation_;
-  if (is_hidden && hidden->second.evaluator != evaluator)
+  const HiddenItem* hidden = hidden_.Find(s.candidate);
+  const bool is_hidden = hidden && hidden->generation == generation_;
+  if (is_hidden && hidden->evaluator != evaluator)
     return Refuse(ErrorCode::kForbidden,
                   "candidate " + s.candidate + " was not given to this evaluator", "candidate");
   if (!is_hidden && !candidate_index_.count(s.candidate))
@@ -733,8 +640,8 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       std::find(order->second.begin(), order->second.end(), s.candidate) == order->second.end())
     return Refuse(ErrorCode::kForbidden,
                   "candidate " + s.candidate + " was not given to this evaluator", "candidate");
-  std::string pair = PairKey(evaluator, s.candidate);
-  if (scored_.count(pair))
+  std::string pair = ScoreSheet::PairKey(evaluator, s.candidate);
+  if (scores_.HasScored(pair))
     return Refuse(ErrorCode::kConflict, "candidate " + s.candidate + " is already scored",
                   "candidate");
   // Exactly the session's criteria, each within its range.
@@ -756,11 +663,7 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       return Refuse(ErrorCode::kBadRequest, "scores." + c.name + ": is missing",
                     "scores." + c.name);
 
-  scores_.emplace(s.score_id,
-                  StoredScore{evaluator, s.candidate, s.scores, s.comment, generation_});
-  scored_.emplace(std::move(pair), s.score_id);
-  const std::size_t done = ++done_[evaluator];
-  --unscored_;
+  const std::size_t done = scores_.Record(std::move(pair), evaluator, s, generation_);
   for (const auto& [name, value] : s.scores) Fold(name + "=" + std::to_string(value));
   Fold(s.comment);
   std::vector<SessionEvent> events;
@@ -783,7 +686,7 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
 
 void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events) {
   // A generation waits for the expected panel, then for everyone who was given it.
-  if (orders_.empty() || unscored_ > 0 || static_cast<int>(orders_.size()) < config_.panel) return;
+  if (orders_.empty() || scores_.unscored() > 0 || static_cast<int>(orders_.size()) < config_.panel) return;
 
   std::vector<CandidateResult> results;
   std::vector<Scored> scored;
@@ -807,9 +710,9 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
     for (const protocol::Criterion& c : config_.criteria) {
       std::vector<int> values;
       for (const auto& [evaluator, order] : orders_) {
-        auto it = scored_.find(PairKey(evaluator, cid));
-        if (it == scored_.end()) continue;
-        for (const auto& [name, value] : scores_.at(it->second).scores)
+        const StoredScore* score = scores_.ScoreOf(ScoreSheet::PairKey(evaluator, cid));
+        if (!score) continue;
+        for (const auto& [name, value] : score->scores)
           if (name == c.name) values.push_back(value);
       }
       r.criteria.push_back(Aggregate(values));
@@ -887,7 +790,7 @@ std::uint64_t SessionEngine::Digest() const {
   std::string text = id_;
   for (const std::string& part :
        {std::string(PhaseName(phase_)), std::to_string(generation_), std::to_string(seq_),
-        std::to_string(random_.state()), std::to_string(panel_.size()), std::to_string(unscored_),
+        std::to_string(random_.state()), std::to_string(panel_.size()), std::to_string(scores_.unscored()),
         std::to_string(scores_.size()), std::to_string(history_hash_)}) {
     text += '|';
     text += part;
@@ -904,11 +807,6 @@ std::uint64_t SessionEngine::Digest() const {
 
 namespace odori::session {
 
-std::size_t SessionEngine::ScoresBy(const std::string& evaluator) const {
-  return static_cast<std::size_t>(std::count_if(
-      scores_.begin(), scores_.end(), [&](const auto& s) { return s.second.evaluator == evaluator; }));
-}
-
 RatingTable SessionEngine::Ratings(int generation, std::size_t criterion) const {
   if (generation < 0 || criterion >= config_.criteria.size()) return {};
   // Rows in creation order: the finished generations keep their results best first, so their
@@ -923,20 +821,7 @@ RatingTable SessionEngine::Ratings(int generation, std::size_t criterion) const 
       return a.size() != b.size() ? a.size() < b.size() : a < b;
     });
   }
-  std::unordered_map<std::string, std::size_t> row_of, column_of;
-  for (std::size_t i = 0; i < rows.size(); ++i) row_of[rows[i]] = i;
-  for (std::size_t i = 0; i < panel_.size(); ++i) column_of[panel_[i]] = i;
-  RatingTable table(rows.size(), std::vector<std::optional<double>>(panel_.size()));
-  const std::string& name = config_.criteria[criterion].name;
-  for (const auto& [score_id, s] : scores_) {
-    if (s.generation != generation) continue;
-    auto row = row_of.find(s.candidate);
-    auto column = column_of.find(s.evaluator);
-    if (row == row_of.end() || column == column_of.end()) continue;
-    for (const auto& [criterion_name, value] : s.scores)
-      if (criterion_name == name) table[row->second][column->second] = value;
-  }
-  return table;
+  return scores_.Ratings(generation, config_.criteria[criterion].name, rows, panel_);
 }
 
 }  // namespace odori::session

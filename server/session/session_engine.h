@@ -13,12 +13,15 @@
 
 #include "common/result.h"
 #include "protocol/messages.h"
+#include "server/session/candidates.h"
 #include "server/session/evolution.h"
+#include "server/session/hidden_items.h"
 #include "server/session/machine_scorer.h"
 #include "server/session/panel_agreement.h"
 #include "server/session/panel_score.h"
 #include "server/session/random.h"
 #include "server/session/routine_rounds.h"
+#include "server/session/score_sheet.h"
 #include "server/space/dance_space.h"
 
 namespace odori::session {
@@ -55,23 +58,8 @@ struct SessionConfig {
   RoutineRoundsConfig routines;
 };
 
-/// What the hidden items say about one evaluator (whole session).
-struct EvaluatorChecks {
-  int reference_shown = 0;  ///< hidden references scored
-  int reference_low = 0;    ///< of which scored below the middle of the retention scale
-  int repeats = 0;          ///< repeats scored
-  double repeat_difference = 0.0;  ///< mean |repeat - first score| over criteria and repeats
-  /// Screening rules the evaluator trips, for the operator to judge (never applied silently).
-  std::vector<std::string> flags;
-};
-
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
 std::string_view PhaseName(Phase phase);
-
-/// A generation's n-th item ("g3c17"): candidates, their replacements and hidden items alike.
-std::string CandidateId(int generation, std::size_t n);
-/// The generation a candidate id names; nullopt for text that is not one.
-std::optional<int> GenerationOfCandidate(std::string_view candidate);
 
 /// A refused command: the protocol's error code and a message naming what is wrong.
 struct Refusal {
@@ -87,17 +75,6 @@ struct SessionEvent {
   std::string name;
   std::string data_json;
   std::string evaluator;
-};
-
-/// One candidate's outcome in a finished generation.
-struct CandidateResult {
-  std::string candidate;
-  Genome genome;
-  std::vector<PanelScore> criteria;  ///< in the session's criteria order
-  double fitness = 0.0;              ///< mean of the criteria's final scores
-  /// Scored by the machine evaluator alone: each criterion's final is its prediction (count 0,
-  /// spread its uncertainty).
-  bool machine = false;
 };
 
 /// A routine of a checked routine session danced in physics before anyone sees it.
@@ -178,15 +155,16 @@ class SessionEngine {
   [[nodiscard]] std::optional<std::vector<std::string>> OrderOf(const std::string& evaluator) const;
   /// Whether the evaluator has scored the candidate in the current generation.
   [[nodiscard]] bool HasScored(const std::string& evaluator, const std::string& candidate) const {
-    return scored_.count(PairKey(evaluator, candidate)) > 0;
+    return scores_.HasScored(ScoreSheet::PairKey(evaluator, candidate));
   }
   /// How many of the current generation's candidates the evaluator has scored.
   [[nodiscard]] std::size_t DoneBy(const std::string& evaluator) const {
-    auto it = done_.find(evaluator);
-    return it == done_.end() ? 0 : it->second;
+    return scores_.DoneBy(evaluator);
   }
   /// Every score the evaluator has given in the session.
-  [[nodiscard]] std::size_t ScoresBy(const std::string& evaluator) const;
+  [[nodiscard]] std::size_t ScoresBy(const std::string& evaluator) const {
+    return scores_.ScoresBy(evaluator);
+  }
   /// One generation's ratings on one criterion (by index): its candidates (rows, creation
   /// order) by the panel's evaluators (columns, joining order), for the panel's agreement.
   [[nodiscard]] RatingTable Ratings(int generation, std::size_t criterion) const;
@@ -212,7 +190,7 @@ class SessionEngine {
   /// The machine evaluator of a semi-interactive session (null otherwise).
   [[nodiscard]] const MachineScorer* machine_scorer() const { return scorer_.get(); }
   /// Every finished generation's results, best first within each.
-  [[nodiscard]] const std::vector<std::vector<CandidateResult>>& history() const {
+  [[nodiscard]] const GenerationHistory& history() const {
     return history_;
   }
   /// A 64-bit digest of the state: its position (phase, generation, seq, random state, counts)
@@ -245,20 +223,6 @@ class SessionEngine {
   /// away, in turn.
   std::vector<Genome> ChooseBredAhead(const std::vector<Scored>& scored);
 
-  struct StoredScore {
-    std::string evaluator, candidate;
-    std::vector<std::pair<std::string, int>> scores;
-    std::string comment;
-    int generation = 0;
-  };
-  /// A hidden item given to one evaluator: the reference, or a repeat of `original`.
-  struct HiddenItem {
-    std::string evaluator;
-    Genome genome;
-    int generation = 0;
-    std::string original;  ///< empty for the reference
-  };
-  void AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order);
   /// Predicts the new generation's candidates and decides which of them humans see.
   void RouteGeneration();
   /// Measures the machine on the generation's held-out human scores (into the generation's
@@ -277,16 +241,11 @@ class SessionEngine {
   std::vector<std::string> panel_;  ///< evaluators in joining order
   std::vector<std::pair<std::string, Genome>> candidates_;
   std::map<std::string, std::vector<std::string>> orders_;  ///< evaluator -> candidate ids
-  static std::string PairKey(const std::string& evaluator, const std::string& candidate);
 
-  std::unordered_map<std::string, StoredScore> scores_;  ///< score_id -> score, whole session
-  std::unordered_map<std::string, std::string> scored_;  ///< PairKey -> score_id, this generation
-  std::vector<std::vector<CandidateResult>> history_;
-  std::map<std::string, std::size_t> done_;  ///< evaluator -> candidates scored, this generation
+  ScoreSheet scores_;
+  GenerationHistory history_;
   std::unordered_map<std::string, std::size_t> candidate_index_;  ///< this generation's
-  std::map<std::string, HiddenItem> hidden_;  ///< every hidden item of the session, by id
-  int hidden_count_ = 0;                      ///< hidden items made this generation
-  std::size_t unscored_ = 0;  ///< (evaluator, candidate) pairs given and not yet scored
+  HiddenItems hidden_;
   std::uint64_t history_hash_ = 0xcbf29ce484222325ull;
   /// Genomes the screen turned away since the last generation began (shared with the screen
   /// wrapper in settings_, so it survives the engine being moved).

@@ -1,0 +1,77 @@
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "protocol/messages.h"
+#include "server/session/panel_agreement.h"
+
+namespace odori::session {
+
+/// One score a session accepted, as it keeps it.
+struct StoredScore {
+  std::string evaluator, candidate;
+  std::vector<std::pair<std::string, int>> scores;  ///< criterion name -> value
+  std::string comment;
+  int generation = 0;
+};
+
+/// Every score a session has accepted (by score_id, whole session), and who has scored what
+/// in the current generation: the one place a score is kept once the engine has checked it.
+class ScoreSheet {
+ public:
+  /// What names an (evaluator, candidate) pair of the current generation.
+  static std::string PairKey(const std::string& evaluator, const std::string& candidate);
+
+  /// The score accepted under `score_id` in any generation; null if none was.
+  [[nodiscard]] const StoredScore* Find(const std::string& score_id) const {
+    auto it = scores_.find(score_id);
+    return it == scores_.end() ? nullptr : &it->second;
+  }
+  /// The current generation's score of a pair (PairKey); null if it has none.
+  [[nodiscard]] const StoredScore* ScoreOf(const std::string& pair) const {
+    auto it = scored_.find(pair);
+    return it == scored_.end() ? nullptr : &scores_.at(it->second);
+  }
+  [[nodiscard]] bool HasScored(const std::string& pair) const { return scored_.count(pair) > 0; }
+  /// How many of the current generation's candidates the evaluator has scored.
+  [[nodiscard]] std::size_t DoneBy(const std::string& evaluator) const {
+    auto it = done_.find(evaluator);
+    return it == done_.end() ? 0 : it->second;
+  }
+  /// Every score the evaluator has given in the session.
+  [[nodiscard]] std::size_t ScoresBy(const std::string& evaluator) const;
+  /// Scores accepted in the whole session.
+  [[nodiscard]] std::size_t size() const { return scores_.size(); }
+  /// (evaluator, candidate) pairs of the current generation given and not yet scored.
+  [[nodiscard]] std::size_t unscored() const { return unscored_; }
+  /// Every accepted score by score_id, in no particular order.
+  [[nodiscard]] const std::unordered_map<std::string, StoredScore>& all() const { return scores_; }
+
+  /// A new generation: nothing given or scored in it yet.
+  void BeginGeneration();
+  /// `count` more pairs given to be scored.
+  void Give(std::size_t count) { unscored_ += count; }
+  /// Keeps a checked score of `pair` (PairKey, not yet scored) under its unused score_id;
+  /// returns how many of the generation's candidates its evaluator has now scored.
+  std::size_t Record(std::string pair, const std::string& evaluator,
+                     const protocol::ScoreSubmit& score, int generation);
+
+  /// One generation's ratings on one criterion: `rows` (candidate ids) by `columns` (evaluator
+  /// ids), empty where a pair has no score.
+  [[nodiscard]] RatingTable Ratings(int generation, const std::string& criterion,
+                                    const std::vector<std::string>& rows,
+                                    const std::vector<std::string>& columns) const;
+
+ private:
+  std::unordered_map<std::string, StoredScore> scores_;  ///< score_id -> score, whole session
+  std::unordered_map<std::string, std::string> scored_;  ///< PairKey -> score_id, this generation
+  std::map<std::string, std::size_t> done_;  ///< evaluator -> candidates scored, this generation
+  std::size_t unscored_ = 0;
+};
+
+}  // namespace odori::session
