@@ -14,8 +14,7 @@ void HiddenItems::HideIn(std::vector<std::string>* order, const std::string& eva
                          int repeats, const ScoreSheet& scores, const GenerationHistory& history,
                          Random* random) {
   auto hide = [&](Genome genome, std::string original) {
-    const std::string id =
-        CandidateId(generation, candidates + static_cast<std::size_t>(made_++));
+    const std::string id = CandidateId(generation, candidates + static_cast<std::size_t>(made_++));
     items_[id] = HiddenItem{evaluator, std::move(genome), generation, std::move(original)};
     order->insert(order->begin() + static_cast<std::ptrdiff_t>(random->Below(order->size() + 1)),
                   id);

@@ -14,9 +14,9 @@ namespace odori::session {
 
 /// What the hidden items say about one evaluator (whole session).
 struct EvaluatorChecks {
-  int reference_shown = 0;  ///< hidden references scored
-  int reference_low = 0;    ///< of which scored below the middle of the retention scale
-  int repeats = 0;          ///< repeats scored
+  int reference_shown = 0;         ///< hidden references scored
+  int reference_low = 0;           ///< of which scored below the middle of the retention scale
+  int repeats = 0;                 ///< repeats scored
   double repeat_difference = 0.0;  ///< mean |repeat - first score| over criteria and repeats
   /// Screening rules the evaluator trips, for the operator to judge (never applied silently).
   std::vector<std::string> flags;

@@ -14,8 +14,9 @@ std::string ScoreSheet::PairKey(const std::string& evaluator, const std::string&
 }
 
 std::size_t ScoreSheet::ScoresBy(const std::string& evaluator) const {
-  return static_cast<std::size_t>(std::count_if(
-      scores_.begin(), scores_.end(), [&](const auto& s) { return s.second.evaluator == evaluator; }));
+  return static_cast<std::size_t>(std::count_if(scores_.begin(), scores_.end(), [&](const auto& s) {
+    return s.second.evaluator == evaluator;
+  }));
 }
 
 void ScoreSheet::BeginGeneration() {

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "common/json_writer.h"
+#include "server/session/breeding.h"
 
 namespace odori::session {
 namespace {
@@ -22,9 +23,6 @@ using Outcome = std::variant<std::vector<SessionEvent>, Refusal>;
 Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
   return Refusal{code, std::move(message), std::move(field)};
 }
-
-// For stable sorts, best first: equal fitness keeps the earlier genome first.
-bool FitterFirst(const Scored& a, const Scored& b) { return a.fitness > b.fitness; }
 
 std::vector<protocol::Criterion> PaperCriteria() {
   return {{"basic feature retention", 1, 10}, {"innovation", 1, 10}};
@@ -121,7 +119,7 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
   }
   SessionEngine engine(std::move(id), space, std::move(config), std::move(settings), *base);
   engine.rejected_ = std::move(rejected);
-  if (engine.config_.machine.enabled) engine.scorer_ = std::move(scorer);
+  if (engine.config_.machine.enabled) engine.machine_.emplace(std::move(scorer), engine.config_.machine);
   return engine;
 }
 
@@ -225,7 +223,7 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
 }
 
 void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
-  if (scorer_) RouteGeneration();
+  if (machine_) machine_->Route(generation_, candidates_);
   json ids = json::array();
   for (const auto& [cid, genome] : candidates_) {
     json item{{"candidate", cid}};
@@ -238,22 +236,23 @@ void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
     } else {
       item["elements"] = genome;
     }
-    if (scorer_) {
-      item["scored_by"] = machine_scored_.count(cid) ? "machine" : "panel";
-      if (auto e = estimates_.find(cid); e != estimates_.end())
-        item["predicted"] = {{"mean", e->second.mean}, {"spread", e->second.spread}};
+    if (machine_) {
+      item["scored_by"] = machine_->ScoresAlone(cid) ? "machine" : "panel";
+      if (const MachineEstimate* e = machine_->EstimateOf(cid))
+        item["predicted"] = {{"mean", e->mean}, {"spread", e->spread}};
     }
     ids.push_back(std::move(item));
   }
   json data{{"generation", generation_}, {"candidates", ids}};
   if (config_.balance_check) data["unbalanced_redrawn"] = *rejected_;
-  if (scorer_) {
-    const MachineGeneration& m = machine_log_.back();
+  if (machine_) {
+    const MachineGeneration& m = machine_->log().back();
+    const std::optional<double> agreement = machine_->agreement();
     data["machine"] = {{"trusted", m.trusted},
                        {"share", m.share},
                        {"human", m.human},
                        {"machine", m.machine},
-                       {"agreement", agreement_ ? json(*agreement_) : json(nullptr)}};
+                       {"agreement", agreement ? json(*agreement) : json(nullptr)}};
   }
   *rejected_ = 0;
   events->push_back(Emit("generation.started", data.dump()));
@@ -347,13 +346,13 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
 
 void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEvent>* events) {
   std::vector<std::string> order;
-  if (machine_scored_.empty()) {
+  if (!machine_ || machine_->scored_alone().empty()) {
     for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
       order.push_back(candidates_[i].first);
   } else {
     std::vector<std::string> human;
     for (const auto& [cid, genome] : candidates_)
-      if (!machine_scored_.count(cid)) human.push_back(cid);
+      if (!machine_->ScoresAlone(cid)) human.push_back(cid);
     for (std::size_t i : ShuffledOrder(human.size(), &random_)) order.push_back(human[i]);
   }
   json data{{"evaluator", evaluator}, {"generation", generation_}};
@@ -372,206 +371,14 @@ void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEven
   orders_[evaluator] = std::move(order);
 }
 
-void SessionEngine::RouteGeneration() {
-  estimates_.clear();
-  machine_scored_.clear();
-  MachineGeneration m;
-  m.generation = generation_;
-  for (const auto& [cid, genome] : candidates_)
-    if (auto e = scorer_->Estimate(genome)) estimates_[cid] = std::move(*e);
-  const std::size_t n = candidates_.size();
-  m.trusted = agreement_ && *agreement_ >= config_.machine.threshold && estimates_.size() == n;
-  if (m.trusted) {
-    // The better the machine agrees, the fewer candidates humans need to see: half of them the
-    // machine's best, half those it is least sure of, so that its errors are where they
-    // matter and where it can learn most.
-    m.share = std::max(config_.machine.min_share, 1.0 - *agreement_);
-    const std::size_t human = std::clamp<std::size_t>(
-        static_cast<std::size_t>(std::ceil(m.share * static_cast<double>(n) - 1e-9)), 2, n);
-    auto average = [](const std::vector<double>& v) {
-      double sum = 0.0;
-      for (double x : v) sum += x;
-      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-    };
-    std::vector<std::size_t> rest(n);
-    for (std::size_t i = 0; i < n; ++i) rest[i] = i;
-    auto take_best = [&](std::size_t count, auto key) {
-      std::stable_sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
-        return key(a) > key(b);
-      });
-      rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(count));
-    };
-    auto estimate = [&](std::size_t i) -> const MachineEstimate& {
-      return estimates_.at(candidates_[i].first);
-    };
-    take_best((human + 1) / 2, [&](std::size_t i) { return average(estimate(i).mean); });
-    take_best(human / 2, [&](std::size_t i) { return average(estimate(i).spread); });
-    for (std::size_t i : rest) machine_scored_.insert(candidates_[i].first);
-  }
-  m.machine = static_cast<int>(machine_scored_.size());
-  m.human = static_cast<int>(n) - m.machine;
-  machine_log_.push_back(m);
-}
-
-std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
-  // The machine has learned once it has two samples (LearnGeneration, just before).
-  const int pool = scorer_ ? config_.machine.pool : 1;
-  if (pool <= 1 || sample_genomes_.size() < 2)
-    return NextGeneration(*space_, scored, settings_, &random_);
-  return config_.machine.ahead > 0 ? ChooseBredAhead(scored) : ChooseFromOnePool(scored);
-}
-
-double SessionEngine::UpperBound(const Genome& genome) const {
-  const auto e = scorer_->Estimate(genome);
-  if (!e) return -std::numeric_limits<double>::infinity();
-  double sum = 0.0;
-  for (std::size_t c = 0; c < e->mean.size(); ++c) sum += e->mean[c] + e->spread[c];
-  return sum / static_cast<double>(e->mean.size());
-}
-
-std::vector<Genome> SessionEngine::ChooseFromOnePool(const std::vector<Scored>& scored) {
-  EvolutionSettings wide = settings_;
-  wide.population = settings_.population * config_.machine.pool;
-  std::vector<Genome> bred = NextGeneration(*space_, scored, wide, &random_);
-  // The elite stay as evolution made them (first); the rest are ranked by the upper bound, so
-  // that the machine's doubt is explored rather than avoided.
-  const std::size_t elite = std::min<std::size_t>(static_cast<std::size_t>(settings_.elite),
-                                                  bred.size());
-  std::vector<std::pair<double, std::size_t>> ranked;
-  for (std::size_t i = elite; i < bred.size(); ++i) ranked.emplace_back(-UpperBound(bred[i]), i);
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Genome> chosen(bred.begin(), bred.begin() + static_cast<std::ptrdiff_t>(elite));
-  for (const auto& [bound, i] : ranked) {
-    if (chosen.size() >= static_cast<std::size_t>(settings_.population)) break;
-    chosen.push_back(std::move(bred[i]));
-  }
-  return chosen;
-}
-
-std::vector<Genome> SessionEngine::ChooseBredAhead(const std::vector<Scored>& scored) {
-  EvolutionSettings wide = settings_;
-  wide.population = settings_.population * config_.machine.pool;
-  const auto population = static_cast<std::size_t>(settings_.population);
-  // Generations bred ahead: evolution goes on with the machine's bound as fitness, each keeping
-  // the population it rates highest, so that what people see has come several steps from what
-  // they scored.
-  std::map<Genome, double> bred;  // every genome bred ahead, with its bound
-  std::vector<Scored> parents = scored, first;
-  for (int r = 0; r <= config_.machine.ahead; ++r) {
-    std::vector<Scored> next;
-    for (Genome& g : NextGeneration(*space_, parents, wide, &random_)) {
-      auto [it, added] = bred.emplace(g, 0.0);
-      if (added) it->second = UpperBound(it->first);
-      next.push_back({std::move(g), it->second});
-    }
-    if (r == 0) first = next;  // one step from what people scored
-    std::stable_sort(next.begin(), next.end(), FitterFirst);
-    next.resize(std::min(next.size(), population));
-    parents = std::move(next);
-  }
-  // Shown: the elite as people scored them; then, in turn, the best of everything bred ahead
-  // and the best one step away, so that a machine that is wrong far off does not take the whole
-  // search with it; never a genome people have scored already.
-  std::vector<Genome> chosen;
-  std::set<Genome> taken;
-  std::vector<Scored> by_panel = scored;
-  std::stable_sort(by_panel.begin(), by_panel.end(), FitterFirst);
-  for (const Scored& s : by_panel)
-    if (chosen.size() < static_cast<std::size_t>(settings_.elite) && taken.insert(s.genome).second)
-      chosen.push_back(s.genome);
-  std::vector<std::pair<double, const Genome*>> far, near;
-  for (const auto& [g, b] : bred)
-    if (!learned_.count(g)) far.emplace_back(b, &g);
-  for (const Scored& f : first)
-    if (!learned_.count(f.genome)) near.emplace_back(f.fitness, &f.genome);
-  for (auto* list : {&far, &near})
-    std::stable_sort(list->begin(), list->end(),
-                     [](const auto& a, const auto& b) { return a.first > b.first; });
-  auto next_of = [&](const auto& list, std::size_t* k) -> const Genome* {
-    while (*k < list.size() && taken.count(*list[*k].second)) ++*k;
-    return *k < list.size() ? list[*k].second : nullptr;
-  };
-  for (std::size_t i = 0, j = 0; chosen.size() < population;) {
-    const Genome* g = chosen.size() % 2 == 1 ? next_of(near, &j) : nullptr;
-    if (!g) g = next_of(far, &i);
-    if (!g) g = next_of(near, &j);
-    if (!g) break;
-    taken.insert(*g);
-    chosen.push_back(*g);
-  }
-  // Should too few new genomes have been bred, evolution's own fill the rest.
-  if (chosen.size() < population)
-    for (Genome& g : NextGeneration(*space_, scored, settings_, &random_))
-      if (chosen.size() < population && taken.insert(g).second) chosen.push_back(std::move(g));
-  return chosen;
-}
-
-void SessionEngine::MeasureAndKeepSamples(const std::vector<CandidateResult>& results) {
-  MachineGeneration& m = machine_log_.back();
-  // Held out: human-scored candidates the machine predicted before seeing their scores, and
-  // whose genome it had not learned from in an earlier generation.
-  const std::size_t criteria = config_.criteria.size();
-  std::vector<std::vector<std::pair<double, double>>> pairs;  // per candidate: (panel, machine)
-  double squared = 0.0;
-  for (const CandidateResult& r : results) {
-    if (r.machine || learned_.count(r.genome)) continue;
-    auto e = estimates_.find(r.candidate);
-    if (e == estimates_.end()) continue;
-    ++m.held_out;
-    pairs.emplace_back();
-    for (std::size_t c = 0; c < criteria; ++c) {
-      pairs.back().emplace_back(r.criteria[c].final, e->second.mean[c]);
-      squared += std::pow(r.criteria[c].final - e->second.mean[c], 2);
-    }
-  }
-  if (m.held_out > 0) m.rmse = std::sqrt(squared / static_cast<double>(m.held_out * criteria));
-  // Agreement pools the held-out candidates of the last few generations: once the machine
-  // scores most of a generation, humans see only its best and its least sure, too few and too
-  // alike to judge it by alone.
-  held_out_.push_back(std::move(pairs));
-  while (held_out_.size() > kAgreementGenerations) held_out_.pop_front();
-  std::vector<RatingTable> tables(criteria);
-  for (const auto& generation : held_out_)
-    for (const auto& candidate : generation)
-      for (std::size_t c = 0; c < criteria; ++c)
-        tables[c].push_back({candidate[c].first, candidate[c].second});
-  if (tables.front().size() >= 3) {
-    std::optional<double> lowest;
-    for (const RatingTable& t : tables) {
-      const auto alpha = KrippendorffAlpha(t, AlphaMetric::kInterval);
-      if (!alpha) {
-        lowest.reset();
-        break;
-      }
-      lowest = lowest ? std::min(*lowest, *alpha) : *alpha;
-    }
-    m.agreement = lowest;
-    if (lowest) agreement_ = lowest;
-  }
-  // Every human score so far: a genome scored again keeps its latest panel score.
-  for (const CandidateResult& r : results) {
-    if (r.machine) continue;
-    std::vector<double> target;
-    for (const PanelScore& p : r.criteria) target.push_back(p.final);
-    auto [it, added] = learned_.emplace(r.genome, sample_genomes_.size());
-    if (added) {
-      sample_genomes_.push_back(r.genome);
-      sample_targets_.push_back(std::move(target));
-    } else {
-      sample_targets_[it->second] = std::move(target);
-    }
-  }
-}
-
 std::unique_ptr<MachineScorer::Lesson> SessionEngine::LessonToLearn() {
   if (!learning_) return nullptr;
-  return scorer_->Prepare(sample_genomes_, sample_targets_);
+  return machine_->LessonToLearn();
 }
 
 Outcome SessionEngine::MachineLearned(int generation,
                                       const std::shared_ptr<MachineScorer::Lesson>& lesson) {
-  if (!scorer_ || !config_.machine.wait_for_learning)
+  if (!machine_ || !config_.machine.wait_for_learning)
     return Refuse(ErrorCode::kBadRequest, "the session does not wait for its machine to learn");
   if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
     return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
@@ -579,9 +386,9 @@ Outcome SessionEngine::MachineLearned(int generation,
     return Refuse(ErrorCode::kConflict, "generation " + std::to_string(generation) +
                                             " is not waiting for the machine to learn");
   if (lesson)
-    scorer_->Adopt(*lesson);
+    machine_->Adopt(*lesson);
   else
-    scorer_->Learn(sample_genomes_, sample_targets_);
+    machine_->Learn();
   learning_ = false;
   std::vector<SessionEvent> events;
   BeginNextOrFinish(std::exchange(learning_scored_, {}), &events);
@@ -691,18 +498,11 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   std::vector<CandidateResult> results;
   std::vector<Scored> scored;
   for (const auto& [cid, genome] : candidates_) {
-    CandidateResult r{cid, genome, {}, 0.0, machine_scored_.count(cid) > 0};
+    CandidateResult r{cid, genome, {}, 0.0, machine_ && machine_->ScoresAlone(cid)};
     if (r.machine) {
-      const MachineEstimate& e = estimates_.at(cid);
-      for (std::size_t c = 0; c < config_.criteria.size(); ++c) {
-        PanelScore p;
-        p.final = std::clamp(e.mean[c], static_cast<double>(config_.criteria[c].min),
-                             static_cast<double>(config_.criteria[c].max));
-        p.mean = p.final;
-        p.spread = e.spread[c];
-        r.criteria.push_back(p);
+      r.criteria = machine_->ScoresOf(cid, config_.criteria);
+      for (const PanelScore& p : r.criteria)
         r.fitness += p.final / static_cast<double>(config_.criteria.size());
-      }
       scored.push_back({genome, r.fitness});
       results.push_back(std::move(r));
       continue;
@@ -732,17 +532,17 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
                                             {"count", r.criteria[c].count},
                                             {"spread", r.criteria[c].spread}};
     out.push_back({{"candidate", r.candidate}, {"fitness", r.fitness}, {"criteria", criteria}});
-    if (scorer_) out.back()["scored_by"] = r.machine ? "machine" : "panel";
+    if (machine_) out.back()["scored_by"] = r.machine ? "machine" : "panel";
   }
   json completed{{"generation", generation_}, {"results", out}};
-  if (scorer_) {
-    MeasureAndKeepSamples(results);
-    const MachineGeneration& m = machine_log_.back();
+  if (machine_) {
+    machine_->MeasureAndKeepSamples(results, config_.criteria.size());
+    const MachineGeneration& m = machine_->log().back();
     auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
     completed["machine"] = {{"agreement", maybe(m.agreement)},
                             {"rmse", maybe(m.rmse)},
                             {"held_out", m.held_out},
-                            {"samples", sample_genomes_.size()}};
+                            {"samples", machine_->samples()}};
   }
   history_.push_back(results);
   events->push_back(Emit("generation.completed", completed.dump()));
@@ -757,13 +557,13 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   }
   // The machine learns from two samples on; a server that trains it on another thread has the
   // generation wait for it.
-  if (scorer_ && sample_genomes_.size() >= 2) {
+  if (machine_ && machine_->samples() >= 2) {
     if (config_.machine.wait_for_learning) {
       learning_ = true;
       learning_scored_ = std::move(scored);
       return;
     }
-    scorer_->Learn(sample_genomes_, sample_targets_);
+    machine_->Learn();
   }
   BeginNextOrFinish(scored, events);
 }
@@ -771,7 +571,9 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
 void SessionEngine::BeginNextOrFinish(const std::vector<Scored>& scored,
                                       std::vector<SessionEvent>* events) {
   if (generation_ + 1 < config_.generations) {
-    BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_) : Breed(scored),
+    BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_)
+                            : BreedNextGeneration(*space_, scored, settings_,
+                                                  machine_ ? &*machine_ : nullptr, &random_),
                     events);
     return;
   }
@@ -781,6 +583,11 @@ void SessionEngine::BeginNextOrFinish(const std::vector<Scored>& scored,
   for (std::size_t i = 0; i < std::min<std::size_t>(3, results.size()); ++i)
     best.push_back({{"candidate", results[i].candidate}, {"fitness", results[i].fitness}});
   events->push_back(Emit("session.finished", json({{"best", best}}).dump()));
+}
+
+const std::vector<MachineGeneration>& SessionEngine::machine_log() const {
+  static const std::vector<MachineGeneration> kNone;
+  return machine_ ? machine_->log() : kNone;
 }
 
 std::uint64_t SessionEngine::Digest() const {

@@ -16,6 +16,7 @@
 #include "server/session/candidates.h"
 #include "server/session/evolution.h"
 #include "server/session/hidden_items.h"
+#include "server/session/machine_routing.h"
 #include "server/session/machine_scorer.h"
 #include "server/session/panel_agreement.h"
 #include "server/session/panel_score.h"
@@ -174,10 +175,10 @@ class SessionEngine {
   /// The hidden-item statistics and screening flags of one evaluator.
   [[nodiscard]] EvaluatorChecks ChecksOf(const std::string& evaluator) const;
   /// What the machine evaluator did in every generation begun (empty without one).
-  [[nodiscard]] const std::vector<MachineGeneration>& machine_log() const { return machine_log_; }
+  [[nodiscard]] const std::vector<MachineGeneration>& machine_log() const;
   /// Whether the machine evaluator scores the candidate of the current generation alone.
   [[nodiscard]] bool MachineScores(const std::string& candidate) const {
-    return machine_scored_.count(candidate) > 0;
+    return machine_ && machine_->ScoresAlone(candidate);
   }
   /// The evaluators in the panel, in joining order.
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
@@ -188,7 +189,9 @@ class SessionEngine {
     return rounds_ ? &*rounds_ : nullptr;
   }
   /// The machine evaluator of a semi-interactive session (null otherwise).
-  [[nodiscard]] const MachineScorer* machine_scorer() const { return scorer_.get(); }
+  [[nodiscard]] const MachineScorer* machine_scorer() const {
+    return machine_ ? &machine_->scorer() : nullptr;
+  }
   /// Every finished generation's results, best first within each.
   [[nodiscard]] const GenerationHistory& history() const {
     return history_;
@@ -210,24 +213,6 @@ class SessionEngine {
   void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
   /// After a finished generation (scored as `scored`): the next one, or the session's end.
   void BeginNextOrFinish(const std::vector<Scored>& scored, std::vector<SessionEvent>* events);
-  /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
-  /// and a pool above 1, what the machine chooses (ChooseBredAhead, or ChooseFromOnePool for
-  /// sessions journaled before `ahead`).
-  std::vector<Genome> Breed(const std::vector<Scored>& scored);
-  /// What the machine rates a genome at its most hopeful: prediction plus spread, averaged over
-  /// the criteria (-infinity when it cannot estimate it).
-  [[nodiscard]] double UpperBound(const Genome& genome) const;
-  /// Sessions journaled before `ahead`: the elite, then the highest bounds of one bred pool.
-  std::vector<Genome> ChooseFromOnePool(const std::vector<Scored>& scored);
-  /// The elite, then genomes bred `ahead` generations on the machine's bounds and one step
-  /// away, in turn.
-  std::vector<Genome> ChooseBredAhead(const std::vector<Scored>& scored);
-
-  /// Predicts the new generation's candidates and decides which of them humans see.
-  void RouteGeneration();
-  /// Measures the machine on the generation's held-out human scores (into the generation's
-  /// machine_log_ entry), then adds them to the samples it learns from.
-  void MeasureAndKeepSamples(const std::vector<CandidateResult>& results);
 
   std::string id_;
   const space::DanceSpace* space_;
@@ -252,7 +237,7 @@ class SessionEngine {
   std::shared_ptr<int> rejected_ = std::make_shared<int>(0);
 
   // The machine evaluator (semi-interactive evolution), when the session has one.
-  std::shared_ptr<MachineScorer> scorer_;
+  std::optional<MachineRouting> machine_;
   std::optional<RoutineRounds> rounds_;  ///< a routine session's Sarsa values
   // A checked routine session's routines of this generation awaiting physics, the falls of
   // each place in the generation, the next candidate number, and every routine that fell.
@@ -260,19 +245,8 @@ class SessionEngine {
   std::map<std::string, int> falls_;
   std::size_t next_candidate_ = 0;
   std::map<std::string, Genome> fallen_;
-  std::vector<MachineGeneration> machine_log_;
-  std::map<std::string, MachineEstimate> estimates_;  ///< this generation's, by candidate
-  std::set<std::string> machine_scored_;              ///< this generation's, by the machine alone
-  std::map<Genome, std::size_t> learned_;  ///< genome -> its sample (the latest panel score)
-  std::vector<Genome> sample_genomes_;
-  std::vector<std::vector<double>> sample_targets_;
   bool learning_ = false;  ///< the finished generation waits for MachineLearned ...
   std::vector<Scored> learning_scored_;  ///< ... and breeds the next one from these
-  std::optional<double> agreement_;  ///< the machine's last measured agreement with the panel
-  /// (panel, machine) final scores per criterion of each held-out candidate, for the last
-  /// kAgreementGenerations generations.
-  static constexpr std::size_t kAgreementGenerations = 3;
-  std::deque<std::vector<std::vector<std::pair<double, double>>>> held_out_;
 };
 
 }  // namespace odori::session

@@ -1,0 +1,126 @@
+#include "server/session/breeding.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <set>
+#include <utility>
+
+namespace odori::session {
+namespace {
+
+// For stable sorts, best first: equal fitness keeps the earlier genome first.
+bool FitterFirst(const Scored& a, const Scored& b) { return a.fitness > b.fitness; }
+
+// What the machine rates a genome at its most hopeful: prediction plus spread, averaged over
+// the criteria (-infinity when it cannot estimate it).
+double UpperBound(const MachineRouting& machine, const Genome& genome) {
+  const auto e = machine.scorer().Estimate(genome);
+  if (!e) return -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (std::size_t c = 0; c < e->mean.size(); ++c) sum += e->mean[c] + e->spread[c];
+  return sum / static_cast<double>(e->mean.size());
+}
+
+// Sessions journaled before `ahead`: the elite, then the highest bounds of one bred pool.
+std::vector<Genome> ChooseFromOnePool(const space::DanceSpace& space,
+                                      const std::vector<Scored>& scored,
+                                      const EvolutionSettings& settings,
+                                      const MachineRouting& machine, Random* random) {
+  EvolutionSettings wide = settings;
+  wide.population = settings.population * machine.config().pool;
+  std::vector<Genome> bred = NextGeneration(space, scored, wide, random);
+  // The elite stay as evolution made them (first); the rest are ranked by the upper bound, so
+  // that the machine's doubt is explored rather than avoided.
+  const std::size_t elite =
+      std::min<std::size_t>(static_cast<std::size_t>(settings.elite), bred.size());
+  std::vector<std::pair<double, std::size_t>> ranked;
+  for (std::size_t i = elite; i < bred.size(); ++i)
+    ranked.emplace_back(-UpperBound(machine, bred[i]), i);
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Genome> chosen(bred.begin(), bred.begin() + static_cast<std::ptrdiff_t>(elite));
+  for (const auto& [bound, i] : ranked) {
+    if (chosen.size() >= static_cast<std::size_t>(settings.population)) break;
+    chosen.push_back(std::move(bred[i]));
+  }
+  return chosen;
+}
+
+// The elite, then genomes bred `ahead` generations on the machine's bounds and one step away,
+// in turn.
+std::vector<Genome> ChooseBredAhead(const space::DanceSpace& space,
+                                    const std::vector<Scored>& scored,
+                                    const EvolutionSettings& settings,
+                                    const MachineRouting& machine, Random* random) {
+  EvolutionSettings wide = settings;
+  wide.population = settings.population * machine.config().pool;
+  const auto population = static_cast<std::size_t>(settings.population);
+  // Generations bred ahead: evolution goes on with the machine's bound as fitness, each keeping
+  // the population it rates highest, so that what people see has come several steps from what
+  // they scored.
+  std::map<Genome, double> bred;  // every genome bred ahead, with its bound
+  std::vector<Scored> parents = scored, first;
+  for (int r = 0; r <= machine.config().ahead; ++r) {
+    std::vector<Scored> next;
+    for (Genome& g : NextGeneration(space, parents, wide, random)) {
+      auto [it, added] = bred.emplace(g, 0.0);
+      if (added) it->second = UpperBound(machine, it->first);
+      next.push_back({std::move(g), it->second});
+    }
+    if (r == 0) first = next;  // one step from what people scored
+    std::stable_sort(next.begin(), next.end(), FitterFirst);
+    next.resize(std::min(next.size(), population));
+    parents = std::move(next);
+  }
+  // Shown: the elite as people scored them; then, in turn, the best of everything bred ahead
+  // and the best one step away, so that a machine that is wrong far off does not take the whole
+  // search with it; never a genome people have scored already.
+  std::vector<Genome> chosen;
+  std::set<Genome> taken;
+  std::vector<Scored> by_panel = scored;
+  std::stable_sort(by_panel.begin(), by_panel.end(), FitterFirst);
+  for (const Scored& s : by_panel)
+    if (chosen.size() < static_cast<std::size_t>(settings.elite) && taken.insert(s.genome).second)
+      chosen.push_back(s.genome);
+  std::vector<std::pair<double, const Genome*>> far, near;
+  for (const auto& [g, b] : bred)
+    if (!machine.HasSample(g)) far.emplace_back(b, &g);
+  for (const Scored& f : first)
+    if (!machine.HasSample(f.genome)) near.emplace_back(f.fitness, &f.genome);
+  for (auto* list : {&far, &near})
+    std::stable_sort(list->begin(), list->end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+  auto next_of = [&](const auto& list, std::size_t* k) -> const Genome* {
+    while (*k < list.size() && taken.count(*list[*k].second)) ++*k;
+    return *k < list.size() ? list[*k].second : nullptr;
+  };
+  for (std::size_t i = 0, j = 0; chosen.size() < population;) {
+    const Genome* g = chosen.size() % 2 == 1 ? next_of(near, &j) : nullptr;
+    if (!g) g = next_of(far, &i);
+    if (!g) g = next_of(near, &j);
+    if (!g) break;
+    taken.insert(*g);
+    chosen.push_back(*g);
+  }
+  // Should too few new genomes have been bred, evolution's own fill the rest.
+  if (chosen.size() < population)
+    for (Genome& g : NextGeneration(space, scored, settings, random))
+      if (chosen.size() < population && taken.insert(g).second) chosen.push_back(std::move(g));
+  return chosen;
+}
+
+}  // namespace
+
+std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
+                                        const std::vector<Scored>& scored,
+                                        const EvolutionSettings& settings,
+                                        const MachineRouting* machine, Random* random) {
+  // The machine has learned once it has two samples (at the end of the generation just scored).
+  const int pool = machine ? machine->config().pool : 1;
+  if (pool <= 1 || machine->samples() < 2) return NextGeneration(space, scored, settings, random);
+  return machine->config().ahead > 0 ? ChooseBredAhead(space, scored, settings, *machine, random)
+                                     : ChooseFromOnePool(space, scored, settings, *machine, random);
+}
+
+}  // namespace odori::session

@@ -1,0 +1,135 @@
+#include "server/session/machine_routing.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "server/session/panel_agreement.h"
+
+namespace odori::session {
+
+MachineRouting::MachineRouting(std::shared_ptr<MachineScorer> scorer, const MachineConfig& config)
+    : scorer_(std::move(scorer)), config_(config) {}
+
+void MachineRouting::Route(int generation,
+                           const std::vector<std::pair<std::string, Genome>>& candidates) {
+  estimates_.clear();
+  alone_.clear();
+  MachineGeneration m;
+  m.generation = generation;
+  for (const auto& [cid, genome] : candidates)
+    if (auto e = scorer_->Estimate(genome)) estimates_[cid] = std::move(*e);
+  const std::size_t n = candidates.size();
+  m.trusted = agreement_ && *agreement_ >= config_.threshold && estimates_.size() == n;
+  if (m.trusted) {
+    // The better the machine agrees, the fewer candidates humans need to see: half of them the
+    // machine's best, half those it is least sure of, so that its errors are where they
+    // matter and where it can learn most.
+    m.share = std::max(config_.min_share, 1.0 - *agreement_);
+    const std::size_t human = std::clamp<std::size_t>(
+        static_cast<std::size_t>(std::ceil(m.share * static_cast<double>(n) - 1e-9)), 2, n);
+    auto average = [](const std::vector<double>& v) {
+      double sum = 0.0;
+      for (double x : v) sum += x;
+      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+    };
+    std::vector<std::size_t> rest(n);
+    for (std::size_t i = 0; i < n; ++i) rest[i] = i;
+    auto take_best = [&](std::size_t count, auto key) {
+      std::stable_sort(rest.begin(), rest.end(),
+                       [&](std::size_t a, std::size_t b) { return key(a) > key(b); });
+      rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(count));
+    };
+    auto estimate = [&](std::size_t i) -> const MachineEstimate& {
+      return estimates_.at(candidates[i].first);
+    };
+    take_best((human + 1) / 2, [&](std::size_t i) { return average(estimate(i).mean); });
+    take_best(human / 2, [&](std::size_t i) { return average(estimate(i).spread); });
+    for (std::size_t i : rest) alone_.insert(candidates[i].first);
+  }
+  m.machine = static_cast<int>(alone_.size());
+  m.human = static_cast<int>(n) - m.machine;
+  log_.push_back(m);
+}
+
+const MachineEstimate* MachineRouting::EstimateOf(const std::string& candidate) const {
+  auto it = estimates_.find(candidate);
+  return it == estimates_.end() ? nullptr : &it->second;
+}
+
+std::vector<PanelScore> MachineRouting::ScoresOf(
+    const std::string& candidate, const std::vector<protocol::Criterion>& criteria) const {
+  const MachineEstimate& e = estimates_.at(candidate);
+  std::vector<PanelScore> scores;
+  for (std::size_t c = 0; c < criteria.size(); ++c) {
+    PanelScore p;
+    p.final = std::clamp(e.mean[c], static_cast<double>(criteria[c].min),
+                         static_cast<double>(criteria[c].max));
+    p.mean = p.final;
+    p.spread = e.spread[c];
+    scores.push_back(p);
+  }
+  return scores;
+}
+
+void MachineRouting::MeasureAndKeepSamples(const std::vector<CandidateResult>& results,
+                                           std::size_t criteria) {
+  MachineGeneration& m = log_.back();
+  // Held out: human-scored candidates the machine predicted before seeing their scores, and
+  // whose genome it had not learned from in an earlier generation.
+  std::vector<std::vector<std::pair<double, double>>> pairs;  // per candidate: (panel, machine)
+  double squared = 0.0;
+  for (const CandidateResult& r : results) {
+    if (r.machine || learned_.count(r.genome)) continue;
+    auto e = estimates_.find(r.candidate);
+    if (e == estimates_.end()) continue;
+    ++m.held_out;
+    pairs.emplace_back();
+    for (std::size_t c = 0; c < criteria; ++c) {
+      pairs.back().emplace_back(r.criteria[c].final, e->second.mean[c]);
+      squared += std::pow(r.criteria[c].final - e->second.mean[c], 2);
+    }
+  }
+  if (m.held_out > 0) m.rmse = std::sqrt(squared / static_cast<double>(m.held_out * criteria));
+  // Agreement pools the held-out candidates of the last few generations: once the machine
+  // scores most of a generation, humans see only its best and its least sure, too few and too
+  // alike to judge it by alone.
+  held_out_.push_back(std::move(pairs));
+  while (held_out_.size() > kAgreementGenerations) held_out_.pop_front();
+  std::vector<RatingTable> tables(criteria);
+  for (const auto& generation : held_out_)
+    for (const auto& candidate : generation)
+      for (std::size_t c = 0; c < criteria; ++c)
+        tables[c].push_back({candidate[c].first, candidate[c].second});
+  if (tables.front().size() >= 3) {
+    std::optional<double> lowest;
+    for (const RatingTable& t : tables) {
+      const auto alpha = KrippendorffAlpha(t, AlphaMetric::kInterval);
+      if (!alpha) {
+        lowest.reset();
+        break;
+      }
+      lowest = lowest ? std::min(*lowest, *alpha) : *alpha;
+    }
+    m.agreement = lowest;
+    if (lowest) agreement_ = lowest;
+  }
+  // Every human score so far: a genome scored again keeps its latest panel score.
+  for (const CandidateResult& r : results) {
+    if (r.machine) continue;
+    std::vector<double> target;
+    for (const PanelScore& p : r.criteria) target.push_back(p.final);
+    auto [it, added] = learned_.emplace(r.genome, sample_genomes_.size());
+    if (added) {
+      sample_genomes_.push_back(r.genome);
+      sample_targets_.push_back(std::move(target));
+    } else {
+      sample_targets_[it->second] = std::move(target);
+    }
+  }
+}
+
+std::unique_ptr<MachineScorer::Lesson> MachineRouting::LessonToLearn() {
+  return scorer_->Prepare(sample_genomes_, sample_targets_);
+}
+
+}  // namespace odori::session

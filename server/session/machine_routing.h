@@ -1,0 +1,85 @@
+#pragma once
+
+#include <cstddef>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "protocol/messages.h"
+#include "server/session/candidates.h"
+#include "server/session/machine_scorer.h"
+#include "server/session/panel_score.h"
+
+namespace odori::session {
+
+/// The machine evaluator's part in a semi-interactive session: what it predicts of each new
+/// generation, which candidates it scores alone once it agrees with the panel (the rest go to
+/// people), how well it predicted what people then scored, and the samples it learns from.
+/// Deterministic: the same generations and scores give the same routing.
+class MachineRouting {
+ public:
+  /// `scorer` is the session's own machine evaluator (not null); `config` its settings.
+  MachineRouting(std::shared_ptr<MachineScorer> scorer, const MachineConfig& config);
+
+  /// A new generation's candidates (id, genome): predicts each and, once the machine's
+  /// agreement with the panel reaches the threshold and it can predict every candidate, has it
+  /// score alone all but a share of them: people are given half of that share from its best
+  /// guesses and half from those it is least sure of (at least two). Logged in log().
+  void Route(int generation, const std::vector<std::pair<std::string, Genome>>& candidates);
+  /// The current generation's candidates the machine scores alone.
+  [[nodiscard]] const std::set<std::string>& scored_alone() const { return alone_; }
+  [[nodiscard]] bool ScoresAlone(const std::string& candidate) const {
+    return alone_.count(candidate) > 0;
+  }
+  /// Its prediction of a current candidate; null when it could not make one.
+  [[nodiscard]] const MachineEstimate* EstimateOf(const std::string& candidate) const;
+  /// A candidate it scores alone, scored as a panel would: each criterion's final is its
+  /// prediction held within the criterion's range, the spread its uncertainty (count 0).
+  [[nodiscard]] std::vector<PanelScore> ScoresOf(
+      const std::string& candidate, const std::vector<protocol::Criterion>& criteria) const;
+
+  /// At a generation's end (`results`, on `criteria` criteria): measures the machine on the
+  /// held-out human scores (into the generation's log() entry), then keeps every human score
+  /// as a sample (a genome scored again keeps its latest panel score).
+  void MeasureAndKeepSamples(const std::vector<CandidateResult>& results, std::size_t criteria);
+  /// How many genomes it has samples of; it learns from two on.
+  [[nodiscard]] std::size_t samples() const { return sample_genomes_.size(); }
+  /// Whether people's score of the genome is among the samples.
+  [[nodiscard]] bool HasSample(const Genome& genome) const { return learned_.count(genome) > 0; }
+
+  /// Every sample so far, prepared for the machine to learn (Run it anywhere, then Adopt it).
+  [[nodiscard]] std::unique_ptr<MachineScorer::Lesson> LessonToLearn();
+  /// Makes what a lesson of this machine's, once run, has learned its own.
+  void Adopt(MachineScorer::Lesson& lesson) { scorer_->Adopt(lesson); }
+  /// Learns every sample so far, here and now.
+  void Learn() { scorer_->Learn(sample_genomes_, sample_targets_); }
+
+  [[nodiscard]] const MachineScorer& scorer() const { return *scorer_; }
+  [[nodiscard]] const MachineConfig& config() const { return config_; }
+  /// What it did in every generation begun.
+  [[nodiscard]] const std::vector<MachineGeneration>& log() const { return log_; }
+  /// Its last measured agreement with the panel (nullopt before it could be measured).
+  [[nodiscard]] std::optional<double> agreement() const { return agreement_; }
+
+ private:
+  std::shared_ptr<MachineScorer> scorer_;
+  MachineConfig config_;
+  std::vector<MachineGeneration> log_;
+  std::map<std::string, MachineEstimate> estimates_;  ///< this generation's, by candidate
+  std::set<std::string> alone_;                       ///< this generation's, by the machine alone
+  std::map<Genome, std::size_t> learned_;  ///< genome -> its sample (the latest panel score)
+  std::vector<Genome> sample_genomes_;
+  std::vector<std::vector<double>> sample_targets_;
+  std::optional<double> agreement_;  ///< the machine's last measured agreement with the panel
+  /// (panel, machine) final scores per criterion of each held-out candidate, for the last
+  /// kAgreementGenerations generations.
+  static constexpr std::size_t kAgreementGenerations = 3;
+  std::deque<std::vector<std::vector<std::pair<double, double>>>> held_out_;
+};
+
+}  // namespace odori::session
