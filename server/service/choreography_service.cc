@@ -9,8 +9,9 @@
 #include "common/json_writer.h"
 #include "protocol/codec.h"
 #include "renders/render_service.h"
-#include "server/evolve/balance_screen.h"
 #include "server/evolve/network_scorer.h"
+#include "server/service/candidate_images.h"
+#include "server/service/event_fanout.h"
 #include "server/service/routine_showcase.h"
 #include "server/service/tokens.h"
 #include "server/space/robot_pose.h"
@@ -52,47 +53,6 @@ std::string FieldOf(const Error& e) {
     return e.where == "elite" ? "population" : e.where;
   return {};
 }
-
-// The connections listening to one session: operators hear everything, an evaluator its share,
-// so an event naming one evaluator costs a lookup, not a pass over the whole panel.
-class Subscribers {
- public:
-  void Add(const std::shared_ptr<ClientLink>& link) {
-    if (link->principal.role == Role::kOperator)
-      operators_.push_back(link);
-    else
-      evaluators_[link->principal.evaluator].push_back(link);
-  }
-  void Remove(const ClientLink* link) {
-    auto gone = [&](const std::weak_ptr<ClientLink>& w) {
-      auto l = w.lock();
-      return !l || l.get() == link;
-    };
-    std::erase_if(operators_, gone);
-    if (auto it = evaluators_.find(link->principal.evaluator); it != evaluators_.end()) {
-      std::erase_if(it->second, gone);
-      if (it->second.empty()) evaluators_.erase(it);
-    }
-  }
-  /// Calls `f` for every live link that may see an event for `evaluator` ("" = everyone).
-  template <class F>
-  void ForEvent(const std::string& evaluator, F&& f) const {
-    for (const auto& w : operators_)
-      if (auto l = w.lock()) f(*l);
-    if (evaluator.empty()) {
-      for (const auto& [id, links] : evaluators_)
-        for (const auto& w : links)
-          if (auto l = w.lock()) f(*l);
-    } else if (auto it = evaluators_.find(evaluator); it != evaluators_.end()) {
-      for (const auto& w : it->second)
-        if (auto l = w.lock()) f(*l);
-    }
-  }
-
- private:
-  std::vector<std::weak_ptr<ClientLink>> operators_;
-  std::map<std::string, std::vector<std::weak_ptr<ClientLink>>> evaluators_;
-};
 
 }  // namespace
 
@@ -164,8 +124,10 @@ class ChoreographyService::Request {
   bool replied_ = false;
 };
 
-ChoreographyService::ChoreographyService(Options options, Post post)
-    : options_(std::move(options)), post_(std::move(post)) {}
+ChoreographyService::ChoreographyService(Options options, Post post, std::string operator_hash)
+    : options_(std::move(options)),
+      completions_(std::move(post)),
+      invitations_(std::move(operator_hash)) {}
 
 ChoreographyService::~ChoreographyService() {
   learner_.reset();   // a lesson under way finishes; its result is not journaled
@@ -179,12 +141,13 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
                                                                         Post post) {
   if (options.operator_token.size() < 16)
     return Error{"operator token", "must be at least 16 characters (128 bits when random)"};
-  std::unique_ptr<ChoreographyService> s(new ChoreographyService(std::move(options), post));
-  s->operator_hash_ = HashToken(s->options_.operator_token);
+  std::string hash = HashToken(options.operator_token);
+  std::unique_ptr<ChoreographyService> s(
+      new ChoreographyService(std::move(options), post, std::move(hash)));
   ODORI_ASSIGN_OR_RETURN(read_db, store::Database::Open(s->options_.db));
   s->read_db_ = read_db;
   ODORI_ASSIGN_OR_RETURN(read_spaces, space::OpenSqliteStore(read_db));
-  s->read_spaces_ = std::move(read_spaces);
+  s->spaces_ = std::make_unique<LoadedSpaces>(std::move(read_spaces));
   s->read_journal_ = std::make_unique<session::SessionJournal>(read_db);
   ODORI_ASSIGN_OR_RETURN(write_db, store::Database::Open(s->options_.db));
   ODORI_ASSIGN_OR_RETURN(write_spaces, space::OpenSqliteStore(write_db));
@@ -206,35 +169,12 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
   return s;
 }
 
-Result<ChoreographyService::LoadedSpace*> ChoreographyService::SpaceNamed(const std::string& name) {
-  if (auto it = spaces_.find(name); it != spaces_.end()) return &it->second;
-  ODORI_ASSIGN_OR_RETURN(names, read_spaces_->ListSpaces());
-  if (std::find(names.begin(), names.end(), name) == names.end())
-    return Error{"space", "no space named '" + name + "'"};
-  ODORI_ASSIGN_OR_RETURN(loaded, read_spaces_->LoadSpace(name));
-  ODORI_ASSIGN_OR_RETURN(robot, space::LoadRobotContext(loaded.definition().robot));
-  LoadedSpace entry;
-  entry.space = std::make_unique<space::DanceSpace>(std::move(loaded));
-  entry.robot = std::make_unique<space::RobotContext>(std::move(robot));
-  return &spaces_.emplace(name, std::move(entry)).first->second;
-}
-
-Result<session::CandidateScreen> ChoreographyService::ScreenFor(
-    LoadedSpace& space, const session::SessionConfig& config) {
-  if (!config.balance_check) return session::CandidateScreen{};
-  if (!space.balance_screen) {
-    ODORI_ASSIGN_OR_RETURN(screen, evolve::StaticBalanceScreen(*space.space, space.robot->model));
-    space.balance_screen = std::move(screen);
-  }
-  return space.balance_screen;
-}
-
 Result<std::unique_ptr<ChoreographyService::LiveSession>> ChoreographyService::Rebuild(
     const session::StoredSession& stored) {
   const std::string where = "session " + stored.id;
-  auto space = SpaceNamed(stored.space);
+  auto space = spaces_->Named(stored.space);
   if (!space.ok()) return Fail(where, space.error().message);
-  ODORI_ASSIGN_OR_RETURN(screen, ScreenFor(**space, stored.config));
+  ODORI_ASSIGN_OR_RETURN(screen, spaces_->ScreenFor(**space, stored.config));
   ODORI_ASSIGN_OR_RETURN(
       scorer, evolve::ScorerForSession(*(*space)->space, (*space)->robot->model, stored.config));
   ODORI_ASSIGN_OR_RETURN(replayed, session::Replay(stored, *(*space)->space, std::move(screen),
@@ -245,7 +185,7 @@ Result<std::unique_ptr<ChoreographyService::LiveSession>> ChoreographyService::R
   s->space = *space;
   s->engine = std::make_unique<session::SessionEngine>(std::move(replayed.engine));
   s->events = std::move(replayed.events);
-  Decorate(*s, &s->events);
+  AddImageUrls(s->id, s->engine->routine_rounds() != nullptr, &s->events);
   s->ordinal = static_cast<std::int64_t>(stored.commands.size());
   s->durable_seq = s->engine->last_seq();
   return s;
@@ -266,58 +206,13 @@ Result<void> ChoreographyService::Recover() {
     sessions_[id] = std::move(*live);
   }
   ODORI_ASSIGN_OR_RETURN(invitations, read_journal_->Invitations());
-  for (session::Invitation& i : invitations)
-    if (i.revoked)
-      revoked_.insert(i.id);
-    else
-      invitations_[i.token_hash] = std::move(i);
+  invitations_.Load(std::move(invitations));
   return {};
 }
 
 ChoreographyService::LiveSession* ChoreographyService::Find(const std::string& id) {
   auto it = sessions_.find(id);
   return it == sessions_.end() ? nullptr : it->second.get();
-}
-
-Result<Principal> ChoreographyService::Authenticate(std::string_view token) const {
-  if (token.empty()) return Error{"token", "is missing"};
-  const std::string hash = HashToken(token);
-  if (ConstantTimeEquals(hash, operator_hash_)) return Principal{Role::kOperator, "", "", ""};
-  if (auto it = invitations_.find(hash); it != invitations_.end())
-    return Principal{Role::kEvaluator, it->second.session, it->second.id, it->second.name};
-  return Error{"token", "admits no one (unknown or revoked)"};
-}
-
-std::string ChoreographyService::ImageUrl(const LiveSession& s, const std::string& candidate) {
-  // Routine sessions have no practice round, so every item of theirs is a routine.
-  return "/renders/" + s.id + "." + candidate + (s.engine->routine_rounds() ? ".webp" : ".png");
-}
-
-// Adds image URLs to the events that name candidates, so clients need not build them.
-void ChoreographyService::Decorate(LiveSession& s, std::vector<SessionEvent>* events) {
-  for (SessionEvent& e : *events) {
-    if (e.name == "generation.started") {
-      json data = json::parse(e.data_json);
-      for (json& c : data["candidates"]) c["image"] = ImageUrl(s, c["candidate"]);
-      e.data_json = data.dump();
-    } else if (e.name == "candidates.assigned") {
-      json data = json::parse(e.data_json);
-      json images = json::array();
-      for (const json& c : data["order"]) images.push_back(ImageUrl(s, c));
-      data["images"] = images;
-      e.data_json = data.dump();
-    }
-  }
-}
-
-bool ChoreographyService::Visible(const ClientLink& link, const SessionEvent& e) {
-  return e.evaluator.empty() || link.principal.role == Role::kOperator ||
-         link.principal.evaluator == e.evaluator;
-}
-
-void ChoreographyService::Deliver(ClientLink& link, const std::string& session,
-                                  const SessionEvent& e) {
-  link.Send(protocol::Serialize(protocol::Event{session, e.seq, e.name, e.data_json}));
 }
 
 void ChoreographyService::Publish(LiveSession& s, std::int64_t through) {
@@ -348,7 +243,7 @@ void ChoreographyService::TeachMachine(LiveSession& s) {
     const double started = Now();
     lesson->Run();
     metrics_.MachineLearned(Now() - started);
-    Complete([this, id, generation, lesson, same] { MachineTaught(id, generation, lesson, same); });
+    completions_.Add([this, id, generation, lesson, same] { MachineTaught(id, generation, lesson, same); });
   });
 }
 
@@ -389,7 +284,7 @@ void ChoreographyService::CheckRoutines(LiveSession& s) {
       } else {
         check.reason = shown.error().ToString();  // a routine that cannot be danced is not shown
       }
-      Complete([this, id, generation, check] { RoutineDanced(id, generation, check); });
+      completions_.Add([this, id, generation, check] { RoutineDanced(id, generation, check); });
     });
   }
 }
@@ -426,7 +321,7 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
   if (events.empty()) {
     // Nothing changed (a score sent again): answer once everything before it is durable, so
     // the original is.
-    commits_->Submit({}, [this, r, then](Result<void>) { Complete([r, then] { then(*r); }); });
+    commits_->Submit({}, [this, r, then](Result<void>) { completions_.Add([r, then] { then(*r); }); });
     return;
   }
   const bool scored = std::holds_alternative<session::ScoreCommand>(command);
@@ -441,7 +336,7 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
     else
       postures = BestPostures(s);
   }
-  Decorate(s, &events);
+  AddImageUrls(s.id, s.engine->routine_rounds() != nullptr, &events);
   for (SessionEvent& e : events) s.events.push_back(std::move(e));
   session::JournalEntry entry{
       ++s.ordinal, std::move(command), s.engine->last_seq(), s.engine->Digest(), {}};
@@ -465,7 +360,7 @@ void ChoreographyService::Execute(std::shared_ptr<Request> r, LiveSession& s, Co
        scored](Result<void> written) mutable {
         if (!written.ok()) *poisoned = true;
         // Runs once: what it holds moves on to the service thread.
-        Complete([this, id = std::move(id), through, r = std::move(r), then = std::move(then),
+        completions_.Add([this, id = std::move(id), through, r = std::move(r), then = std::move(then),
                   poisoned = std::move(poisoned), postures = std::move(postures),
                   routines = std::move(routines), scored, written = std::move(written)] {
           LiveSession* live = Find(id);
@@ -519,7 +414,7 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
                                     std::string_view format, std::string_view view_name,
                                     std::function<void(HttpReply)> done) {
   const double started = Now();
-  auto who = Authenticate(token);
+  auto who = invitations_.Authenticate(token);
   if (!who.ok()) return done({401, "text/plain; charset=utf-8", "token: " + who.error().message});
   const std::size_t dot = id.find('.');
   if (dot == std::string_view::npos)
@@ -552,7 +447,8 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
   const session::Genome* genome = nullptr;
   bool practice = false;
   if (cid.rfind("practice-", 0) == 0) {
-    const std::vector<const space::Posture*> items = PracticePostures(*s);
+    const std::vector<const space::Posture*> items =
+        PracticePostures(*s->space->space, s->engine->config());
     const std::string k = cid.substr(9);
     const std::size_t n = k.size() < 3 && !k.empty() && std::all_of(k.begin(), k.end(), ::isdigit)
                               ? std::stoul(k)
@@ -567,31 +463,17 @@ void ChoreographyService::GetRender(std::string_view token, std::string_view id,
   RenderCandidate(*s, *genome, *view, !practice, started, std::move(done));
 }
 
-std::vector<const space::Posture*> ChoreographyService::PracticePostures(
-    const LiveSession& s) const {
-  // Learned postures other than the base, as they were when the session began: familiar
-  // material, so the practice round teaches the scale without biasing the real items.
-  std::vector<const space::Posture*> items;
-  const session::SessionConfig& c = s.engine->config();
-  for (const space::Posture& p : s.space->space->postures()) {
-    if (static_cast<int>(items.size()) >= c.practice) break;
-    if (p.demonstration != 0 && p.id != c.base && (!c.below_id || p.id < c.below_id))
-      items.push_back(&p);
-  }
-  return items;
-}
-
 void ChoreographyService::GetRoutine(std::string_view token, std::string_view space_name,
                                      std::string_view routine_name, std::string_view file,
                                      std::function<void(HttpReply)> done) {
-  auto who = Authenticate(token);
+  auto who = invitations_.Authenticate(token);
   if (!who.ok()) return done({401, "text/plain; charset=utf-8", "token: " + who.error().message});
   if (who->role != Role::kOperator)
     return done({403, "text/plain; charset=utf-8", "routine playback is for operators"});
   if (file != "webp" && file != "json")
     return done({404, "text/plain; charset=utf-8",
                  "a routine is shown as <name>.webp (video) or <name>.json (balance report)"});
-  auto loaded = SpaceNamed(std::string(space_name));
+  auto loaded = spaces_->Named(std::string(space_name));
   if (!loaded.ok()) return done({404, "text/plain; charset=utf-8", loaded.error().message});
   const space::DanceSpace& ds = *(*loaded)->space;
   const space::Routine* routine = ds.FindRoutine(std::string(routine_name));
@@ -623,14 +505,14 @@ void ChoreographyService::Show(RoutineShowcase::Job job, bool video,
       reply = {200, "image/webp", shown->webp};
     else
       reply = {200, "application/json", shown->report_json};
-    Complete([done, reply = std::move(reply)] { done(reply); });
+    completions_.Add([done, reply = std::move(reply)] { done(reply); });
   });
 }
 
 void ChoreographyService::GetExport(std::string_view token, std::string_view session,
                                     std::string_view file, std::function<void(HttpReply)> done) {
   constexpr const char* kText = "text/plain; charset=utf-8";
-  auto who = Authenticate(token);
+  auto who = invitations_.Authenticate(token);
   if (!who.ok()) return done({401, kText, "token: " + who.error().message});
   if (who->role != Role::kOperator) return done({403, kText, "exports are for operators"});
   const std::string sid(session);
@@ -650,7 +532,7 @@ void ChoreographyService::GetExport(std::string_view token, std::string_view ses
       else
         reply = {200, "text/csv; charset=utf-8",
                  session::ScoresCsv(criteria, *scores, *invitations)};
-      Complete([done, reply = std::move(reply)] { done(reply); });
+      completions_.Add([done, reply = std::move(reply)] { done(reply); });
     });
     return;
   }
@@ -685,7 +567,7 @@ void ChoreographyService::RenderCandidate(const LiveSession& s, const session::G
       for (int j : ds.limbs()[static_cast<std::size_t>(l)].joints)
         job.view.scene.highlight_joints.insert(ds.joints()[static_cast<std::size_t>(j)].name);
   renders_->Submit(std::move(job), [this, done, started](Result<renders::RenderedImage> image) {
-    Complete([this, done, started, image = std::move(image)] {
+    completions_.Add([this, done, started, image = std::move(image)] {
       metrics_.RenderLatency(Now() - started);
       if (!image.ok()) return done({500, "text/plain; charset=utf-8", image.error().message});
       done({200, "image/png", std::string(image->bytes->begin(), image->bytes->end())});
@@ -754,27 +636,6 @@ HttpReply ChoreographyService::MetricsPage() const {
 }
 
 void ChoreographyService::Flush() { commits_->Flush(); }
-
-// Work finished on the writer or a renderer comes back in bunches: one post wakes the service
-// thread for everything that finished meanwhile, not one per score.
-void ChoreographyService::Complete(std::function<void()> task) {
-  bool first = false;
-  {
-    std::lock_guard lock(completed_mutex_);
-    first = completed_.empty();
-    completed_.push_back(std::move(task));
-  }
-  if (first) post_([this] { RunCompleted(); });
-}
-
-void ChoreographyService::RunCompleted() {
-  std::vector<std::function<void()>> tasks;
-  {
-    std::lock_guard lock(completed_mutex_);
-    tasks.swap(completed_);
-  }
-  for (auto& task : tasks) task();
-}
 
 // --- connections -------------------------------------------------------------------------------
 
@@ -855,8 +716,7 @@ void ChoreographyService::Dispatch(const std::shared_ptr<ClientLink>& link,
   if (role == Role::kNone) return r->Fail(ErrorCode::kUnauthorized, "say hello with a token first");
   if (role == Role::kEvaluator) {
     // A revoked invitation stops working on connections that are already open too.
-    const bool valid = !revoked_.count(link->principal.evaluator);
-    if (!valid) {
+    if (invitations_.IsRevoked(link->principal.evaluator)) {
       r->Fail(ErrorCode::kUnauthorized, "this invitation was revoked");
       link->closing = true;
       link->Close(1008, "invitation revoked");
@@ -893,7 +753,7 @@ void ChoreographyService::Dispatch(const std::shared_ptr<ClientLink>& link,
 void ChoreographyService::OnHello(const std::shared_ptr<Request>& r, const protocol::Hello& m) {
   auto link = r->link();
   if (!link) return;
-  auto who = Authenticate(m.token);
+  auto who = invitations_.Authenticate(m.token);
   if (!who.ok()) {
     r->Fail(ErrorCode::kUnauthorized, "token: " + who.error().message, "token");
     link->closing = true;
@@ -928,7 +788,7 @@ void ChoreographyService::OnHello(const std::shared_ptr<Request>& r, const proto
 
 void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
                                           const protocol::SessionCreate& m) {
-  auto loaded = SpaceNamed(m.space);
+  auto loaded = spaces_->Named(m.space);
   if (!loaded.ok())
     return r->Fail(ErrorCode::kNotFound, "space: " + loaded.error().message, "space");
   const space::DanceSpace& ds = *(*loaded)->space;
@@ -987,7 +847,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
   std::string id;
   do id = "s" + std::to_string(next_session_++);
   while (sessions_.count(id));
-  auto screen = ScreenFor(**loaded, config);
+  auto screen = spaces_->ScreenFor(**loaded, config);
   if (!screen.ok()) return r->Fail(ErrorCode::kInternal, screen.error().ToString());
   auto scorer = evolve::ScorerForSession(ds, (*loaded)->robot->model, config);
   if (!scorer.ok()) return r->Fail(ErrorCode::kInternal, scorer.error().ToString());
@@ -1018,7 +878,7 @@ void ChoreographyService::OnSessionCreate(const std::shared_ptr<Request>& r,
       },
       [this, r, id, poisoned](Result<void> written) {
         if (!written.ok()) *poisoned = true;
-        Complete([this, r, id, poisoned, written] {
+        completions_.Add([this, r, id, poisoned, written] {
           LiveSession* created = Find(id);
           if (!written.ok()) {
             if (created && created->poisoned == poisoned) sessions_.erase(id);
@@ -1067,11 +927,11 @@ void ChoreographyService::OnSessionGet(const std::shared_ptr<Request>& r,
 }
 
 void ChoreographyService::OnSpaceList(const std::shared_ptr<Request>& r) {
-  auto names = read_spaces_->ListSpaces();
+  auto names = spaces_->Names();
   if (!names.ok()) return r->Fail(ErrorCode::kInternal, names.error().message);
   json list = json::array();
   for (const std::string& name : *names) {
-    auto loaded = SpaceNamed(name);
+    auto loaded = spaces_->Named(name);
     if (!loaded.ok()) return r->Fail(ErrorCode::kInternal, loaded.error().message);
     const space::DanceSpace& ds = *(*loaded)->space;
     json limbs = json::array();
@@ -1119,11 +979,11 @@ void ChoreographyService::OnInviteCreate(const std::shared_ptr<Request>& r,
   commits_->Submit(
       [this, invitation](store::Database&) { return write_journal_->CreateInvitation(invitation); },
       [this, r, invitation, token](Result<void> written) {
-        Complete([this, r, invitation, token, written] {
+        completions_.Add([this, r, invitation, token, written] {
           if (!written.ok())
             return r->Fail(ErrorCode::kInternal,
                            "the invitation could not be stored (" + written.error().message + ")");
-          invitations_[invitation.token_hash] = invitation;
+          invitations_.Admit(invitation);
           r->Ok({{"invite", invitation.id},
                  {"session", invitation.session},
                  {"name", invitation.name},
@@ -1137,10 +997,7 @@ void ChoreographyService::OnInviteRevoke(const std::shared_ptr<Request>& r,
                                          const protocol::InviteRevoke& m) {
   LiveSession* s = Find(m.session);
   if (!s) return r->Fail(ErrorCode::kNotFound, "session: no session " + m.session, "session");
-  auto it = std::find_if(invitations_.begin(), invitations_.end(), [&](const auto& i) {
-    return i.second.id == m.invite && i.second.session == m.session;
-  });
-  if (it == invitations_.end())
+  if (!invitations_.FindOpen(m.session, m.invite))
     return r->Fail(ErrorCode::kNotFound,
                    "invite: session " + m.session + " has no open invitation " + m.invite,
                    "invite");
@@ -1152,12 +1009,11 @@ void ChoreographyService::OnInviteRevoke(const std::shared_ptr<Request>& r,
         return {};
       },
       [this, r, session, invite](Result<void> written) {
-        Complete([this, r, session, invite, written] {
+        completions_.Add([this, r, session, invite, written] {
           if (!written.ok())
             return r->Fail(ErrorCode::kInternal,
                            "the revocation could not be stored (" + written.error().message + ")");
-          std::erase_if(invitations_, [&](const auto& i) { return i.second.id == invite; });
-          revoked_.insert(invite);
+          invitations_.Revoke(invite);
           // Its open connections end now.
           if (LiveSession* live = Find(session))
             live->subscribers.ForEvent(invite, [&](ClientLink& link) {
@@ -1259,9 +1115,7 @@ std::vector<space::Routine> ChoreographyService::BestRoutines(LiveSession& s) {
 
 // Each evaluator of the panel: its name, how far it is in this generation, its scores in all.
 json ChoreographyService::EvaluatorsJson(const LiveSession& s) const {
-  std::map<std::string, std::string> names;
-  for (const auto& [hash, invitation] : invitations_)
-    if (invitation.session == s.id) names[invitation.id] = invitation.name;
+  const std::map<std::string, std::string> names = invitations_.NamesIn(s.id);
   const session::SessionEngine& e = *s.engine;
   json evaluators = json::array();
   for (const std::string& evaluator : e.panel()) {
@@ -1269,7 +1123,7 @@ json ChoreographyService::EvaluatorsJson(const LiveSession& s) const {
     const auto name = names.find(evaluator);
     evaluators.push_back({{"evaluator", evaluator},
                           {"name", name == names.end() ? "" : name->second},
-                          {"revoked", revoked_.count(evaluator) > 0},
+                          {"revoked", invitations_.IsRevoked(evaluator)},
                           {"done", e.DoneBy(evaluator)},
                           {"of", order ? order->size() : 0},
                           {"scores", e.ScoresBy(evaluator)}});
@@ -1377,8 +1231,10 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
   }
   json practice = json::array();
   int k = 0;
-  for (const space::Posture* p : PracticePostures(s))
-    practice.push_back({{"item", p->id}, {"image", ImageUrl(s, "practice-" + std::to_string(++k))}});
+  const bool routines = e.routine_rounds() != nullptr;
+  for (const space::Posture* p : PracticePostures(ds, e.config()))
+    practice.push_back(
+        {{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k), routines)}});
   out["practice"] = practice;
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
@@ -1386,13 +1242,13 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
     if (auto order = e.OrderOf(who.evaluator))
       for (const std::string& c : *order)
         candidates.push_back({{"candidate", c},
-                              {"image", ImageUrl(s, c)},
+                              {"image", ImageUrl(s.id, c, routines)},
                               {"scored", e.HasScored(who.evaluator, c)}});
   } else {
     for (const auto& [c, genome] : e.candidates()) {
       candidates.push_back({{"candidate", c},
                             {e.routine_rounds() ? "postures" : "elements", genome},
-                            {"image", ImageUrl(s, c)}});
+                            {"image", ImageUrl(s.id, c, routines)}});
       if (e.config().machine.enabled)
         candidates.back()["scored_by"] = e.MachineScores(c) ? "machine" : "panel";
     }
@@ -1421,9 +1277,9 @@ std::string ChoreographyService::SessionJson(const LiveSession& s, const Princip
 
 Result<std::string> ChoreographyService::PrepareDemo(const std::string& evaluator_name) {
   if (sessions_.empty()) {
-    ODORI_ASSIGN_OR_RETURN(names, read_spaces_->ListSpaces());
+    ODORI_ASSIGN_OR_RETURN(names, spaces_->Names());
     if (names.empty()) return Error{"demo", "the database holds no space to run a session on"};
-    ODORI_ASSIGN_OR_RETURN(loaded, SpaceNamed(names.front()));
+    ODORI_ASSIGN_OR_RETURN(loaded, spaces_->Named(names.front()));
     const space::DanceSpace& ds = *loaded->space;
     session::SessionConfig config;
     for (std::size_t l = 0; l < ds.limbs().size(); ++l)
@@ -1439,7 +1295,7 @@ Result<std::string> ChoreographyService::PrepareDemo(const std::string& evaluato
       if (p.demonstration != 0 && !config.base) config.base = p.id;
     config.below_id = ds.next_id();
     const std::string id = "s" + std::to_string(next_session_++);
-    ODORI_ASSIGN_OR_RETURN(screen, ScreenFor(*loaded, config));
+    ODORI_ASSIGN_OR_RETURN(screen, spaces_->ScreenFor(*loaded, config));
     ODORI_ASSIGN_OR_RETURN(engine, session::SessionEngine::Create(id, ds, config, std::move(screen)));
     auto started = session::Apply(engine, session::StartCommand{});
     if (!std::holds_alternative<std::vector<SessionEvent>>(started))
@@ -1458,7 +1314,7 @@ Result<std::string> ChoreographyService::PrepareDemo(const std::string& evaluato
   const std::string token = NewToken();
   session::Invitation invitation{"e" + NewId(), sid, evaluator_name, HashToken(token), false};
   ODORI_TRY(read_journal_->CreateInvitation(invitation));
-  invitations_[invitation.token_hash] = invitation;
+  invitations_.Admit(invitation);
   return options_.public_url + "/?token=" + token;
 }
 

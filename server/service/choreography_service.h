@@ -5,7 +5,6 @@
 #include <functional>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <set>
 #include <string>
 #include <string_view>
@@ -16,6 +15,10 @@
 #include "common/result.h"
 #include "protocol/messages.h"
 #include "server/service/client_link.h"
+#include "server/service/completion_queue.h"
+#include "server/service/http_reply.h"
+#include "server/service/invitations.h"
+#include "server/service/loaded_spaces.h"
 #include "server/service/metrics.h"
 #include "server/service/routine_showcase.h"
 #include "server/service/task_thread.h"
@@ -31,13 +34,6 @@ enum class View;
 }
 
 namespace odori::service {
-
-/// An answer to an HTTP request the service handles (images, health, metrics).
-struct HttpReply {
-  int status = 200;
-  std::string content_type = "text/plain; charset=utf-8";
-  std::string body;
-};
 
 /// The choreography server without its transport: it keeps the memory dance spaces and the
 /// sessions, authenticates tokens, carries out protocol requests (docs/PROTOCOL.md), journals
@@ -58,7 +54,7 @@ class ChoreographyService {
     std::string image_view = "three-quarter";
   };
   /// Runs a task on the service thread.
-  using Post = std::function<void(std::function<void()>)>;
+  using Post = CompletionQueue::Post;
 
   /// Opens the database, rebuilds every stored session from its journal (checking each
   /// command's digest) and starts the writer and the renderers.
@@ -110,19 +106,11 @@ class ChoreographyService {
   [[nodiscard]] const std::vector<Error>& recovery_problems() const { return problems_; }
 
  private:
-  struct LoadedSpace {
-    std::unique_ptr<space::DanceSpace> space;
-    std::unique_ptr<space::RobotContext> robot;
-    session::CandidateScreen balance_screen;  ///< made when a session first needs it
-  };
   struct LiveSession;
   class Request;
 
-  ChoreographyService(Options options, Post post);
+  ChoreographyService(Options options, Post post, std::string operator_hash);
   Result<void> Recover();
-  Result<LoadedSpace*> SpaceNamed(const std::string& name);
-  /// The space's balance screen when `config` asks for one (empty otherwise).
-  Result<session::CandidateScreen> ScreenFor(LoadedSpace& space, const session::SessionConfig& config);
   Result<std::unique_ptr<LiveSession>> Rebuild(const session::StoredSession& stored);
 
   void Dispatch(const std::shared_ptr<ClientLink>& link, const protocol::ClientMessage& message,
@@ -159,9 +147,6 @@ class ChoreographyService {
                      const std::shared_ptr<std::atomic<bool>>& taught);
   /// Starts what the session waits for the server to do: routines danced, the machine taught.
   void StartServerWork(LiveSession& s);
-  void Deliver(ClientLink& link, const std::string& session, const session::SessionEvent& e);
-  static bool Visible(const ClientLink& link, const session::SessionEvent& e);
-  void Decorate(LiveSession& s, std::vector<session::SessionEvent>* events);
   void Prerender(LiveSession& s);
   /// Draws one candidate (from the cache when it was drawn before); `done` runs on the service
   /// thread.
@@ -180,14 +165,6 @@ class ChoreographyService {
   /// Has the showcase dance and draw a routine (once, then kept): its video or its playback
   /// report; `done` runs on the service thread.
   void Show(RoutineShowcase::Job job, bool video, std::function<void(HttpReply)> done);
-  /// The learned postures a session's practice round shows, in order.
-  std::vector<const space::Posture*> PracticePostures(const LiveSession& s) const;
-  /// From any thread: runs `task` on the service thread.
-  void Complete(std::function<void()> task);
-  void RunCompleted();
-  /// Where a candidate's picture is: a PNG, or a routine session's animated WebP.
-  static std::string ImageUrl(const LiveSession& s, const std::string& candidate);
-  Result<Principal> Authenticate(std::string_view token) const;
   LiveSession* Find(const std::string& id);
   std::string SessionJson(const LiveSession& s, const Principal& who) const;
   nlohmann::json EvaluatorsJson(const LiveSession& s) const;
@@ -196,10 +173,10 @@ class ChoreographyService {
   std::vector<space::Routine> BestRoutines(LiveSession& s);
 
   Options options_;
-  Post post_;
-  std::string operator_hash_;
+  CompletionQueue completions_;
+  Invitations invitations_;
   std::shared_ptr<store::Database> read_db_;  ///< the service thread's connection
-  std::unique_ptr<space::SpaceStore> read_spaces_;
+  std::unique_ptr<LoadedSpaces> spaces_;      ///< read through the service thread's connection
   std::unique_ptr<session::SessionJournal> read_journal_;
   std::unique_ptr<store::CommitQueue> commits_;             ///< owns the writer's connection
   std::unique_ptr<space::SpaceStore> write_spaces_;         ///< writer thread only
@@ -209,15 +186,10 @@ class ChoreographyService {
   std::unique_ptr<TaskThread> learner_;  ///< trains machine evaluators, one lesson at a time
   std::unique_ptr<session::SessionJournal> export_journal_;  ///< exporter thread only
   std::unique_ptr<TaskThread> exporter_;  ///< reads every raw score of a session, for its CSV
-  std::map<std::string, LoadedSpace> spaces_;
   std::map<std::string, std::unique_ptr<LiveSession>> sessions_;
-  std::map<std::string, session::Invitation> invitations_;  ///< by token hash, not revoked
-  std::set<std::string> revoked_;  ///< evaluator ids whose invitation was revoked
   std::vector<Error> problems_;
   int next_session_ = 1;
   mutable Metrics metrics_;
-  std::mutex completed_mutex_;
-  std::vector<std::function<void()>> completed_;
 };
 
 }  // namespace odori::service

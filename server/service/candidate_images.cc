@@ -1,0 +1,42 @@
+#include "server/service/candidate_images.h"
+
+#include <nlohmann/json.hpp>
+
+namespace odori::service {
+
+using nlohmann::json;
+
+std::string ImageUrl(const std::string& session, const std::string& candidate, bool routines) {
+  // Routine sessions have no practice round, so every item of theirs is a routine.
+  return "/renders/" + session + "." + candidate + (routines ? ".webp" : ".png");
+}
+
+void AddImageUrls(const std::string& session, bool routines,
+                  std::vector<session::SessionEvent>* events) {
+  for (session::SessionEvent& e : *events) {
+    if (e.name == "generation.started") {
+      json data = json::parse(e.data_json);
+      for (json& c : data["candidates"]) c["image"] = ImageUrl(session, c["candidate"], routines);
+      e.data_json = data.dump();
+    } else if (e.name == "candidates.assigned") {
+      json data = json::parse(e.data_json);
+      json images = json::array();
+      for (const json& c : data["order"]) images.push_back(ImageUrl(session, c, routines));
+      data["images"] = images;
+      e.data_json = data.dump();
+    }
+  }
+}
+
+std::vector<const space::Posture*> PracticePostures(const space::DanceSpace& space,
+                                                    const session::SessionConfig& config) {
+  std::vector<const space::Posture*> items;
+  for (const space::Posture& p : space.postures()) {
+    if (static_cast<int>(items.size()) >= config.practice) break;
+    if (p.demonstration != 0 && p.id != config.base && (!config.below_id || p.id < config.below_id))
+      items.push_back(&p);
+  }
+  return items;
+}
+
+}  // namespace odori::service

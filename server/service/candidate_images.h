@@ -1,0 +1,26 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "server/session/session_engine.h"
+#include "server/space/dance_space.h"
+
+namespace odori::service {
+
+/// Where a candidate's picture is: /renders/<session>.<candidate>.png, or a routine session's
+/// animated WebP (`routines`).
+std::string ImageUrl(const std::string& session, const std::string& candidate, bool routines);
+
+/// Adds image URLs to the events that name candidates (generation.started and
+/// candidates.assigned), so that clients need not build them.
+void AddImageUrls(const std::string& session, bool routines,
+                  std::vector<session::SessionEvent>* events);
+
+/// The postures a session's practice round shows, in order: learned postures other than the
+/// base, as they were when the session began (familiar material, so that the practice round
+/// teaches the scale without biasing the real items); at most `config.practice`.
+std::vector<const space::Posture*> PracticePostures(const space::DanceSpace& space,
+                                                    const session::SessionConfig& config);
+
+}  // namespace odori::service

@@ -1,0 +1,51 @@
+#include "server/service/invitations.h"
+
+#include <algorithm>
+
+#include "server/service/tokens.h"
+
+namespace odori::service {
+
+void Invitations::Load(std::vector<session::Invitation> stored) {
+  for (session::Invitation& i : stored)
+    if (i.revoked)
+      revoked_.insert(i.id);
+    else
+      open_[i.token_hash] = std::move(i);
+}
+
+Result<Principal> Invitations::Authenticate(std::string_view token) const {
+  if (token.empty()) return Error{"token", "is missing"};
+  const std::string hash = HashToken(token);
+  if (ConstantTimeEquals(hash, operator_hash_)) return Principal{Role::kOperator, "", "", ""};
+  if (auto it = open_.find(hash); it != open_.end())
+    return Principal{Role::kEvaluator, it->second.session, it->second.id, it->second.name};
+  return Error{"token", "admits no one (unknown or revoked)"};
+}
+
+void Invitations::Admit(session::Invitation invitation) {
+  std::string hash = invitation.token_hash;
+  open_[std::move(hash)] = std::move(invitation);
+}
+
+const session::Invitation* Invitations::FindOpen(const std::string& session,
+                                                 const std::string& invite) const {
+  auto it = std::find_if(open_.begin(), open_.end(), [&](const auto& i) {
+    return i.second.id == invite && i.second.session == session;
+  });
+  return it == open_.end() ? nullptr : &it->second;
+}
+
+void Invitations::Revoke(const std::string& invite) {
+  std::erase_if(open_, [&](const auto& i) { return i.second.id == invite; });
+  revoked_.insert(invite);
+}
+
+std::map<std::string, std::string> Invitations::NamesIn(const std::string& session) const {
+  std::map<std::string, std::string> names;
+  for (const auto& [hash, invitation] : open_)
+    if (invitation.session == session) names[invitation.id] = invitation.name;
+  return names;
+}
+
+}  // namespace odori::service
