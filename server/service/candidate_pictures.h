@@ -1,0 +1,76 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "common/result.h"
+#include "server/service/completion_queue.h"
+#include "server/service/http_reply.h"
+#include "server/service/metrics.h"
+#include "server/service/routine_showcase.h"
+#include "server/service/session_host.h"
+#include "server/session/evolution.h"
+
+namespace odori::renders {
+class RenderService;
+enum class View;
+}  // namespace odori::renders
+
+namespace odori::service {
+
+/// How the server pictures a session's candidates: a posture through the render service (off
+/// screen, kept in its cache), a routine through the showcase (planned, danced in Bullet,
+/// rendered as an animated WebP, its playback report kept beside it). Service thread; what is
+/// drawn elsewhere comes back through the completion queue.
+class CandidatePictures {
+ public:
+  /// `renders` may be null (rendering is off: postures are not drawn, routines only danced).
+  /// Posture pictures are `width` x `height` pixels, seen from `view` (front, side,
+  /// three-quarter or top) unless a request names another.
+  CandidatePictures(renders::RenderService* renders, RoutineShowcase& showcase,
+                    CompletionQueue& completions, Metrics& metrics, int width, int height,
+                    std::string view)
+      : renders_(renders),
+        showcase_(showcase),
+        completions_(completions),
+        metrics_(metrics),
+        width_(width),
+        height_(height),
+        view_(std::move(view)) {}
+
+  /// Whether postures are drawn at all.
+  [[nodiscard]] bool drawing() const { return renders_ != nullptr; }
+  /// The view a posture is seen from unless a request names another.
+  [[nodiscard]] const std::string& default_view() const { return view_; }
+
+  /// Draws one posture of the session's space seen from `view` (from the cache when it was
+  /// drawn before), the evolving limbs that differ from the base tinted when `highlight`;
+  /// `done` runs on the service thread with the PNG. Precondition: drawing().
+  void DrawPosture(const LiveSession& session, const session::Genome& genome, renders::View view,
+                   bool highlight, double started, std::function<void(HttpReply)> done);
+  /// The showcase's job for a routine session's candidate (one key per candidate, so that
+  /// checking it and showing it share one dance); Error if its postures cannot be posed.
+  static Result<RoutineShowcase::Job> RoutineJob(const LiveSession& session,
+                                                 const std::string& candidate,
+                                                 const session::Genome& routine);
+  /// A routine session's candidate, danced and rendered once and then kept: its video, or its
+  /// playback report; `done` runs on the service thread.
+  void DrawRoutine(const LiveSession& session, const std::string& candidate,
+                   const session::Genome& routine, bool video, std::function<void(HttpReply)> done);
+  /// Has the showcase dance and draw a routine (once, then kept): its video or its playback
+  /// report; `done` runs on the service thread.
+  void Show(RoutineShowcase::Job job, bool video, std::function<void(HttpReply)> done);
+  /// Draws the current generation's candidates before anyone asks (postures in the default
+  /// view), so that they are ready when evaluators ask; nothing when rendering is off.
+  void Prerender(const LiveSession& session);
+
+ private:
+  renders::RenderService* renders_;
+  RoutineShowcase& showcase_;
+  CompletionQueue& completions_;
+  Metrics& metrics_;
+  int width_, height_;
+  std::string view_;
+};
+
+}  // namespace odori::service
