@@ -1,0 +1,53 @@
+#include "server/service/invitations.h"
+
+#include <gtest/gtest.h>
+
+#include "server/service/tokens.h"
+
+namespace odori::service {
+namespace {
+
+constexpr const char* kOperator = "operator-token-0123456789";
+
+TEST(InvitationsTest, ATokenAdmitsTheOperatorOrItsInvitationsEvaluator) {
+  Invitations invitations(HashToken(kOperator));
+  invitations.Load({{"e1", "s1", "Ana", HashToken("ana-token"), false},
+                    {"e2", "s1", "Bo", HashToken("bo-token"), true}});
+  auto op = invitations.Authenticate(kOperator);
+  ASSERT_TRUE(op.ok());
+  EXPECT_EQ(op->role, Role::kOperator);
+  auto ana = invitations.Authenticate("ana-token");
+  ASSERT_TRUE(ana.ok());
+  EXPECT_EQ(ana->role, Role::kEvaluator);
+  EXPECT_EQ(ana->session, "s1");
+  EXPECT_EQ(ana->evaluator, "e1");
+  EXPECT_EQ(ana->name, "Ana");
+  // Revoked when stored, unknown, or missing: nobody, and the error names the token.
+  for (const char* token : {"bo-token", "nobody's", ""}) {
+    auto who = invitations.Authenticate(token);
+    ASSERT_FALSE(who.ok()) << token;
+    EXPECT_EQ(who.error().where, "token");
+  }
+  EXPECT_TRUE(invitations.IsRevoked("e2"));
+  EXPECT_FALSE(invitations.IsRevoked("e1"));
+}
+
+TEST(InvitationsTest, ARevokedInvitationAdmitsNoOneAndLeavesTheOthers) {
+  Invitations invitations(HashToken(kOperator));
+  invitations.Admit({"e1", "s1", "Ana", HashToken("ana-token"), false});
+  invitations.Admit({"e2", "s1", "Bo", HashToken("bo-token"), false});
+  invitations.Admit({"e3", "s2", "Cy", HashToken("cy-token"), false});
+  EXPECT_EQ(invitations.NamesIn("s1"),
+            (std::map<std::string, std::string>{{"e1", "Ana"}, {"e2", "Bo"}}));
+  ASSERT_NE(invitations.FindOpen("s1", "e2"), nullptr);
+  EXPECT_EQ(invitations.FindOpen("s2", "e2"), nullptr);  // another session's
+  invitations.Revoke("e2");
+  EXPECT_EQ(invitations.FindOpen("s1", "e2"), nullptr);
+  EXPECT_FALSE(invitations.Authenticate("bo-token").ok());
+  EXPECT_TRUE(invitations.IsRevoked("e2"));
+  EXPECT_TRUE(invitations.Authenticate("ana-token").ok());
+  EXPECT_EQ(invitations.NamesIn("s1"), (std::map<std::string, std::string>{{"e1", "Ana"}}));
+}
+
+}  // namespace
+}  // namespace odori::service
