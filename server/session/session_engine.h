@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -88,7 +87,10 @@ struct RoutineCheck {
 
 /// A scoring session as a deterministic state machine: commands in, events out. Everything it
 /// does follows from its configuration, its seed and the commands in order, so a journal of the
-/// commands replays it exactly (Digest() after each event checks that). No I/O here.
+/// commands replays it exactly (Digest() after each event checks that). No I/O here. It keeps
+/// its scores in a ScoreSheet and its hidden items in HiddenItems; the next generation comes
+/// from BreedNextGeneration (or a routine session's RoutineRounds), and a machine evaluator's
+/// predictions and routing from MachineRouting.
 class SessionEngine {
  public:
   /// Error naming the field for limbs, population, generations, criteria or base posture that
@@ -193,9 +195,7 @@ class SessionEngine {
     return machine_ ? &machine_->scorer() : nullptr;
   }
   /// Every finished generation's results, best first within each.
-  [[nodiscard]] const GenerationHistory& history() const {
-    return history_;
-  }
+  [[nodiscard]] const GenerationHistory& history() const { return history_; }
   /// A 64-bit digest of the state: its position (phase, generation, seq, random state, counts)
   /// and a running FNV-1a hash of every event and every score's values, kept as they happen so
   /// that taking it costs nothing however large the session grows.
@@ -227,10 +227,10 @@ class SessionEngine {
   std::vector<std::pair<std::string, Genome>> candidates_;
   std::map<std::string, std::vector<std::string>> orders_;  ///< evaluator -> candidate ids
 
-  ScoreSheet scores_;
+  ScoreSheet scores_;  ///< every score of the session, and who has scored what this generation
   GenerationHistory history_;
   std::unordered_map<std::string, std::size_t> candidate_index_;  ///< this generation's
-  HiddenItems hidden_;
+  HiddenItems hidden_;  ///< every hidden item of the session
   std::uint64_t history_hash_ = 0xcbf29ce484222325ull;
   /// Genomes the screen turned away since the last generation began (shared with the screen
   /// wrapper in settings_, so it survives the engine being moved).
