@@ -47,8 +47,10 @@ odori_test_binary(session_tests
   SOURCES server/session/session_test.cc server/session/session_engine_test.cc
     server/session/semi_interactive_test.cc server/session/routine_rounds_test.cc
     server/session/session_journal_test.cc server/session/panel_agreement_test.cc
+    server/session/score_sheet_test.cc
     server/store/commit_queue_test.cc
     server/service/tokens_test.cc server/service/routine_showcase_test.cc
+    server/service/invitations_test.cc server/service/session_host_test.cc
     server/learn/learn_test.cc server/evolve/score_network_test.cc
     server/evolve/posture_features_test.cc server/evolve/balance_screen_test.cc
     server/evolve/network_scorer_test.cc
@@ -130,6 +132,11 @@ endif()
 # The command line as a user meets it: the real binary, real files.
 add_test(NAME cli_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.sh $<TARGET_FILE:odori> ${ODORI_SOURCE_DATA_DIR})
+
+# Journals an earlier build wrote replay to the digests they recorded, and are served again.
+add_test(NAME recorded_journals_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/recorded_journals_test.sh $<TARGET_FILE:odori>)
+set_tests_properties(recorded_journals_test PROPERTIES TIMEOUT 600)
 
 # `odori observe` on synthetic material (a dancer and its music, written by the tool below).
 add_executable(make_observation_material server/observe/make_observation_material.cc)

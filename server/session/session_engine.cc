@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <numeric>
 #include <set>
 #include <utility>
 
 #include "common/json_writer.h"
+#include "server/session/breeding.h"
 
 namespace odori::session {
 namespace {
@@ -23,23 +22,11 @@ Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
   return Refusal{code, std::move(message), std::move(field)};
 }
 
-// For stable sorts, best first: equal fitness keeps the earlier genome first.
-bool FitterFirst(const Scored& a, const Scored& b) { return a.fitness > b.fitness; }
-
 std::vector<protocol::Criterion> PaperCriteria() {
   return {{"basic feature retention", 1, 10}, {"innovation", 1, 10}};
 }
 
 }  // namespace
-
-std::string SessionEngine::PairKey(const std::string& evaluator, const std::string& candidate) {
-  std::string key;
-  key.reserve(evaluator.size() + candidate.size() + 1);
-  key += evaluator;
-  key += '\x1f';  // not allowed in either id
-  key += candidate;
-  return key;
-}
 
 std::string_view PhaseName(Phase phase) {
   switch (phase) {
@@ -55,27 +42,6 @@ std::string_view PhaseName(Phase phase) {
       return "finished";
   }
   return "created";
-}
-
-std::string CandidateId(int generation, std::size_t n) {
-  return "g" + std::to_string(generation) + "c" + std::to_string(n);
-}
-
-std::optional<int> GenerationOfCandidate(std::string_view candidate) {
-  // "g", digits, "c", digits: the digits between are the generation (at most nine of them,
-  // so that it fits an int).
-  const std::size_t c = candidate.find('c', 1);
-  if (candidate.size() < 4 || candidate[0] != 'g' || c == std::string_view::npos || c == 1 ||
-      c + 1 == candidate.size() || c > 10)
-    return std::nullopt;
-  int generation = 0;
-  for (std::size_t i = 1; i < c; ++i) {
-    if (candidate[i] < '0' || candidate[i] > '9') return std::nullopt;
-    generation = generation * 10 + (candidate[i] - '0');
-  }
-  for (std::size_t i = c + 1; i < candidate.size(); ++i)
-    if (candidate[i] < '0' || candidate[i] > '9') return std::nullopt;
-  return generation;
 }
 
 SessionEngine::SessionEngine(std::string id, const space::DanceSpace& space, SessionConfig config,
@@ -151,7 +117,7 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
   }
   SessionEngine engine(std::move(id), space, std::move(config), std::move(settings), *base);
   engine.rejected_ = std::move(rejected);
-  if (engine.config_.machine.enabled) engine.scorer_ = std::move(scorer);
+  if (engine.config_.machine.enabled) engine.machine_.emplace(std::move(scorer), engine.config_.machine);
   return engine;
 }
 
@@ -229,11 +195,9 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   ++generation_;
   candidates_.clear();
   orders_.clear();
-  scored_.clear();
-  done_.clear();
+  scores_.BeginGeneration();
   candidate_index_.clear();
-  hidden_count_ = 0;
-  unscored_ = 0;
+  hidden_.BeginGeneration();
   unchecked_.clear();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
     const std::string cid = CandidateId(generation_, i);
@@ -257,7 +221,7 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
 }
 
 void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
-  if (scorer_) RouteGeneration();
+  if (machine_) machine_->Route(generation_, candidates_);
   json ids = json::array();
   for (const auto& [cid, genome] : candidates_) {
     json item{{"candidate", cid}};
@@ -270,22 +234,23 @@ void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
     } else {
       item["elements"] = genome;
     }
-    if (scorer_) {
-      item["scored_by"] = machine_scored_.count(cid) ? "machine" : "panel";
-      if (auto e = estimates_.find(cid); e != estimates_.end())
-        item["predicted"] = {{"mean", e->second.mean}, {"spread", e->second.spread}};
+    if (machine_) {
+      item["scored_by"] = machine_->ScoresAlone(cid) ? "machine" : "panel";
+      if (const MachineEstimate* e = machine_->EstimateOf(cid))
+        item["predicted"] = {{"mean", e->mean}, {"spread", e->spread}};
     }
     ids.push_back(std::move(item));
   }
   json data{{"generation", generation_}, {"candidates", ids}};
   if (config_.balance_check) data["unbalanced_redrawn"] = *rejected_;
-  if (scorer_) {
-    const MachineGeneration& m = machine_log_.back();
+  if (machine_) {
+    const MachineGeneration& m = machine_->log().back();
+    const std::optional<double> agreement = machine_->agreement();
     data["machine"] = {{"trusted", m.trusted},
                        {"share", m.share},
                        {"human", m.human},
                        {"machine", m.machine},
-                       {"agreement", agreement_ ? json(*agreement_) : json(nullptr)}};
+                       {"agreement", agreement ? json(*agreement) : json(nullptr)}};
   }
   *rejected_ = 0;
   events->push_back(Emit("generation.started", data.dump()));
@@ -379,18 +344,20 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
 
 void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEvent>* events) {
   std::vector<std::string> order;
-  if (machine_scored_.empty()) {
+  if (!machine_ || machine_->scored_alone().empty()) {
     for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
       order.push_back(candidates_[i].first);
   } else {
     std::vector<std::string> human;
     for (const auto& [cid, genome] : candidates_)
-      if (!machine_scored_.count(cid)) human.push_back(cid);
+      if (!machine_->ScoresAlone(cid)) human.push_back(cid);
     for (std::size_t i : ShuffledOrder(human.size(), &random_)) order.push_back(human[i]);
   }
   json data{{"evaluator", evaluator}, {"generation", generation_}};
   if (config_.reference || config_.repeats > 0) {
-    AddHiddenItems(evaluator, &order);
+    hidden_.HideIn(&order, evaluator, generation_, candidates_.size(),
+                   config_.reference ? &base_.elements : nullptr, config_.repeats, scores_,
+                   history_, &random_);
     // Hidden items are not in generation.started: the evaluator learns what each item is here.
     json elements = json::array();
     for (const std::string& c : order) elements.push_back(*GenomeOf(c));
@@ -398,235 +365,18 @@ void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEven
   }
   data["order"] = order;
   events->push_back(Emit("candidates.assigned", data.dump(), evaluator));
-  unscored_ += order.size();
+  scores_.Give(order.size());
   orders_[evaluator] = std::move(order);
-}
-
-void SessionEngine::AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order) {
-  // Hidden items are numbered on from the generation's candidates, so nothing tells them apart.
-  auto hide = [&](Genome genome, std::string original) {
-    const std::string id =
-        CandidateId(generation_, candidates_.size() + static_cast<std::size_t>(hidden_count_++));
-    hidden_[id] = HiddenItem{evaluator, std::move(genome), generation_, std::move(original)};
-    order->insert(order->begin() + static_cast<std::ptrdiff_t>(random_.Below(order->size() + 1)), id);
-  };
-  if (config_.reference) hide(base_.elements, "");
-  if (config_.repeats <= 0) return;
-  // What this evaluator scored in earlier generations, in an order that does not depend on
-  // how the scores are stored.
-  std::vector<std::pair<int, std::string>> earlier;
-  for (const auto& [score_id, s] : scores_)
-    if (s.evaluator == evaluator && s.generation < generation_ && !hidden_.count(s.candidate))
-      earlier.emplace_back(s.generation, s.candidate);
-  std::sort(earlier.begin(), earlier.end());
-  for (int k = 0; k < config_.repeats && !earlier.empty(); ++k) {
-    const std::size_t pick = random_.Below(earlier.size());
-    const std::string original = earlier[pick].second;
-    earlier.erase(earlier.begin() + static_cast<std::ptrdiff_t>(pick));
-    hide(*GenomeOf(original), original);
-  }
-}
-
-void SessionEngine::RouteGeneration() {
-  estimates_.clear();
-  machine_scored_.clear();
-  MachineGeneration m;
-  m.generation = generation_;
-  for (const auto& [cid, genome] : candidates_)
-    if (auto e = scorer_->Estimate(genome)) estimates_[cid] = std::move(*e);
-  const std::size_t n = candidates_.size();
-  m.trusted = agreement_ && *agreement_ >= config_.machine.threshold && estimates_.size() == n;
-  if (m.trusted) {
-    // The better the machine agrees, the fewer candidates humans need to see: half of them the
-    // machine's best, half those it is least sure of, so that its errors are where they
-    // matter and where it can learn most.
-    m.share = std::max(config_.machine.min_share, 1.0 - *agreement_);
-    const std::size_t human = std::clamp<std::size_t>(
-        static_cast<std::size_t>(std::ceil(m.share * static_cast<double>(n) - 1e-9)), 2, n);
-    auto average = [](const std::vector<double>& v) {
-      double sum = 0.0;
-      for (double x : v) sum += x;
-      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-    };
-    std::vector<std::size_t> rest(n);
-    for (std::size_t i = 0; i < n; ++i) rest[i] = i;
-    auto take_best = [&](std::size_t count, auto key) {
-      std::stable_sort(rest.begin(), rest.end(), [&](std::size_t a, std::size_t b) {
-        return key(a) > key(b);
-      });
-      rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(count));
-    };
-    auto estimate = [&](std::size_t i) -> const MachineEstimate& {
-      return estimates_.at(candidates_[i].first);
-    };
-    take_best((human + 1) / 2, [&](std::size_t i) { return average(estimate(i).mean); });
-    take_best(human / 2, [&](std::size_t i) { return average(estimate(i).spread); });
-    for (std::size_t i : rest) machine_scored_.insert(candidates_[i].first);
-  }
-  m.machine = static_cast<int>(machine_scored_.size());
-  m.human = static_cast<int>(n) - m.machine;
-  machine_log_.push_back(m);
-}
-
-std::vector<Genome> SessionEngine::Breed(const std::vector<Scored>& scored) {
-  // The machine has learned once it has two samples (LearnGeneration, just before).
-  const int pool = scorer_ ? config_.machine.pool : 1;
-  if (pool <= 1 || sample_genomes_.size() < 2)
-    return NextGeneration(*space_, scored, settings_, &random_);
-  return config_.machine.ahead > 0 ? ChooseBredAhead(scored) : ChooseFromOnePool(scored);
-}
-
-double SessionEngine::UpperBound(const Genome& genome) const {
-  const auto e = scorer_->Estimate(genome);
-  if (!e) return -std::numeric_limits<double>::infinity();
-  double sum = 0.0;
-  for (std::size_t c = 0; c < e->mean.size(); ++c) sum += e->mean[c] + e->spread[c];
-  return sum / static_cast<double>(e->mean.size());
-}
-
-std::vector<Genome> SessionEngine::ChooseFromOnePool(const std::vector<Scored>& scored) {
-  EvolutionSettings wide = settings_;
-  wide.population = settings_.population * config_.machine.pool;
-  std::vector<Genome> bred = NextGeneration(*space_, scored, wide, &random_);
-  // The elite stay as evolution made them (first); the rest are ranked by the upper bound, so
-  // that the machine's doubt is explored rather than avoided.
-  const std::size_t elite = std::min<std::size_t>(static_cast<std::size_t>(settings_.elite),
-                                                  bred.size());
-  std::vector<std::pair<double, std::size_t>> ranked;
-  for (std::size_t i = elite; i < bred.size(); ++i) ranked.emplace_back(-UpperBound(bred[i]), i);
-  std::stable_sort(ranked.begin(), ranked.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Genome> chosen(bred.begin(), bred.begin() + static_cast<std::ptrdiff_t>(elite));
-  for (const auto& [bound, i] : ranked) {
-    if (chosen.size() >= static_cast<std::size_t>(settings_.population)) break;
-    chosen.push_back(std::move(bred[i]));
-  }
-  return chosen;
-}
-
-std::vector<Genome> SessionEngine::ChooseBredAhead(const std::vector<Scored>& scored) {
-  EvolutionSettings wide = settings_;
-  wide.population = settings_.population * config_.machine.pool;
-  const auto population = static_cast<std::size_t>(settings_.population);
-  // Generations bred ahead: evolution goes on with the machine's bound as fitness, each keeping
-  // the population it rates highest, so that what people see has come several steps from what
-  // they scored.
-  std::map<Genome, double> bred;  // every genome bred ahead, with its bound
-  std::vector<Scored> parents = scored, first;
-  for (int r = 0; r <= config_.machine.ahead; ++r) {
-    std::vector<Scored> next;
-    for (Genome& g : NextGeneration(*space_, parents, wide, &random_)) {
-      auto [it, added] = bred.emplace(g, 0.0);
-      if (added) it->second = UpperBound(it->first);
-      next.push_back({std::move(g), it->second});
-    }
-    if (r == 0) first = next;  // one step from what people scored
-    std::stable_sort(next.begin(), next.end(), FitterFirst);
-    next.resize(std::min(next.size(), population));
-    parents = std::move(next);
-  }
-  // Shown: the elite as people scored them; then, in turn, the best of everything bred ahead
-  // and the best one step away, so that a machine that is wrong far off does not take the whole
-  // search with it; never a genome people have scored already.
-  std::vector<Genome> chosen;
-  std::set<Genome> taken;
-  std::vector<Scored> by_panel = scored;
-  std::stable_sort(by_panel.begin(), by_panel.end(), FitterFirst);
-  for (const Scored& s : by_panel)
-    if (chosen.size() < static_cast<std::size_t>(settings_.elite) && taken.insert(s.genome).second)
-      chosen.push_back(s.genome);
-  std::vector<std::pair<double, const Genome*>> far, near;
-  for (const auto& [g, b] : bred)
-    if (!learned_.count(g)) far.emplace_back(b, &g);
-  for (const Scored& f : first)
-    if (!learned_.count(f.genome)) near.emplace_back(f.fitness, &f.genome);
-  for (auto* list : {&far, &near})
-    std::stable_sort(list->begin(), list->end(),
-                     [](const auto& a, const auto& b) { return a.first > b.first; });
-  auto next_of = [&](const auto& list, std::size_t* k) -> const Genome* {
-    while (*k < list.size() && taken.count(*list[*k].second)) ++*k;
-    return *k < list.size() ? list[*k].second : nullptr;
-  };
-  for (std::size_t i = 0, j = 0; chosen.size() < population;) {
-    const Genome* g = chosen.size() % 2 == 1 ? next_of(near, &j) : nullptr;
-    if (!g) g = next_of(far, &i);
-    if (!g) g = next_of(near, &j);
-    if (!g) break;
-    taken.insert(*g);
-    chosen.push_back(*g);
-  }
-  // Should too few new genomes have been bred, evolution's own fill the rest.
-  if (chosen.size() < population)
-    for (Genome& g : NextGeneration(*space_, scored, settings_, &random_))
-      if (chosen.size() < population && taken.insert(g).second) chosen.push_back(std::move(g));
-  return chosen;
-}
-
-void SessionEngine::MeasureAndKeepSamples(const std::vector<CandidateResult>& results) {
-  MachineGeneration& m = machine_log_.back();
-  // Held out: human-scored candidates the machine predicted before seeing their scores, and
-  // whose genome it had not learned from in an earlier generation.
-  const std::size_t criteria = config_.criteria.size();
-  std::vector<std::vector<std::pair<double, double>>> pairs;  // per candidate: (panel, machine)
-  double squared = 0.0;
-  for (const CandidateResult& r : results) {
-    if (r.machine || learned_.count(r.genome)) continue;
-    auto e = estimates_.find(r.candidate);
-    if (e == estimates_.end()) continue;
-    ++m.held_out;
-    pairs.emplace_back();
-    for (std::size_t c = 0; c < criteria; ++c) {
-      pairs.back().emplace_back(r.criteria[c].final, e->second.mean[c]);
-      squared += std::pow(r.criteria[c].final - e->second.mean[c], 2);
-    }
-  }
-  if (m.held_out > 0) m.rmse = std::sqrt(squared / static_cast<double>(m.held_out * criteria));
-  // Agreement pools the held-out candidates of the last few generations: once the machine
-  // scores most of a generation, humans see only its best and its least sure, too few and too
-  // alike to judge it by alone.
-  held_out_.push_back(std::move(pairs));
-  while (held_out_.size() > kAgreementGenerations) held_out_.pop_front();
-  std::vector<RatingTable> tables(criteria);
-  for (const auto& generation : held_out_)
-    for (const auto& candidate : generation)
-      for (std::size_t c = 0; c < criteria; ++c)
-        tables[c].push_back({candidate[c].first, candidate[c].second});
-  if (tables.front().size() >= 3) {
-    std::optional<double> lowest;
-    for (const RatingTable& t : tables) {
-      const auto alpha = KrippendorffAlpha(t, AlphaMetric::kInterval);
-      if (!alpha) {
-        lowest.reset();
-        break;
-      }
-      lowest = lowest ? std::min(*lowest, *alpha) : *alpha;
-    }
-    m.agreement = lowest;
-    if (lowest) agreement_ = lowest;
-  }
-  // Every human score so far: a genome scored again keeps its latest panel score.
-  for (const CandidateResult& r : results) {
-    if (r.machine) continue;
-    std::vector<double> target;
-    for (const PanelScore& p : r.criteria) target.push_back(p.final);
-    auto [it, added] = learned_.emplace(r.genome, sample_genomes_.size());
-    if (added) {
-      sample_genomes_.push_back(r.genome);
-      sample_targets_.push_back(std::move(target));
-    } else {
-      sample_targets_[it->second] = std::move(target);
-    }
-  }
 }
 
 std::unique_ptr<MachineScorer::Lesson> SessionEngine::LessonToLearn() {
   if (!learning_) return nullptr;
-  return scorer_->Prepare(sample_genomes_, sample_targets_);
+  return machine_->LessonToLearn();
 }
 
 Outcome SessionEngine::MachineLearned(int generation,
                                       const std::shared_ptr<MachineScorer::Lesson>& lesson) {
-  if (!scorer_ || !config_.machine.wait_for_learning)
+  if (!machine_ || !config_.machine.wait_for_learning)
     return Refuse(ErrorCode::kBadRequest, "the session does not wait for its machine to learn");
   if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
     return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
@@ -634,9 +384,9 @@ Outcome SessionEngine::MachineLearned(int generation,
     return Refuse(ErrorCode::kConflict, "generation " + std::to_string(generation) +
                                             " is not waiting for the machine to learn");
   if (lesson)
-    scorer_->Adopt(*lesson);
+    machine_->Adopt(*lesson);
   else
-    scorer_->Learn(sample_genomes_, sample_targets_);
+    machine_->Learn();
   learning_ = false;
   std::vector<SessionEvent> events;
   BeginNextOrFinish(std::exchange(learning_scored_, {}), &events);
@@ -646,7 +396,7 @@ Outcome SessionEngine::MachineLearned(int generation,
 const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
   if (auto it = candidate_index_.find(candidate); it != candidate_index_.end())
     return &candidates_[it->second].second;
-  if (auto it = hidden_.find(candidate); it != hidden_.end()) return &it->second.genome;
+  if (const HiddenItem* hidden = hidden_.Find(candidate)) return &hidden->genome;
   if (auto it = fallen_.find(candidate); it != fallen_.end()) return &it->second;
   for (const auto& generation : history_)
     for (const CandidateResult& r : generation)
@@ -655,45 +405,7 @@ const Genome* SessionEngine::GenomeOf(const std::string& candidate) const {
 }
 
 EvaluatorChecks SessionEngine::ChecksOf(const std::string& evaluator) const {
-  EvaluatorChecks checks;
-  std::size_t retention = 0;  // the paper's retention criterion, else the first
-  for (std::size_t c = 0; c < config_.criteria.size(); ++c)
-    if (config_.criteria[c].name == "basic feature retention") retention = c;
-  const protocol::Criterion& r = config_.criteria[retention];
-  std::unordered_map<std::string, const StoredScore*> mine;
-  for (const auto& [score_id, s] : scores_)
-    if (s.evaluator == evaluator) mine[s.candidate] = &s;
-  auto value = [](const StoredScore& s, const std::string& name) {
-    for (const auto& [n, v] : s.scores)
-      if (n == name) return v;
-    return 0;
-  };
-  double difference = 0.0;
-  for (const auto& [candidate, s] : mine) {
-    const auto hidden = hidden_.find(candidate);
-    if (hidden == hidden_.end()) continue;
-    if (hidden->second.original.empty()) {
-      ++checks.reference_shown;
-      if (2 * value(*s, r.name) < r.min + r.max) ++checks.reference_low;
-      continue;
-    }
-    const auto first = mine.find(hidden->second.original);
-    if (first == mine.end()) continue;
-    ++checks.repeats;
-    for (const protocol::Criterion& c : config_.criteria)
-      difference += std::abs(value(*s, c.name) - value(*first->second, c.name)) /
-                    static_cast<double>(config_.criteria.size());
-  }
-  if (checks.repeats > 0) checks.repeat_difference = difference / checks.repeats;
-  if (checks.reference_shown > 0 && checks.reference_low * 100 > 15 * checks.reference_shown)
-    checks.flags.push_back("scored the hidden reference low on retention in " +
-                           std::to_string(checks.reference_low) + " of " +
-                           std::to_string(checks.reference_shown) + " showings (over 15%)");
-  if (checks.repeats >= 2 && checks.repeat_difference > 2.0)
-    checks.flags.push_back("scores a repeated candidate " +
-                           std::to_string(checks.repeat_difference).substr(0, 4) +
-                           " points apart on average (over 2)");
-  return checks;
+  return hidden_.ChecksOf(evaluator, scores_, config_.criteria);
 }
 
 std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string& evaluator) const {
@@ -703,8 +415,8 @@ std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string
 }
 
 Outcome SessionEngine::Score(const std::string& evaluator, const protocol::ScoreSubmit& s) {
-  if (auto used = scores_.find(s.score_id); used != scores_.end()) {
-    const StoredScore& prior = used->second;
+  if (const StoredScore* used = scores_.Find(s.score_id)) {
+    const StoredScore& prior = *used;
     if (prior.evaluator == evaluator && prior.candidate == s.candidate &&
         prior.scores == s.scores && prior.comment == s.comment)
       return std::vector<SessionEvent>{};  // the same score again: already counted
@@ -717,9 +429,9 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
   const auto order = orders_.find(evaluator);
   if (order == orders_.end())
     return Refuse(ErrorCode::kForbidden, "this evaluator has no candidates in this generation");
-  const auto hidden = hidden_.find(s.candidate);
-  const bool is_hidden = hidden != hidden_.end() && hidden->second.generation == generation_;
-  if (is_hidden && hidden->second.evaluator != evaluator)
+  const HiddenItem* hidden = hidden_.Find(s.candidate);
+  const bool is_hidden = hidden && hidden->generation == generation_;
+  if (is_hidden && hidden->evaluator != evaluator)
     return Refuse(ErrorCode::kForbidden,
                   "candidate " + s.candidate + " was not given to this evaluator", "candidate");
   if (!is_hidden && !candidate_index_.count(s.candidate))
@@ -733,8 +445,8 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       std::find(order->second.begin(), order->second.end(), s.candidate) == order->second.end())
     return Refuse(ErrorCode::kForbidden,
                   "candidate " + s.candidate + " was not given to this evaluator", "candidate");
-  std::string pair = PairKey(evaluator, s.candidate);
-  if (scored_.count(pair))
+  std::string pair = ScoreSheet::PairKey(evaluator, s.candidate);
+  if (scores_.HasScored(pair))
     return Refuse(ErrorCode::kConflict, "candidate " + s.candidate + " is already scored",
                   "candidate");
   // Exactly the session's criteria, each within its range.
@@ -756,11 +468,7 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       return Refuse(ErrorCode::kBadRequest, "scores." + c.name + ": is missing",
                     "scores." + c.name);
 
-  scores_.emplace(s.score_id,
-                  StoredScore{evaluator, s.candidate, s.scores, s.comment, generation_});
-  scored_.emplace(std::move(pair), s.score_id);
-  const std::size_t done = ++done_[evaluator];
-  --unscored_;
+  const std::size_t done = scores_.Record(std::move(pair), evaluator, s, generation_);
   for (const auto& [name, value] : s.scores) Fold(name + "=" + std::to_string(value));
   Fold(s.comment);
   std::vector<SessionEvent> events;
@@ -783,23 +491,16 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
 
 void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events) {
   // A generation waits for the expected panel, then for everyone who was given it.
-  if (orders_.empty() || unscored_ > 0 || static_cast<int>(orders_.size()) < config_.panel) return;
+  if (orders_.empty() || scores_.unscored() > 0 || static_cast<int>(orders_.size()) < config_.panel) return;
 
   std::vector<CandidateResult> results;
   std::vector<Scored> scored;
   for (const auto& [cid, genome] : candidates_) {
-    CandidateResult r{cid, genome, {}, 0.0, machine_scored_.count(cid) > 0};
+    CandidateResult r{cid, genome, {}, 0.0, machine_ && machine_->ScoresAlone(cid)};
     if (r.machine) {
-      const MachineEstimate& e = estimates_.at(cid);
-      for (std::size_t c = 0; c < config_.criteria.size(); ++c) {
-        PanelScore p;
-        p.final = std::clamp(e.mean[c], static_cast<double>(config_.criteria[c].min),
-                             static_cast<double>(config_.criteria[c].max));
-        p.mean = p.final;
-        p.spread = e.spread[c];
-        r.criteria.push_back(p);
+      r.criteria = machine_->ScoresOf(cid, config_.criteria);
+      for (const PanelScore& p : r.criteria)
         r.fitness += p.final / static_cast<double>(config_.criteria.size());
-      }
       scored.push_back({genome, r.fitness});
       results.push_back(std::move(r));
       continue;
@@ -807,9 +508,9 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
     for (const protocol::Criterion& c : config_.criteria) {
       std::vector<int> values;
       for (const auto& [evaluator, order] : orders_) {
-        auto it = scored_.find(PairKey(evaluator, cid));
-        if (it == scored_.end()) continue;
-        for (const auto& [name, value] : scores_.at(it->second).scores)
+        const StoredScore* score = scores_.ScoreOf(ScoreSheet::PairKey(evaluator, cid));
+        if (!score) continue;
+        for (const auto& [name, value] : score->scores)
           if (name == c.name) values.push_back(value);
       }
       r.criteria.push_back(Aggregate(values));
@@ -829,17 +530,17 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
                                             {"count", r.criteria[c].count},
                                             {"spread", r.criteria[c].spread}};
     out.push_back({{"candidate", r.candidate}, {"fitness", r.fitness}, {"criteria", criteria}});
-    if (scorer_) out.back()["scored_by"] = r.machine ? "machine" : "panel";
+    if (machine_) out.back()["scored_by"] = r.machine ? "machine" : "panel";
   }
   json completed{{"generation", generation_}, {"results", out}};
-  if (scorer_) {
-    MeasureAndKeepSamples(results);
-    const MachineGeneration& m = machine_log_.back();
+  if (machine_) {
+    machine_->MeasureAndKeepSamples(results, config_.criteria.size());
+    const MachineGeneration& m = machine_->log().back();
     auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
     completed["machine"] = {{"agreement", maybe(m.agreement)},
                             {"rmse", maybe(m.rmse)},
                             {"held_out", m.held_out},
-                            {"samples", sample_genomes_.size()}};
+                            {"samples", machine_->samples()}};
   }
   history_.push_back(results);
   events->push_back(Emit("generation.completed", completed.dump()));
@@ -854,13 +555,13 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   }
   // The machine learns from two samples on; a server that trains it on another thread has the
   // generation wait for it.
-  if (scorer_ && sample_genomes_.size() >= 2) {
+  if (machine_ && machine_->samples() >= 2) {
     if (config_.machine.wait_for_learning) {
       learning_ = true;
       learning_scored_ = std::move(scored);
       return;
     }
-    scorer_->Learn(sample_genomes_, sample_targets_);
+    machine_->Learn();
   }
   BeginNextOrFinish(scored, events);
 }
@@ -868,7 +569,9 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
 void SessionEngine::BeginNextOrFinish(const std::vector<Scored>& scored,
                                       std::vector<SessionEvent>* events) {
   if (generation_ + 1 < config_.generations) {
-    BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_) : Breed(scored),
+    BeginGeneration(rounds_ ? rounds_->Compose(config_.population, &random_)
+                            : BreedNextGeneration(*space_, scored, settings_,
+                                                  machine_ ? &*machine_ : nullptr, &random_),
                     events);
     return;
   }
@@ -880,6 +583,11 @@ void SessionEngine::BeginNextOrFinish(const std::vector<Scored>& scored,
   events->push_back(Emit("session.finished", json({{"best", best}}).dump()));
 }
 
+const std::vector<MachineGeneration>& SessionEngine::machine_log() const {
+  static const std::vector<MachineGeneration> kNone;
+  return machine_ ? machine_->log() : kNone;
+}
+
 std::uint64_t SessionEngine::Digest() const {
   // The position of the session, and the running hash of everything that happened to it: every
   // event (candidates, orders, results) and every score's values.
@@ -887,7 +595,7 @@ std::uint64_t SessionEngine::Digest() const {
   std::string text = id_;
   for (const std::string& part :
        {std::string(PhaseName(phase_)), std::to_string(generation_), std::to_string(seq_),
-        std::to_string(random_.state()), std::to_string(panel_.size()), std::to_string(unscored_),
+        std::to_string(random_.state()), std::to_string(panel_.size()), std::to_string(scores_.unscored()),
         std::to_string(scores_.size()), std::to_string(history_hash_)}) {
     text += '|';
     text += part;
@@ -904,11 +612,6 @@ std::uint64_t SessionEngine::Digest() const {
 
 namespace odori::session {
 
-std::size_t SessionEngine::ScoresBy(const std::string& evaluator) const {
-  return static_cast<std::size_t>(std::count_if(
-      scores_.begin(), scores_.end(), [&](const auto& s) { return s.second.evaluator == evaluator; }));
-}
-
 RatingTable SessionEngine::Ratings(int generation, std::size_t criterion) const {
   if (generation < 0 || criterion >= config_.criteria.size()) return {};
   // Rows in creation order: the finished generations keep their results best first, so their
@@ -923,20 +626,7 @@ RatingTable SessionEngine::Ratings(int generation, std::size_t criterion) const 
       return a.size() != b.size() ? a.size() < b.size() : a < b;
     });
   }
-  std::unordered_map<std::string, std::size_t> row_of, column_of;
-  for (std::size_t i = 0; i < rows.size(); ++i) row_of[rows[i]] = i;
-  for (std::size_t i = 0; i < panel_.size(); ++i) column_of[panel_[i]] = i;
-  RatingTable table(rows.size(), std::vector<std::optional<double>>(panel_.size()));
-  const std::string& name = config_.criteria[criterion].name;
-  for (const auto& [score_id, s] : scores_) {
-    if (s.generation != generation) continue;
-    auto row = row_of.find(s.candidate);
-    auto column = column_of.find(s.evaluator);
-    if (row == row_of.end() || column == column_of.end()) continue;
-    for (const auto& [criterion_name, value] : s.scores)
-      if (criterion_name == name) table[row->second][column->second] = value;
-  }
-  return table;
+  return scores_.Ratings(generation, config_.criteria[criterion].name, rows, panel_);
 }
 
 }  // namespace odori::session

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <optional>
@@ -13,12 +12,16 @@
 
 #include "common/result.h"
 #include "protocol/messages.h"
+#include "server/session/candidates.h"
 #include "server/session/evolution.h"
+#include "server/session/hidden_items.h"
+#include "server/session/machine_routing.h"
 #include "server/session/machine_scorer.h"
 #include "server/session/panel_agreement.h"
 #include "server/session/panel_score.h"
 #include "server/session/random.h"
 #include "server/session/routine_rounds.h"
+#include "server/session/score_sheet.h"
 #include "server/space/dance_space.h"
 
 namespace odori::session {
@@ -55,23 +58,8 @@ struct SessionConfig {
   RoutineRoundsConfig routines;
 };
 
-/// What the hidden items say about one evaluator (whole session).
-struct EvaluatorChecks {
-  int reference_shown = 0;  ///< hidden references scored
-  int reference_low = 0;    ///< of which scored below the middle of the retention scale
-  int repeats = 0;          ///< repeats scored
-  double repeat_difference = 0.0;  ///< mean |repeat - first score| over criteria and repeats
-  /// Screening rules the evaluator trips, for the operator to judge (never applied silently).
-  std::vector<std::string> flags;
-};
-
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
 std::string_view PhaseName(Phase phase);
-
-/// A generation's n-th item ("g3c17"): candidates, their replacements and hidden items alike.
-std::string CandidateId(int generation, std::size_t n);
-/// The generation a candidate id names; nullopt for text that is not one.
-std::optional<int> GenerationOfCandidate(std::string_view candidate);
 
 /// A refused command: the protocol's error code and a message naming what is wrong.
 struct Refusal {
@@ -89,17 +77,6 @@ struct SessionEvent {
   std::string evaluator;
 };
 
-/// One candidate's outcome in a finished generation.
-struct CandidateResult {
-  std::string candidate;
-  Genome genome;
-  std::vector<PanelScore> criteria;  ///< in the session's criteria order
-  double fitness = 0.0;              ///< mean of the criteria's final scores
-  /// Scored by the machine evaluator alone: each criterion's final is its prediction (count 0,
-  /// spread its uncertainty).
-  bool machine = false;
-};
-
 /// A routine of a checked routine session danced in physics before anyone sees it.
 struct RoutineCheck {
   std::string candidate;
@@ -110,7 +87,10 @@ struct RoutineCheck {
 
 /// A scoring session as a deterministic state machine: commands in, events out. Everything it
 /// does follows from its configuration, its seed and the commands in order, so a journal of the
-/// commands replays it exactly (Digest() after each event checks that). No I/O here.
+/// commands replays it exactly (Digest() after each event checks that). No I/O here. It keeps
+/// its scores in a ScoreSheet and its hidden items in HiddenItems; the next generation comes
+/// from BreedNextGeneration (or a routine session's RoutineRounds), and a machine evaluator's
+/// predictions and routing from MachineRouting.
 class SessionEngine {
  public:
   /// Error naming the field for limbs, population, generations, criteria or base posture that
@@ -178,15 +158,16 @@ class SessionEngine {
   [[nodiscard]] std::optional<std::vector<std::string>> OrderOf(const std::string& evaluator) const;
   /// Whether the evaluator has scored the candidate in the current generation.
   [[nodiscard]] bool HasScored(const std::string& evaluator, const std::string& candidate) const {
-    return scored_.count(PairKey(evaluator, candidate)) > 0;
+    return scores_.HasScored(ScoreSheet::PairKey(evaluator, candidate));
   }
   /// How many of the current generation's candidates the evaluator has scored.
   [[nodiscard]] std::size_t DoneBy(const std::string& evaluator) const {
-    auto it = done_.find(evaluator);
-    return it == done_.end() ? 0 : it->second;
+    return scores_.DoneBy(evaluator);
   }
   /// Every score the evaluator has given in the session.
-  [[nodiscard]] std::size_t ScoresBy(const std::string& evaluator) const;
+  [[nodiscard]] std::size_t ScoresBy(const std::string& evaluator) const {
+    return scores_.ScoresBy(evaluator);
+  }
   /// One generation's ratings on one criterion (by index): its candidates (rows, creation
   /// order) by the panel's evaluators (columns, joining order), for the panel's agreement.
   [[nodiscard]] RatingTable Ratings(int generation, std::size_t criterion) const;
@@ -196,10 +177,10 @@ class SessionEngine {
   /// The hidden-item statistics and screening flags of one evaluator.
   [[nodiscard]] EvaluatorChecks ChecksOf(const std::string& evaluator) const;
   /// What the machine evaluator did in every generation begun (empty without one).
-  [[nodiscard]] const std::vector<MachineGeneration>& machine_log() const { return machine_log_; }
+  [[nodiscard]] const std::vector<MachineGeneration>& machine_log() const;
   /// Whether the machine evaluator scores the candidate of the current generation alone.
   [[nodiscard]] bool MachineScores(const std::string& candidate) const {
-    return machine_scored_.count(candidate) > 0;
+    return machine_ && machine_->ScoresAlone(candidate);
   }
   /// The evaluators in the panel, in joining order.
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
@@ -210,11 +191,11 @@ class SessionEngine {
     return rounds_ ? &*rounds_ : nullptr;
   }
   /// The machine evaluator of a semi-interactive session (null otherwise).
-  [[nodiscard]] const MachineScorer* machine_scorer() const { return scorer_.get(); }
-  /// Every finished generation's results, best first within each.
-  [[nodiscard]] const std::vector<std::vector<CandidateResult>>& history() const {
-    return history_;
+  [[nodiscard]] const MachineScorer* machine_scorer() const {
+    return machine_ ? &machine_->scorer() : nullptr;
   }
+  /// Every finished generation's results, best first within each.
+  [[nodiscard]] const GenerationHistory& history() const { return history_; }
   /// A 64-bit digest of the state: its position (phase, generation, seq, random state, counts)
   /// and a running FNV-1a hash of every event and every score's values, kept as they happen so
   /// that taking it costs nothing however large the session grows.
@@ -232,38 +213,6 @@ class SessionEngine {
   void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
   /// After a finished generation (scored as `scored`): the next one, or the session's end.
   void BeginNextOrFinish(const std::vector<Scored>& scored, std::vector<SessionEvent>* events);
-  /// The next generation's genomes: evolution's, or with a machine evaluator that has learned
-  /// and a pool above 1, what the machine chooses (ChooseBredAhead, or ChooseFromOnePool for
-  /// sessions journaled before `ahead`).
-  std::vector<Genome> Breed(const std::vector<Scored>& scored);
-  /// What the machine rates a genome at its most hopeful: prediction plus spread, averaged over
-  /// the criteria (-infinity when it cannot estimate it).
-  [[nodiscard]] double UpperBound(const Genome& genome) const;
-  /// Sessions journaled before `ahead`: the elite, then the highest bounds of one bred pool.
-  std::vector<Genome> ChooseFromOnePool(const std::vector<Scored>& scored);
-  /// The elite, then genomes bred `ahead` generations on the machine's bounds and one step
-  /// away, in turn.
-  std::vector<Genome> ChooseBredAhead(const std::vector<Scored>& scored);
-
-  struct StoredScore {
-    std::string evaluator, candidate;
-    std::vector<std::pair<std::string, int>> scores;
-    std::string comment;
-    int generation = 0;
-  };
-  /// A hidden item given to one evaluator: the reference, or a repeat of `original`.
-  struct HiddenItem {
-    std::string evaluator;
-    Genome genome;
-    int generation = 0;
-    std::string original;  ///< empty for the reference
-  };
-  void AddHiddenItems(const std::string& evaluator, std::vector<std::string>* order);
-  /// Predicts the new generation's candidates and decides which of them humans see.
-  void RouteGeneration();
-  /// Measures the machine on the generation's held-out human scores (into the generation's
-  /// machine_log_ entry), then adds them to the samples it learns from.
-  void MeasureAndKeepSamples(const std::vector<CandidateResult>& results);
 
   std::string id_;
   const space::DanceSpace* space_;
@@ -277,23 +226,18 @@ class SessionEngine {
   std::vector<std::string> panel_;  ///< evaluators in joining order
   std::vector<std::pair<std::string, Genome>> candidates_;
   std::map<std::string, std::vector<std::string>> orders_;  ///< evaluator -> candidate ids
-  static std::string PairKey(const std::string& evaluator, const std::string& candidate);
 
-  std::unordered_map<std::string, StoredScore> scores_;  ///< score_id -> score, whole session
-  std::unordered_map<std::string, std::string> scored_;  ///< PairKey -> score_id, this generation
-  std::vector<std::vector<CandidateResult>> history_;
-  std::map<std::string, std::size_t> done_;  ///< evaluator -> candidates scored, this generation
+  ScoreSheet scores_;  ///< every score of the session, and who has scored what this generation
+  GenerationHistory history_;
   std::unordered_map<std::string, std::size_t> candidate_index_;  ///< this generation's
-  std::map<std::string, HiddenItem> hidden_;  ///< every hidden item of the session, by id
-  int hidden_count_ = 0;                      ///< hidden items made this generation
-  std::size_t unscored_ = 0;  ///< (evaluator, candidate) pairs given and not yet scored
+  HiddenItems hidden_;  ///< every hidden item of the session
   std::uint64_t history_hash_ = 0xcbf29ce484222325ull;
   /// Genomes the screen turned away since the last generation began (shared with the screen
   /// wrapper in settings_, so it survives the engine being moved).
   std::shared_ptr<int> rejected_ = std::make_shared<int>(0);
 
   // The machine evaluator (semi-interactive evolution), when the session has one.
-  std::shared_ptr<MachineScorer> scorer_;
+  std::optional<MachineRouting> machine_;
   std::optional<RoutineRounds> rounds_;  ///< a routine session's Sarsa values
   // A checked routine session's routines of this generation awaiting physics, the falls of
   // each place in the generation, the next candidate number, and every routine that fell.
@@ -301,19 +245,8 @@ class SessionEngine {
   std::map<std::string, int> falls_;
   std::size_t next_candidate_ = 0;
   std::map<std::string, Genome> fallen_;
-  std::vector<MachineGeneration> machine_log_;
-  std::map<std::string, MachineEstimate> estimates_;  ///< this generation's, by candidate
-  std::set<std::string> machine_scored_;              ///< this generation's, by the machine alone
-  std::map<Genome, std::size_t> learned_;  ///< genome -> its sample (the latest panel score)
-  std::vector<Genome> sample_genomes_;
-  std::vector<std::vector<double>> sample_targets_;
   bool learning_ = false;  ///< the finished generation waits for MachineLearned ...
   std::vector<Scored> learning_scored_;  ///< ... and breeds the next one from these
-  std::optional<double> agreement_;  ///< the machine's last measured agreement with the panel
-  /// (panel, machine) final scores per criterion of each held-out candidate, for the last
-  /// kAgreementGenerations generations.
-  static constexpr std::size_t kAgreementGenerations = 3;
-  std::deque<std::vector<std::vector<std::pair<double, double>>>> held_out_;
 };
 
 }  // namespace odori::session
