@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <sstream>
+#include <string_view>
 
 #include "bench/bench_robot.h"
 #include "server/observe/beat_tracker.h"
@@ -48,8 +49,10 @@ std::string Capture() {
       << "  JOINT Head\n  {\n   OFFSET 0 10 0\n   CHANNELS 3 Zrotation Xrotation Yrotation\n"
       << "   End Site\n   {\n    OFFSET 0 10 0\n   }\n  }\n }\n";
   for (auto& limb : limbs) {
-    bvh << " JOINT " << limb[0]
-        << "\n {\n  OFFSET 10 0 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
+    // Left limbs on +x, right on -x; the arms at the shoulders, the legs at the hips.
+    const bool left = limb[3][0] == 'L', arm = std::string_view(limb[0]).ends_with("Arm");
+    bvh << " JOINT " << limb[0] << "\n {\n  OFFSET " << (left ? 10 : -10) << ' ' << (arm ? 45 : 0)
+        << " 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n"
         << "  JOINT " << limb[1]
         << "\n  {\n   OFFSET 0 -25 0\n   CHANNELS 3 Zrotation Xrotation Yrotation\n"
         << "   JOINT " << limb[2]
