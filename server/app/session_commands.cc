@@ -1,5 +1,7 @@
 // `odori replay` and `odori session ...`: stored sessions re-run from their journals, checked,
 // exported and re-rendered.
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 
@@ -28,7 +30,9 @@ struct ReplayArgs {
 };
 
 // Both criteria of every candidate, in the style of the paper's Figures 12-13.
-Result<void> WriteChart(const session::SessionEngine& engine, const std::string& session,
+// The final scores over the generations; false, and nothing written, before any generation
+// finished (a session closed before its first: nothing to draw).
+Result<bool> WriteChart(const session::SessionEngine& engine, const std::string& session,
                         const std::filesystem::path& path) {
   static constexpr std::array<std::array<std::uint8_t, 3>, 4> kColours = {
       {{200, 60, 40}, {40, 90, 200}, {40, 150, 70}, {150, 80, 170}}};
@@ -37,6 +41,8 @@ Result<void> WriteChart(const session::SessionEngine& engine, const std::string&
   chart.x_label = "candidate (across generations)";
   chart.y_label = "score";
   const auto series = session::ScoreSeries(engine);
+  if (std::none_of(series.begin(), series.end(), [](const auto& s) { return !s.x.empty(); }))
+    return false;
   for (std::size_t i = 0; i < series.size(); ++i)
     chart.series.push_back(
         {series[i].criterion, kColours[i % kColours.size()], series[i].x, series[i].y});
@@ -48,7 +54,8 @@ Result<void> WriteChart(const session::SessionEngine& engine, const std::string&
   chart.reference =
       engine.criteria().empty() ? 0.0 : 0.5 * (engine.criteria()[0].min + engine.criteria()[0].max);
   ODORI_ASSIGN_OR_RETURN(image, renders::DrawChart(chart));
-  return WriteImage(image, renders::ImageFormat::kPng, path.string());
+  ODORI_TRY(WriteImage(image, renders::ImageFormat::kPng, path.string()));
+  return true;
 }
 
 // A contact sheet per finished generation, best first, captioned with the fitness.
@@ -198,16 +205,17 @@ int Replay(const ReplayArgs& a, bool verbose) {
           WriteFileAtomically(dir / "report.json", session::ReportJson(**stored, engine) + "\n");
       !w.ok())
     return ReportError(w.error());
-  if (auto w = WriteChart(engine, a.session, dir / "scores.png"); !w.ok())
-    return ReportError(w.error());
+  auto charted = WriteChart(engine, a.session, dir / "scores.png");
+  if (!charted.ok()) return ReportError(charted.error());
   // The machine evaluator as it stands after the last generation, to inspect or reuse.
   const std::string machine =
       engine.machine_scorer() ? engine.machine_scorer()->ToJson() : std::string();
   if (!machine.empty())
     if (auto w = WriteFileAtomically(dir / "machine.json", machine + "\n"); !w.ok())
       return ReportError(w.error());
-  std::printf("wrote %s: scores.csv (%zu scores), report.json, scores.png%s\n", dir.c_str(),
-              scores->size(), machine.empty() ? "" : ", machine.json");
+  std::printf("wrote %s: scores.csv (%zu scores), report.json%s%s\n", dir.c_str(), scores->size(),
+              *charted ? ", scores.png" : " (no scores.png: no generation finished)",
+              machine.empty() ? "" : ", machine.json");
   if (a.render) {
     if (auto r = RenderGenerations(*space, engine, dir, a.workers); !r.ok())
       return ReportError(r.error());

@@ -106,7 +106,9 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
                                              played.plan, options, played.report);
   showing.fell = played.report.fell || played.report.exploded;
   showing.fall_time = played.report.fell ? played.report.fall_time : played.report.explode_time;
-  showing.fall_reason = played.report.fell ? played.report.fall_reason : "unstable simulation";
+  showing.fall_reason = played.report.fell       ? played.report.fall_reason
+                        : played.report.exploded ? "unstable simulation"
+                                                 : "";
   if (!renders_) return showing;
   std::vector<renders::VideoFrame> frames;
   for (const physics::RobotState& s : played.report.states) {

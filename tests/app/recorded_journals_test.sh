@@ -19,6 +19,10 @@ for s in s1 s2 s3 s4 s5 s6; do
 done
 check "replay s7" "$odori" replay s7 --db "$db"
 says "s7 digests" "every digest matches; closed, 0 generations finished of 3"
+# Closed before its first generation finished: its scores export, with no chart to draw.
+check "export s7" "$odori" replay s7 --db "$db" --export "$work/s7"
+says "s7 exported without a chart" "report.json (no scores.png: no generation finished)"
+check "s7's two scores" test "$(wc -l <"$work/s7/scores.csv")" -eq 3
 check "session list" "$odori" session list --db "$db"
 says "seven sessions" "s7"
 

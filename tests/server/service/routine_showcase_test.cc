@@ -43,6 +43,8 @@ TEST_F(RoutineShowcaseTest, WithoutRenderingItStillDancesAndSaysWhetherTheRobotF
   EXPECT_TRUE(shown->webp.empty()) << "no video without a render service";
   const auto report = nlohmann::json::parse(shown->report_json);
   EXPECT_EQ(report["result"]["fell"].get<bool>(), shown->fell);
+  // A routine that stays up has no reason to have fallen.
+  EXPECT_EQ(shown->fell, !shown->fall_reason.empty()) << shown->fall_reason;
   EXPECT_EQ(showcase.stats().danced, 1u);
 }
 
