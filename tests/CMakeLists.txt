@@ -50,7 +50,7 @@ odori_test_binary(session_tests
     server/session/score_sheet_test.cc
     server/store/commit_queue_test.cc
     server/service/tokens_test.cc server/service/routine_showcase_test.cc
-    server/service/invitations_test.cc server/service/session_host_test.cc
+    server/service/invitations_test.cc server/service/loaded_spaces_test.cc server/service/session_host_test.cc
     server/learn/learn_test.cc server/evolve/score_network_test.cc
     server/evolve/posture_features_test.cc server/evolve/balance_screen_test.cc
     server/evolve/network_scorer_test.cc

@@ -8,6 +8,7 @@
 #include "server/app/commands.h"
 #include "server/app/data_paths.h"
 #include "server/app/picture_options.h"
+#include "server/app/robot_files.h"
 #include "server/net/web_server.h"
 #include "server/service/choreography_service.h"
 #include "server/service/tokens.h"
@@ -26,6 +27,7 @@ struct ServeArgs {
   int render_workers = 1;
   std::string image_size = "480x480";
   std::string image_view = "three-quarter";
+  std::vector<std::string> mesh_paths;
   protocol::Limits limits;
 };
 
@@ -45,6 +47,7 @@ int Serve(ServeArgs a) {
   o.limits = a.limits;
   o.render_workers = a.render_workers;
   o.image_view = a.image_view;
+  o.mesh_paths.assign(a.mesh_paths.begin(), a.mesh_paths.end());
   auto size = ParseImageSize("--image-size", a.image_size);
   if (!size.ok()) return ReportError(size.error());
   o.image_width = size->first;
@@ -130,6 +133,7 @@ void AddServeCommands(CLI::App& app, Action* action) {
   cmd->add_option("--image-view", args->image_view, "front, side, three-quarter or top")
       ->check(CLI::IsMember({"front", "side", "three-quarter", "top"}))
       ->capture_default_str();
+  AddMeshPathOption(cmd, &args->mesh_paths);
   cmd->add_option("--max-frame-bytes", args->limits.max_frame_bytes, "largest client frame")
       ->check(CLI::Range(1024, 1 << 20))
       ->capture_default_str();

@@ -9,6 +9,7 @@
 #include "renders/chart.h"
 #include "server/app/commands.h"
 #include "server/app/picture_options.h"
+#include "server/app/robot_files.h"
 #include "server/evolve/balance_screen.h"
 #include "server/evolve/network_scorer.h"
 #include "server/session/session_export.h"
@@ -27,11 +28,12 @@ struct ReplayArgs {
   std::string export_dir;
   bool render = false;
   int workers = 0;
+  std::vector<std::string> mesh_paths;
 };
 
-// Both criteria of every candidate, in the style of the paper's Figures 12-13.
-// The final scores over the generations; false, and nothing written, before any generation
-// finished (a session closed before its first: nothing to draw).
+// Both criteria of every candidate over the generations, in the style of the paper's Figures
+// 12-13; false, and nothing written, before any generation finished (a session closed before
+// its first: nothing to draw).
 Result<bool> WriteChart(const session::SessionEngine& engine, const std::string& session,
                         const std::filesystem::path& path) {
   static constexpr std::array<std::array<std::uint8_t, 3>, 4> kColours = {
@@ -60,8 +62,11 @@ Result<bool> WriteChart(const session::SessionEngine& engine, const std::string&
 
 // A contact sheet per finished generation, best first, captioned with the fitness.
 Result<void> RenderGenerations(const space::DanceSpace& space, const session::SessionEngine& engine,
+                               const std::vector<std::string>& mesh_paths,
                                const std::filesystem::path& dir, int workers) {
-  ODORI_ASSIGN_OR_RETURN(robot, space::LoadRobotContext(space.definition().robot));
+  ODORI_ASSIGN_OR_RETURN(robot,
+                         space::LoadRobotContext(space.definition().robot, UrdfOptionsFor(mesh_paths)));
+  PrintMeshNotes(robot.meshes);
   ODORI_ASSIGN_OR_RETURN(service, StartService(workers));
   // A routine session's candidates are drawn one routine per row, posture by posture.
   const bool routines = engine.routine_rounds() != nullptr;
@@ -217,7 +222,7 @@ int Replay(const ReplayArgs& a, bool verbose) {
               *charted ? ", scores.png" : " (no scores.png: no generation finished)",
               machine.empty() ? "" : ", machine.json");
   if (a.render) {
-    if (auto r = RenderGenerations(*space, engine, dir, a.workers); !r.ok())
+    if (auto r = RenderGenerations(*space, engine, a.mesh_paths, dir, a.workers); !r.ok())
       return ReportError(r.error());
     std::printf("wrote %s: generation-0..%zu.png\n", dir.c_str(),
                 engine.history().empty() ? 0 : engine.history().size() - 1);
@@ -256,6 +261,7 @@ void AddReplayOptions(CLI::App* cmd, ReplayArgs* a) {
       ->capture_default_str();
   cmd->add_flag("--render", a->render, "also draw each generation as a contact sheet");
   cmd->add_option("--workers", a->workers, "render threads (0: one per core)");
+  AddMeshPathOption(cmd, &a->mesh_paths);
 }
 
 }  // namespace

@@ -36,7 +36,9 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
   // The service thread's connection, the writer's, and the exporter's.
   ODORI_ASSIGN_OR_RETURN(read_db, store::Database::Open(o.db));
   ODORI_ASSIGN_OR_RETURN(read_spaces, space::OpenSqliteStore(read_db));
-  s->spaces_ = std::make_unique<LoadedSpaces>(std::move(read_spaces));
+  robot::UrdfOptions urdf;
+  urdf.mesh_paths = o.mesh_paths;
+  s->spaces_ = std::make_unique<LoadedSpaces>(std::move(read_spaces), std::move(urdf));
   ODORI_ASSIGN_OR_RETURN(write_db, store::Database::Open(o.db));
   ODORI_ASSIGN_OR_RETURN(write_spaces, space::OpenSqliteStore(write_db));
   s->host_ = std::make_unique<SessionHost>(read_db, write_db, std::move(write_spaces), *s->spaces_,

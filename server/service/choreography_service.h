@@ -48,6 +48,9 @@ class ChoreographyService {
     int render_workers = 1;                            ///< 0: no rendering (images answer 503)
     int image_width = 480, image_height = 480;
     std::string image_view = "three-quarter";
+    /// Where the spaces' robots find their `package://` and relative meshes, before
+    /// $ROS_PACKAGE_PATH (`odori serve --mesh-path`).
+    std::vector<std::filesystem::path> mesh_paths;
   };
   /// Runs a task on the service thread.
   using Post = CompletionQueue::Post;

@@ -12,7 +12,7 @@ Result<LoadedSpace*> LoadedSpaces::Named(const std::string& name) {
   if (std::find(names.begin(), names.end(), name) == names.end())
     return Error{"space", "no space named '" + name + "'"};
   ODORI_ASSIGN_OR_RETURN(loaded, store_->LoadSpace(name));
-  ODORI_ASSIGN_OR_RETURN(robot, space::LoadRobotContext(loaded.definition().robot));
+  ODORI_ASSIGN_OR_RETURN(robot, space::LoadRobotContext(loaded.definition().robot, urdf_));
   LoadedSpace entry;
   entry.space = std::make_unique<space::DanceSpace>(std::move(loaded));
   entry.robot = std::make_unique<space::RobotContext>(std::move(robot));

@@ -26,8 +26,10 @@ struct LoadedSpace {
 /// Service thread only.
 class LoadedSpaces {
  public:
-  /// Reads through `store` (the service thread's connection).
-  explicit LoadedSpaces(std::unique_ptr<space::SpaceStore> store) : store_(std::move(store)) {}
+  /// Reads through `store` (the service thread's connection); each space's robot finds its
+  /// meshes as `urdf` says.
+  LoadedSpaces(std::unique_ptr<space::SpaceStore> store, robot::UrdfOptions urdf)
+      : store_(std::move(store)), urdf_(std::move(urdf)) {}
 
   /// Every space the database holds, by name.
   Result<std::vector<std::string>> Names() { return store_->ListSpaces(); }
@@ -40,6 +42,7 @@ class LoadedSpaces {
 
  private:
   std::unique_ptr<space::SpaceStore> store_;
+  robot::UrdfOptions urdf_;
   std::map<std::string, LoadedSpace> spaces_;
 };
 

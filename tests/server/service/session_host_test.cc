@@ -59,7 +59,7 @@ class SessionHostTest : public ::testing::Test {
     auto read_spaces = space::OpenSqliteStore(*read_db);
     auto write_spaces = space::OpenSqliteStore(*write_db);
     ASSERT_TRUE(read_spaces.ok() && write_spaces.ok());
-    spaces_ = std::make_unique<LoadedSpaces>(std::move(*read_spaces));
+    spaces_ = std::make_unique<LoadedSpaces>(std::move(*read_spaces), robot::UrdfOptions{});
     host_ = std::make_unique<SessionHost>(*read_db, *write_db, std::move(*write_spaces), *spaces_,
                                           completions_, metrics_);
     auto recovered = host_->Recover();
