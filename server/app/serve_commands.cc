@@ -128,7 +128,8 @@ void AddServeCommands(CLI::App& app, Action* action) {
                   "threads drawing candidates (0: no images)")
       ->check(CLI::Range(0, 16))
       ->capture_default_str();
-  cmd->add_option("--image-size", args->image_size, "candidate pictures, WIDTHxHEIGHT (256x256 to 1920x1080)")
+  cmd->add_option("--image-size", args->image_size,
+                  "candidate pictures, WIDTHxHEIGHT (256x256 to 1920x1080)")
       ->capture_default_str();
   cmd->add_option("--image-view", args->image_view, "front, side, three-quarter or top")
       ->check(CLI::IsMember({"front", "side", "three-quarter", "top"}))

@@ -64,8 +64,8 @@ Result<bool> WriteChart(const session::SessionEngine& engine, const std::string&
 Result<void> RenderGenerations(const space::DanceSpace& space, const session::SessionEngine& engine,
                                const std::vector<std::string>& mesh_paths,
                                const std::filesystem::path& dir, int workers) {
-  ODORI_ASSIGN_OR_RETURN(robot,
-                         space::LoadRobotContext(space.definition().robot, UrdfOptionsFor(mesh_paths)));
+  ODORI_ASSIGN_OR_RETURN(
+      robot, space::LoadRobotContext(space.definition().robot, UrdfOptionsFor(mesh_paths)));
   PrintMeshNotes(robot.meshes);
   ODORI_ASSIGN_OR_RETURN(service, StartService(workers));
   // A routine session's candidates are drawn one routine per row, posture by posture.
@@ -98,8 +98,9 @@ Result<void> RenderGenerations(const space::DanceSpace& space, const session::Se
       }
       for (std::size_t i = 0; i < r.genome.size(); ++i) {
         const space::Posture* p = space.FindPosture(r.genome[i]);
-        if (!p) return Fail(r.candidate, "names posture " + std::to_string(r.genome[i]) +
-                                             ", which the space does not hold");
+        if (!p)
+          return Fail(r.candidate, "names posture " + std::to_string(r.genome[i]) +
+                                       ", which the space does not hold");
         ODORI_TRY(draw(*p, i == 0 ? std::string(caption) : "posture " + std::to_string(p->id)));
       }
     }
@@ -175,7 +176,8 @@ int Replay(const ReplayArgs& a, bool verbose) {
                   l.limb.c_str(), l.title.c_str(), l.candidates, l.human_ratings);
       for (std::size_t c = 0; c < l.mean.size(); ++c)
         std::printf("; %s %.2f", engine.criteria()[c].name.c_str(), l.mean[c]);
-      if (l.machine_candidates > 0) std::printf("; %d more scored by the machine", l.machine_candidates);
+      if (l.machine_candidates > 0)
+        std::printf("; %d more scored by the machine", l.machine_candidates);
       std::printf("\n");
     }
     // The panel's agreement over the whole session.
@@ -187,10 +189,11 @@ int Replay(const ReplayArgs& a, bool verbose) {
     for (std::size_t c = 0; c < engine.criteria().size(); ++c) {
       const session::AgreementStatistics s =
           session::AgreementOf(session::SessionRatings(engine, c));
-      std::printf("  panel agreement on %s: alpha %s (ordinal %s), ICC(2,k) %s over %zu "
-                  "candidates every evaluator scored\n",
-                  engine.criteria()[c].name.c_str(), stat(s.alpha).c_str(),
-                  stat(s.alpha_ordinal).c_str(), stat(s.icc_average).c_str(), s.icc_candidates);
+      std::printf(
+          "  panel agreement on %s: alpha %s (ordinal %s), ICC(2,k) %s over %zu "
+          "candidates every evaluator scored\n",
+          engine.criteria()[c].name.c_str(), stat(s.alpha).c_str(), stat(s.alpha_ordinal).c_str(),
+          stat(s.icc_average).c_str(), s.icc_candidates);
     }
   }
   if (a.export_dir.empty()) return 0;

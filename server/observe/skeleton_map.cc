@@ -253,9 +253,9 @@ Eigen::Matrix3d GroundFrame(const BvhMotion& motion, const SkeletonMap& map) {
                          ? JointPoses(motion, map.reference_frame)
                      : frames > 0 ? JointPoses(motion, 0)
                                   : RestPoses(motion);
-  const Eigen::Matrix3d R_WB = BodyFrame(at(poses, hips), at(poses, neck),
-                                         at(poses, motion.Find(map.left_thigh)),
-                                         at(poses, motion.Find(map.right_thigh)));
+  const Eigen::Matrix3d R_WB =
+      BodyFrame(at(poses, hips), at(poses, neck), at(poses, motion.Find(map.left_thigh)),
+                at(poses, motion.Find(map.right_thigh)));
   Eigen::Vector3d y = R_WB.col(1) - R_WB.col(1).dot(z) * z;
   if (!(y.norm() > 1e-9)) y = z.cross(R_WB.col(0));  // the thighs in line with up: keep forward
   y.normalize();

@@ -1,10 +1,11 @@
 #include "server/service/routine_showcase.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "renders/routine_render.h"
 #include "sim/playback/plan_and_play.h"
@@ -99,8 +100,7 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   playback::PlaybackOptions options;
   options.record_states = renders_ != nullptr;
   options.record_period = 1.0 / fps_;
-  ODORI_ASSIGN_OR_RETURN(played,
-                         playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
+  ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
   RoutineShowing showing;
   showing.report_json = playback::ReportJson({job.title, job.space, job.model->name()}, *job.model,
                                              played.plan, options, played.report);
@@ -127,8 +127,9 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
       std::filesystem::temp_directory_path() /
       ("odori-routine-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".webp");
   {
-    ODORI_ASSIGN_OR_RETURN(writer, renders::VideoWriter::Open(file, renders::VideoFormat::kAnimatedWebp,
-                                                              width_, height_, fps_));
+    ODORI_ASSIGN_OR_RETURN(
+        writer, renders::VideoWriter::Open(file, renders::VideoFormat::kAnimatedWebp, width_,
+                                           height_, fps_));
     ODORI_TRY(renders::RenderVideo(*renders_, job.space, *job.model, frames, video, writer.get()));
   }
   std::ifstream in(file, std::ios::binary);
