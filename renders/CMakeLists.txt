@@ -2,8 +2,10 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 pkg_check_modules(WEBPMUX REQUIRED IMPORTED_TARGET libwebpmux)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET
+  libavformat libavcodec libavutil libswscale libswresample)
 
 # The drawing itself (a GL context, the scene, the passes) and the worker protocol: all that the
 # render worker program needs.
@@ -20,9 +22,9 @@ odori_target_defaults(odori-render-worker)
 
 odori_library(odori_renders
   SOURCES image_io.cc png_encoder.cc posture_render.cc render_service.cc render_process.cc
-    video_writer.cc routine_render.cc chart.cc
+    video_writer.cc media_file.cc routine_render.cc chart.cc
   PUBLIC_DEPS odori_render_core odori_common odori_robot Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::LIBDEFLATE PkgConfig::WEBPMUX)
+  PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::LIBDEFLATE PkgConfig::WEBPMUX PkgConfig::FFMPEG)
 # Whatever links the service gets a worker program of the same build.
 add_dependencies(odori_renders odori-render-worker)
 target_compile_definitions(odori_renders PRIVATE

@@ -1,4 +1,4 @@
-// The only file that sees OpenCV's videoio and libwebp's animation encoder.
+// The only file that sees libwebp's animation encoder; MP4 and WebM go through media_file.
 #include "renders/video_writer.h"
 
 #include <unistd.h>
@@ -6,8 +6,6 @@
 #include <webp/mux.h>
 
 #include <fstream>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "common/check.h"
 #include "common/file_io.h"
@@ -16,6 +14,7 @@ namespace odori::renders {
 
 std::optional<VideoFormat> ParseVideoFormat(std::string_view name) {
   if (name == "mp4") return VideoFormat::kMp4;
+  if (name == "webm") return VideoFormat::kWebm;
   if (name == "webp") return VideoFormat::kAnimatedWebp;
   return std::nullopt;
 }
@@ -31,12 +30,12 @@ struct VideoWriter::Impl {
   double fps = 25;
   int frames = 0;
   bool finished = false;
-  cv::VideoWriter mp4;
+  std::unique_ptr<MediaFileWriter> media;  // MP4 and WebM
   WebPAnimEncoder* webp = nullptr;
 
   ~Impl() {
     if (webp) WebPAnimEncoderDelete(webp);
-    if (mp4.isOpened()) mp4.release();
+    media.reset();  // closes the file before it is removed
     std::error_code ec;
     if (!finished) std::filesystem::remove(tmp, ec);
   }
@@ -47,8 +46,10 @@ VideoWriter::~VideoWriter() = default;
 
 Result<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::filesystem::path& path,
                                                        VideoFormat format, int width, int height,
-                                                       double fps) {
+                                                       double fps, const Soundtrack* sound) {
   if (!(fps > 0 && fps <= 120)) return Fail("fps", "must be in (0, 120]");
+  if (sound && format == VideoFormat::kAnimatedWebp)
+    return Fail(path.string(), "an animated WebP has no sound: write .mp4 or .webm for music");
   if (width < 16 || height < 16 || width % 2 || height % 2)
     return Fail("size", "video frames need even sizes of at least 16 pixels");
   auto impl = std::make_unique<Impl>();
@@ -64,11 +65,12 @@ Result<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::filesystem::pa
     std::ofstream probe(impl->tmp, std::ios::binary);
     if (!probe) return Fail(path.string(), "cannot write (is the folder there and writable?)");
   }
-  if (format == VideoFormat::kMp4) {
-    impl->mp4.open(impl->tmp.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                   fps, cv::Size(width, height));
-    if (!impl->mp4.isOpened())
-      return Fail(path.string(), "cannot open an MP4 writer (OpenCV FFmpeg backend)");
+  if (format != VideoFormat::kAnimatedWebp) {
+    auto media = MediaFileWriter::Open(
+        impl->tmp, format == VideoFormat::kMp4 ? MediaContainer::kMp4 : MediaContainer::kWebm,
+        width, height, fps, sound);
+    if (!media.ok()) return Fail(path.string(), media.error().message);
+    impl->media = std::move(*media);
   } else {
     WebPAnimEncoderOptions options;
     if (!WebPAnimEncoderOptionsInit(&options)) return Fail("webp", "library version mismatch");
@@ -82,12 +84,9 @@ Result<std::unique_ptr<VideoWriter>> VideoWriter::Open(const std::filesystem::pa
 Result<void> VideoWriter::Add(const Image& frame) {
   Impl& v = *impl_;
   ODORI_CHECK(frame.width == v.width && frame.height == v.height && !v.finished);
-  if (v.format == VideoFormat::kMp4) {
-    const cv::Mat rgb(frame.height, frame.width, CV_8UC3,
-                      const_cast<std::uint8_t*>(frame.rgb.data()));
-    cv::Mat bgr;
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    v.mp4.write(bgr);
+  if (v.media) {
+    if (auto added = v.media->Add(frame); !added.ok())
+      return Fail(v.path.string(), added.error().message);
   } else {
     WebPConfig config;
     WebPPicture picture;
@@ -113,8 +112,9 @@ Result<void> VideoWriter::Add(const Image& frame) {
 Result<void> VideoWriter::Finish() {
   Impl& v = *impl_;
   if (v.frames == 0) return Fail(v.path.string(), "no frames to write");
-  if (v.format == VideoFormat::kMp4) {
-    v.mp4.release();
+  if (v.media) {
+    if (auto done = v.media->Finish(); !done.ok())
+      return Fail(v.path.string(), done.error().message);
   } else {
     const int end_ms = static_cast<int>(1000.0 * v.frames / v.fps);
     WebPData data;

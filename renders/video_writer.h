@@ -7,14 +7,16 @@
 
 #include "common/result.h"
 #include "renders/image.h"
+#include "renders/media_file.h"
 
 namespace odori::renders {
 
-/// Moving pictures: MP4 (MPEG-4 part 2 through OpenCV's FFmpeg backend) for players, or an
-/// animated WebP for previews that a browser shows inline.
-enum class VideoFormat { kMp4, kAnimatedWebp };
+/// Moving pictures: MP4 (H.264, AAC) for players, WebM (VP9, Opus) for browsers that prefer free
+/// codecs, both with the music when there is any, or an animated WebP (no sound) for previews
+/// that a browser shows inline as an image.
+enum class VideoFormat { kMp4, kWebm, kAnimatedWebp };
 
-/// "mp4" / "webp" by name or by a file's extension.
+/// "mp4" / "webm" / "webp" by name or by a file's extension.
 std::optional<VideoFormat> ParseVideoFormat(std::string_view name);
 std::optional<VideoFormat> VideoFormatFromPath(const std::filesystem::path& path);
 
@@ -22,11 +24,12 @@ std::optional<VideoFormat> VideoFormatFromPath(const std::filesystem::path& path
 /// failure or an abandoned writer leaves no partial video behind.
 class VideoWriter {
  public:
-  /// Error if the folder cannot be written, the size is odd-shaped for the codec, or fps is not
-  /// in (0, 120].
+  /// Error if the folder cannot be written, the size is odd-shaped for the codec, fps is not
+  /// in (0, 120], or there is sound for a format without any (animated WebP). The sound lasts as
+  /// long as the frames added: the music is cut there, or silence follows it.
   static Result<std::unique_ptr<VideoWriter>> Open(const std::filesystem::path& path,
                                                    VideoFormat format, int width, int height,
-                                                   double fps);
+                                                   double fps, const Soundtrack* sound = nullptr);
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;

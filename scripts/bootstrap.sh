@@ -17,14 +17,16 @@ PACKAGES=(
   nlohmann-json3-dev libsqlite3-dev sqlite3 libcli11-dev libspdlog-dev
   libboost1.81-dev libbullet-dev libopencv-dev libosmesa6-dev libdeflate-dev libwebp-dev
   libsndfile1-dev libssl-dev libtinyxml2-dev libassimp-dev
+  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libswresample-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema python3-websockets
   clang libclang-rt-14-dev
 )
 
 # Only the tests need a browser and Node.js (the web client's end-to-end tests drive Debian's
-# Chromium with playwright-core from npm). Node.js comes with npm; a machine that already has
-# a Node.js of its own keeps it.
-TEST_PACKAGES=(chromium)
+# Chromium with playwright-core from npm), and FFmpeg's own tools, which read odori's videos
+# back as a player would. Node.js comes with npm; a machine that already has a Node.js of its
+# own keeps it.
+TEST_PACKAGES=(chromium ffmpeg)
 command -v npm >/dev/null || TEST_PACKAGES+=(nodejs npm)
 # The beat-tracking benchmark runs aubio's aubiotrack on the same music, for comparison.
 BENCH_PACKAGES=(aubio-tools)

@@ -108,7 +108,7 @@ add_test(NAME protocol_schema_test
 find_package(OpenCV 4 REQUIRED COMPONENTS core videoio)
 odori_test_binary(renders_tests
   SOURCES renders/renderer_test.cc renders/render_service_test.cc renders/routine_render_test.cc
-    renders/render_process_test.cc renders/mesh_render_test.cc
+    renders/render_process_test.cc renders/mesh_render_test.cc renders/media_file_test.cc
   DEPS odori_renders ${OpenCV_LIBS})
 target_include_directories(renders_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 

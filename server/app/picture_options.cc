@@ -118,9 +118,10 @@ Result<std::unique_ptr<renders::RenderService>> StartService(int workers) {
 
 Result<void> WriteVideo(const robot::RobotModel& model, const std::string& robot_key,
                         const std::vector<renders::VideoFrame>& frames, double fps,
-                        const PictureArgs& a, const std::string& default_caption, int workers) {
+                        const PictureArgs& a, const std::string& default_caption, int workers,
+                        const renders::Soundtrack* sound) {
   auto format = renders::VideoFormatFromPath(a.out);
-  if (!format) return Fail("--out " + a.out, "renders to .mp4 or .webp (animated)");
+  if (!format) return Fail("--out " + a.out, "renders to .mp4, .webm or .webp (animated)");
   if (!(fps > 0 && fps <= 120)) return Fail("--fps", "must be in (0, 120]");
   ODORI_ASSIGN_OR_RETURN(view, ToView(a, default_caption));
   renders::RoutineVideo video;
@@ -129,15 +130,16 @@ Result<void> WriteVideo(const robot::RobotModel& model, const std::string& robot
   video.fps = fps;
   video.caption = view.caption;
   ODORI_ASSIGN_OR_RETURN(writer, renders::VideoWriter::Open(a.out, *format, video.settings.width,
-                                                            video.settings.height, fps));
+                                                            video.settings.height, fps, sound));
   ODORI_ASSIGN_OR_RETURN(service, StartService(workers));
   ProgressBar bar("rendering frames");
   auto written = renders::RenderVideo(*service, robot_key, model, frames, video, writer.get(),
                                       [&](int done, int total) { bar.Update(done, total); });
   bar.Finish();
   if (!written.ok()) return written.error();
-  std::printf("wrote %s: %d frames at %g fps (%dx%d)\n", a.out.c_str(), *written, fps,
-              video.settings.width, video.settings.height);
+  std::printf("wrote %s: %d frames at %g fps (%dx%d)%s\n", a.out.c_str(), *written, fps,
+              video.settings.width, video.settings.height,
+              sound ? ", with the music from its first beat" : "");
   return {};
 }
 

@@ -2,13 +2,14 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/result.h"
 #include "renders/image.h"
 #include "renders/image_io.h"
+#include "renders/media_file.h"
 #include "renders/posture_render.h"
 #include "renders/render_service.h"
 #include "renders/routine_render.h"
@@ -57,10 +58,11 @@ Result<void> WriteImage(const renders::Image& image, renders::ImageFormat format
 /// A render service with `workers` threads (0: one per core).
 Result<std::unique_ptr<renders::RenderService>> StartService(int workers);
 
-/// Renders frames at `fps` into a.out (.mp4 or animated .webp) with a progress bar; prints what it
-/// wrote. Nothing is left at a.out on an Error.
+/// Renders frames at `fps` into a.out (.mp4, .webm or animated .webp) with a progress bar, with
+/// `sound` when given; prints what it wrote. Nothing is left at a.out on an Error.
 Result<void> WriteVideo(const robot::RobotModel& model, const std::string& robot_key,
                         const std::vector<renders::VideoFrame>& frames, double fps,
-                        const PictureArgs& a, const std::string& default_caption, int workers);
+                        const PictureArgs& a, const std::string& default_caption, int workers,
+                        const renders::Soundtrack* sound = nullptr);
 
 }  // namespace odori::app

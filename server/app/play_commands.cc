@@ -7,11 +7,11 @@
 #include "common/text.h"
 #include "renders/chart.h"
 #include "server/app/commands.h"
+#include "server/app/music_timing.h"
 #include "server/app/picture_options.h"
 #include "server/app/progress.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
-#include "sim/motion/retime.h"
 #include "sim/playback/plan_and_play.h"
 #include "sim/playback/playback.h"
 #include "sim/playback/playback_json.h"
@@ -23,9 +23,7 @@ namespace {
 struct PlayArgs {
   SpaceTarget target;
   std::string routine;
-  double bpm = 0;
-  std::string beats;
-  int beats_per_step = 1;
+  MusicTimingArgs timing;
   std::string report;
   bool json = false;
   std::string plot;
@@ -42,36 +40,6 @@ struct PlayArgs {
   double margin_mm = 30;
   bool fail_on_fall = false;
 };
-
-// Beat times (s) from a text file: numbers separated by spaces, commas or newlines; '#' starts
-// a comment.
-Result<std::vector<double>> ReadBeats(const std::string& path) {
-  ODORI_ASSIGN_OR_RETURN(text, ReadTextFile(path, "beats file"));
-  std::vector<double> beats;
-  std::istringstream lines(text);
-  std::string line;
-  for (int number = 1; std::getline(lines, line); ++number) {
-    line = line.substr(0, line.find('#'));
-    for (char& c : line)
-      if (c == ',') c = ' ';
-    std::istringstream words(line);
-    std::string word;
-    while (words >> word) {
-      std::size_t used = 0;
-      double t = 0;
-      try {
-        t = std::stod(word, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != word.size())
-        return Fail(path + ":" + std::to_string(number), "'" + word + "' is not a time in seconds");
-      beats.push_back(t);
-    }
-  }
-  if (beats.empty()) return Fail(path, "has no beat times");
-  return beats;
-}
 
 std::string Millimetres(double metres) {
   return std::isfinite(metres) ? FormatNumber(std::round(metres * 10000.0) / 10.0) + " mm" : "none";
@@ -100,7 +68,8 @@ Result<void> WritePlot(const playback::PlaybackReport& report, const std::string
 
 int RunPlay(const PlayArgs& a) {
   if (!a.video.out.empty() && !renders::VideoFormatFromPath(a.video.out))
-    return ReportError(Fail("--video " + a.video.out, "renders to .mp4 or .webp (animated)"));
+    return ReportError(
+        Fail("--video " + a.video.out, "renders to .mp4, .webm or .webp (animated)"));
   if (!a.plot.empty() && renders::FormatFromPath(a.plot) != renders::ImageFormat::kPng)
     return ReportError(Fail("--plot " + a.plot, "the plot is a .png"));
   auto o = OpenSpace(a.target);
@@ -111,18 +80,11 @@ int RunPlay(const PlayArgs& a) {
   auto keyposes = space::RoutineKeyposes(*o->space, model, *r);
   if (!keyposes.ok()) return ReportError(keyposes.error());
 
-  // Retiming to music, when asked.
-  std::vector<double> times;
-  for (const robot::Keypose& k : *keyposes) times.push_back(k.time);
-  Result<std::vector<double>> retimed = times;
-  if (a.bpm > 0) retimed = motion::RetimeToTempo(times, a.bpm, a.beats_per_step);
-  if (!a.beats.empty()) {
-    auto beats = ReadBeats(a.beats);
-    if (!beats.ok()) return ReportError(beats.error());
-    retimed = motion::RetimeToBeats(times, *beats, a.beats_per_step);
-  }
-  if (!retimed.ok()) return ReportError(retimed.error());
-  for (std::size_t k = 0; k < keyposes->size(); ++k) (*keyposes)[k].time = (*retimed)[k];
+  if (!a.timing.music.empty() && a.video.out.empty() && !a.json)
+    std::printf("(--music without --video: the keyposes go on its beats; nothing plays it)\n");
+  auto timing = RetimeToMusic(a.timing, &*keyposes);
+  if (!timing.ok()) return ReportError(timing.error());
+  if (!timing->summary.empty() && !a.json) std::printf("%s\n", timing->summary.c_str());
 
   playback::RoutinePlanOptions plan_options;
   plan_options.static_compensation = !a.no_static;
@@ -195,7 +157,8 @@ int RunPlay(const PlayArgs& a) {
       frames.push_back({std::move(q), s.X_WR});
     }
     if (auto w = WriteVideo(model, o->space->name(), frames, 1.0 / options.record_period, a.video,
-                            "simulated " + r->name, a.workers);
+                            "simulated " + r->name, a.workers,
+                            timing->sound ? &*timing->sound : nullptr);
         !w.ok())
       return ReportError(w.error());
   }
@@ -211,19 +174,15 @@ void AddPlayCommands(CLI::App& app, Action* action) {
   AddTargetOptions(cmd, &args->target);
   AddRobotMeshOptions(cmd, &args->target);
   cmd->add_option("routine", args->routine, "routine name")->required();
-  cmd->add_option("--bpm", args->bpm, "retime the keyposes to this tempo (beats per minute)")
-      ->check(CLI::Range(1.0, 400.0));
-  cmd->add_option("--beats", args->beats,
-                  "retime the keyposes onto the beat times in this file (s)")
-      ->excludes("--bpm");
-  cmd->add_option("--beats-per-step", args->beats_per_step, "beats between keyposes")
-      ->check(CLI::Range(1, 64))
-      ->capture_default_str();
+  AddMusicTimingOptions(cmd, &args->timing,
+                        "music (.wav, .flac, .ogg, .mp3): the keyposes go on its beats (or on "
+                        "--beats), and --video carries it as sound");
   cmd->add_option("--report", args->report, "write the playback report (JSON) to this file");
   cmd->add_flag("--json", args->json, "print the report as JSON instead of the summary");
   cmd->add_option("--plot", args->plot, "draw the COM and ZMP margins over time (.png)");
   AddPictureOptions(cmd, &args->video, /*out_required=*/false,
-                    "video of the simulated robot (.mp4 or .webp)", "--video");
+                    "video of the simulated robot (.mp4, .webm, or .webp without sound)",
+                    "--video");
   cmd->add_option("--fps", args->fps, "video frames per second")
       ->check(CLI::Range(1.0, 100.0))
       ->capture_default_str();

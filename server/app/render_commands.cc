@@ -13,6 +13,7 @@
 #include "renders/video_writer.h"
 #include "server/app/commands.h"
 #include "server/app/joint_settings.h"
+#include "server/app/music_timing.h"
 #include "server/app/picture_options.h"
 #include "server/app/robot_files.h"
 #include "server/app/space_access.h"
@@ -133,6 +134,7 @@ int RunElement(const StoredArgs& a) {
 struct RoutineArgs {
   SpaceTarget target;
   std::string routine;
+  MusicTimingArgs timing;
   double fps = 25.0;
   int workers = 0;
   PictureArgs picture;
@@ -145,6 +147,9 @@ int RunRoutine(const RoutineArgs& a) {
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
   auto keyposes = space::RoutineKeyposes(*o->space, o->robot->model, *r);
   if (!keyposes.ok()) return ReportError(keyposes.error());
+  auto timing = RetimeToMusic(a.timing, &*keyposes);
+  if (!timing.ok()) return ReportError(timing.error());
+  if (!timing->summary.empty()) std::printf("%s\n", timing->summary.c_str());
   // The motion the robot would dance: trajectories under its limits, balance compensated.
   auto feet = balance::FindFeet(o->robot->model);
   if (!feet.ok()) return ReportError(feet.error());
@@ -153,8 +158,9 @@ int RunRoutine(const RoutineArgs& a) {
   if (!plan.ok()) return ReportError(plan.error());
   std::vector<renders::VideoFrame> frames;
   for (Eigen::VectorXd& q : plan->trajectory.Frames(a.fps)) frames.push_back({std::move(q), {}});
-  auto written = WriteVideo(o->robot->model, o->space->name(), frames, a.fps, a.picture,
-                            "routine " + r->name, a.workers);
+  auto written =
+      WriteVideo(o->robot->model, o->space->name(), frames, a.fps, a.picture, "routine " + r->name,
+                 a.workers, timing->sound ? &*timing->sound : nullptr);
   return written.ok() ? 0 : ReportError(written.error());
 }
 
@@ -272,10 +278,13 @@ void AddRenderCommands(CLI::App& app, Action* action) {
   }
   {
     auto args = std::make_shared<RoutineArgs>();
-    auto* cmd = render->add_subcommand("routine",
-                                       "a stored routine as a video (.mp4) or an animated .webp");
+    auto* cmd = render->add_subcommand(
+        "routine", "a stored routine as a video (.mp4, .webm) or an animated .webp");
     AddTargetOptions(cmd, &args->target);
     cmd->add_option("routine", args->routine, "routine name")->required();
+    AddMusicTimingOptions(cmd, &args->timing,
+                          "music (.wav, .flac, .ogg, .mp3): the keyposes go on its beats (or on "
+                          "--beats) and the video carries it as sound");
     cmd->add_option("--fps", args->fps, "frames per second")
         ->check(CLI::Range(1.0, 120.0))
         ->capture_default_str();

@@ -148,7 +148,7 @@ fails "unknown posture" "not in space" "$odori" render posture --db "$db" 999999
 check "render routine mp4" "$odori" render routine --db "$db" tap-phrase-a -o "$work/tap.mp4" --fps 10
 check "mp4 written" test -s "$work/tap.mp4"
 check "render routine webp" "$odori" render routine --db "$db" tap_phrase_b -o "$work/tap.webp" --fps 5 --size 320x256
-fails "routine to png" "renders to .mp4 or .webp" "$odori" render routine --db "$db" tap-phrase-a -o "$work/tap.png"
+fails "routine to png" "renders to .mp4, .webm or .webp" "$odori" render routine --db "$db" tap-phrase-a -o "$work/tap.png"
 check "contact sheet" "$odori" render sheet --db "$db" --limb L1 --origin imagined --limit 6 --cols 3 -o "$work/sheet.png"
 says "sheet count" "6 pictures"
 check "sheet of postures" "$odori" render sheet --db "$db" --postures 13,14,15 -o "$work/postures.jpg"
@@ -172,7 +172,7 @@ fails "bad beats" "badbeats.txt:2: 'one' is not a time" "$odori" play --db "$db"
 fails "too few beats" "need 9 beats" "$odori" play --db "$db" tap_phrase_b --beats "$work/beats.txt" --beats-per-step 4
 fails "unknown routine to play" "no routine 'nope'" "$odori" play --db "$db" nope
 fails "plot not png" "the plot is a .png" "$odori" play --db "$db" tap_phrase_b --plot "$work/m.jpg"
-fails "video not mp4" "renders to .mp4 or .webp" "$odori" play --db "$db" tap_phrase_b --video "$work/v.avi"
+fails "video not mp4" "renders to .mp4, .webm or .webp" "$odori" play --db "$db" tap_phrase_b --video "$work/v.avi"
 fails "bad tempo" "--bpm" "$odori" play --db "$db" tap_phrase_b --bpm 1000
 
 # A robot with meshes: one beside its URDF, one in a package found through --mesh-path or

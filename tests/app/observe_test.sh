@@ -86,6 +86,48 @@ done
 check "alone dances" "$odori" play --db "$db" alone --fail-on-fall
 says "alone stays up" "stayed up"
 
+# The routine danced to its music, on video with the music as sound: read back by FFmpeg's own
+# tools, as a player would. The video starts on the first keypose's beat, so the music's clicks
+# (one per beat at 120 BPM) fall every half second of the video from its start.
+media_check() {  # media_check <file> <video codec> <audio codec>: streams, durations, clicks
+  /usr/bin/python3 - "$@" <<'PY'
+import json, struct, subprocess, sys
+path, vcodec, acodec = sys.argv[1:4]
+probe = json.loads(subprocess.run(["ffprobe", "-v", "error", "-count_packets", "-show_entries",
+    "stream=codec_type,codec_name,nb_read_packets:format=duration", "-of", "json", path],
+    check=True, capture_output=True).stdout)
+kinds = {s["codec_type"]: s for s in probe["streams"]}
+assert kinds["video"]["codec_name"] == vcodec and kinds["audio"]["codec_name"] == acodec, probe
+frames = int(kinds["video"]["nb_read_packets"])
+pcm = subprocess.run(["ffmpeg", "-v", "error", "-i", path, "-f", "f32le", "-ac", "1", "-ar", "8000",
+    "-"], check=True, capture_output=True).stdout
+sound = struct.unpack("<%df" % (len(pcm) // 4), pcm)
+seconds = len(sound) / 8000.0
+assert abs(seconds - frames / 10.0) < 0.05, (seconds, frames)
+peak = max(abs(x) for x in sound)
+onsets, quiet_until = [], 0
+for i, x in enumerate(sound):
+    if abs(x) > 0.5 * peak:
+        if i >= quiet_until:
+            onsets.append(i / 8000.0)
+        quiet_until = i + 800
+assert len(onsets) >= 4, onsets
+off = [abs(t - 0.5 * round(t / 0.5)) for t in onsets]
+assert max(off) < 0.03, onsets
+PY
+}
+check "dance to its music" "$odori" play --db "$db" dancer --video "$work/dancer.mp4" --music "$m/clicks.wav" --size 320x256 --fps 10 --tail 0.5
+says "keyposes on the music" "keyposes on the beats of"
+says "video with the music" "with the music from its first beat"
+check "mp4: H.264 and AAC, the music on the beats" media_check "$work/dancer.mp4" h264 aac
+check "render routine with music" "$odori" render routine --db "$db" dancer -o "$work/dancer.webm" --music "$m/clicks.wav" --size 320x256 --fps 10
+check "webm: VP9 and Opus, the music on the beats" media_check "$work/dancer.webm" vp9 opus
+fails "webp has no sound" "no sound" "$odori" render routine --db "$db" dancer -o "$work/dancer.webp" --music "$m/clicks.wav" --fps 5
+check "no partial webp" test ! -e "$work/dancer.webp"
+fails "music and tempo" "--bpm" "$odori" play --db "$db" dancer --music "$m/clicks.wav" --bpm 100
+printf "not audio at all" >"$work/notmusic.wav"
+fails "music unreadable" "--music $work/notmusic.wav" "$odori" play --db "$db" dancer --music "$work/notmusic.wav"
+
 # Music the dancer did not dance to: said so, with the counts, and the motion's rhythm used.
 check "observe off the beat" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/offbeat.wav" --dry-run --report "$work/offbeat"
 says "both tempi" "the music's tempo 1"
