@@ -19,7 +19,7 @@
 // trust is measured with. Target: at least 8x fewer human ratings for the same final quality.
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--longest N] [--panel N]
-//                    [--min-share X] [--threshold X] [--pool N] [--ahead N] [--progress X]
+//                    [--min-share X] [--pool N] [--ahead N] [--progress X]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -58,7 +58,6 @@ struct Settings {
   int longest = 96;
   int panel = 3;
   double min_share = 0.1;
-  double threshold = 0.6;
   int pool = 4;
   int ahead = 8;  ///< generations bred on the machine's estimates before each one people see
   /// The target: this share of the way from the base posture's true score to the best possible.
@@ -75,6 +74,7 @@ struct Run {
   std::vector<double> best;  ///< best true score among each generation's candidates
   std::vector<std::optional<double>> rmse;  ///< the machine's, on held-out candidates
   std::vector<std::optional<double>> agreement;  ///< the machine's with the panel, pooled
+  std::vector<std::optional<double>> typical_rater;  ///< a typical member's with the rest
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
   int total = 0;     ///< human ratings in all the generations it ran
@@ -116,7 +116,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   const int longest = std::max(s.generations, s.longest);  // the session ends itself there
   json create{{"space", space},         {"limbs", limbs}, {"population", s.population},
               {"generations", longest}, {"seed", seed}, {"panel", s.panel}};
-  if (machine) create["machine"] = {{"threshold", s.threshold}, {"min_share", s.min_share},
+  if (machine) create["machine"] = {{"min_share", s.min_share},
                                     {"pool", s.pool}, {"ahead", s.ahead}};
   auto created = (*op)->Request("session.create", create);
   if (!created.ok()) {
@@ -164,6 +164,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       run.ratings.push_back(0);
       run.rmse.emplace_back();
       run.agreement.emplace_back();
+      run.typical_rater.emplace_back();
     } else if (name == "score.accepted") {
       ++run.ratings.back();
     } else if (name == "generation.completed") {
@@ -182,6 +183,8 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
         run.rmse.back() = data["machine"]["rmse"].get<double>();
       if (data.contains("machine") && data["machine"]["agreement"].is_number())
         run.agreement.back() = data["machine"]["agreement"].get<double>();
+      if (data.contains("machine") && data["machine"].value("typical_rater", json()).is_number())
+        run.typical_rater.back() = data["machine"]["typical_rater"].get<double>();
     } else if (name == "session.finished" || name == "session.closed") {
       break;
     }
@@ -205,6 +208,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   run.best.resize(completed);
   run.rmse.resize(completed);
   run.agreement.resize(completed);
+  run.typical_rater.resize(completed);
   run.total = cumulative;
   if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
     for (const json& g : (*got)["agreement"])
@@ -264,10 +268,11 @@ int Bench(const Settings& s) {
 
   std::printf("human load: %d seeds, population %d, %d generations (on to at most %d until the "
               "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
-              "threshold alpha >= %.2f, humans see >= %.0f%%, each generation chosen from %dx "
-              "as many, bred %d generations ahead\n",
+              "the machine trusted once it agrees with the panel as a typical member does, "
+              "people then auditing %.0f%%, each generation chosen from %dx as many, bred %d "
+              "generations ahead\n",
               s.seeds, s.population, s.generations, std::max(s.generations, s.longest), s.panel,
-              s.threshold, 100 * s.min_share, s.pool, s.ahead);
+              100 * s.min_share, s.pool, s.ahead);
   std::printf("(the \"end\" columns: the best true score found in the first %d generations; "
               "\"semi @budget\": within the ratings plain used in them)\n",
               s.generations);
@@ -277,7 +282,8 @@ int Bench(const Settings& s) {
               "@budget", "");
   std::vector<double> plain_needed, semi_needed, plain_end, semi_end, semi_at_budget;
   int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
-  std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation;
+  std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation,
+      typical_by_generation;
   std::map<std::string, std::vector<double>> panel_alpha;  // plain sessions: humans score all
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 1; k <= s.seeds; ++k) {
@@ -346,6 +352,9 @@ int Bench(const Settings& s) {
     for (std::size_t g = 0; g < first; ++g)
       if (semi->agreement[g])
         agreement_by_generation[static_cast<int>(g)].push_back(*semi->agreement[g]);
+    for (std::size_t g = 0; g < first; ++g)
+      if (semi->typical_rater[g])
+        typical_by_generation[static_cast<int>(g)].push_back(*semi->typical_rater[g]);
   }
   odori::bench::Stop(server);
   fs::remove_all(dir);
@@ -356,13 +365,16 @@ int Bench(const Settings& s) {
               "generation of the plain sessions, median):");
   for (const auto& [criterion, v] : panel_alpha)
     std::printf(" %s %.2f", criterion.c_str(), Median(v));
-  std::printf("   (the machine is trusted at alpha >= %.2f)\n", s.threshold);
+  std::printf("\n");
   std::printf("machine evaluator RMSE against the panel's trimmed mean (held-out candidates), "
               "by generation, median over seeds:\n ");
   for (const auto& [g, v] : rmse_by_generation) std::printf(" g%d %.2f", g, Median(v));
   std::printf("\nits agreement with the panel (alpha, the lower criterion, over the last "
               "generations' held-out candidates), median over seeds:\n ");
   for (const auto& [g, v] : agreement_by_generation) std::printf(" g%d %.2f", g, Median(v));
+  std::printf("\na typical panel member's with the others (the same candidates), median over "
+              "seeds:\n ");
+  for (const auto& [g, v] : typical_by_generation) std::printf(" g%d %.2f", g, Median(v));
   std::printf("\n");
   const double plain_median = Median(plain_needed), semi_median = Median(semi_needed);
   std::printf("BM_HumanRatingsToTarget/plain  median %.0f ratings (%d of %d seeds missed the "
@@ -406,7 +418,6 @@ int main(int argc, char** argv) {
     else if (flag == "--longest") s.longest = std::atoi(v);
     else if (flag == "--panel") s.panel = std::atoi(v);
     else if (flag == "--min-share") s.min_share = std::atof(v);
-    else if (flag == "--threshold") s.threshold = std::atof(v);
     else if (flag == "--pool") s.pool = std::atoi(v);
     else if (flag == "--ahead") s.ahead = std::atoi(v);
     else if (flag == "--progress") s.progress = std::atof(v);

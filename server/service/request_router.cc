@@ -66,6 +66,7 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.machine.pool = m.machine.pool;
   config.machine.ahead = m.machine.ahead;
   config.machine.wait_for_learning = true;  // trained on the learning thread (ServerWork)
+  config.machine.trust_like_a_rater = true;
   config.routines.enabled = m.routines.enabled;
   config.routines.length = m.routines.length;
   config.routines.tau = m.routines.tau;

@@ -55,7 +55,7 @@ json SessionAgreementJson(const session::SessionEngine& e) {
 // alone, how the candidates were shared out, and how well it predicted the panel.
 json MachineJson(const session::SessionEngine& e) {
   json generations = json::array();
-  for (const session::MachineGeneration& m : e.machine_log())
+  for (const session::MachineGeneration& m : e.machine_log()) {
     generations.push_back({{"generation", m.generation},
                            {"trusted", m.trusted},
                            {"share", m.share},
@@ -64,9 +64,16 @@ json MachineJson(const session::SessionEngine& e) {
                            {"agreement", Maybe(m.agreement)},
                            {"rmse", Maybe(m.rmse)},
                            {"held_out", m.held_out}});
+    if (e.config().machine.trust_like_a_rater)
+      generations.back().update(json{{"typical_rater", Maybe(m.typical_rater)},
+                                     {"confidence", m.confidence},
+                                     {"pooled", m.pooled},
+                                     {"panel_indistinct", m.panel_indistinct}});
+  }
   std::size_t ratings = 0;
   for (const std::string& evaluator : e.panel()) ratings += e.ScoresBy(evaluator);
-  return {{"threshold", e.config().machine.threshold},
+  return {{"trust", e.config().machine.trust_like_a_rater ? "like_a_rater" : "threshold"},
+          {"threshold", e.config().machine.threshold},
           {"min_share", e.config().machine.min_share},
           {"pool", e.config().machine.pool},
           {"ahead", e.config().machine.ahead},

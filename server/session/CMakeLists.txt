@@ -4,7 +4,7 @@
 # its journal in the database.
 odori_library(odori_session
   SOURCES panel_score.cc panel_agreement.cc evolution.cc routine_rounds.cc candidates.cc
-    score_sheet.cc hidden_items.cc machine_routing.cc breeding.cc
+    score_sheet.cc hidden_items.cc machine_routing.cc machine_trust.cc breeding.cc
     session_engine.cc
     session_command.cc session_journal.cc
     session_replay.cc session_export.cc

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "server/session/panel_agreement.h"
+#include "server/session/random.h"
 
 namespace odori::session {
 
@@ -19,8 +20,31 @@ void MachineRouting::Route(int generation,
   for (const auto& [cid, genome] : candidates)
     if (auto e = scorer_->Estimate(genome)) estimates_[cid] = std::move(*e);
   const std::size_t n = candidates.size();
-  m.trusted = agreement_ && *agreement_ >= config_.threshold && estimates_.size() == n;
-  if (m.trusted) {
+  const bool earned =
+      config_.trust_like_a_rater ? trusted_ : agreement_ && *agreement_ >= config_.threshold;
+  m.trusted = earned && estimates_.size() == n;
+  if (m.trusted && config_.trust_like_a_rater) {
+    // People audit a fixed share: half the machine's least certain (where it learns most),
+    // half drawn at random (so that its agreement keeps being measured on candidates it did
+    // not choose to show).
+    m.share = config_.min_share;
+    const std::size_t human = std::clamp<std::size_t>(
+        static_cast<std::size_t>(std::ceil(m.share * static_cast<double>(n) - 1e-9)), 2, n);
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    auto uncertainty = [&](std::size_t i) {
+      double sum = 0.0;
+      for (double x : estimates_.at(candidates[i].first).spread) sum += x;
+      return sum;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return uncertainty(a) > uncertainty(b); });
+    const std::size_t least_certain = (human + 1) / 2;
+    Random random(0x617564697400ull + static_cast<std::uint64_t>(generation));  // "audit"
+    for (std::size_t k = least_certain; k < human; ++k)
+      std::swap(order[k], order[k + random.Below(n - k)]);
+    for (std::size_t k = human; k < n; ++k) alone_.insert(candidates[order[k]].first);
+  } else if (m.trusted) {
     // The better the machine agrees, the fewer candidates humans need to see: half of them the
     // machine's best, half those it is least sure of, so that its errors are where they
     // matter and where it can learn most.
@@ -72,11 +96,12 @@ std::vector<PanelScore> MachineRouting::ScoresOf(
 }
 
 void MachineRouting::MeasureAndKeepSamples(const std::vector<CandidateResult>& results,
-                                           std::size_t criteria) {
+                                           std::size_t criteria, const MembersRatings& members) {
   MachineGeneration& m = log_.back();
   // Held out: human-scored candidates the machine predicted before seeing their scores, and
   // whose genome it had not learned from in an earlier generation.
   std::vector<std::vector<std::pair<double, double>>> pairs;  // per candidate: (panel, machine)
+  std::vector<std::vector<HeldOutItem>> items(criteria);      // per criterion
   double squared = 0.0;
   for (const CandidateResult& r : results) {
     if (r.machine || learned_.count(r.genome)) continue;
@@ -84,12 +109,37 @@ void MachineRouting::MeasureAndKeepSamples(const std::vector<CandidateResult>& r
     if (e == estimates_.end()) continue;
     ++m.held_out;
     pairs.emplace_back();
+    const auto rated = members.find(r.candidate);
     for (std::size_t c = 0; c < criteria; ++c) {
       pairs.back().emplace_back(r.criteria[c].final, e->second.mean[c]);
       squared += std::pow(r.criteria[c].final - e->second.mean[c], 2);
+      HeldOutItem item{r.criteria[c].final, e->second.mean[c], {}};
+      if (rated != members.end() && c < rated->second.size()) item.raters = rated->second[c];
+      items[c].push_back(std::move(item));
     }
   }
   if (m.held_out > 0) m.rmse = std::sqrt(squared / static_cast<double>(m.held_out * criteria));
+  if (config_.trust_like_a_rater) {
+    // Trust is judged on the items of the last few generations pooled: one generation's are
+    // too few, and once the machine is trusted, people see only a share of each.
+    trust_items_.push_back(std::move(items));
+    while (trust_items_.size() > kTrustGenerations) trust_items_.pop_front();
+    std::vector<std::vector<HeldOutItem>> pooled(criteria);
+    for (const auto& generation : trust_items_)
+      for (std::size_t c = 0; c < criteria && c < generation.size(); ++c)
+        pooled[c].insert(pooled[c].end(), generation[c].begin(), generation[c].end());
+    const TrustVerdict verdict = JudgeTrust(
+        pooled, trusted_, TrustRule{}, 0x7472757374ull + static_cast<std::uint64_t>(m.generation));
+    trusted_ = verdict.trusted;
+    m.agreement = verdict.machine;
+    m.typical_rater = verdict.typical_rater;
+    m.confidence = verdict.confidence;
+    m.pooled = static_cast<int>(verdict.items);
+    m.panel_indistinct = verdict.panel_indistinct;
+    if (verdict.machine) agreement_ = verdict.machine;
+    KeepSamples(results);
+    return;
+  }
   // Agreement pools the held-out candidates of the last few generations: once the machine
   // scores most of a generation, humans see only its best and its least sure, too few and too
   // alike to judge it by alone.
@@ -113,6 +163,10 @@ void MachineRouting::MeasureAndKeepSamples(const std::vector<CandidateResult>& r
     m.agreement = lowest;
     if (lowest) agreement_ = lowest;
   }
+  KeepSamples(results);
+}
+
+void MachineRouting::KeepSamples(const std::vector<CandidateResult>& results) {
   // Every human score so far: a genome scored again keeps its latest panel score.
   for (const CandidateResult& r : results) {
     if (r.machine) continue;

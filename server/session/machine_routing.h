@@ -13,6 +13,7 @@
 #include "protocol/messages.h"
 #include "server/session/candidates.h"
 #include "server/session/machine_scorer.h"
+#include "server/session/machine_trust.h"
 #include "server/session/panel_score.h"
 
 namespace odori::session {
@@ -43,10 +44,16 @@ class MachineRouting {
   [[nodiscard]] std::vector<PanelScore> ScoresOf(
       const std::string& candidate, const std::vector<protocol::Criterion>& criteria) const;
 
-  /// At a generation's end (`results`, on `criteria` criteria): measures the machine on the
-  /// held-out human scores (into the generation's log() entry), then keeps every human score
-  /// as a sample (a genome scored again keeps its latest panel score).
-  void MeasureAndKeepSamples(const std::vector<CandidateResult>& results, std::size_t criteria);
+  /// Each panel member's own rating of a candidate, by criterion, then by member (in the
+  /// panel's joining order; nullopt where they gave none).
+  using MembersRatings = std::map<std::string, std::vector<std::vector<std::optional<double>>>>;
+
+  /// At a generation's end (`results`, on `criteria` criteria; `members` the ratings behind
+  /// them): measures the machine on the held-out human scores (into the generation's log()
+  /// entry) and judges its trust for the next generation, then keeps every human score as a
+  /// sample (a genome scored again keeps its latest panel score).
+  void MeasureAndKeepSamples(const std::vector<CandidateResult>& results, std::size_t criteria,
+                             const MembersRatings& members = {});
   /// How many genomes it has samples of; it learns from two on.
   [[nodiscard]] std::size_t samples() const { return sample_genomes_.size(); }
   /// Whether people's score of the genome is among the samples.
@@ -67,6 +74,8 @@ class MachineRouting {
   [[nodiscard]] std::optional<double> agreement() const { return agreement_; }
 
  private:
+  void KeepSamples(const std::vector<CandidateResult>& results);
+
   std::shared_ptr<MachineScorer> scorer_;
   MachineConfig config_;
   std::vector<MachineGeneration> log_;
@@ -80,6 +89,11 @@ class MachineRouting {
   /// kAgreementGenerations generations.
   static constexpr std::size_t kAgreementGenerations = 3;
   std::deque<std::vector<std::vector<std::pair<double, double>>>> held_out_;
+  /// With trust_like_a_rater: each held-out candidate's items per criterion, for the last
+  /// kTrustGenerations generations, and whether the machine is trusted now.
+  static constexpr std::size_t kTrustGenerations = 6;
+  std::deque<std::vector<std::vector<HeldOutItem>>> trust_items_;
+  bool trusted_ = false;
 };
 
 }  // namespace odori::session

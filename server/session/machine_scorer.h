@@ -67,6 +67,12 @@ struct MachineConfig {
   /// takes, in turn, the best bred ahead and the best of the first pool, and no genome people
   /// have scored already (0: the first pool only, as sessions journaled before this chose).
   int ahead = 0;
+  /// How trust is earned. True: the machine scores alone once it agrees with the panel's final
+  /// scores at least as well as a typical panel member agrees with the others, with confidence
+  /// (machine_trust.h), and people then audit `min_share` of each generation, half its least
+  /// certain and half drawn at random. False (sessions journaled before): once its alpha with
+  /// the panel reaches `threshold`, people given its best and its least certain.
+  bool trust_like_a_rater = false;
   /// A generation's end waits for SessionEngine::MachineLearned, so that the server can train
   /// the machine away from its own thread (sessions journaled before that learned at once).
   bool wait_for_learning = false;
@@ -87,6 +93,14 @@ struct MachineGeneration {
   /// ... and its root-mean-square error against the panel's final scores, this generation's.
   std::optional<double> rmse;
   int held_out = 0;
+  /// With `trust_like_a_rater`, the rule's measures on the items pooled over the last few
+  /// generations (`pooled` of them): the typical member's agreement with the rest of the
+  /// panel (the machine's is `agreement`), the confidence that the machine is at least
+  /// typical, and whether the panel itself could tell these candidates apart.
+  std::optional<double> typical_rater;
+  double confidence = 0.0;
+  int pooled = 0;
+  bool panel_indistinct = false;
 };
 
 }  // namespace odori::session

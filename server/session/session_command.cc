@@ -151,7 +151,8 @@ std::string ConfigToJson(const SessionConfig& c) {
                            {"min_share", c.machine.min_share},
                            {"pool", c.machine.pool},
                            {"ahead", c.machine.ahead},
-                           {"wait_for_learning", c.machine.wait_for_learning}}}};
+                           {"wait_for_learning", c.machine.wait_for_learning},
+                           {"trust", c.machine.trust_like_a_rater ? "like_a_rater" : "threshold"}}}};
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
     out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
@@ -188,6 +189,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.pool = m.value("pool", 1);  // or before the machine chose from a pool
       c.machine.ahead = m.value("ahead", 0);  // or before it bred ahead
       c.machine.wait_for_learning = m.value("wait_for_learning", false);  // or learned at once
+      c.machine.trust_like_a_rater = m.value("trust", "threshold") == "like_a_rater";
     }
     if (j.contains("routines")) {  // or before routine sessions
       const json& r = j.at("routines");

@@ -534,13 +534,29 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
   }
   json completed{{"generation", generation_}, {"results", out}};
   if (machine_) {
-    machine_->MeasureAndKeepSamples(results, config_.criteria.size());
+    // Each panel member's own ratings, by candidate and criterion: the machine is measured
+    // against the members as well as against the panel's final scores.
+    MachineRouting::MembersRatings members;
+    for (std::size_t c = 0; c < config_.criteria.size(); ++c) {
+      const RatingTable table = Ratings(generation_, c);
+      for (std::size_t row = 0; row < table.size() && row < candidates_.size(); ++row) {
+        auto& of = members[candidates_[row].first];
+        of.resize(config_.criteria.size());
+        of[c] = table[row];
+      }
+    }
+    machine_->MeasureAndKeepSamples(results, config_.criteria.size(), members);
     const MachineGeneration& m = machine_->log().back();
     auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
     completed["machine"] = {{"agreement", maybe(m.agreement)},
                             {"rmse", maybe(m.rmse)},
                             {"held_out", m.held_out},
                             {"samples", machine_->samples()}};
+    if (config_.machine.trust_like_a_rater)
+      completed["machine"].update(json{{"typical_rater", maybe(m.typical_rater)},
+                                       {"confidence", m.confidence},
+                                       {"pooled", m.pooled},
+                                       {"panel_indistinct", m.panel_indistinct}});
   }
   history_.push_back(results);
   events->push_back(Emit("generation.completed", completed.dump()));

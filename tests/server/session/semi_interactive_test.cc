@@ -28,7 +28,9 @@ int Truth(const Genome& g, std::size_t criterion) {
 // `contrary`, says the opposite).
 class ScriptedScorer final : public MachineScorer {
  public:
-  explicit ScriptedScorer(bool contrary) : contrary_(contrary) {}
+  /// `exact_panel`: the panel gives the truth, so that the lessons must be it.
+  explicit ScriptedScorer(bool contrary, bool exact_panel = true)
+      : contrary_(contrary), exact_panel_(exact_panel) {}
   struct CountedLesson final : Lesson {
     void Run() override { ++runs; }
     std::size_t samples = 0;
@@ -37,7 +39,7 @@ class ScriptedScorer final : public MachineScorer {
   std::unique_ptr<Lesson> Prepare(const std::vector<Genome>& genomes,
                                   const std::vector<std::vector<double>>& targets) override {
     EXPECT_EQ(genomes.size(), targets.size());
-    for (std::size_t i = 0; i < genomes.size(); ++i)
+    for (std::size_t i = 0; i < genomes.size() && exact_panel_; ++i)
       for (std::size_t c = 0; c < targets[i].size(); ++c)
         EXPECT_EQ(targets[i][c], Truth(genomes[i], c)) << "it learns the panel's final scores";
     auto lesson = std::make_unique<CountedLesson>();
@@ -65,6 +67,7 @@ class ScriptedScorer final : public MachineScorer {
 
  private:
   bool contrary_;
+  bool exact_panel_;
 };
 
 SessionConfig MachineConfigured(std::uint64_t seed) {
@@ -203,6 +206,112 @@ TEST(SemiInteractiveTest, RoutingFollowsFromTheSeedAndTheCommands) {
   const auto digests = Play(&*a);
   EXPECT_EQ(Play(&*b), digests);
   EXPECT_TRUE(a->machine_log().back().trusted);
+}
+
+// Each member rates the panel's truth with a disagreement of its own (up to 2 points either
+// way), so that a typical member agrees with the others well but not perfectly.
+int MemberRating(const char* member, const Genome& g, std::size_t criterion) {
+  std::uint64_t h = 0xcbf29ce484222325ull + criterion;
+  for (const char* c = member; *c; ++c) h = (h ^ static_cast<std::uint64_t>(*c)) * 0x100000001b3ull;
+  for (space::ElementId e : g) h = (h ^ static_cast<std::uint64_t>(e)) * 0x100000001b3ull;
+  const int off = static_cast<int>((h >> 23) % 5) - 2;
+  return std::clamp(Truth(g, criterion) + off, 1, 10);
+}
+
+std::vector<std::uint64_t> PlayWithMembersOwnRatings(SessionEngine* engine) {
+  std::vector<std::uint64_t> digests;
+  for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
+  Ok(engine->Start());
+  int n = 0;
+  while (engine->phase() == Phase::kRunning) {
+    const int generation = engine->generation();
+    for (const char* e : {"ana", "ben", "chie"}) {
+      const std::vector<std::string> order = *engine->OrderOf(e);
+      for (const std::string& cid : order) {
+        const Genome& g = *engine->GenomeOf(cid);
+        Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), MemberRating(e, g, 0),
+                                     MemberRating(e, g, 1))));
+        digests.push_back(engine->Digest());
+      }
+      if (engine->generation() != generation) break;
+    }
+  }
+  return digests;
+}
+
+SessionConfig TrustedLikeARater(std::uint64_t seed) {
+  SessionConfig c = MachineConfigured(seed);
+  c.generations = 9;
+  c.machine.trust_like_a_rater = true;
+  return c;
+}
+
+TEST(SemiInteractiveTest, AMachineAsGoodAsATypicalMemberIsTrustedOnceEnoughIsPooled) {
+  auto engine = SessionEngine::Create("s1", Space(), TrustedLikeARater(5), {},
+                                      std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  PlayWithMembersOwnRatings(&*engine);
+  const std::vector<MachineGeneration>& log = engine->machine_log();
+  ASSERT_EQ(log.size(), 9u);
+  // Generation 0 is learned from; later ones are measured on their candidates not learned
+  // before, pooled. Until 20 are pooled nothing is decided; then the machine, which predicts
+  // the panel's truth, agrees better than a member (who has a disagreement of its own) and is
+  // trusted from the next generation on.
+  int pooled = 0;
+  std::size_t decided = 0;
+  for (std::size_t g = 1; g < log.size() && !decided; ++g) {
+    pooled += log[g].held_out;
+    EXPECT_EQ(log[g].pooled, pooled) << "generation " << g;
+    EXPECT_FALSE(log[g].trusted) << "generation " << g;
+    if (pooled >= 20) decided = g;
+  }
+  ASSERT_GT(decided, 1u);
+  ASSERT_LT(decided + 1, log.size());
+  const MachineGeneration& judged = log[decided];
+  ASSERT_TRUE(judged.agreement && judged.typical_rater);
+  EXPECT_GT(*judged.agreement, *judged.typical_rater);
+  EXPECT_GE(judged.confidence, 0.8);
+  EXPECT_FALSE(judged.panel_indistinct);
+  for (std::size_t g = decided + 1; g < log.size(); ++g) {
+    EXPECT_TRUE(log[g].trusted) << "generation " << g;
+    EXPECT_EQ(log[g].human, 2) << "people audit the minimum share";
+    EXPECT_EQ(log[g].machine, 8);
+  }
+  int machine_results = 0;
+  for (const CandidateResult& r : engine->history()[decided + 1])
+    machine_results += r.machine ? 1 : 0;
+  EXPECT_EQ(machine_results, 8);
+}
+
+TEST(SemiInteractiveTest, AMachineWorseThanATypicalMemberIsNeverTrustedLikeARater) {
+  auto engine = SessionEngine::Create("s1", Space(), TrustedLikeARater(5), {},
+                                      std::make_shared<ScriptedScorer>(true, false));
+  ASSERT_TRUE(engine.ok());
+  PlayWithMembersOwnRatings(&*engine);
+  for (const MachineGeneration& m : engine->machine_log()) {
+    EXPECT_FALSE(m.trusted);
+    EXPECT_EQ(m.human, 10);
+    EXPECT_LT(m.confidence, 0.5);
+  }
+}
+
+TEST(SemiInteractiveTest, TrustLikeARaterIsJournaledAndReplaysTheSame) {
+  auto a = SessionEngine::Create("s1", Space(), TrustedLikeARater(9), {},
+                                 std::make_shared<ScriptedScorer>(false, false));
+  auto b = SessionEngine::Create("s1", Space(), TrustedLikeARater(9), {},
+                                 std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(PlayWithMembersOwnRatings(&*b), PlayWithMembersOwnRatings(&*a));
+  const json config = json::parse(ConfigToJson(TrustedLikeARater(9)));
+  EXPECT_EQ(config["machine"]["trust"], "like_a_rater");
+  auto read = ConfigFromJson(config.dump());
+  ASSERT_TRUE(read.ok());
+  EXPECT_TRUE(read->machine.trust_like_a_rater);
+  json old = config;
+  old["machine"].erase("trust");  // a session journaled before the rule
+  auto legacy = ConfigFromJson(old.dump());
+  ASSERT_TRUE(legacy.ok());
+  EXPECT_FALSE(legacy->machine.trust_like_a_rater);
 }
 
 // The three evaluators score all of the generation they are given, as the panel's truth says.
