@@ -28,7 +28,7 @@ odori_target_defaults(server_bench)
 # Human ratings needed with and without the machine evaluator: simulated evaluators over the
 # protocol against the real `odori serve`.
 add_executable(human_load_bench human_load_bench.cc)
-target_link_libraries(human_load_bench PRIVATE odori_bots odori_client odori_space
+target_link_libraries(human_load_bench PRIVATE odori_bots odori_client odori_space odori_session
                                                nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(human_load_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(human_load_bench PRIVATE ODORI_BENCH_ODORI="$<TARGET_FILE:odori>")

@@ -20,6 +20,7 @@
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--longest N] [--panel N]
 //                    [--min-share X] [--pool N] [--ahead N] [--progress X]
+//                    [--reliability low|medium|high|all]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,14 +31,17 @@
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <optional>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "bench/censored_statistics.h"
 #include "bench/child_process.h"
 #include "clients/bots/bot_panel.h"
 #include "clients/bots/space_coordinates.h"
 #include "clients/cli/protocol_client.h"
+#include "server/session/panel_agreement.h"
 #include "server/space/sqlite_store.h"
 
 namespace {
@@ -62,6 +66,17 @@ struct Settings {
   int ahead = 8;  ///< generations bred on the machine's estimates before each one people see
   /// The target: this share of the way from the base posture's true score to the best possible.
   double progress = 0.5;
+  /// The simulated panel's reliability: low, medium, high or all (each in turn).
+  std::string reliability = "medium";
+};
+
+// A level of panel reliability: the ICC(2,1) the panel is calibrated to on varied postures,
+// and the noise (points of a 1-10 scale's range share) that gives it.
+struct Level {
+  std::string name;
+  double icc = 0.5;
+  double noise = 0.08;
+  double calibrated_icc = 0.0;  ///< what the calibration reached
 };
 
 double TrueScore(const Taste& taste, const std::vector<std::int64_t>& elements) {
@@ -77,6 +92,9 @@ struct Run {
   std::vector<std::optional<double>> typical_rater;  ///< a typical member's with the rest
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
+  std::vector<bool> trusted_in;          ///< by generation
+  std::optional<int> target_generation;  ///< the generation in which the target was reached
+  std::vector<double> first_icc;         ///< the panel's ICC(2,1) in generation 0, by criterion
   int total = 0;     ///< human ratings in all the generations it ran
   double final_best = 0.0;  ///< the best true score found in the first `generations`
   /// The panel's own agreement (Krippendorff's alpha, interval) in each generation, by criterion.
@@ -103,7 +121,8 @@ double BestPossible(const Taste& taste, std::vector<std::int64_t> elements,
 std::optional<Run> RunSession(const std::string& url, const std::string& space,
                               const std::vector<std::string>& limbs, const Settings& s,
                               std::uint64_t seed, bool machine, const Taste& taste, double target,
-                              const std::shared_ptr<const ElementCoordinates>& coordinates) {
+                              const std::shared_ptr<const ElementCoordinates>& coordinates,
+                              double noise) {
   odori::client::ProtocolClient::Options o;
   o.url = url;
   o.token = kOperatorToken;
@@ -136,6 +155,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   b.count = s.panel;
   b.seed = seed;
   b.coordinates = coordinates;
+  b.profile.noise = noise;
   std::optional<odori::Result<std::vector<odori::bots::BotReport>>> reports;
   std::thread panel([&] { reports = odori::bots::RunBots(b); });
   // Everything that happens, from the session's events as they come (its creator receives
@@ -160,7 +180,9 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       for (const json& c : data["candidates"])
         best = std::max(best, TrueScore(taste, c["elements"].get<std::vector<std::int64_t>>()));
       run.best.push_back(best);
-      if (data.contains("machine") && data["machine"].value("trusted", false)) ++run.trusted;
+      const bool trusted = data.contains("machine") && data["machine"].value("trusted", false);
+      run.trusted += trusted ? 1 : 0;
+      run.trusted_in.push_back(trusted);
       run.ratings.push_back(0);
       run.rmse.emplace_back();
       run.agreement.emplace_back();
@@ -171,7 +193,10 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       ++completed;
       cumulative += run.ratings.back();
       best_so_far = std::max(best_so_far, run.best.back());
-      if (!run.to_target && best_so_far >= target) run.to_target = cumulative;
+      if (!run.to_target && best_so_far >= target) {
+        run.to_target = cumulative;
+        run.target_generation = static_cast<int>(completed) - 1;
+      }
       const int ran = static_cast<int>(completed);
       if (ran <= s.generations) run.final_best = best_so_far;
       if (run.to_target && ran >= s.generations && ran < longest && !closing) {
@@ -208,12 +233,18 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   run.best.resize(completed);
   run.rmse.resize(completed);
   run.agreement.resize(completed);
+  run.trusted_in.resize(completed);
   run.typical_rater.resize(completed);
   run.total = cumulative;
   if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
-    for (const json& g : (*got)["agreement"])
+    for (const json& g : (*got)["agreement"]) {
       for (const auto& [criterion, alpha] : g["alpha"].items())
         if (alpha.is_number()) run.panel_alpha[criterion].push_back(alpha.get<double>());
+      if (g["generation"] == 0 && g.contains("statistics"))
+        for (const auto& [criterion, st] : g["statistics"].items())
+          if (st.value("icc_single", json()).is_number())
+            run.first_icc.push_back(st["icc_single"].get<double>());
+    }
   (*op)->Close();
   return run;
 }
@@ -223,6 +254,62 @@ double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The simulated panel's ICC(2,1), the mean over the two criteria and five panel seeds, on
+// kCalibrationPostures varied postures (each evolving limb a random element of the space, the
+// others the base's), rated by fresh members (no fatigue) whose scores have `noise`.
+constexpr int kCalibrationPostures = 60;
+
+double PanelIcc(double noise, const std::vector<std::int64_t>& base,
+                const std::vector<std::size_t>& evolving,
+                const std::shared_ptr<const ElementCoordinates>& at) {
+  double sum = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    odori::bots::EvaluatorProfile profile;
+    profile.noise = noise;
+    profile.fatigue = 0.0;
+    auto panel =
+        odori::bots::SimulatedPanel(3, seed, profile, odori::bots::BotOptions{}.bias_spread, at);
+    std::mt19937_64 random(seed * 7919);
+    std::vector<std::vector<std::int64_t>> postures;
+    for (int i = 0; i < kCalibrationPostures; ++i) {
+      std::vector<std::int64_t> e = base;
+      for (std::size_t l : evolving) e[l] = at->limbs[l][random() % at->limbs[l].size()];
+      postures.push_back(std::move(e));
+    }
+    for (std::size_t c = 0; c < 2; ++c) {
+      std::vector<std::vector<double>> table;
+      for (const auto& p : postures) {
+        std::vector<double> row;
+        for (auto& member : panel) row.push_back(member.Score(c, 1, 10, p));
+        table.push_back(std::move(row));
+      }
+      if (auto icc = odori::session::IntraclassCorrelation(table)) {
+        sum += icc->single;
+        ++n;
+      }
+    }
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+// The noise that gives the panel an ICC(2,1) of `icc` (bisection: more noise, less agreement);
+// none at all when even that agrees less.
+Level Calibrate(const std::string& name, double icc, const std::vector<std::int64_t>& base,
+                const std::vector<std::size_t>& evolving,
+                const std::shared_ptr<const ElementCoordinates>& at) {
+  Level level{name, icc, 0.0, PanelIcc(0.0, base, evolving, at)};
+  if (level.calibrated_icc <= icc) return level;
+  double low = 0.0, high = 1.0;
+  for (int i = 0; i < 24; ++i) {
+    const double mid = 0.5 * (low + high);
+    (PanelIcc(mid, base, evolving, at) > icc ? low : high) = mid;
+  }
+  level.noise = 0.5 * (low + high);
+  level.calibrated_icc = PanelIcc(level.noise, base, evolving, at);
+  return level;
 }
 
 int Bench(const Settings& s) {
@@ -266,142 +353,229 @@ int Bench(const Settings& s) {
       "odori: serving on http://127.0.0.1:");
   const std::string url = "ws://127.0.0.1:" + std::to_string(server.port) + "/ws";
 
-  std::printf("human load: %d seeds, population %d, %d generations (on to at most %d until the "
-              "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
-              "the machine trusted once it agrees with the panel as a typical member does, "
-              "people then auditing %.0f%%, each generation chosen from %dx as many, bred %d "
-              "generations ahead\n",
-              s.seeds, s.population, s.generations, std::max(s.generations, s.longest), s.panel,
-              100 * s.min_share, s.pool, s.ahead);
-  std::printf("(the \"end\" columns: the best true score found in the first %d generations; "
-              "\"semi @budget\": within the ratings plain used in them)\n",
-              s.generations);
-  std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "seed", "base", "possible",
-              "target", "plain ratings", "semi ratings", "plain end", "semi  ", "semi end");
-  std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "", "", "", "", "", "", "",
-              "@budget", "");
-  std::vector<double> plain_needed, semi_needed, plain_end, semi_end, semi_at_budget;
-  int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
-  std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation,
-      typical_by_generation;
-  std::map<std::string, std::vector<double>> panel_alpha;  // plain sessions: humans score all
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 1; k <= s.seeds; ++k) {
-    const auto seed = static_cast<std::uint64_t>(k);
-    const Taste taste = odori::bots::PanelTaste(seed, coordinates);
-    const double from = TrueScore(taste, base->elements);
-    const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
-    const double target = from + s.progress * (possible - from);
-    const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, taste, target,
-                                  coordinates);
-    if (!plain) {
-      odori::bench::Stop(server);
-      return 1;
-    }
-    const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, taste, target,
-                                 coordinates);
-    if (!semi) {
-      odori::bench::Stop(server);
-      return 1;
-    }
-    auto cell = [](const Run& r) {
-      return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
-    };
-    // The best the semi-interactive session had found within the plain session's budget (of
-    // its first generations).
-    const auto plain_first =
-        std::min(plain->ratings.size(), static_cast<std::size_t>(s.generations));
-    const auto first_of_plain = plain->ratings.begin() + static_cast<std::ptrdiff_t>(plain_first);
-    const auto budget =
-        static_cast<std::size_t>(std::accumulate(plain->ratings.begin(), first_of_plain, 0));
-    double at_budget = 0.0;
-    for (std::size_t g = 0, cumulative = 0; g < semi->best.size(); ++g) {
-      cumulative += static_cast<std::size_t>(semi->ratings[g]);
-      if (cumulative > budget) break;
-      at_budget = std::max(at_budget, semi->best[g]);
-    }
-    semi_at_budget.push_back(at_budget);
-    std::printf("%4d %8.3f %8.3f %8.3f | %14s %14s | %9.3f %9.3f %9.3f\n", k, from, possible,
-                target, cell(*plain).c_str(), cell(*semi).c_str(), plain->final_best, at_budget,
-                semi->final_best);
-    std::fflush(stdout);
-    if (std::getenv("ODORI_BENCH_TRACE")) {
-      for (const auto& [criterion, v] : plain->panel_alpha) {
-        std::fprintf(stderr, "  plain alpha %s:", criterion.c_str());
-        for (double a : v) std::fprintf(stderr, " %.2f", a);
-        std::fprintf(stderr, "\n");
+  std::vector<Level> levels;
+  for (const auto& [name, icc] :
+       std::vector<std::pair<std::string, double>>{{"low", 0.3}, {"medium", 0.5}, {"high", 0.7}})
+    if (s.reliability == "all" || s.reliability == name)
+      levels.push_back(Calibrate(name, icc, base->elements, evolving, coordinates));
+  std::vector<std::string> summary;
+  for (const Level& level : levels) {
+    std::printf(
+        "\n%s reliability: the simulated panel's ICC(2,1) on %d varied postures %.2f "
+        "(target %.2f), each score's noise %.2f points (growing with fatigue)\n",
+        level.name.c_str(), kCalibrationPostures, level.calibrated_icc, level.icc, 9 * level.noise);
+    std::printf(
+        "human load: %d seeds, population %d, %d generations (on to at most %d until the "
+        "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
+        "the machine trusted once it agrees with the panel as a typical member does, "
+        "people then auditing %.0f%%, each generation chosen from %dx as many, bred %d "
+        "generations ahead\n",
+        s.seeds, s.population, s.generations, std::max(s.generations, s.longest), s.panel,
+        100 * s.min_share, s.pool, s.ahead);
+    std::printf(
+        "(the \"end\" columns: the best true score found in the first %d generations; "
+        "\"semi @budget\": within the ratings plain used in them)\n",
+        s.generations);
+    std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "seed", "base", "possible", "target",
+                "plain ratings", "semi ratings", "plain end", "semi  ", "semi end");
+    std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "", "", "", "", "", "", "",
+                "@budget", "");
+    std::vector<double> plain_needed, semi_needed, plain_end, semi_end, semi_at_budget;
+    int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
+    std::vector<bool> plain_reached, semi_reached;
+    int plain_within = 0, semi_within = 0, after_third = 0, trusted_after_third = 0;
+    std::vector<double> first_icc;
+    std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation,
+        typical_by_generation;
+    std::map<std::string, std::vector<double>> panel_alpha;  // plain sessions: humans score all
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 1; k <= s.seeds; ++k) {
+      const auto seed = static_cast<std::uint64_t>(k);
+      const Taste taste = odori::bots::PanelTaste(seed, coordinates);
+      const double from = TrueScore(taste, base->elements);
+      const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
+      const double target = from + s.progress * (possible - from);
+      const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, taste, target,
+                                    coordinates, level.noise);
+      if (!plain) {
+        odori::bench::Stop(server);
+        return 1;
       }
-      for (std::size_t g = 0; g < semi->best.size(); ++g)
-        std::fprintf(stderr, "  semi g%zu: %d ratings, best %.3f\n", g, semi->ratings[g], semi->best[g]);
+      const auto semi =
+          RunSession(url, ds.name(), limbs, s, seed, true, taste, target, coordinates, level.noise);
+      if (!semi) {
+        odori::bench::Stop(server);
+        return 1;
+      }
+      auto cell = [](const Run& r) {
+        return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
+      };
+      // The best the semi-interactive session had found within the plain session's budget (of
+      // its first generations).
+      const auto plain_first =
+          std::min(plain->ratings.size(), static_cast<std::size_t>(s.generations));
+      const auto first_of_plain = plain->ratings.begin() + static_cast<std::ptrdiff_t>(plain_first);
+      const auto budget =
+          static_cast<std::size_t>(std::accumulate(plain->ratings.begin(), first_of_plain, 0));
+      double at_budget = 0.0;
+      for (std::size_t g = 0, cumulative = 0; g < semi->best.size(); ++g) {
+        cumulative += static_cast<std::size_t>(semi->ratings[g]);
+        if (cumulative > budget) break;
+        at_budget = std::max(at_budget, semi->best[g]);
+      }
+      semi_at_budget.push_back(at_budget);
+      std::printf("%4d %8.3f %8.3f %8.3f | %14s %14s | %9.3f %9.3f %9.3f\n", k, from, possible,
+                  target, cell(*plain).c_str(), cell(*semi).c_str(), plain->final_best, at_budget,
+                  semi->final_best);
+      std::fflush(stdout);
+      if (std::getenv("ODORI_BENCH_TRACE")) {
+        for (const auto& [criterion, v] : plain->panel_alpha) {
+          std::fprintf(stderr, "  plain alpha %s:", criterion.c_str());
+          for (double a : v) std::fprintf(stderr, " %.2f", a);
+          std::fprintf(stderr, "\n");
+        }
+        for (std::size_t g = 0; g < semi->best.size(); ++g)
+          std::fprintf(stderr, "  semi g%zu: %d ratings, best %.3f\n", g, semi->ratings[g],
+                       semi->best[g]);
+      }
+      // A seed that does not reach the target counts with every rating it used (a lower bound).
+      plain_needed.push_back(plain->to_target ? *plain->to_target : plain->total);
+      semi_needed.push_back(semi->to_target ? *semi->to_target : semi->total);
+      plain_missed += !plain->to_target;
+      semi_missed += !semi->to_target;
+      plain_reached.push_back(plain->to_target.has_value());
+      semi_reached.push_back(semi->to_target.has_value());
+      plain_within += plain->target_generation && *plain->target_generation < s.generations;
+      semi_within += semi->target_generation && *semi->target_generation < s.generations;
+      for (std::size_t g = 3; g < semi->trusted_in.size(); ++g) {
+        ++after_third;
+        trusted_after_third += semi->trusted_in[g] ? 1 : 0;
+      }
+      first_icc.insert(first_icc.end(), plain->first_icc.begin(), plain->first_icc.end());
+      trusted += semi->trusted;
+      semi_generations += static_cast<int>(semi->best.size());
+      plain_end.push_back(plain->final_best);
+      for (const auto& [criterion, v] : plain->panel_alpha)
+        panel_alpha[criterion].insert(panel_alpha[criterion].end(), v.begin(), v.end());
+      semi_end.push_back(semi->final_best);
+      // By generation over the first ones, which every seed ran.
+      const auto first = std::min(semi->rmse.size(), static_cast<std::size_t>(s.generations));
+      for (std::size_t g = 0; g < first; ++g)
+        if (semi->rmse[g]) rmse_by_generation[static_cast<int>(g)].push_back(*semi->rmse[g]);
+      for (std::size_t g = 0; g < first; ++g)
+        if (semi->agreement[g])
+          agreement_by_generation[static_cast<int>(g)].push_back(*semi->agreement[g]);
+      for (std::size_t g = 0; g < first; ++g)
+        if (semi->typical_rater[g])
+          typical_by_generation[static_cast<int>(g)].push_back(*semi->typical_rater[g]);
     }
-    // A seed that does not reach the target counts with every rating it used (a lower bound).
-    plain_needed.push_back(plain->to_target ? *plain->to_target : plain->total);
-    semi_needed.push_back(semi->to_target ? *semi->to_target : semi->total);
-    plain_missed += !plain->to_target;
-    semi_missed += !semi->to_target;
-    trusted += semi->trusted;
-    semi_generations += static_cast<int>(semi->best.size());
-    plain_end.push_back(plain->final_best);
-    for (const auto& [criterion, v] : plain->panel_alpha)
-      panel_alpha[criterion].insert(panel_alpha[criterion].end(), v.begin(), v.end());
-    semi_end.push_back(semi->final_best);
-    // By generation over the first ones, which every seed ran.
-    const auto first = std::min(semi->rmse.size(), static_cast<std::size_t>(s.generations));
-    for (std::size_t g = 0; g < first; ++g)
-      if (semi->rmse[g]) rmse_by_generation[static_cast<int>(g)].push_back(*semi->rmse[g]);
-    for (std::size_t g = 0; g < first; ++g)
-      if (semi->agreement[g])
-        agreement_by_generation[static_cast<int>(g)].push_back(*semi->agreement[g]);
-    for (std::size_t g = 0; g < first; ++g)
-      if (semi->typical_rater[g])
-        typical_by_generation[static_cast<int>(g)].push_back(*semi->typical_rater[g]);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    std::printf(
+        "the simulated panel's own agreement (Krippendorff's alpha, interval, per "
+        "generation of the plain sessions, median):");
+    for (const auto& [criterion, v] : panel_alpha)
+      std::printf(" %s %.2f", criterion.c_str(), Median(v));
+    std::printf("\n");
+    std::printf(
+        "machine evaluator RMSE against the panel's trimmed mean (held-out candidates), "
+        "by generation, median over seeds:\n ");
+    for (const auto& [g, v] : rmse_by_generation) std::printf(" g%d %.2f", g, Median(v));
+    std::printf(
+        "\nits agreement with the panel (alpha, the lower criterion, over the last "
+        "generations' held-out candidates), median over seeds:\n ");
+    for (const auto& [g, v] : agreement_by_generation) std::printf(" g%d %.2f", g, Median(v));
+    std::printf(
+        "\na typical panel member's with the others (the same candidates), median over "
+        "seeds:\n ");
+    for (const auto& [g, v] : typical_by_generation) std::printf(" g%d %.2f", g, Median(v));
+    std::printf("\n");
+    const double plain_median = Median(plain_needed), semi_median = Median(semi_needed);
+    std::printf(
+        "BM_HumanRatingsToTarget/plain  median %.0f ratings (%d of %d seeds missed the "
+        "target)\n",
+        plain_median, plain_missed, s.seeds);
+    std::printf(
+        "BM_HumanRatingsToTarget/semi   median %.0f ratings (%d of %d seeds missed the "
+        "target)\n",
+        semi_median, semi_missed, s.seeds);
+    // A seed that missed counts with every rating it used: when half the plain seeds missed, the
+    // plain median, and so the ratio, is a lower bound.
+    const bool at_least = 2 * plain_missed >= s.seeds && 2 * semi_missed < s.seeds;
+    std::printf("BM_HumanRatingsRatio           %s%.1fx fewer   target >= 8x\n",
+                at_least ? "at least " : "", semi_median > 0 ? plain_median / semi_median : 0.0);
+    // The ratio of medians, seed by seed: where each mode needed fewer.
+    int fewer = 0, same = 0, more = 0;
+    for (std::size_t k = 0; k < semi_needed.size(); ++k)
+      (semi_needed[k] < plain_needed[k]    ? fewer
+       : semi_needed[k] == plain_needed[k] ? same
+                                           : more)++;
+    std::printf(
+        "seed by seed: the semi-interactive mode needed fewer ratings on %d, as many on %d, "
+        "more on %d\n",
+        fewer, same, more);
+    std::printf(
+        "machine evaluator trusted to score alone in %d of %d semi-interactive "
+        "generations\n",
+        trusted, semi_generations);
+    std::printf(
+        "BM_FinalBestTrueScore          plain %.3f  semi %.3f (medians; semi within the "
+        "plain budget %.3f)\n",
+        Median(plain_end), Median(semi_end), Median(semi_at_budget));
+    std::printf("(%.1f s for %d sessions)\n", seconds, 2 * s.seeds);
+
+    // Censored counts: a seed that missed the target enters with every rating it used.
+    std::vector<odori::bench::Censored> plain_counts, semi_counts;
+    std::vector<double> ratios;
+    for (std::size_t k = 0; k < plain_needed.size(); ++k) {
+      plain_counts.push_back({plain_needed[k], plain_reached[k]});
+      semi_counts.push_back({semi_needed[k], semi_reached[k]});
+      ratios.push_back(plain_needed[k] / std::max(semi_needed[k], 1.0));
+    }
+    const auto interval = odori::bench::GeometricMeanRatio(ratios);
+    auto km = [](const std::vector<odori::bench::Censored>& c) {
+      const auto m = odori::bench::KaplanMeierMedian(c);
+      char text[64];
+      if (m)
+        std::snprintf(text, sizeof text, "%.0f", *m);
+      else
+        std::snprintf(text, sizeof text, "not reached (> half censored)");
+      return std::string(text);
+    };
+    std::printf(
+        "paired ratio plain/semi per seed: geometric mean %.1fx (95%% bootstrap CI "
+        "%.1f-%.1f; a seed plain missed enters as a lower bound, one semi missed as an "
+        "upper)\n",
+        interval.geometric_mean, interval.low, interval.high);
+    std::printf("Kaplan-Meier median ratings to target: plain %s, semi %s\n",
+                km(plain_counts).c_str(), km(semi_counts).c_str());
+    std::printf("reached the target within %d generations: plain %d of %d seeds, semi %d of %d\n",
+                s.generations, plain_within, s.seeds, semi_within, s.seeds);
+    const double trusted_share = after_third > 0 ? 100.0 * trusted_after_third / after_third : 0.0;
+    std::printf(
+        "machine trusted in %.0f%% of the semi-interactive generations after the third "
+        "(%d of %d)\n",
+        trusted_share, trusted_after_third, after_third);
+    std::printf("the panel's ICC(2,1) in the sessions' first (varied) generation, median: %.2f\n",
+                Median(first_icc));
+    char line[256];
+    std::snprintf(
+        line, sizeof line,
+        "human load (%s reliability, %d seeds): %.1f x fewer ratings (95%% CI %.1f-%.1f), "
+        "machine trusted in %.0f%% of generations after the third",
+        level.name.c_str(), s.seeds, interval.geometric_mean, interval.low, interval.high,
+        trusted_share);
+    summary.push_back(line);
   }
   odori::bench::Stop(server);
   fs::remove_all(dir);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  std::printf("the simulated panel's own agreement (Krippendorff's alpha, interval, per "
-              "generation of the plain sessions, median):");
-  for (const auto& [criterion, v] : panel_alpha)
-    std::printf(" %s %.2f", criterion.c_str(), Median(v));
   std::printf("\n");
-  std::printf("machine evaluator RMSE against the panel's trimmed mean (held-out candidates), "
-              "by generation, median over seeds:\n ");
-  for (const auto& [g, v] : rmse_by_generation) std::printf(" g%d %.2f", g, Median(v));
-  std::printf("\nits agreement with the panel (alpha, the lower criterion, over the last "
-              "generations' held-out candidates), median over seeds:\n ");
-  for (const auto& [g, v] : agreement_by_generation) std::printf(" g%d %.2f", g, Median(v));
-  std::printf("\na typical panel member's with the others (the same candidates), median over "
-              "seeds:\n ");
-  for (const auto& [g, v] : typical_by_generation) std::printf(" g%d %.2f", g, Median(v));
-  std::printf("\n");
-  const double plain_median = Median(plain_needed), semi_median = Median(semi_needed);
-  std::printf("BM_HumanRatingsToTarget/plain  median %.0f ratings (%d of %d seeds missed the "
-              "target)\n",
-              plain_median, plain_missed, s.seeds);
-  std::printf("BM_HumanRatingsToTarget/semi   median %.0f ratings (%d of %d seeds missed the "
-              "target)\n",
-              semi_median, semi_missed, s.seeds);
-  // A seed that missed counts with every rating it used: when half the plain seeds missed, the
-  // plain median, and so the ratio, is a lower bound.
-  const bool at_least = 2 * plain_missed >= s.seeds && 2 * semi_missed < s.seeds;
-  std::printf("BM_HumanRatingsRatio           %s%.1fx fewer   target >= 8x\n",
-              at_least ? "at least " : "", semi_median > 0 ? plain_median / semi_median : 0.0);
-  // The ratio of medians, seed by seed: where each mode needed fewer.
-  int fewer = 0, same = 0, more = 0;
-  for (std::size_t k = 0; k < semi_needed.size(); ++k)
-    (semi_needed[k] < plain_needed[k] ? fewer : semi_needed[k] == plain_needed[k] ? same : more)++;
-  std::printf("seed by seed: the semi-interactive mode needed fewer ratings on %d, as many on %d, "
-              "more on %d\n",
-              fewer, same, more);
-  std::printf("machine evaluator trusted to score alone in %d of %d semi-interactive "
-              "generations\n",
-              trusted, semi_generations);
-  std::printf("BM_FinalBestTrueScore          plain %.3f  semi %.3f (medians; semi within the "
-              "plain budget %.3f)\n",
-              Median(plain_end), Median(semi_end), Median(semi_at_budget));
-  std::printf("(%.1f s for %d sessions)\n", seconds, 2 * s.seeds);
+  // The medium level's line last.
+  std::stable_sort(summary.begin(), summary.end(), [](const std::string& a, const std::string& b) {
+    return (a.find("(medium") == std::string::npos) > (b.find("(medium") == std::string::npos);
+  });
+  for (const std::string& line : summary) std::printf("%s\n", line.c_str());
   return 0;
 }
 
@@ -421,10 +595,17 @@ int main(int argc, char** argv) {
     else if (flag == "--pool") s.pool = std::atoi(v);
     else if (flag == "--ahead") s.ahead = std::atoi(v);
     else if (flag == "--progress") s.progress = std::atof(v);
+    else if (flag == "--reliability")
+      s.reliability = v;
     else {
       std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());
       return 2;
     }
+  }
+  if (s.reliability != "low" && s.reliability != "medium" && s.reliability != "high" &&
+      s.reliability != "all") {
+    std::fprintf(stderr, "human_load_bench: --reliability is low, medium, high or all\n");
+    return 2;
   }
   return Bench(s);
 }
