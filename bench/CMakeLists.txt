@@ -34,6 +34,13 @@ target_include_directories(human_load_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(human_load_bench PRIVATE ODORI_BENCH_ODORI="$<TARGET_FILE:odori>")
 add_dependencies(human_load_bench odori)
 odori_target_defaults(human_load_bench)
+# A short run as a test: the calibration, both modes over the protocol, the statistics.
+if(ODORI_BUILD_TESTS)
+  add_test(NAME human_load_bench_short
+    COMMAND human_load_bench --seeds 2 --generations 6 --longest 6 --reliability medium)
+  set_tests_properties(human_load_bench_short PROPERTIES TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "human load \\(medium reliability, 2 seeds\\): [0-9.]+ x fewer ratings \\(95% CI [0-9.]+-[0-9.]+\\), machine trusted in [0-9]+% of generations after the third")
+endif()
 
 # Beat tracking accuracy next to aubio's aubiotrack on the same synthetic music.
 add_executable(beat_accuracy_bench beat_accuracy_bench.cc)

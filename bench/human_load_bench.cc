@@ -71,13 +71,25 @@ struct Settings {
 };
 
 // A level of panel reliability: the ICC(2,1) the panel is calibrated to on varied postures,
-// and the noise (points of a 1-10 scale's range share) that gives it.
+// and how far its members depart from the panel's taste to give it: `departure` scales
+// everything that makes them differ (noise, the weight of their own taste, their biases),
+// 1 being the members' default profile.
 struct Level {
   std::string name;
   double icc = 0.5;
-  double noise = 0.08;
+  double departure = 1.0;
   double calibrated_icc = 0.0;  ///< what the calibration reached
 };
+
+odori::bots::EvaluatorProfile MemberProfile(double departure) {
+  const odori::bots::EvaluatorProfile standard;
+  odori::bots::EvaluatorProfile p = standard;
+  p.noise = standard.noise * departure;
+  p.agreement = std::max(0.0, 1.0 - (1.0 - standard.agreement) * departure);
+  return p;
+}
+
+double BiasSpread(double departure) { return odori::bots::BotOptions{}.bias_spread * departure; }
 
 double TrueScore(const Taste& taste, const std::vector<std::int64_t>& elements) {
   return 0.5 * (taste.True(0, elements) + taste.True(1, elements));
@@ -122,7 +134,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
                               const std::vector<std::string>& limbs, const Settings& s,
                               std::uint64_t seed, bool machine, const Taste& taste, double target,
                               const std::shared_ptr<const ElementCoordinates>& coordinates,
-                              double noise) {
+                              double departure) {
   odori::client::ProtocolClient::Options o;
   o.url = url;
   o.token = kOperatorToken;
@@ -155,7 +167,8 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   b.count = s.panel;
   b.seed = seed;
   b.coordinates = coordinates;
-  b.profile.noise = noise;
+  b.profile = MemberProfile(departure);
+  b.bias_spread = BiasSpread(departure);
   std::optional<odori::Result<std::vector<odori::bots::BotReport>>> reports;
   std::thread panel([&] { reports = odori::bots::RunBots(b); });
   // Everything that happens, from the session's events as they come (its creator receives
@@ -258,20 +271,18 @@ double Median(std::vector<double> v) {
 
 // The simulated panel's ICC(2,1), the mean over the two criteria and five panel seeds, on
 // kCalibrationPostures varied postures (each evolving limb a random element of the space, the
-// others the base's), rated by fresh members (no fatigue) whose scores have `noise`.
+// others the base's), rated by fresh members (no fatigue) departing by `departure`.
 constexpr int kCalibrationPostures = 60;
 
-double PanelIcc(double noise, const std::vector<std::int64_t>& base,
+double PanelIcc(double departure, const std::vector<std::int64_t>& base,
                 const std::vector<std::size_t>& evolving,
                 const std::shared_ptr<const ElementCoordinates>& at) {
   double sum = 0.0;
   int n = 0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    odori::bots::EvaluatorProfile profile;
-    profile.noise = noise;
+    odori::bots::EvaluatorProfile profile = MemberProfile(departure);
     profile.fatigue = 0.0;
-    auto panel =
-        odori::bots::SimulatedPanel(3, seed, profile, odori::bots::BotOptions{}.bias_spread, at);
+    auto panel = odori::bots::SimulatedPanel(3, seed, profile, BiasSpread(departure), at);
     std::mt19937_64 random(seed * 7919);
     std::vector<std::vector<std::int64_t>> postures;
     for (int i = 0; i < kCalibrationPostures; ++i) {
@@ -295,20 +306,19 @@ double PanelIcc(double noise, const std::vector<std::int64_t>& base,
   return n > 0 ? sum / n : 0.0;
 }
 
-// The noise that gives the panel an ICC(2,1) of `icc` (bisection: more noise, less agreement);
-// none at all when even that agrees less.
+// The departure that gives the panel an ICC(2,1) of `icc` (bisection: members that depart
+// more agree less).
 Level Calibrate(const std::string& name, double icc, const std::vector<std::int64_t>& base,
                 const std::vector<std::size_t>& evolving,
                 const std::shared_ptr<const ElementCoordinates>& at) {
-  Level level{name, icc, 0.0, PanelIcc(0.0, base, evolving, at)};
-  if (level.calibrated_icc <= icc) return level;
-  double low = 0.0, high = 1.0;
-  for (int i = 0; i < 24; ++i) {
+  Level level{name, icc, 0.0, 0.0};
+  double low = 0.0, high = 5.0;
+  for (int i = 0; i < 20; ++i) {
     const double mid = 0.5 * (low + high);
     (PanelIcc(mid, base, evolving, at) > icc ? low : high) = mid;
   }
-  level.noise = 0.5 * (low + high);
-  level.calibrated_icc = PanelIcc(level.noise, base, evolving, at);
+  level.departure = 0.5 * (low + high);
+  level.calibrated_icc = PanelIcc(level.departure, base, evolving, at);
   return level;
 }
 
@@ -362,8 +372,11 @@ int Bench(const Settings& s) {
   for (const Level& level : levels) {
     std::printf(
         "\n%s reliability: the simulated panel's ICC(2,1) on %d varied postures %.2f "
-        "(target %.2f), each score's noise %.2f points (growing with fatigue)\n",
-        level.name.c_str(), kCalibrationPostures, level.calibrated_icc, level.icc, 9 * level.noise);
+        "(target %.2f): members departing %.2fx as far as the default ones (noise %.2f "
+        "points growing with fatigue, %.0f%% own taste, biases within +-%.1f points)\n",
+        level.name.c_str(), kCalibrationPostures, level.calibrated_icc, level.icc, level.departure,
+        9 * MemberProfile(level.departure).noise,
+        100 * (1 - MemberProfile(level.departure).agreement), 9 * BiasSpread(level.departure));
     std::printf(
         "human load: %d seeds, population %d, %d generations (on to at most %d until the "
         "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
@@ -396,13 +409,13 @@ int Bench(const Settings& s) {
       const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
       const double target = from + s.progress * (possible - from);
       const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, taste, target,
-                                    coordinates, level.noise);
+                                    coordinates, level.departure);
       if (!plain) {
         odori::bench::Stop(server);
         return 1;
       }
-      const auto semi =
-          RunSession(url, ds.name(), limbs, s, seed, true, taste, target, coordinates, level.noise);
+      const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, taste, target, coordinates,
+                                   level.departure);
       if (!semi) {
         odori::bench::Stop(server);
         return 1;
