@@ -20,7 +20,7 @@
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--longest N] [--panel N]
 //                    [--min-share X] [--pool N] [--ahead N] [--progress X]
-//                    [--reliability low|medium|high|all]
+//                    [--reliability low|medium|high|all] [--ablations on|off]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,6 +68,19 @@ struct Settings {
   double progress = 0.5;
   /// The simulated panel's reliability: low, medium, high or all (each in turn).
   std::string reliability = "medium";
+  /// Also run the semi-interactive mode with each of its parts switched off in turn.
+  bool ablations = false;
+};
+
+// The semi-interactive mode with one part switched off: where its gain comes from.
+struct Ablation {
+  const char* name;
+  void (*apply)(Settings*);
+};
+const Ablation kAblations[] = {
+    {"without breeding ahead", [](Settings* s) { s->ahead = 0; }},
+    {"without choosing from a larger pool", [](Settings* s) { s->pool = 1; }},
+    {"without machine scoring (people score all)", [](Settings* s) { s->min_share = 1.0; }},
 };
 
 // A level of panel reliability: the ICC(2,1) the panel is calibrated to on varied postures,
@@ -394,6 +407,7 @@ int Bench(const Settings& s) {
     std::printf("%4s %8s %8s %8s | %14s %14s | %9s %9s %9s\n", "", "", "", "", "", "", "",
                 "@budget", "");
     std::vector<double> plain_needed, semi_needed, plain_end, semi_end, semi_at_budget;
+    std::vector<std::vector<double>> ablation_ratios(std::size(kAblations));
     int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
     std::vector<bool> plain_reached, semi_reached;
     int plain_within = 0, semi_within = 0, after_third = 0, trusted_after_third = 0;
@@ -419,6 +433,19 @@ int Bench(const Settings& s) {
       if (!semi) {
         odori::bench::Stop(server);
         return 1;
+      }
+      for (std::size_t a = 0; s.ablations && a < std::size(kAblations); ++a) {
+        Settings without = s;
+        kAblations[a].apply(&without);
+        const auto run = RunSession(url, ds.name(), limbs, without, seed, true, taste, target,
+                                    coordinates, level.departure);
+        if (!run) {
+          odori::bench::Stop(server);
+          return 1;
+        }
+        const double plain_count = plain->to_target ? *plain->to_target : plain->total;
+        const double count = run->to_target ? *run->to_target : run->total;
+        ablation_ratios[a].push_back(plain_count / std::max(count, 1.0));
       }
       auto cell = [](const Run& r) {
         return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
@@ -580,6 +607,11 @@ int Bench(const Settings& s) {
         level.name.c_str(), s.seeds, interval.geometric_mean, interval.low, interval.high,
         trusted_share);
     summary.push_back(line);
+    for (std::size_t a = 0; s.ablations && a < std::size(kAblations); ++a) {
+      const auto without = odori::bench::GeometricMeanRatio(ablation_ratios[a]);
+      std::printf("  %s: %.1fx fewer ratings than plain (95%% CI %.1f-%.1f)\n", kAblations[a].name,
+                  without.geometric_mean, without.low, without.high);
+    }
   }
   odori::bench::Stop(server);
   fs::remove_all(dir);
@@ -610,6 +642,8 @@ int main(int argc, char** argv) {
     else if (flag == "--progress") s.progress = std::atof(v);
     else if (flag == "--reliability")
       s.reliability = v;
+    else if (flag == "--ablations")
+      s.ablations = std::string(v) == "on";
     else {
       std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());
       return 2;
