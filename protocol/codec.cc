@@ -1,8 +1,10 @@
 #include "protocol/codec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -32,6 +34,22 @@ std::string Decimal(double x) {
   std::ostringstream out;
   out << x;
   return out.str();
+}
+
+// The integer a JSON number is, if it is one. JSON and JSON Schema do not tell 7 from 7.0 (the
+// schemas' "integer" accepts both), so neither does the server; 7.5 is no integer.
+std::optional<std::int64_t> WholeNumber(const json& v) {
+  if (v.is_number_integer() &&
+      !(v.is_number_unsigned() &&
+        v.get<std::uint64_t>() >
+            static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())))
+    return v.get<std::int64_t>();
+  if (!v.is_number_float()) return std::nullopt;
+  const double x = v.get<double>();
+  // Within +-2^63 (exclusive above, where the double rounds up): converts exactly.
+  if (!(x >= -9223372036854775808.0 && x < 9223372036854775808.0) || x != std::floor(x))
+    return std::nullopt;
+  return static_cast<std::int64_t>(x);
 }
 
 // Typed access to one JSON object's fields, remembering which were read so that the rest can
@@ -73,13 +91,15 @@ class Fields {
                        bool optional = false, std::int64_t fallback = 0) {
     const json* v = Get(name, optional);
     if (!v) return fallback;
-    if (!v->is_number_integer()) Fail(Path(name), "must be an integer");
-    if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(max))
+    const std::optional<std::int64_t> whole = WholeNumber(*v);
+    // Whole, but past 64 bits: out of range rather than no integer.
+    const bool huge =
+        !whole && (v->is_number_unsigned() ||
+                   (v->is_number_float() && v->get<double>() == std::floor(v->get<double>())));
+    if (!whole && !huge) Fail(Path(name), "must be an integer");
+    if (!whole || *whole < min || *whole > max)
       Fail(Path(name), "must be from " + std::to_string(min) + " to " + std::to_string(max));
-    const auto i = v->get<std::int64_t>();
-    if (i < min || i > max)
-      Fail(Path(name), "must be from " + std::to_string(min) + " to " + std::to_string(max));
-    return i;
+    return *whole;
   }
 
   double Number(const std::string& name, double min, double max, double fallback) {
@@ -94,9 +114,16 @@ class Fields {
 
   std::uint64_t Unsigned(const std::string& name) {
     const json* v = Get(name, false);
-    if (!v->is_number_unsigned() && !(v->is_number_integer() && v->get<std::int64_t>() >= 0))
-      Fail(Path(name), "must be an integer from 0 to 18446744073709551615");
-    return v->get<std::uint64_t>();
+    if (v->is_number_unsigned()) return v->get<std::uint64_t>();
+    if (v->is_number_float()) {
+      // 2^64 and above do not fit; a double below it that is whole converts exactly.
+      const double x = v->get<double>();
+      if (x >= 0.0 && x < 18446744073709551616.0 && x == std::floor(x))
+        return static_cast<std::uint64_t>(x);
+    }
+    const std::optional<std::int64_t> whole = WholeNumber(*v);
+    if (!whole || *whole < 0) Fail(Path(name), "must be an integer from 0 to 18446744073709551615");
+    return static_cast<std::uint64_t>(*whole);
   }
 
   const json& Array(const std::string& name, std::size_t min, std::size_t max,
@@ -261,10 +288,10 @@ ClientMessage ParseScoreSubmit(Fields& f, std::string id) {
     const std::string path = f.Path("scores") + "." + name;
     if (name.empty() || name.size() > kMaxCriterionName)
       Fail(path, "criterion names are 1 to " + std::to_string(kMaxCriterionName) + " characters");
-    if (!value.is_number_integer() || value.get<std::int64_t>() < 0 ||
-        value.get<std::int64_t>() > kMaxScore)
+    const std::optional<std::int64_t> score = WholeNumber(value);
+    if (!score || *score < 0 || *score > kMaxScore)
       Fail(path, "must be an integer from 0 to " + std::to_string(kMaxScore));
-    m.scores.emplace_back(name, value.get<int>());
+    m.scores.emplace_back(name, static_cast<int>(*score));
   }
   m.comment = f.String("comment", 0, kMaxComment, true);
   f.NoOthers();
@@ -417,6 +444,7 @@ std::string Serialize(const Welcome& m) {
               {"idle_timeout_s", m.limits.idle_timeout_s},
               {"max_queued_messages", m.limits.max_queued_messages}}}};
   if (!m.session.empty()) j["session"] = m.session;
+  if (!m.evaluator.empty()) j["evaluator"] = m.evaluator;
   return j.dump();
 }
 

@@ -187,7 +187,8 @@ struct Welcome {
   std::string id;
   std::string role;  ///< "operator" or "evaluator"
   std::string server;
-  std::string session;  ///< an evaluator's session; empty for operators
+  std::string session;    ///< an evaluator's session; empty for operators
+  std::string evaluator;  ///< an evaluator's own id (as events name it); empty for operators
   Limits limits;
 };
 

@@ -9,7 +9,7 @@ namespace odori::service {
 void Invitations::Load(std::vector<session::Invitation> stored) {
   for (session::Invitation& i : stored)
     if (i.revoked)
-      revoked_.insert(i.id);
+      revoked_[i.id] = std::move(i);
     else
       open_[i.token_hash] = std::move(i);
 }
@@ -37,14 +37,24 @@ const session::Invitation* Invitations::FindOpen(const std::string& session,
 }
 
 void Invitations::Revoke(const std::string& invite) {
-  std::erase_if(open_, [&](const auto& i) { return i.second.id == invite; });
-  revoked_.insert(invite);
+  for (auto it = open_.begin(); it != open_.end();) {
+    if (it->second.id != invite) {
+      ++it;
+      continue;
+    }
+    it->second.revoked = true;
+    revoked_[invite] = std::move(it->second);
+    it = open_.erase(it);
+  }
+  if (!revoked_.count(invite)) revoked_[invite].id = invite;
 }
 
 std::map<std::string, std::string> Invitations::NamesIn(const std::string& session) const {
   std::map<std::string, std::string> names;
   for (const auto& [hash, invitation] : open_)
     if (invitation.session == session) names[invitation.id] = invitation.name;
+  for (const auto& [id, invitation] : revoked_)
+    if (invitation.session == session) names[id] = invitation.name;
   return names;
 }
 

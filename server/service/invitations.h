@@ -1,7 +1,6 @@
 #pragma once
 
 #include <map>
-#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,13 +34,13 @@ class Invitations {
   [[nodiscard]] bool IsRevoked(const std::string& evaluator) const {
     return revoked_.count(evaluator) > 0;
   }
-  /// How the operator named each evaluator invited to `session` (open invitations only).
+  /// How the operator named each evaluator invited to `session`, revoked ones included.
   [[nodiscard]] std::map<std::string, std::string> NamesIn(const std::string& session) const;
 
  private:
   std::string operator_hash_;
   std::map<std::string, session::Invitation> open_;  ///< by token hash, not revoked
-  std::set<std::string> revoked_;                    ///< evaluator ids whose invitation was revoked
+  std::map<std::string, session::Invitation> revoked_;  ///< by evaluator id
 };
 
 }  // namespace odori::service

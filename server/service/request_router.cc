@@ -281,6 +281,7 @@ void RequestRouter::OnHello(const RequestPtr& r, const protocol::Hello& m) {
     return r->Raw(protocol::Serialize(welcome));
   }
   welcome.session = who->session;
+  welcome.evaluator = who->evaluator;
   LiveSession* s = parts_.host.Find(who->session);
   if (!s) {
     r->Fail(ErrorCode::kUnauthorized, "the invitation's session " + who->session + " is gone");
@@ -420,26 +421,34 @@ void RequestRouter::OnInviteCreate(const RequestPtr& r, const protocol::InviteCr
 }
 
 void RequestRouter::OnInviteRevoke(const RequestPtr& r, const protocol::InviteRevoke& m) {
-  if (!parts_.host.Find(m.session))
-    return r->Fail(ErrorCode::kNotFound, "session: no session " + m.session, "session");
+  LiveSession* s = parts_.host.Find(m.session);
+  if (!s) return r->Fail(ErrorCode::kNotFound, "session: no session " + m.session, "session");
   if (!parts_.invitations.FindOpen(m.session, m.invite))
     return r->Fail(ErrorCode::kNotFound,
                    "invite: session " + m.session + " has no open invitation " + m.invite,
                    "invite");
+  // Once durable: the token admits no one, and the evaluator's open connections end.
+  auto revoked = [this, session = m.session, invite = m.invite](Request& req) {
+    parts_.invitations.Revoke(invite);
+    if (LiveSession* live = parts_.host.Find(session))
+      live->subscribers.ForEvent(invite, [&](ClientLink& link) {
+        if (link.principal.evaluator != invite) return;
+        link.closing = true;
+        link.Close(1008, "invitation revoked");
+      });
+    req.Ok({{"invite", invite}, {"session", session}, {"revoked", true}});
+  };
+  // A session still under way stops waiting for the evaluator: a journaled command, stored with
+  // the revocation. A closed or finished one only needs the token to stop working.
+  const session::Phase phase = s->engine->phase();
+  if (phase != session::Phase::kClosed && phase != session::Phase::kFinished)
+    return Carry(r, *s, session::RevokeCommand{m.invite}, std::move(revoked));
   parts_.host.StoreRevocation(
-      m.session, m.invite, [this, r, session = m.session, invite = m.invite](Result<void> written) {
+      m.session, m.invite, [r, revoked = std::move(revoked)](Result<void> written) mutable {
         if (!written.ok())
           return r->Fail(ErrorCode::kInternal,
                          "the revocation could not be stored (" + written.error().message + ")");
-        parts_.invitations.Revoke(invite);
-        // Its open connections end now.
-        if (LiveSession* live = parts_.host.Find(session))
-          live->subscribers.ForEvent(invite, [&](ClientLink& link) {
-            if (link.principal.evaluator != invite) return;
-            link.closing = true;
-            link.Close(1008, "invitation revoked");
-          });
-        r->Ok({{"invite", invite}, {"session", session}, {"revoked", true}});
+        revoked(*r);
       });
 }
 

@@ -127,6 +127,10 @@ std::optional<session::Refusal> SessionHost::Execute(LiveSession& s, session::Co
     return std::nullopt;
   }
   const bool scored = std::holds_alternative<session::ScoreCommand>(command);
+  // A revocation is journaled with the invitation's own record, in one write: both or neither.
+  std::string revoked_invite;
+  if (const auto* revoke = std::get_if<session::RevokeCommand>(&command))
+    revoked_invite = revoke->evaluator;
   // A finished session leaves its best postures (or routine) in the space, stored with its
   // last command.
   std::vector<space::Posture> postures;
@@ -144,9 +148,13 @@ std::optional<session::Refusal> SessionHost::Execute(LiveSession& s, session::Co
       ++s.ordinal, std::move(command), s.engine->last_seq(), s.engine->Digest(), {}};
   const std::int64_t through = entry.last_seq;
   commits_->Submit(
-      [this, id, entry = std::move(entry), poisoned, postures, routines,
+      [this, id, entry = std::move(entry), poisoned, postures, routines, revoked_invite,
        space_name = s.space_name](store::Database&) -> Result<void> {
         if (*poisoned) return Error{"session " + id, "an earlier change failed to be stored"};
+        if (!revoked_invite.empty()) {
+          ODORI_ASSIGN_OR_RETURN(revoked, write_journal_->RevokeInvitation(id, revoked_invite));
+          if (!revoked) return Error{"invite " + revoked_invite, "was revoked already"};
+        }
         auto written = write_journal_->Append(id, entry);
         if (written.ok() && !postures.empty()) {
           auto added = write_spaces_->AddPostures(space_name, postures);

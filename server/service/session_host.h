@@ -97,7 +97,8 @@ class SessionHost {
   /// Carries out a command on the session: a refusal changes nothing and is returned at once;
   /// otherwise the command is journaled and `done` runs once it is durable (its events
   /// published by then) or could not be stored. A command that changes nothing (a score sent
-  /// again) is durable once everything before it is.
+  /// again) is durable once everything before it is. A RevokeCommand stores the invitation's
+  /// revocation in the same write.
   std::optional<session::Refusal> Execute(LiveSession& session, session::Command command,
                                           Done done);
 

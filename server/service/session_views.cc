@@ -89,6 +89,9 @@ json EvaluatorsJson(const LiveSession& s, const Invitations& invitations) {
                           {"done", e.DoneBy(evaluator)},
                           {"of", order ? order->size() : 0},
                           {"scores", e.ScoresBy(evaluator)}});
+    // A revoked evaluator's scores from this generation on stay in the record, uncounted.
+    if (auto revoked = e.revoked().find(evaluator); revoked != e.revoked().end())
+      evaluators.back()["not_counted_from"] = revoked->second;
     if (e.config().reference || e.config().repeats > 0) {
       const session::EvaluatorChecks c = e.ChecksOf(evaluator);
       evaluators.back()["checks"] = {{"reference_shown", c.reference_shown},

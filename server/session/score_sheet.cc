@@ -27,9 +27,10 @@ void ScoreSheet::BeginGeneration() {
 
 std::size_t ScoreSheet::Record(std::string pair, const std::string& evaluator,
                                const protocol::ScoreSubmit& score, int generation) {
-  scores_.emplace(score.score_id,
-                  StoredScore{evaluator, score.candidate, score.scores, score.comment, generation});
-  scored_.emplace(std::move(pair), score.score_id);
+  std::string key = PairKey(evaluator, score.score_id);
+  scores_.emplace(key, StoredScore{evaluator, score.candidate, score.score_id, score.scores,
+                                   score.comment, generation});
+  scored_.emplace(std::move(pair), std::move(key));
   --unscored_;
   return ++done_[evaluator];
 }

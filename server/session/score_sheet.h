@@ -14,22 +14,25 @@ namespace odori::session {
 
 /// One score a session accepted, as it keeps it.
 struct StoredScore {
-  std::string evaluator, candidate;
+  std::string evaluator, candidate, score_id;
   std::vector<std::pair<std::string, int>> scores;  ///< criterion name -> value
   std::string comment;
   int generation = 0;
 };
 
-/// Every score a session has accepted (by score_id, whole session), and who has scored what
-/// in the current generation: the one place a score is kept once the engine has checked it.
+/// Every score a session has accepted (by evaluator and score_id, whole session), and who has
+/// scored what in the current generation: the one place a score is kept once the engine has
+/// checked it. A score_id is its evaluator's own: two evaluators may use the same one.
 class ScoreSheet {
  public:
-  /// What names an (evaluator, candidate) pair of the current generation.
+  /// What names an (evaluator, candidate) pair of the current generation, and, the same way,
+  /// an evaluator's score_id.
   static std::string PairKey(const std::string& evaluator, const std::string& candidate);
 
-  /// The score accepted under `score_id` in any generation; null if none was.
-  [[nodiscard]] const StoredScore* Find(const std::string& score_id) const {
-    auto it = scores_.find(score_id);
+  /// The score the evaluator gave under `score_id` in any generation; null if it gave none.
+  [[nodiscard]] const StoredScore* Find(const std::string& evaluator,
+                                        const std::string& score_id) const {
+    auto it = scores_.find(PairKey(evaluator, score_id));
     return it == scores_.end() ? nullptr : &it->second;
   }
   /// The current generation's score of a pair (PairKey); null if it has none.
@@ -49,15 +52,18 @@ class ScoreSheet {
   [[nodiscard]] std::size_t size() const { return scores_.size(); }
   /// (evaluator, candidate) pairs of the current generation given and not yet scored.
   [[nodiscard]] std::size_t unscored() const { return unscored_; }
-  /// Every accepted score by score_id, in no particular order.
+  /// Every accepted score by PairKey(evaluator, score_id), in no particular order.
   [[nodiscard]] const std::unordered_map<std::string, StoredScore>& all() const { return scores_; }
 
   /// A new generation: nothing given or scored in it yet.
   void BeginGeneration();
   /// `count` more pairs given to be scored.
   void Give(std::size_t count) { unscored_ += count; }
-  /// Keeps a checked score of `pair` (PairKey, not yet scored) under its unused score_id;
-  /// returns how many of the generation's candidates its evaluator has now scored.
+  /// `count` pairs given and not yet scored that nobody waits for any more (their evaluator's
+  /// invitation was revoked). Precondition: at most unscored().
+  void Release(std::size_t count) { unscored_ -= count; }
+  /// Keeps a checked score of `pair` (PairKey, not yet scored) under the evaluator's unused
+  /// score_id; returns how many of the generation's candidates its evaluator has now scored.
   std::size_t Record(std::string pair, const std::string& evaluator,
                      const protocol::ScoreSubmit& score, int generation);
 
@@ -68,8 +74,10 @@ class ScoreSheet {
                                     const std::vector<std::string>& columns) const;
 
  private:
-  std::unordered_map<std::string, StoredScore> scores_;  ///< score_id -> score, whole session
-  std::unordered_map<std::string, std::string> scored_;  ///< PairKey -> score_id, this generation
+  /// PairKey(evaluator, score_id) -> score, whole session
+  std::unordered_map<std::string, StoredScore> scores_;
+  /// PairKey(evaluator, candidate) -> PairKey(evaluator, score_id), this generation
+  std::unordered_map<std::string, std::string> scored_;
   std::map<std::string, std::size_t> done_;  ///< evaluator -> candidates scored, this generation
   std::size_t unscored_ = 0;
 };

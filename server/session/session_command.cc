@@ -39,12 +39,23 @@ Result<std::vector<std::pair<std::string, int>>> ScoresOf(const json& j) {
 std::string CommandToJson(const Command& command) {
   return std::visit(
       Overloaded{
-          [](const StartCommand&) { return json{{"op", "start"}}.dump(); },
-          [](const PauseCommand&) { return json{{"op", "pause"}}.dump(); },
-          [](const ResumeCommand&) { return json{{"op", "resume"}}.dump(); },
-          [](const CloseCommand&) { return json{{"op", "close"}}.dump(); },
+          [](const StartCommand&) {
+            return json{{"op", "start"}}.dump();
+          },
+          [](const PauseCommand&) {
+            return json{{"op", "pause"}}.dump();
+          },
+          [](const ResumeCommand&) {
+            return json{{"op", "resume"}}.dump();
+          },
+          [](const CloseCommand&) {
+            return json{{"op", "close"}}.dump();
+          },
           [](const JoinCommand& c) {
             return json{{"op", "join"}, {"evaluator", c.evaluator}}.dump();
+          },
+          [](const RevokeCommand& c) {
+            return json{{"op", "revoke"}, {"evaluator", c.evaluator}}.dump();
           },
           [](const ScoreCommand& c) {
             // The one journaled per score: written directly, the same text as dump() gives.
@@ -89,6 +100,7 @@ Result<Command> CommandFromJson(const std::string& text) {
     if (op == "resume") return Command{ResumeCommand{}};
     if (op == "close") return Command{CloseCommand{}};
     if (op == "join") return Command{JoinCommand{j.at("evaluator").get<std::string>()}};
+    if (op == "revoke") return Command{RevokeCommand{j.at("evaluator").get<std::string>()}};
     if (op == "score") {
       ScoreCommand c;
       c.evaluator = j.at("evaluator").get<std::string>();
@@ -125,6 +137,7 @@ std::variant<std::vector<SessionEvent>, Refusal> Apply(SessionEngine& engine,
                         [&](const ResumeCommand&) { return engine.Resume(); },
                         [&](const CloseCommand&) { return engine.Close(); },
                         [&](const JoinCommand& c) { return engine.Join(c.evaluator); },
+                        [&](const RevokeCommand& c) { return engine.Revoke(c.evaluator); },
                         [&](const ScoreCommand& c) { return engine.Score(c.evaluator, c.score); },
                         [&](const RoutinesCheckedCommand& c) {
                           return engine.RoutinesChecked(c.generation, c.checks);

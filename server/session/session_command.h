@@ -20,6 +20,11 @@ struct CloseCommand {};
 struct JoinCommand {
   std::string evaluator;
 };
+/// An evaluator's invitation revoked: the session stops waiting for it (journals written before
+/// revocations were journaled have none; their revoked evaluators were waited for).
+struct RevokeCommand {
+  std::string evaluator;
+};
 struct ScoreCommand {
   std::string evaluator;
   protocol::ScoreSubmit score;  ///< its request id is not recorded
@@ -36,8 +41,9 @@ struct MachineLearnedCommand {
   int generation = 0;
   std::shared_ptr<MachineScorer::Lesson> lesson;
 };
-using Command = std::variant<StartCommand, PauseCommand, ResumeCommand, CloseCommand, JoinCommand,
-                             ScoreCommand, RoutinesCheckedCommand, MachineLearnedCommand>;
+using Command =
+    std::variant<StartCommand, PauseCommand, ResumeCommand, CloseCommand, JoinCommand, ScoreCommand,
+                 RoutinesCheckedCommand, MachineLearnedCommand, RevokeCommand>;
 
 /// A command's journal text (a JSON object with "op") and back. Error naming what is unreadable.
 std::string CommandToJson(const Command& command);

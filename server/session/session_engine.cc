@@ -166,7 +166,10 @@ Outcome SessionEngine::Resume() {
     return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)) +
                                             ", only a paused one resumes");
   phase_ = Phase::kRunning;
-  return std::vector<SessionEvent>{Emit("session.resumed", "{}")};
+  std::vector<SessionEvent> events{Emit("session.resumed", "{}")};
+  // A revocation while paused may have left the generation with nobody to wait for.
+  if (!revoked_.empty() && !learning_) FinishGenerationIfComplete(&events);
+  return events;
 }
 
 Outcome SessionEngine::Close() {
@@ -181,12 +184,47 @@ Outcome SessionEngine::Close() {
 Outcome SessionEngine::Join(const std::string& evaluator) {
   if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
     return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
+  if (revoked_.count(evaluator))
+    return Refuse(ErrorCode::kForbidden, "this evaluator's invitation was revoked");
   if (std::find(panel_.begin(), panel_.end(), evaluator) != panel_.end())
     return std::vector<SessionEvent>{};  // reconnecting: nothing new
   panel_.push_back(evaluator);
   std::vector<SessionEvent> events;
   events.push_back(Emit("panel.joined", json({{"evaluator", evaluator}}).dump()));
   if (generation_ >= 0 && unchecked_.empty() && !learning_) Assign(evaluator, &events);
+  return events;
+}
+
+Outcome SessionEngine::Revoke(const std::string& evaluator) {
+  if (phase_ == Phase::kClosed || phase_ == Phase::kFinished)
+    return Refuse(ErrorCode::kConflict, "the session is " + std::string(PhaseName(phase_)));
+  if (revoked_.count(evaluator))
+    return Refuse(ErrorCode::kConflict, "evaluator " + evaluator + " was revoked already",
+                  "invite");
+  // The generation in progress sets aside what the evaluator scored in it; one already
+  // completed (waiting for the machine to learn) has counted it.
+  const bool in_progress =
+      generation_ >= 0 && history_.size() <= static_cast<std::size_t>(generation_);
+  revoked_[evaluator] = in_progress ? generation_ : generation_ + 1;
+  std::size_t set_aside = 0;
+  if (auto order = orders_.find(evaluator); order != orders_.end() && in_progress) {
+    set_aside = scores_.DoneBy(evaluator);
+    scores_.Release(order->second.size() - set_aside);
+    orders_.erase(order);
+  }
+  std::vector<SessionEvent> events;
+  events.push_back(Emit("evaluator.revoked", JsonWriter()
+                                                 .BeginObject()
+                                                 .Key("evaluator")
+                                                 .String(evaluator)
+                                                 .Key("generation")
+                                                 .Int(generation_)
+                                                 .Key("set_aside")
+                                                 .Int(static_cast<std::int64_t>(set_aside))
+                                                 .EndObject()
+                                                 .Take()));
+  // The rest of the panel may have scored everything already.
+  if (in_progress && phase_ == Phase::kRunning && !learning_) FinishGenerationIfComplete(&events);
   return events;
 }
 
@@ -254,7 +292,8 @@ void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
   }
   *rejected_ = 0;
   events->push_back(Emit("generation.started", data.dump()));
-  for (const std::string& evaluator : panel_) Assign(evaluator, events);
+  for (const std::string& evaluator : panel_)
+    if (!revoked_.count(evaluator)) Assign(evaluator, events);
 }
 
 std::vector<std::pair<std::string, Genome>> SessionEngine::Unchecked() const {
@@ -415,12 +454,15 @@ std::optional<std::vector<std::string>> SessionEngine::OrderOf(const std::string
 }
 
 Outcome SessionEngine::Score(const std::string& evaluator, const protocol::ScoreSubmit& s) {
-  if (const StoredScore* used = scores_.Find(s.score_id)) {
+  if (revoked_.count(evaluator))
+    return Refuse(ErrorCode::kForbidden, "this evaluator's invitation was revoked");
+  // A score_id is the evaluator's own: only its own earlier scores can collide with it.
+  if (const StoredScore* used = scores_.Find(evaluator, s.score_id)) {
     const StoredScore& prior = *used;
-    if (prior.evaluator == evaluator && prior.candidate == s.candidate &&
-        prior.scores == s.scores && prior.comment == s.comment)
+    if (prior.candidate == s.candidate && prior.scores == s.scores && prior.comment == s.comment)
       return std::vector<SessionEvent>{};  // the same score again: already counted
-    return Refuse(ErrorCode::kConflict, "score_id " + s.score_id + " was used for another score",
+    return Refuse(ErrorCode::kConflict,
+                  "score_id " + s.score_id + " was used for another of this evaluator's scores",
                   "score_id");
   }
   if (phase_ == Phase::kPaused) return Refuse(ErrorCode::kConflict, "the session is paused");
@@ -626,7 +668,13 @@ RatingTable SessionEngine::Ratings(int generation, std::size_t criterion) const 
       return a.size() != b.size() ? a.size() < b.size() : a < b;
     });
   }
-  return scores_.Ratings(generation, config_.criteria[criterion].name, rows, panel_);
+  RatingTable table = scores_.Ratings(generation, config_.criteria[criterion].name, rows, panel_);
+  // Scores that do not count (a revoked evaluator's) are not the panel's either; the column
+  // stays, so that every generation's table has the same raters.
+  for (std::size_t column = 0; column < panel_.size(); ++column)
+    if (!Counts(panel_[column], generation))
+      for (auto& row : table) row[column].reset();
+  return table;
 }
 
 }  // namespace odori::session

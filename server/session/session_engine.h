@@ -111,8 +111,15 @@ class SessionEngine {
   std::variant<std::vector<SessionEvent>, Refusal> Close();
   /// An evaluator joins the panel; during a generation it is given that generation's candidates.
   std::variant<std::vector<SessionEvent>, Refusal> Join(const std::string& evaluator);
-  /// A score. Resending the same score_id with the same content (in any later generation too)
-  /// returns no events and is accepted (idempotent); other content under a used score_id is a
+  /// The evaluator's invitation is revoked: it is given nothing more, and the generation in
+  /// progress no longer waits for it. What it scored stays in the record; its scores of the
+  /// generation in progress do not count (neither towards fitness nor agreement), those of
+  /// generations already completed did and still do. An evaluator that never joined may be
+  /// revoked too (it then cannot join).
+  std::variant<std::vector<SessionEvent>, Refusal> Revoke(const std::string& evaluator);
+  /// A score. score_ids are the evaluator's own (another evaluator may use the same). Resending
+  /// the same score_id with the same content (in any later generation too) returns no events
+  /// and is accepted (idempotent); other content under the evaluator's used score_id is a
   /// conflict.
   std::variant<std::vector<SessionEvent>, Refusal> Score(const std::string& evaluator,
                                                          const protocol::ScoreSubmit& score);
@@ -182,7 +189,15 @@ class SessionEngine {
   [[nodiscard]] bool MachineScores(const std::string& candidate) const {
     return machine_ && machine_->ScoresAlone(candidate);
   }
-  /// The evaluators in the panel, in joining order.
+  /// Revoked evaluators, each with the first generation whose scores of theirs do not count.
+  [[nodiscard]] const std::map<std::string, int>& revoked() const { return revoked_; }
+  /// Whether the evaluator's scores of `generation` count (false once it was revoked in it or
+  /// before).
+  [[nodiscard]] bool Counts(const std::string& evaluator, int generation) const {
+    auto it = revoked_.find(evaluator);
+    return it == revoked_.end() || generation < it->second;
+  }
+  /// The evaluators in the panel, in joining order (revoked ones included).
   [[nodiscard]] const std::vector<std::string>& panel() const { return panel_; }
   [[nodiscard]] const SessionConfig& config() const { return config_; }
   [[nodiscard]] const space::DanceSpace& space() const { return *space_; }
@@ -224,6 +239,8 @@ class SessionEngine {
   int generation_ = -1;
   std::int64_t seq_ = 0;
   std::vector<std::string> panel_;  ///< evaluators in joining order
+  /// Revoked evaluator -> the first generation whose scores of theirs do not count.
+  std::map<std::string, int> revoked_;
   std::vector<std::pair<std::string, Genome>> candidates_;
   std::map<std::string, std::vector<std::string>> orders_;  ///< evaluator -> candidate ids
 

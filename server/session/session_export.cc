@@ -110,6 +110,7 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
               {"population", config.population},
               {"generations_planned", config.generations},
               {"panel", engine.panel()},
+              {"revoked", engine.revoked()},
               {"criteria", criteria},
               {"commands", stored.commands.size()},
               {"final_digest", DigestText(engine.Digest())},

@@ -8,6 +8,7 @@ std::string Describe(const Command& command) {
   if (std::holds_alternative<ResumeCommand>(command)) return "resume";
   if (std::holds_alternative<CloseCommand>(command)) return "close";
   if (const auto* j = std::get_if<JoinCommand>(&command)) return "join " + j->evaluator;
+  if (const auto* r = std::get_if<RevokeCommand>(&command)) return "revoke " + r->evaluator;
   if (const auto* c = std::get_if<RoutinesCheckedCommand>(&command))
     return "routines checked in generation " + std::to_string(c->generation);
   if (const auto* c = std::get_if<MachineLearnedCommand>(&command))

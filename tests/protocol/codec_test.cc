@@ -49,6 +49,35 @@ TEST(CodecTest, CriteriaDefaultToOneToTen) {
   EXPECT_EQ(c.panel, 0);
 }
 
+// JSON (and the schemas' "integer") does not tell 7 from 7.0: neither does the codec; 7.5 and
+// numbers past 64 bits are still refused, naming the field.
+TEST(CodecTest, AWholeNumberWrittenWithAFractionIsThatInteger) {
+  const auto score = ParseClientMessage(
+      R"({"type":"score.submit","id":"a","session":"s1","candidate":"g0c1","score_id":"k",)"
+      R"("scores":{"innovation":7.0,"basic feature retention":1e1}})");
+  const auto& s = std::get<ScoreSubmit>(Parsed(score));
+  EXPECT_EQ(s.scores, (std::vector<std::pair<std::string, int>>{{"basic feature retention", 10},
+                                                                {"innovation", 7}}));
+  const auto create = ParseClientMessage(
+      R"({"type":"session.create","id":"a","space":"s","limbs":["L1"],"population":4.0,)"
+      R"("generations":2,"seed":1e3})");
+  const auto& c = std::get<SessionCreate>(Parsed(create));
+  EXPECT_EQ(c.population, 4);
+  EXPECT_EQ(c.seed, 1000u);
+  const std::string score_of = R"({"type":"score.submit","id":"a","session":"s1",)"
+                               R"("candidate":"c","score_id":"k","scores":{"innovation":)";
+  const std::string resume_after =
+      R"({"type":"events.resume","id":"a","session":"s1","after_seq":)";
+  const std::vector<std::string> refused = {score_of + "7.5}}", score_of + "-0.5}}",
+                                            resume_after + "1e19}", resume_after + "true}"};
+  for (const std::string& frame : refused) {
+    const auto r = ParseClientMessage(frame);
+    ASSERT_TRUE(std::holds_alternative<Rejection>(r)) << frame;
+    EXPECT_EQ(std::get<Rejection>(r).code, ErrorCode::kBadRequest) << frame;
+    EXPECT_FALSE(std::get<Rejection>(r).field.empty()) << frame;
+  }
+}
+
 // The same table the schema test reads: each malformed frame, its code and the field named.
 TEST(CodecTest, MalformedFramesGetTheirTypedErrors) {
   std::ifstream in(std::string(ODORI_TEST_SOURCE_DIR) + "/protocol/malformed.json");
@@ -88,8 +117,12 @@ TEST(CodecTest, ServerMessagesSerialise) {
   w.role = "evaluator";
   w.server = "odori 0.1.0";
   w.session = "s1";
+  w.evaluator = "e7";
   json j = json::parse(Serialize(w));
   EXPECT_EQ(j["type"], "welcome");
+  EXPECT_EQ(j["evaluator"], "e7");  // an evaluator learns its own id
+  EXPECT_FALSE(
+      json::parse(Serialize(Welcome{"r1", "operator", "odori", "", "", {}})).contains("evaluator"));
   EXPECT_EQ(j["protocol"], kProtocolVersion);
   EXPECT_EQ(j["limits"]["max_frame_bytes"], 65536);
   j = json::parse(Serialize(Result{"r2", R"({"session":"s1"})"}));

@@ -8,8 +8,8 @@
 int main() {
   using namespace odori::protocol;
   for (const ClientMessage& m : testing::ClientSamples()) std::puts(Serialize(m).c_str());
-  std::puts(Serialize(Welcome{"r1", "operator", "odori 0.1.0", "", {}}).c_str());
-  std::puts(Serialize(Welcome{"r1", "evaluator", "odori 0.1.0", "s1", {}}).c_str());
+  std::puts(Serialize(Welcome{"r1", "operator", "odori 0.1.0", "", "", {}}).c_str());
+  std::puts(Serialize(Welcome{"r1", "evaluator", "odori 0.1.0", "s1", "e1", {}}).c_str());
   std::puts(Serialize(Result{"r2", R"({"session":"s1","state":"created"})"}).c_str());
   std::puts(Serialize(ErrorReply{"r3", ErrorCode::kForbidden, "operators only", ""}).c_str());
   std::puts(Serialize(ErrorReply{"", ErrorCode::kBadRequest, "the frame is not JSON", ""}).c_str());

@@ -46,7 +46,9 @@ TEST(InvitationsTest, ARevokedInvitationAdmitsNoOneAndLeavesTheOthers) {
   EXPECT_FALSE(invitations.Authenticate("bo-token").ok());
   EXPECT_TRUE(invitations.IsRevoked("e2"));
   EXPECT_TRUE(invitations.Authenticate("ana-token").ok());
-  EXPECT_EQ(invitations.NamesIn("s1"), (std::map<std::string, std::string>{{"e1", "Ana"}}));
+  // The operator still knows who a revoked evaluator was.
+  EXPECT_EQ(invitations.NamesIn("s1"),
+            (std::map<std::string, std::string>{{"e1", "Ana"}, {"e2", "Bo"}}));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -238,6 +239,46 @@ TEST_F(SessionHostTest, AFinishedSessionLeavesItsBestPosturesAndIsServedAgainAft
   EXPECT_EQ(again->space->space->postures().size(), postures + 3);
   EXPECT_TRUE(host_->recovery_problems().empty());
   EXPECT_EQ(host_->NewSessionId(), "s2");
+}
+
+TEST_F(SessionHostTest, ARevocationIsJournaledWithTheInvitationsAndSurvivesARestart) {
+  auto listener = Operator();
+  LiveSession* s = OpenSession(listener);
+  ASSERT_NE(s, nullptr);
+  const std::string id = s->id;
+  for (const char* who : {"e1", "e2"})
+    ASSERT_TRUE(host_->StoreInvitationNow({who, id, who, std::string("hash-") + who, false}).ok());
+  ASSERT_TRUE(Durably(*s, session::StartCommand{}));
+  ASSERT_TRUE(Durably(*s, session::JoinCommand{"e1"}));
+  ASSERT_TRUE(Durably(*s, session::JoinCommand{"e2"}));
+  int n = 0;
+  const std::vector<std::string> order = *s->engine->OrderOf("e2");
+  for (const std::string& candidate : order) {
+    protocol::ScoreSubmit score;
+    score.session = id;
+    score.candidate = candidate;
+    score.score_id = std::to_string(++n);
+    score.scores = {{"basic feature retention", 6}, {"innovation", 4}};
+    ASSERT_TRUE(Durably(*s, session::ScoreCommand{"e2", score}));
+  }
+  ASSERT_EQ(s->engine->generation(), 0) << "the generation waits for e1";
+
+  auto revoked = Durably(*s, session::RevokeCommand{"e1"});
+  ASSERT_TRUE(revoked && revoked->ok());
+  EXPECT_TRUE((*revoked)->generation_started);
+  EXPECT_EQ(s->engine->generation(), 1);
+  // The invitation's record says so too, from the same write.
+  auto invitations = host_->StoredInvitations();
+  ASSERT_TRUE(invitations.ok());
+  for (const session::Invitation& i : *invitations) EXPECT_EQ(i.revoked, i.id == "e1") << i.id;
+  const std::uint64_t digest = s->engine->Digest();
+
+  OpenHost();
+  LiveSession* again = host_->Find(id);
+  ASSERT_NE(again, nullptr);
+  EXPECT_EQ(again->engine->Digest(), digest);
+  EXPECT_EQ(again->engine->revoked(), (std::map<std::string, int>{{"e1", 0}}));
+  EXPECT_FALSE(again->engine->OrderOf("e1").has_value());
 }
 
 }  // namespace

@@ -30,8 +30,9 @@ TEST(ScoreSheetTest, KeepsEveryScoreAndWhoHasScoredWhatThisGeneration) {
   EXPECT_EQ(sheet.DoneBy("e1"), 2u);
   EXPECT_TRUE(sheet.HasScored(ScoreSheet::PairKey("e2", "g0c0")));
   EXPECT_FALSE(sheet.HasScored(ScoreSheet::PairKey("e2", "g0c1")));
-  ASSERT_NE(sheet.Find("b"), nullptr);
-  EXPECT_EQ(sheet.Find("b")->candidate, "g0c1");
+  ASSERT_NE(sheet.Find("e1", "b"), nullptr);
+  EXPECT_EQ(sheet.Find("e1", "b")->candidate, "g0c1");
+  EXPECT_EQ(sheet.Find("e2", "b"), nullptr);  // a score_id is its evaluator's own
   EXPECT_EQ(sheet.ScoreOf(ScoreSheet::PairKey("e2", "g0c0"))->scores[0].second, 9);
 
   // A new generation forgets who scored what, not the scores.
@@ -41,7 +42,18 @@ TEST(ScoreSheetTest, KeepsEveryScoreAndWhoHasScoredWhatThisGeneration) {
   EXPECT_EQ(sheet.ScoreOf(ScoreSheet::PairKey("e1", "g0c0")), nullptr);
   EXPECT_EQ(sheet.size(), 3u);
   EXPECT_EQ(sheet.ScoresBy("e1"), 2u);
-  EXPECT_NE(sheet.Find("a"), nullptr);
+  EXPECT_NE(sheet.Find("e1", "a"), nullptr);
+}
+
+TEST(ScoreSheetTest, TwoEvaluatorsMayNumberTheirScoresAlike) {
+  ScoreSheet sheet;
+  sheet.Give(2);
+  sheet.Record(ScoreSheet::PairKey("e1", "g0c0"), "e1", ScoreOf("g0c0", "1", 7), 0);
+  sheet.Record(ScoreSheet::PairKey("e2", "g0c1"), "e2", ScoreOf("g0c1", "1", 2), 0);
+  EXPECT_EQ(sheet.size(), 2u);
+  EXPECT_EQ(sheet.Find("e1", "1")->candidate, "g0c0");
+  EXPECT_EQ(sheet.Find("e2", "1")->candidate, "g0c1");
+  EXPECT_EQ(sheet.Find("e2", "1")->score_id, "1");
 }
 
 TEST(ScoreSheetTest, RatingsAreOneGenerationsCandidatesByEvaluators) {

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <climits>
 #include <map>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
+#include "server/session/session_command.h"
 #include "tests/server/session/engine_testing.h"
 
 namespace odori::session {
@@ -349,6 +351,170 @@ TEST(SessionEngineTest, HiddenReferencesAndRepeatsScreenEvaluatorsWithoutCountin
 
   // Everything follows from the seed and the commands.
   EXPECT_EQ(PlayWithHiddenItems().second, digests);
+}
+
+}  // namespace
+}  // namespace odori::session
+
+namespace odori::session {
+namespace {
+
+// Runs commands on the engine and keeps them, to replay them on another through the journal's
+// text.
+struct Recorder {
+  SessionEngine* engine;
+  std::vector<std::string> journal;
+  std::vector<std::uint64_t> digests;
+
+  std::variant<Events, Refusal> Run(const Command& command) {
+    auto outcome = Apply(*engine, command);
+    if (std::holds_alternative<Events>(outcome) && !std::get<Events>(outcome).empty()) {
+      journal.push_back(CommandToJson(command));
+      digests.push_back(engine->Digest());
+    }
+    return outcome;
+  }
+  // Replays the journal on a fresh engine of the same configuration: the same digest after
+  // every command.
+  void ExpectReplays(const SessionConfig& config) const {
+    auto again = SessionEngine::Create("s1", Space(), config);
+    ASSERT_TRUE(again.ok());
+    for (std::size_t i = 0; i < journal.size(); ++i) {
+      auto command = CommandFromJson(journal[i]);
+      ASSERT_TRUE(command.ok()) << journal[i];
+      Ok(Apply(*again, *command));
+      EXPECT_EQ(again->Digest(), digests[i]) << "diverges at " << journal[i];
+    }
+  }
+};
+
+std::vector<std::string> EventNames(const Events& events) {
+  std::vector<std::string> names;
+  for (const SessionEvent& e : events) names.push_back(e.name);
+  return names;
+}
+
+TEST(SessionEngineTest, ScoreIdsAreEachEvaluatorsOwn) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok());
+  Recorder run{&*engine, {}, {}};
+  Ok(run.Run(JoinCommand{"ana"}));
+  Ok(run.Run(JoinCommand{"ben"}));
+  Ok(run.Run(StartCommand{}));
+  const std::vector<std::string> ana = *engine->OrderOf("ana"), ben = *engine->OrderOf("ben");
+  // Two clients that number their own scores from 1 both start with "1".
+  EXPECT_EQ(Ok(run.Run(ScoreCommand{"ana", ScoreFor(ana[0], "1", 7, 3)})).size(), 1u);
+  EXPECT_EQ(Ok(run.Run(ScoreCommand{"ben", ScoreFor(ben[0], "1", 2, 9)})).size(), 1u);
+  EXPECT_EQ(engine->ScoresBy("ana"), 1u);
+  EXPECT_EQ(engine->ScoresBy("ben"), 1u);
+  // Within one evaluator a score_id still names one score: sent again it is harmless, reused
+  // for another score it is a conflict.
+  EXPECT_TRUE(Ok(run.Run(ScoreCommand{"ana", ScoreFor(ana[0], "1", 7, 3)})).empty());
+  const Refusal reused = Refused(run.Run(ScoreCommand{"ben", ScoreFor(ben[1], "1", 2, 9)}));
+  EXPECT_EQ(reused.code, ErrorCode::kConflict);
+  EXPECT_EQ(reused.field, "score_id");
+  EXPECT_EQ(Ok(run.Run(ScoreCommand{"ben", ScoreFor(ben[1], "2", 2, 9)})).size(), 1u);
+  run.ExpectReplays(Config());
+}
+
+TEST(SessionEngineTest, ARevokedEvaluatorNoLongerHoldsAGenerationBack) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok());
+  Recorder run{&*engine, {}, {}};
+  for (const char* who : {"ana", "ben", "chie"}) Ok(run.Run(JoinCommand{who}));
+  Ok(run.Run(StartCommand{}));
+  // ana scores two candidates and stops; ben and chie score everything.
+  const std::vector<std::string> ana = *engine->OrderOf("ana");
+  for (int i = 0; i < 2; ++i)
+    Ok(run.Run(ScoreCommand{
+        "ana", ScoreFor(ana[static_cast<std::size_t>(i)], "a" + std::to_string(i), 1, 1)}));
+  int n = 0;
+  for (const char* who : {"ben", "chie"}) {
+    const std::vector<std::string> order = *engine->OrderOf(who);
+    for (const std::string& c : order)
+      Ok(run.Run(ScoreCommand{who, ScoreFor(c, "k" + std::to_string(n++), 8, 6)}));
+  }
+  ASSERT_EQ(engine->history().size(), 0u) << "the generation waits for ana";
+
+  const Events revoked = Ok(run.Run(RevokeCommand{"ana"}));
+  EXPECT_EQ(
+      EventNames(revoked),
+      (std::vector<std::string>{"evaluator.revoked", "generation.completed", "generation.started",
+                                "candidates.assigned", "candidates.assigned"}));
+  EXPECT_EQ(json::parse(revoked[0].data_json),
+            json({{"evaluator", "ana"}, {"generation", 0}, {"set_aside", 2}}));
+  // Her two scores of the generation do not count: each result is ben's and chie's alone.
+  ASSERT_EQ(engine->history().size(), 1u);
+  for (const CandidateResult& r : engine->history()[0]) {
+    EXPECT_EQ(r.criteria[0].count, 2) << r.candidate;
+    EXPECT_DOUBLE_EQ(r.criteria[0].final, 8.0) << r.candidate;
+  }
+  // They stay in the record, marked, and out of the panel's agreement.
+  EXPECT_EQ(engine->ScoresBy("ana"), 2u);
+  EXPECT_EQ(engine->revoked(), (std::map<std::string, int>{{"ana", 0}}));
+  EXPECT_FALSE(engine->Counts("ana", 0));
+  EXPECT_TRUE(engine->Counts("ben", 0));
+  const auto ana_column =
+      std::find(engine->panel().begin(), engine->panel().end(), "ana") - engine->panel().begin();
+  for (const auto& row : engine->Ratings(0, 0))
+    EXPECT_FALSE(row[static_cast<std::size_t>(ana_column)].has_value());
+  // The next generation is not given to her, she cannot score or join again, and revoking
+  // twice is refused.
+  EXPECT_EQ(engine->generation(), 1);
+  EXPECT_FALSE(engine->OrderOf("ana").has_value());
+  EXPECT_EQ(Refused(run.Run(ScoreCommand{"ana", ScoreFor(ana[2], "a2", 5, 5)})).code,
+            ErrorCode::kForbidden);
+  EXPECT_EQ(Refused(run.Run(JoinCommand{"ana"})).code, ErrorCode::kForbidden);
+  EXPECT_EQ(Refused(run.Run(RevokeCommand{"ana"})).code, ErrorCode::kConflict);
+  run.ExpectReplays(Config());
+}
+
+TEST(SessionEngineTest, ARevocationWhilePausedCompletesTheGenerationOnResume) {
+  SessionConfig config = Config();
+  config.generations = 1;
+  auto engine = SessionEngine::Create("s1", Space(), config);
+  ASSERT_TRUE(engine.ok());
+  Recorder run{&*engine, {}, {}};
+  Ok(run.Run(JoinCommand{"ana"}));
+  Ok(run.Run(JoinCommand{"ben"}));
+  Ok(run.Run(StartCommand{}));
+  int n = 0;
+  const std::vector<std::string> order = *engine->OrderOf("ben");
+  for (const std::string& c : order)
+    Ok(run.Run(ScoreCommand{"ben", ScoreFor(c, "k" + std::to_string(n++), 4, 4)}));
+  Ok(run.Run(PauseCommand{}));
+  // Nothing completes while paused ...
+  EXPECT_EQ(EventNames(Ok(run.Run(RevokeCommand{"ana"}))),
+            (std::vector<std::string>{"evaluator.revoked"}));
+  EXPECT_EQ(engine->phase(), Phase::kPaused);
+  // ... and the generation completes (here the session finishes) once it resumes.
+  EXPECT_EQ(
+      EventNames(Ok(run.Run(ResumeCommand{}))),
+      (std::vector<std::string>{"session.resumed", "generation.completed", "session.finished"}));
+  run.ExpectReplays(config);
+}
+
+TEST(SessionEngineTest, AGenerationWhoseWholePanelIsRevokedWaitsForANewEvaluator) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok());
+  Recorder run{&*engine, {}, {}};
+  Ok(run.Run(JoinCommand{"ana"}));
+  Ok(run.Run(StartCommand{}));
+  Ok(run.Run(ScoreCommand{"ana", ScoreFor(engine->OrderOf("ana")->front(), "1", 9, 9)}));
+  EXPECT_EQ(EventNames(Ok(run.Run(RevokeCommand{"ana"}))),
+            (std::vector<std::string>{"evaluator.revoked"}));
+  // An evaluator invited but never joined can be revoked too; it then cannot join.
+  Ok(run.Run(RevokeCommand{"zed"}));
+  EXPECT_EQ(Refused(run.Run(JoinCommand{"zed"})).code, ErrorCode::kForbidden);
+  EXPECT_EQ(EventNames(Ok(run.Run(JoinCommand{"ben"}))),
+            (std::vector<std::string>{"panel.joined", "candidates.assigned"}));
+  int n = 0;
+  const std::vector<std::string> order = *engine->OrderOf("ben");
+  for (const std::string& c : order)
+    Ok(run.Run(ScoreCommand{"ben", ScoreFor(c, "1" + std::to_string(n++), 3, 3)}));
+  ASSERT_EQ(engine->history().size(), 1u);
+  for (const CandidateResult& r : engine->history()[0]) EXPECT_EQ(r.criteria[0].count, 1);
+  run.ExpectReplays(Config());
 }
 
 }  // namespace
