@@ -9,6 +9,8 @@ malformed input, limits (oversize and binary frames, floods, idle and unread con
 whole session with scripted evaluators, replay, and a SIGKILL in the middle of a generation."""
 import asyncio
 import base64
+import csv
+import io
 import json
 import os
 import pathlib
@@ -527,6 +529,222 @@ class Conformance(unittest.TestCase):
                 await c.close()
         run(body())
 
+    # --- what a client written from docs/PROTOCOL.md alone relies on -----------------------------
+
+    async def panel(self, op, sid, names):
+        """Invited evaluators, connected and subscribed: (invitation, client) pairs."""
+        judges = []
+        for name in names:
+            invitation = await self.invite(op, sid, name)
+            c = await Client.open(self.server.ws, invitation["token"], "evaluator")
+            await c.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            judges.append((invitation, c))
+        return judges
+
+    def test_welcome_tells_an_evaluator_its_own_id(self):
+        async def body():
+            op = await self.operator()
+            self.assertNotIn("evaluator", op.welcome)
+            self.assertNotIn("session", op.welcome)
+            sid = await self.new_session(op)
+            invitation = await self.invite(op, sid, "ida")
+            ev = await Client.open(self.server.ws, invitation["token"], "evaluator")
+            self.assertEqual((ev.welcome["session"], ev.welcome["evaluator"]), (sid, invitation["invite"]))
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            await ev.result({"type": "events.resume", "session": sid, "after_seq": 0})
+            # The id events name this evaluator by.
+            assigned = await ev.event("candidates.assigned")
+            self.assertEqual(assigned["data"]["evaluator"], ev.welcome["evaluator"])
+            for c in (ev, op):
+                await c.close()
+        run(body())
+
+    def test_score_ids_are_each_evaluators_own(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op, population=3)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            (_, a), (_, b) = await self.panel(op, sid, ["a", "b"])
+            orders = [(await c.event("candidates.assigned"))["data"]["order"] for c in (a, b)]
+
+            def score(order, k, score_id, value=5):
+                return {"type": "score.submit", "session": sid, "candidate": order[k],
+                        "score_id": score_id, "scores": {PAPER[0]: value, PAPER[1]: value}}
+            # Two independent clients numbering their own scores from 1.
+            first_a = await a.result(score(orders[0], 0, "1"))
+            first_b = await b.result(score(orders[1], 0, "1"))
+            self.assertEqual((first_a["score_id"], first_b["score_id"]), ("1", "1"))
+            # Within one evaluator a score_id names one score.
+            self.assertEqual((await b.result(score(orders[1], 0, "1"))), first_b)
+            reused = await b.request(score(orders[1], 1, "1"))
+            self.assertEqual((reused["code"], reused["field"]), ("conflict", "score_id"))
+            got = await op.result({"type": "session.get", "session": sid})
+            self.assertEqual(sorted(e["scores"] for e in got["evaluators"]), [1, 1])
+            for c in (a, b, op):
+                await c.close()
+        run(body())
+
+    def test_revoking_an_evaluator_lets_the_generation_finish_without_its_scores(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op, population=3, generations=2)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            (gone, a), (_, b), (_, c) = await self.panel(op, sid, ["gone", "b", "c"])
+            order = (await a.event("candidates.assigned"))["data"]["order"]
+            await a.result({"type": "score.submit", "session": sid, "candidate": order[0],
+                            "score_id": "a0", "scores": {PAPER[0]: 1, PAPER[1]: 1}})
+            for judge in (b, c):
+                await score_all(judge, sid, 0, lambda cand: (8, 6))
+            waiting = await op.result({"type": "session.get", "session": sid})
+            self.assertEqual((waiting["generation"], waiting["best"]), (0, []))
+            await op.result({"type": "invite.revoke", "session": sid, "invite": gone["invite"]})
+            revoked = await op.event("evaluator.revoked", session=sid)
+            self.assertEqual(revoked["data"], {"evaluator": gone["invite"], "generation": 0, "set_aside": 1})
+            done = await op.event("generation.completed", session=sid, generation=0)
+            for r in done["data"]["results"]:
+                self.assertEqual(r["criteria"][PAPER[0]], {"final": 8, "count": 2, "spread": 0})
+            await op.event("generation.started", session=sid, generation=1)
+            # Its score stays in the record, marked; generation 1 is not given to it.
+            got = await op.result({"type": "session.get", "session": sid})
+            mine = next(e for e in got["evaluators"] if e["evaluator"] == gone["invite"])
+            self.assertEqual((mine["name"], mine["revoked"], mine["scores"], mine["not_counted_from"], mine["of"]),
+                             ("gone", True, 1, 0, 0))
+            status, _, csv_text = self.server.http(f"/sessions/{sid}/scores.csv", OPERATOR)
+            self.assertEqual(status, 200)
+            rows = list(csv.DictReader(io.StringIO(csv_text.decode())))
+            self.assertEqual([(r["evaluator"], r["score_id"]) for r in rows if r["evaluator"] == gone["invite"]],
+                             [(gone["invite"], "a0")])
+            status, _, report = self.server.http(f"/sessions/{sid}/report.json", OPERATOR)
+            self.assertEqual(json.loads(report)["revoked"], {gone["invite"]: 0})
+            for judge in (b, c):
+                await score_all(judge, sid, 1, lambda cand: (5, 5))
+            await op.event("session.finished", session=sid)
+            for client in (b, c, op):
+                await client.close()
+            return sid
+        sid = run(body())
+        replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
+        self.assertEqual(replay.returncode, 0, replay.stderr)
+        self.assertIn("every digest matches", replay.stdout)
+
+    def test_scores_are_json_integers_and_name_every_criterion(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            ((_, ev),) = await self.panel(op, sid, ["int"])
+            order = (await ev.event("candidates.assigned"))["data"]["order"]
+
+            def submit(k, scores, score_id):
+                return {"type": "score.submit", "id": f"q{score_id}", "session": sid, "candidate": order[k],
+                        "score_id": score_id, "scores": scores}
+            # JSON does not tell 7 from 7.0, and neither do the schema or the server.
+            whole = submit(0, {PAPER[0]: 7.0, PAPER[1]: 3}, "w")
+            check_schema(whole)
+            self.assertEqual((await ev.request(whole))["type"], "result")
+            accepted = await ev.event("score.accepted", candidate=order[0])
+            self.assertEqual(accepted["data"]["done"], 1)
+            # A fraction is no integer: the schema and the server both refuse it.
+            fraction = submit(1, {PAPER[0]: 7.5, PAPER[1]: 3}, "f")
+            with self.assertRaises(jsonschema.ValidationError):
+                check_schema(fraction)
+            refused = await ev.request(fraction)
+            self.assertEqual((refused["code"], refused["field"]), ("bad_request", "scores." + PAPER[0]))
+            # Every criterion in one score.submit: one alone is refused, naming the missing one.
+            partial = await ev.request(submit(1, {PAPER[1]: 3}, "p"))
+            self.assertEqual((partial["code"], partial["field"]), ("bad_request", "scores." + PAPER[0]))
+            got = await ev.result({"type": "session.get", "session": sid})
+            self.assertEqual([c["candidate"] for c in got["candidates"] if c["scored"]], [order[0]])
+            for c in (ev, op):
+                await c.close()
+        run(body())
+
+    def test_generations_count_from_zero_and_a_late_joiner_gets_the_current_one(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op, population=3, generations=2)
+            created = await op.result({"type": "session.get", "session": sid})
+            self.assertEqual((created["phase"], created["generation"]), ("created", -1))
+            listed = next(s for s in (await op.result({"type": "session.list"}))["sessions"] if s["session"] == sid)
+            self.assertEqual(listed["generation"], -1)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            started = await op.event("generation.started", session=sid)
+            self.assertEqual(started["data"]["generation"], 0)
+            ((_, early),) = await self.panel(op, sid, ["early"])
+            await score_all(early, sid, 0, lambda cand: (6, 6))
+            second = await op.event("generation.started", session=sid, generation=1)
+            # Joining in the middle of a session: given the generation under way, in full.
+            ((_, late),) = await self.panel(op, sid, ["late"])
+            assigned = await late.event("candidates.assigned")
+            self.assertEqual(assigned["data"]["generation"], 1)
+            self.assertEqual(sorted(assigned["data"]["order"]),
+                             sorted(c["candidate"] for c in second["data"]["candidates"]))
+            mine = await late.result({"type": "session.get", "session": sid})
+            self.assertEqual((mine["generation"], len(mine["candidates"])), (1, 3))
+            for c in (early, late, op):
+                await c.close()
+        run(body())
+
+    def test_the_error_codes_the_spec_names(self):
+        async def body():
+            # A hello without a token, or with an empty one, is a malformed hello: bad_request
+            # naming the token, and the connection stays open for a proper one.
+            c = await Client.open(self.server.ws)
+            for hello in ({"type": "hello", "protocol": 1}, {"type": "hello", "protocol": 1, "token": ""}):
+                reply = await c.request(hello)
+                self.assertEqual((reply["code"], reply["field"]), ("bad_request", "token"))
+            self.assertEqual((await c.result({"type": "hello", "protocol": 1, "token": OPERATOR}))["role"], "operator")
+            # A second hello on the same connection: conflict, and the connection goes on.
+            self.assertEqual((await c.request({"type": "hello", "protocol": 1, "token": OPERATOR}))["code"], "conflict")
+            op = c
+            no_space = await op.request({"type": "session.create", "space": "nowhere", "limbs": self.limbs[:1],
+                                         "population": 2, "generations": 1, "seed": 1})
+            self.assertEqual((no_space["code"], no_space["field"]), ("not_found", "space"))
+            sid = await self.new_session(op)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            ((_, ev),) = await self.panel(op, sid, ["codes"])
+            unknown = await ev.request({"type": "score.submit", "session": sid, "candidate": "nobody",
+                                        "score_id": "u", "scores": {PAPER[0]: 5, PAPER[1]: 5}})
+            self.assertEqual((unknown["code"], unknown["field"]), ("not_found", "candidate"))
+            last = (await ev.result({"type": "session.get", "session": sid}))["last_seq"]
+            beyond = await ev.request({"type": "events.resume", "session": sid, "after_seq": last + 1})
+            self.assertEqual((beyond["code"], beyond["field"]), ("bad_request", "after_seq"))
+            at_end = await ev.result({"type": "events.resume", "session": sid, "after_seq": last})
+            self.assertEqual((at_end["sent"], at_end["more"]), (0, False))
+            for client in (ev, op):
+                await client.close()
+        run(body())
+
+    def test_spread_and_fitness_are_computed_as_the_spec_says(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op, population=2, generations=1)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            judges = await self.panel(op, sid, ["x", "y", "z", "w"])
+            # Per judge: (retention, innovation), the same for both candidates.
+            given = [(2, 4), (5, 4), (9, 10), (6, 1)]
+            for (_, judge), values in zip(judges, given):
+                await score_all(judge, sid, 0, lambda cand, v=values: v)
+            done = await op.event("generation.completed", session=sid)
+
+            def expected(values):
+                values = sorted(values)
+                kept = values[1:-1] if len(values) >= 3 else values
+                mean = sum(values) / len(values)
+                spread = (sum((v - mean) ** 2 for v in values) / (len(values) - 1)) ** 0.5
+                return sum(kept) / len(kept), spread
+            retention, innovation = expected([g[0] for g in given]), expected([g[1] for g in given])
+            for r in done["data"]["results"]:
+                for name, (final, spread) in ((PAPER[0], retention), (PAPER[1], innovation)):
+                    self.assertAlmostEqual(r["criteria"][name]["final"], final)
+                    self.assertAlmostEqual(r["criteria"][name]["spread"], spread)
+                    self.assertEqual(r["criteria"][name]["count"], 4)
+                self.assertAlmostEqual(r["fitness"], (retention[0] + innovation[0]) / 2)
+            for _, judge in judges:
+                await judge.close()
+            await op.close()
+        run(body())
+
     # --- malformed input and limits -------------------------------------------------------------
 
     def test_malformed_table_gets_typed_errors_and_the_server_goes_on(self):
@@ -678,7 +896,7 @@ class Limits(unittest.TestCase):
         assert code == 0, out
         cls.tmp.cleanup()
 
-    def test_silent_connection_is_closed(self):
+    def test_silent_connection_is_closed_without_a_close_frame(self):
         s = raw_websocket(self.server.port)
         s.settimeout(60)
         received = b""
@@ -688,7 +906,31 @@ class Limits(unittest.TestCase):
                 break
             received += chunk
         self.assertTrue(received.startswith(b"\x89"), received[:8])  # a ping came first
+        # Only pings (unmasked, short): the connection ends with TCP's close, no close frame.
+        opcodes, at = [], 0
+        while at + 2 <= len(received):
+            opcodes.append(received[at] & 0x0F)
+            at += 2 + (received[at + 1] & 0x7F)
+        self.assertEqual(at, len(received))
+        self.assertTrue(opcodes and set(opcodes) == {0x9}, opcodes)
         s.close()
+
+    def test_pictures_on_a_server_that_draws_none_are_503(self):
+        async def body():
+            op = await Client.open(self.server.ws, OPERATOR, "operator")
+            with sqlite3.connect(self.db) as c:
+                space = c.execute("SELECT name FROM space").fetchone()[0]
+                limbs = [r[0] for r in c.execute("SELECT name FROM limb WHERE constrained = 0 ORDER BY idx")]
+            sid = (await op.result({"type": "session.create", "space": space, "limbs": limbs[:1],
+                                    "population": 2, "generations": 1, "seed": 1}))["session"]
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            started = await op.event("generation.started", session=sid)
+            await op.close()
+            return started["data"]["candidates"][0]["image"]
+        image = run(body())
+        status, _, text = self.server.http(image, OPERATOR)
+        self.assertEqual(status, 503)
+        self.assertIn(b"rendering is off", text)
 
     def test_client_that_does_not_read_is_dropped(self):
         s = raw_websocket(self.server.port)
