@@ -30,7 +30,7 @@ target_compile_definitions(robot_tests PRIVATE ODORI_TEST_CORPUS_DIR="${ODORI_TE
 
 odori_test_binary(sim_tests
   SOURCES sim/physics/physics_world_test.cc sim/motion/trajectory_planner_test.cc
-    sim/balance/balance_test.cc sim/playback/playback_test.cc
+    sim/motion/dance_rhythm_test.cc sim/balance/balance_test.cc sim/playback/playback_test.cc
   DEPS odori_physics odori_balance odori_motion odori_playback)
 
 odori_test_binary(space_tests

@@ -13,7 +13,7 @@ Result<PlayedRoutine> PlanAndPlay(const robot::RobotModel& model,
   const balance::LegIk ik(model, feet);
   ODORI_ASSIGN_OR_RETURN(plan, PlanRoutine(ik, std::move(keyposes), plan_options));
   ODORI_ASSIGN_OR_RETURN(report, Play(model, feet, plan.trajectory, options));
-  return PlayedRoutine{std::move(plan), std::move(report)};
+  return PlayedRoutine{std::move(plan), std::move(report), std::move(feet)};
 }
 
 }  // namespace odori::playback

@@ -12,6 +12,7 @@ namespace odori::playback {
 struct PlayedRoutine {
   RoutinePlan plan;
   PlaybackReport report;
+  std::vector<balance::Foot> feet;  ///< the feet played on (BalanceSample's per-foot order)
 };
 
 /// The whole path from keyposes to a playback report: finds the feet, plans the trajectory

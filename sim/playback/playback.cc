@@ -64,6 +64,7 @@ Result<PlaybackReport> Play(const robot::RobotModel& model, const std::vector<ba
 
   Eigen::VectorXd target_q, target_qd;
   ContactWindow window;
+  std::vector<bool> foot_touched(feet.size(), false);
   double window_tracking = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
   for (long step = 1; step <= stop_at; ++step) {
@@ -89,6 +90,8 @@ Result<PlaybackReport> Play(const robot::RobotModel& model, const std::vector<ba
         }
         continue;
       }
+      for (std::size_t f = 0; f < feet.size(); ++f)
+        if (c.link == feet[f].foot_link && c.normal_force > 0) foot_touched[f] = true;
       window.weighted += c.normal_force * c.p_W.head<2>();
       window.force += c.normal_force;
       if (c.normal_force >= options.min_support_force) window.support.push_back(c.p_W.head<2>());
@@ -135,6 +138,12 @@ Result<PlaybackReport> Play(const robot::RobotModel& model, const std::vector<ba
       s.zmp = window.force > 0 ? Eigen::Vector2d(window.weighted / window.force) : s.com;
       s.zmp_margin = window.force > 0 ? balance::SignedMargin(polygon, s.zmp) : -kInf;
       s.tracking_error = window_tracking;
+      // Where the soles are, for foot skating.
+      robot::ForwardKinematics(model, state.q, &data, state.X_WR);
+      for (std::size_t f = 0; f < feet.size(); ++f)
+        s.p_WSole.push_back(data.X_WL[feet[f].sole_link].translation());
+      s.sole_contact = foot_touched;
+      std::fill(foot_touched.begin(), foot_touched.end(), false);
       if (!report.fell || t <= report.fall_time) {
         if (s.com_margin < report.min_com_margin) {
           report.min_com_margin = s.com_margin;

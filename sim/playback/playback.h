@@ -37,7 +37,9 @@ struct BalanceSample {
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  ///< centre of pressure of the foot contacts
   double com_margin = 0.0;  ///< to the support polygon's edge, positive inside (m)
   double zmp_margin = 0.0;
-  double tracking_error = 0.0;  ///< largest |q - target| over simulated joints (rad)
+  double tracking_error = 0.0;           ///< largest |q - target| over simulated joints (rad)
+  std::vector<Eigen::Vector3d> p_WSole;  ///< per foot (Play's feet order): sole frame origin (m)
+  std::vector<bool> sole_contact;        ///< per foot: touched the ground in the record period
 };
 
 struct JointPeak {

@@ -21,11 +21,28 @@ json Changes(const std::vector<balance::JointChange>& changes) {
   return out;
 }
 
+json FitJson(const DanceFit& fit) {
+  json out;
+  out["beats_from"] = fit.beats_from;
+  out["music_beats"] = fit.music_beats.size();
+  out["kinematic_beats_s"] = fit.kinematic_beats;
+  out["beat_alignment"] = Number(fit.beat_alignment);
+  out["beat_alignment_sigma_s"] = fit.sigma;
+  out["foot_skating"] = {{"fraction", fit.skating.fraction},
+                         {"contact_samples", fit.skating.contact_samples},
+                         {"sliding_samples", fit.skating.sliding_samples},
+                         {"max_slide_speed_m_s", fit.skating.max_slide_speed},
+                         {"slide_speed_m_s", fit.slide_speed}};
+  return out;
+}
+
 }  // namespace
+
+std::string DanceFitJson(const DanceFit& fit) { return FitJson(fit).dump(); }
 
 std::string ReportJson(const ReportContext& context, const robot::RobotModel& model,
                        const RoutinePlan& plan, const PlaybackOptions& options,
-                       const PlaybackReport& report) {
+                       const PlaybackReport& report, const DanceFit* fit) {
   json plan_json;
   plan_json["samples"] = plan.trajectory.samples();
   plan_json["sample_period_s"] = plan.trajectory.dt;
@@ -103,6 +120,7 @@ std::string ReportJson(const ReportContext& context, const robot::RobotModel& mo
                     {"tail_s", options.tail}};
   out["plan"] = plan_json;
   out["result"] = result;
+  if (fit) out["dance_fit"] = FitJson(*fit);
   return out.dump(2) + "\n";
 }
 

@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sim/balance/compensation.h"
+#include "sim/motion/dance_rhythm.h"
+#include "sim/motion/trajectory_planner.h"
+#include "sim/playback/dance_fit.h"
 #include "sim/playback/routine_plan.h"
 #include "tests/sim/test_poses.h"
 
@@ -41,6 +46,47 @@ TEST(PlaybackTest, StandingPoseStaysUpForTenSeconds) {
   EXPECT_GT(r->min_zmp_margin, 0.01);
   EXPECT_LT(r->max_tracking_error, 0.01);
   EXPECT_EQ(r->series.size(), 1000u);
+}
+
+TEST(PlaybackTest, FeetOfAStandingRobotDoNotSkate) {
+  PlaybackOptions options;
+  options.tail = 0;
+  RoutinePlan plan;
+  plan.trajectory = Hold(Standing(), 2.0);
+  auto r = Play(Nao(), Feet(), plan.trajectory, options);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->series.front().p_WSole.size(), 2u);
+  const DanceFit fit = MeasureDanceFit(plan, *r, {"l_sole", "r_sole"}, {}, "steps");
+  EXPECT_GE(fit.skating.contact_samples, 2 * 190);
+  EXPECT_EQ(fit.skating.sliding_samples, 0);
+  EXPECT_LT(fit.skating.max_slide_speed, motion::kFootSlideSpeed);  // settling only
+  EXPECT_TRUE(std::isnan(fit.beat_alignment));  // no beats given
+  EXPECT_TRUE(fit.kinematic_beats.empty());     // it never moves
+}
+
+TEST(PlaybackTest, KeyposesAreTheKinematicBeatsOfAPlannedRoutine) {
+  // Arms up and down on keyposes every 0.6 s: the planner holds each keypose at zero velocity,
+  // so the joints' speed has its minima there.
+  std::vector<motion::Keypose> keyposes;
+  for (int k = 0; k < 6; ++k) {
+    Eigen::VectorXd q = Standing();
+    Set(&q, "LShoulderPitch", k % 2 ? -0.5 : 1.2);
+    Set(&q, "RShoulderPitch", k % 2 ? 1.2 : -0.5);
+    keyposes.push_back({0.6 * k, q});
+  }
+  auto planned = motion::PlanTrajectory(Nao(), keyposes);
+  ASSERT_TRUE(planned.ok()) << planned.error().ToString();
+  RoutinePlan plan;
+  plan.trajectory = planned->trajectory;
+  const std::vector<double> kinematic = motion::KinematicBeats(plan.trajectory);
+  ASSERT_EQ(kinematic.size(), 6u);  // every keypose, the first and last (at rest) included
+  for (int k = 0; k < 6; ++k) EXPECT_NEAR(kinematic[k], 0.6 * k, 0.03) << k;
+  const DanceFit on = MeasureDanceFit(plan, {}, {}, TempoBeats(0.0, 3.0, 100), "tempo");
+  EXPECT_GT(on.beat_alignment, 0.9);
+  EXPECT_EQ(on.music_beats.size(), 6u);
+  // Beats halfway between the keyposes fit badly.
+  const DanceFit off = MeasureDanceFit(plan, {}, {}, TempoBeats(0.9, 2.7, 100), "tempo");
+  EXPECT_LT(off.beat_alignment, 0.1);
 }
 
 TEST(PlaybackTest, ZmpOfAStillRobotIsItsComProjection) {
