@@ -222,6 +222,8 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     r.warmup = static_cast<int>(g.Integer("warmup", 0, 100000, true, r.warmup));
     r.check = g.Boolean("check", r.check);
     r.fall_penalty = g.Number("fall_penalty", 0.0, 10.0, r.fall_penalty);
+    r.repeat_cost = g.Number("repeat_cost", 0.0, 100.0, r.repeat_cost);
+    r.repeat_window = static_cast<int>(g.Integer("repeat_window", 1, 50, true, r.repeat_window));
     g.NoOthers();
   }
   f.NoOthers();
@@ -483,11 +485,17 @@ std::string Serialize(const ClientMessage& message) {
         j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share},
                         {"pool", m.machine.pool}, {"ahead", m.machine.ahead}};
       if (m.routines.enabled)
-        j["routines"] = {{"length", m.routines.length},   {"tau", m.routines.tau},
-                         {"alpha", m.routines.alpha},     {"gamma", m.routines.gamma},
-                         {"step", m.routines.step},       {"smoothness", m.routines.smoothness},
-                         {"warmup", m.routines.warmup},   {"check", m.routines.check},
-                         {"fall_penalty", m.routines.fall_penalty}};
+        j["routines"] = {{"length", m.routines.length},
+                         {"tau", m.routines.tau},
+                         {"alpha", m.routines.alpha},
+                         {"gamma", m.routines.gamma},
+                         {"step", m.routines.step},
+                         {"smoothness", m.routines.smoothness},
+                         {"warmup", m.routines.warmup},
+                         {"check", m.routines.check},
+                         {"fall_penalty", m.routines.fall_penalty},
+                         {"repeat_cost", m.routines.repeat_cost},
+                         {"repeat_window", m.routines.repeat_window}};
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

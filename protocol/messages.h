@@ -95,6 +95,10 @@ struct SessionCreate {
     int warmup = 200;
     bool check = true;  ///< each routine danced in physics first; one that falls is not shown
     double fall_penalty = 1.0;
+    /// Taken off a posture's value when the routine danced it within its last
+    /// `repeat_window` postures, so that routines do not rock between two postures.
+    double repeat_cost = 1.0;
+    int repeat_window = 4;
   };
   Routines routines{};
 };
@@ -155,8 +159,9 @@ struct EventsResume {
   std::int64_t after_seq = 0;
 };
 
-using ClientMessage = std::variant<Hello, SessionCreate, SessionControl, SessionGet, SessionList,
-                                   SpaceList, InviteCreate, InviteRevoke, ScoreSubmit, EventsResume>;
+using ClientMessage =
+    std::variant<Hello, SessionCreate, SessionControl, SessionGet, SessionList, SpaceList,
+                 InviteCreate, InviteRevoke, ScoreSubmit, EventsResume>;
 
 /// The wire name of a client message ("hello", "session.create", ...).
 std::string_view TypeName(const ClientMessage& message);

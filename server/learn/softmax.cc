@@ -39,10 +39,16 @@ std::vector<PostureKey> ComposeRoutine(const SarsaTable& table, PostureKey start
     const PostureKey current = routine.back();
     choices.clear();
     q.clear();
+    // The routine's last postures, which a candidate pays the repeat cost for returning to.
+    const std::size_t window = static_cast<std::size_t>(std::max(0, settings.repeat_window));
+    const auto recent =
+        routine.end() - static_cast<std::ptrdiff_t>(std::min(window, routine.size()));
     for (PostureKey p : postures) {
       if (!settings.repeat && p == current) continue;
       choices.push_back(p);
-      q.push_back(table.Q(current, p));
+      const bool again =
+          settings.repeat_cost != 0.0 && std::find(recent, routine.end(), p) != routine.end();
+      q.push_back(table.Q(current, p) - (again ? settings.repeat_cost : 0.0));
     }
     ODORI_CHECK(!choices.empty());
     routine.push_back(choices[SoftmaxChoice(q, settings.tau, random)]);

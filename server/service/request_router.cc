@@ -76,6 +76,8 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.routines.warmup = m.routines.warmup;
   config.routines.check = m.routines.check;
   config.routines.fall_penalty = m.routines.fall_penalty;
+  config.routines.repeat_cost = m.routines.repeat_cost;
+  config.routines.repeat_window = m.routines.repeat_window;
   return config;
 }
 

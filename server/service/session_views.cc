@@ -168,9 +168,15 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   out["candidates"] = candidates;
   if (e.routine_rounds()) {
     const session::RoutineRoundsConfig& r = e.config().routines;
-    out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
-                       {"gamma", r.gamma},   {"step", r.step}, {"smoothness", r.smoothness},
-                       {"warmup", r.warmup}};
+    out["routines"] = {{"length", r.length},
+                       {"tau", r.tau},
+                       {"alpha", r.alpha},
+                       {"gamma", r.gamma},
+                       {"step", r.step},
+                       {"smoothness", r.smoothness},
+                       {"warmup", r.warmup},
+                       {"repeat_cost", r.repeat_cost},
+                       {"repeat_window", r.repeat_window}};
   }
   return out.dump();
 }

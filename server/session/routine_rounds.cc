@@ -26,16 +26,21 @@ PostureMoves::PostureMoves(const space::DanceSpace& space,
   }
 }
 
-double PostureMoves::Reward(space::PostureId from, space::PostureId to) const {
+double PostureMoves::MoveSize(space::PostureId from, space::PostureId to) const {
   const auto x = where_.find(from), y = where_.find(to);
-  const auto s = score_.find(to);
-  if (x == where_.end() || y == where_.end() || s == score_.end()) return 0.0;
+  if (x == where_.end() || y == where_.end()) return 0.0;
   const std::size_t n = std::min(x->second.size(), y->second.size());
   double d2 = 0.0;
   for (std::size_t i = 0; i < n; ++i)
     d2 += (x->second[i] - y->second[i]) * (x->second[i] - y->second[i]);
-  const double move = n ? std::sqrt(d2 / static_cast<double>(n)) : 0.0;
-  return s->second - smoothness_ * move;
+  return n ? std::sqrt(d2 / static_cast<double>(n)) : 0.0;
+}
+
+double PostureMoves::Reward(space::PostureId from, space::PostureId to) const {
+  const auto x = where_.find(from), y = where_.find(to);
+  const auto s = score_.find(to);
+  if (x == where_.end() || y == where_.end() || s == score_.end()) return 0.0;
+  return s->second - smoothness_ * MoveSize(from, to);
 }
 
 space::Routine DancedRoutine(const Genome& postures, double step, std::string name) {
@@ -74,6 +79,10 @@ Result<RoutineRounds> RoutineRounds::Create(const space::DanceSpace& space,
     return Error{"routines.warmup", "must be from 0 to 100000"};
   if (!(config.fall_penalty >= 0.0 && config.fall_penalty <= 10.0))
     return Error{"routines.fall_penalty", "must be from 0 to 10"};
+  if (!(config.repeat_cost >= 0.0 && config.repeat_cost <= 100.0))
+    return Error{"routines.repeat_cost", "must be from 0 to 100"};
+  if (config.repeat_window < 1 || config.repeat_window > 50)
+    return Error{"routines.repeat_window", "must be from 1 to 50"};
   std::vector<learn::PostureKey> postures;
   for (const space::Posture& p : space.postures())
     if (p.aesthetic && p.id != base.id && (!below_id || p.id < below_id)) postures.push_back(p.id);
@@ -89,16 +98,16 @@ Result<RoutineRounds> RoutineRounds::Create(const space::DanceSpace& space,
     warm.sarsa = {config.alpha, config.gamma};
     warm.routine.length = config.length;
     warm.routine.tau = config.tau;
+    warm.routine.repeat_cost = config.repeat_cost;
+    warm.routine.repeat_window = config.repeat_window;
     warm.episodes = config.warmup;
     warm.seed = seed;
     const PostureMoves& moves = rounds.moves_;
-    rounds.table_ = learn::LearnAndCompose(
-                        base.id, rounds.postures_,
-                        [&moves](learn::PostureKey a, learn::PostureKey b) {
-                          return moves.Reward(a, b);
-                        },
-                        warm)
-                        .table;
+    rounds.table_ =
+        learn::LearnAndCompose(
+            base.id, rounds.postures_,
+            [&moves](learn::PostureKey a, learn::PostureKey b) { return moves.Reward(a, b); }, warm)
+            .table;
   }
   return rounds;
 }
@@ -107,6 +116,8 @@ std::vector<Genome> RoutineRounds::Compose(int count, Random* random) const {
   learn::RoutineSettings settings;
   settings.length = config_.length;
   settings.tau = config_.tau;
+  settings.repeat_cost = config_.repeat_cost;
+  settings.repeat_window = config_.repeat_window;
   std::vector<Genome> out;
   std::set<Genome> seen;
   // A few draws per routine to keep a round's routines distinct; a small space may not allow it.
@@ -121,6 +132,8 @@ Genome RoutineRounds::ComposeOne(const std::set<Genome>& avoid, Random* random) 
   learn::RoutineSettings settings;
   settings.length = config_.length;
   settings.tau = config_.tau;
+  settings.repeat_cost = config_.repeat_cost;
+  settings.repeat_window = config_.repeat_window;
   Genome routine;
   for (int tries = 0; tries < 8; ++tries) {
     routine = learn::ComposeRoutine(table_, base_, postures_, settings, random);
@@ -135,8 +148,8 @@ void RoutineRounds::LearnFall(const Genome& routine, double at) {
   // ceil(at / step) - 1, the move from the one before it (the first move when it fell while
   // reaching the base, the last when it fell holding the end).
   const double reached = std::ceil(at / config_.step) - 1.0;
-  const auto to = static_cast<std::size_t>(
-      std::clamp(reached, 1.0, static_cast<double>(routine.size() - 1)));
+  const auto to =
+      static_cast<std::size_t>(std::clamp(reached, 1.0, static_cast<double>(routine.size() - 1)));
   table_.Update(routine[to - 1], routine[to], -config_.fall_penalty, std::nullopt);
 }
 

@@ -34,6 +34,10 @@ struct RoutineRoundsConfig {
   /// the move it fell in is worth -`fall_penalty` to Sarsa, and another is composed instead.
   bool check = false;
   double fall_penalty = 1.0;
+  /// Taken off Q for a posture among the routine's last `repeat_window` (learn::RoutineSettings);
+  /// 0 here, as sessions journaled before it were composed; the protocol's default is 1.
+  double repeat_cost = 0.0;
+  int repeat_window = 4;
 };
 
 /// The reward for moving from one scored posture to the next within a routine: the next
@@ -45,6 +49,9 @@ class PostureMoves {
   PostureMoves(const space::DanceSpace& space, std::span<const space::PostureId> postures,
                double smoothness);
   [[nodiscard]] double Reward(space::PostureId from, space::PostureId to) const;
+  /// The move's size: the RMS difference of the two postures' joint values scaled by their
+  /// domains (0 for a posture it does not know).
+  [[nodiscard]] double MoveSize(space::PostureId from, space::PostureId to) const;
 
  private:
   std::map<space::PostureId, std::vector<double>> where_;

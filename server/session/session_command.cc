@@ -154,9 +154,17 @@ std::string ConfigToJson(const SessionConfig& c) {
                            {"wait_for_learning", c.machine.wait_for_learning}}}};
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
-    out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
-                       {"gamma", r.gamma},   {"step", r.step}, {"smoothness", r.smoothness},
-                       {"warmup", r.warmup}, {"check", r.check}, {"fall_penalty", r.fall_penalty}};
+    out["routines"] = {{"length", r.length},
+                       {"tau", r.tau},
+                       {"alpha", r.alpha},
+                       {"gamma", r.gamma},
+                       {"step", r.step},
+                       {"smoothness", r.smoothness},
+                       {"warmup", r.warmup},
+                       {"check", r.check},
+                       {"fall_penalty", r.fall_penalty},
+                       {"repeat_cost", r.repeat_cost},
+                       {"repeat_window", r.repeat_window}};
   }
   return out.dump();
 }
@@ -201,6 +209,8 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.routines.warmup = r.at("warmup").get<int>();
       c.routines.check = r.value("check", false);  // or before routines were danced first
       c.routines.fall_penalty = r.value("fall_penalty", 1.0);
+      c.routines.repeat_cost = r.value("repeat_cost", 0.0);  // or before repeat costs
+      c.routines.repeat_window = r.value("repeat_window", 4);
     }
     return c;
   } catch (const json::exception& e) {

@@ -4,8 +4,9 @@
 #include <cmath>
 #include <vector>
 
-#include "server/learn/sarsa.h"
 #include "server/learn/routine_learning.h"
+#include "server/learn/routine_variety.h"
+#include "server/learn/sarsa.h"
 #include "server/learn/softmax.h"
 
 namespace odori::learn {
@@ -114,7 +115,8 @@ TEST(RoutineLearning, LearnsToDanceTheRewardedPosturesAndRepeatsBySeed) {
   double random_sum = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     untrained.seed = seed;
-    for (double r : LearnAndCompose(0, postures, reward, untrained).rewards) random_sum += r / 160.0;
+    for (double r : LearnAndCompose(0, postures, reward, untrained).rewards)
+      random_sum += r / 160.0;
   }
   EXPECT_LT(random_sum, 0.5) << "without learning, about (1 + 0.5) / 4 per step";
   ASSERT_EQ(learned.rewards.size(), 8u);
@@ -123,6 +125,90 @@ TEST(RoutineLearning, LearnsToDanceTheRewardedPosturesAndRepeatsBySeed) {
   settings.routine.tau = 5.0;  // hot: close to uniform
   const LearnedRoutine hot = LearnAndCompose(0, postures, reward, settings);
   EXPECT_LT(hot.last_return, learned.last_return);
+}
+
+}  // namespace
+}  // namespace odori::learn
+
+namespace odori::learn {
+namespace {
+
+// The routine learned when moving onto 4 pays most and onto 3 next: with no repeat cost it
+// alternates the two.
+LearnedRoutine AlternatingCase(double repeat_cost, int length = 6) {
+  const std::vector<PostureKey> postures = {1, 2, 3, 4, 5};
+  const StepReward reward = [](PostureKey, PostureKey to) {
+    return to == 4 ? 1.0 : (to == 3 ? 0.5 : (to == 5 ? 0.3 : 0.1));
+  };
+  RoutineLearning settings;
+  settings.routine.length = length;
+  settings.routine.tau = 0.2;
+  settings.routine.repeat_cost = repeat_cost;
+  settings.episodes = 400;
+  settings.seed = 1;
+  return LearnAndCompose(0, postures, reward, settings);
+}
+
+TEST(RoutineVariety, RepeatCostMakesRoutinesVaryAndZeroChangesNothing) {
+  const LearnedRoutine plain = AlternatingCase(0.0);
+  const RoutineVariety before = MeasureVariety(plain.postures);
+  EXPECT_LE(before.distinct, 3) << "the start and the two best postures, back and forth";
+  // A zero cost is today's composition: the same draws, the same routine, the same values.
+  RoutineLearning same;
+  same.routine.length = 6;
+  same.routine.tau = 0.2;
+  same.episodes = 400;
+  same.seed = 1;
+  const StepReward reward = [](PostureKey, PostureKey to) {
+    return to == 4 ? 1.0 : (to == 3 ? 0.5 : (to == 5 ? 0.3 : 0.1));
+  };
+  const std::vector<PostureKey> postures = {1, 2, 3, 4, 5};
+  EXPECT_EQ(LearnAndCompose(0, postures, reward, same).postures, plain.postures);
+
+  const LearnedRoutine varied = AlternatingCase(kDefaultRepeatCost);
+  const RoutineVariety after = MeasureVariety(varied.postures);
+  EXPECT_GE(after.distinct, 4);
+  EXPECT_LT(after.repeats, before.repeats);
+  // Deterministic by seed, and Sarsa still decides: the best posture is danced.
+  EXPECT_EQ(AlternatingCase(kDefaultRepeatCost).postures, varied.postures);
+  EXPECT_NE(std::find(varied.postures.begin(), varied.postures.end(), 4), varied.postures.end());
+}
+
+TEST(RoutineVariety, CountsDistinctPosturesRepeatsAndTheSpreadOfMoves) {
+  const std::vector<PostureKey> routine = {7, 8, 7, 8, 9};
+  const RoutineVariety v = MeasureVariety(routine, [](PostureKey a, PostureKey b) {
+    return static_cast<double>(std::abs(a - b));  // moves of 1, 1, 1, 1
+  });
+  EXPECT_EQ(v.postures, 5);
+  EXPECT_EQ(v.distinct, 3);
+  EXPECT_EQ(v.repeats, 2);
+  EXPECT_DOUBLE_EQ(v.move_mean, 1.0);
+  EXPECT_DOUBLE_EQ(v.move_spread, 0.0);
+  const RoutineVariety w = MeasureVariety(
+      std::vector<PostureKey>{0, 2, 3},
+      [](PostureKey a, PostureKey b) { return static_cast<double>(std::abs(a - b)); });
+  EXPECT_DOUBLE_EQ(w.move_mean, 1.5);
+  EXPECT_DOUBLE_EQ(w.move_spread, 0.5);
+  EXPECT_EQ(MeasureVariety({}).distinct, 0);
+}
+
+TEST(Softmax, RepeatCostOnlyTouchesRecentPostures) {
+  // Q prefers 2 from 1 and 1 from 2; with the window of the last 2 postures, 1 -> 2 -> ? must
+  // leave both 1 and 2 for 3 while 3 is not recent.
+  SarsaTable table({0.5, 0.9});
+  for (int i = 0; i < 50; ++i)
+    LearnRoutine(&table, std::vector<PostureKey>{1, 2, 1}, std::vector<double>{1.0, 1.0});
+  RoutineSettings settings;
+  settings.length = 3;
+  settings.tau = 0.01;
+  settings.repeat_cost = 10.0;
+  settings.repeat_window = 2;
+  session::Random random(4);
+  EXPECT_EQ(ComposeRoutine(table, 1, std::vector<PostureKey>{1, 2, 3}, settings, &random),
+            (std::vector<PostureKey>{1, 2, 3}));
+  settings.repeat_window = 1;  // only the current posture, which may not follow itself anyway
+  EXPECT_EQ(ComposeRoutine(table, 1, std::vector<PostureKey>{1, 2, 3}, settings, &random),
+            (std::vector<PostureKey>{1, 2, 1}));
 }
 
 }  // namespace
