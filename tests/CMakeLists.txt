@@ -57,6 +57,11 @@ odori_test_binary(session_tests
   DEPS odori_session odori_space odori_store odori_service odori_learn odori_evolve nlohmann_json::nlohmann_json
     SQLite::SQLite3)
 
+# A routine as odori play dances it, exported, read back and danced again (real Bullet).
+odori_test_binary(app_tests
+  SOURCES server/app/played_routine_test.cc
+  DEPS odori_played_routine odori_space odori_playback)
+
 # The server as clients meet it: a real `odori serve` on loopback, spoken to by an independent
 # client (Debian's python3-websockets and python3-jsonschema).
 add_test(NAME server_conformance_test

@@ -10,8 +10,10 @@
 #include <memory>
 
 #include "server/app/commands.h"
+#include "server/app/played_routine.h"
 #include "server/app/space_access.h"
 #include "server/learn/routine_learning.h"
+#include "server/learn/routine_variety.h"
 #include "server/session/routine_rounds.h"
 #include "server/space/robot_pose.h"
 #include "sim/playback/plan_and_play.h"
@@ -33,6 +35,8 @@ struct ComposeArgs {
   double smoothness = 0.5;  ///< weight of the move's size in the reward
   bool check = true;
   bool keep_if_it_falls = false;
+  double repeat_cost = learn::kDefaultRepeatCost;
+  int repeat_window = learn::kDefaultRepeatWindow;
 };
 
 int RunCompose(const ComposeArgs& a) {
@@ -72,15 +76,18 @@ int RunCompose(const ComposeArgs& a) {
   settings.sarsa = {a.alpha, a.gamma};
   settings.routine.length = a.length;
   settings.routine.tau = a.tau;
+  settings.routine.repeat_cost = a.repeat_cost;
+  settings.routine.repeat_window = a.repeat_window;
   settings.episodes = a.episodes;
   settings.seed = a.seed;
   const learn::LearnedRoutine learned = learn::LearnAndCompose(start->id, keys, reward, settings);
 
-  std::printf("composed %s from %zu scored postures (Sarsa alpha %g, gamma %g, %d episodes; "
-              "Softmax tau %g; seed %llu): mean reward per step %.3f over the first tenth of the "
-              "episodes, %.3f over the last\n",
-              a.name.c_str(), keys.size(), a.alpha, a.gamma, a.episodes, a.tau,
-              static_cast<unsigned long long>(a.seed), learned.first_return, learned.last_return);
+  std::printf(
+      "composed %s from %zu scored postures (Sarsa alpha %g, gamma %g, %d episodes; "
+      "Softmax tau %g; seed %llu): mean reward per step %.3f over the first tenth of the "
+      "episodes, %.3f over the last\n",
+      a.name.c_str(), keys.size(), a.alpha, a.gamma, a.episodes, a.tau,
+      static_cast<unsigned long long>(a.seed), learned.first_return, learned.last_return);
   space::Routine routine;
   routine.id = s.NextId();
   routine.name = a.name;
@@ -90,18 +97,30 @@ int RunCompose(const ComposeArgs& a) {
     std::printf("  %5.1f s  posture %lld %-24s", routine.steps.back().time,
                 static_cast<long long>(p.id), p.name.c_str());
     if (p.aesthetic) std::printf(" score %.2f", *p.aesthetic);
-    if (i > 0) std::printf("  reward %.3f  Q %.3f", learned.rewards[i - 1],
-                           learned.table.Q(learned.postures[i - 1], learned.postures[i]));
+    if (i > 0)
+      std::printf("  reward %.3f  Q %.3f", learned.rewards[i - 1],
+                  learned.table.Q(learned.postures[i - 1], learned.postures[i]));
     std::printf("\n");
   }
+  // Variety, beside the rewards: how many postures, how often it comes back, how moves differ.
+  const learn::RoutineVariety variety = learn::MeasureVariety(
+      learned.postures,
+      [&](learn::PostureKey from, learn::PostureKey to) { return moves.MoveSize(from, to); });
+  std::printf(
+      "  variety: %d distinct postures of %d, %d repeat(s); moves %.3f +- %.3f (RMS of "
+      "domain-scaled joint values); repeat cost %g over the last %d postures\n",
+      variety.distinct, variety.postures, variety.repeats, variety.move_mean, variety.move_spread,
+      a.repeat_cost, a.repeat_window);
 
   if (a.check) {
     // Danced in Bullet with the default plan (compensation on) before it is kept.
     auto keyposes = space::RoutineKeyposes(s, o->robot->model, routine);
     if (!keyposes.ok()) return ReportError(keyposes.error());
+    const std::vector<robot::Keypose> timed = *keyposes;
     auto played = playback::PlanAndPlay(o->robot->model, std::move(*keyposes), {}, {});
     if (!played.ok()) return ReportError(played.error());
     const playback::PlaybackReport& p = played->report;
+    std::printf("  in Bullet: %s\n", DanceFitLine(FitToMusic(*played, {}, timed)).c_str());
     if (p.fell || p.exploded) {
       std::printf("  in Bullet: FELL at %.2f s (%s)\n", p.fall_time,
                   p.exploded ? "the simulation blew up" : p.fall_reason.c_str());
@@ -119,10 +138,11 @@ int RunCompose(const ComposeArgs& a) {
   s.AddRoutine(routine);
   auto saved = o->store->Save(s);
   if (!saved.ok()) return ReportError(saved.error());
-  std::printf("stored routine %s (%zu postures) in %s: odori play %s; odori space export-routine "
-              "%s --out %s.motion\n",
-              a.name.c_str(), routine.steps.size(), a.target.db.c_str(), a.name.c_str(),
-              a.name.c_str(), a.name.c_str());
+  std::printf(
+      "stored routine %s (%zu postures) in %s: odori play %s; odori space export-routine "
+      "%s --out %s.motion\n",
+      a.name.c_str(), routine.steps.size(), a.target.db.c_str(), a.name.c_str(), a.name.c_str(),
+      a.name.c_str());
   return 0;
 }
 
@@ -157,6 +177,15 @@ void AddComposeCommands(CLI::App& app, Action* action) {
       ->capture_default_str();
   cmd->add_option("--smoothness", args->smoothness, "how much a large move costs in the reward")
       ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--repeat-cost", args->repeat_cost,
+                  "taken off a posture's value when the routine danced it within the last "
+                  "--repeat-window postures (0: Sarsa's values alone)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--repeat-window", args->repeat_window,
+                  "how many of the routine's last postures count as recent")
+      ->check(CLI::Range(1, 200))
       ->capture_default_str();
   cmd->add_flag("!--no-check", args->check, "do not dance it in Bullet before storing it");
   cmd->add_flag("--keep-if-it-falls", args->keep_if_it_falls, "store it even if the robot falls");

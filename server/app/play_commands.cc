@@ -8,10 +8,10 @@
 #include "renders/chart.h"
 #include "server/app/commands.h"
 #include "server/app/picture_options.h"
+#include "server/app/played_routine.h"
 #include "server/app/progress.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
-#include "sim/motion/retime.h"
 #include "sim/playback/plan_and_play.h"
 #include "sim/playback/playback.h"
 #include "sim/playback/playback_json.h"
@@ -42,40 +42,6 @@ struct PlayArgs {
   double margin_mm = 30;
   bool fail_on_fall = false;
 };
-
-// Beat times (s) from a text file: numbers separated by spaces, commas or newlines; '#' starts
-// a comment.
-Result<std::vector<double>> ReadBeats(const std::string& path) {
-  ODORI_ASSIGN_OR_RETURN(text, ReadTextFile(path, "beats file"));
-  std::vector<double> beats;
-  std::istringstream lines(text);
-  std::string line;
-  for (int number = 1; std::getline(lines, line); ++number) {
-    line = line.substr(0, line.find('#'));
-    for (char& c : line)
-      if (c == ',') c = ' ';
-    std::istringstream words(line);
-    std::string word;
-    while (words >> word) {
-      std::size_t used = 0;
-      double t = 0;
-      try {
-        t = std::stod(word, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != word.size())
-        return Fail(path + ":" + std::to_string(number), "'" + word + "' is not a time in seconds");
-      beats.push_back(t);
-    }
-  }
-  if (beats.empty()) return Fail(path, "has no beat times");
-  return beats;
-}
-
-std::string Millimetres(double metres) {
-  return std::isfinite(metres) ? FormatNumber(std::round(metres * 10000.0) / 10.0) + " mm" : "none";
-}
 
 // COM and ZMP margins over time, with the fall marked.
 Result<void> WritePlot(const playback::PlaybackReport& report, const std::string& title,
@@ -108,21 +74,18 @@ int RunPlay(const PlayArgs& a) {
   const space::Routine* r = o->space->FindRoutine(a.routine);
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
   const robot::RobotModel& model = o->robot->model;
-  auto keyposes = space::RoutineKeyposes(*o->space, model, *r);
-  if (!keyposes.ok()) return ReportError(keyposes.error());
-
   // Retiming to music, when asked.
-  std::vector<double> times;
-  for (const robot::Keypose& k : *keyposes) times.push_back(k.time);
-  Result<std::vector<double>> retimed = times;
-  if (a.bpm > 0) retimed = motion::RetimeToTempo(times, a.bpm, a.beats_per_step);
+  RoutineTiming timing;
+  timing.bpm = a.bpm;
+  timing.beats_per_step = a.beats_per_step;
   if (!a.beats.empty()) {
     auto beats = ReadBeats(a.beats);
     if (!beats.ok()) return ReportError(beats.error());
-    retimed = motion::RetimeToBeats(times, *beats, a.beats_per_step);
+    timing.beats = std::move(*beats);
+    timing.beats_source = a.beats;
   }
-  if (!retimed.ok()) return ReportError(retimed.error());
-  for (std::size_t k = 0; k < keyposes->size(); ++k) (*keyposes)[k].time = (*retimed)[k];
+  auto keyposes = TimedKeyposes(*o->space, model, *r, timing);
+  if (!keyposes.ok()) return ReportError(keyposes.error());
 
   playback::RoutinePlanOptions plan_options;
   plan_options.static_compensation = !a.no_static;
@@ -139,13 +102,15 @@ int RunPlay(const PlayArgs& a) {
   // Recorded states become video frames; without a video every 10 ms is enough for the plot.
   options.record_period =
       std::max(options.physics.time_step, a.video.out.empty() ? 0.01 : 1.0 / a.fps);
+  const std::vector<robot::Keypose> timed = *keyposes;
   auto played = playback::PlanAndPlay(model, std::move(*keyposes), plan_options, options);
   if (!played.ok()) return ReportError(played.error());
+  const playback::DanceFit fit = FitToMusic(*played, timing, timed);
   const playback::RoutinePlan* plan = &played->plan;
   const playback::PlaybackReport* report = &played->report;
 
   const std::string json = playback::ReportJson({r->name, o->space->name(), model.name()}, model,
-                                                *plan, options, *report);
+                                                *plan, options, *report, &fit);
   if (!a.report.empty()) {
     if (auto w = WriteFileAtomically(a.report, json); !w.ok()) return ReportError(w.error());
   }
@@ -180,6 +145,7 @@ int RunPlay(const PlayArgs& a) {
         "  compensation: %d of %zu keyposes moved their legs; ZMP %s -> %s in %d iteration(s)\n",
         static_changed, plan->keyposes.size(), Millimetres(plan->zmp.min_margin_before).c_str(),
         Millimetres(plan->zmp.min_margin_after).c_str(), plan->zmp.iterations);
+    std::printf("  %s\n", DanceFitLine(fit).c_str());
     if (!a.report.empty()) std::printf("wrote %s\n", a.report.c_str());
   }
   if (!a.plot.empty()) {

@@ -7,8 +7,10 @@
 #include <sstream>
 
 #include "common/file_io.h"
+#include "common/text.h"
 #include "server/app/commands.h"
 #include "server/app/data_paths.h"
+#include "server/app/played_routine.h"
 #include "server/app/progress.h"
 #include "server/app/robot_files.h"
 #include "server/app/space_access.h"
@@ -22,6 +24,7 @@
 #include "server/space/space_config.h"
 #include "server/space/space_json.h"
 #include "server/space/sqlite_store.h"
+#include "sim/playback/plan_and_play.h"
 
 namespace odori::app {
 namespace {
@@ -253,20 +256,14 @@ int RunImport(const ImportArgs& a) {
 }
 
 // A Choregraphe project in the folder `out` (made if missing), each file written whole.
-int WriteChoregrapheProject(const DanceSpace& s, const space::Routine& r,
-                            const space::ExportOptions& options, const std::string& out) {
-  auto files = space::ExportChoregrapheProject(s, r, options);
-  if (!files.ok()) return ReportError(files.error());
+Result<std::string> WriteProjectFolder(const std::vector<space::ProjectFile>& files,
+                                       const std::string& out) {
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(out) / "behavior_1", ec);
-  if (ec) return ReportError(Fail(out, "cannot make the project folder: " + ec.message()));
-  for (const space::ProjectFile& f : *files)
-    if (auto w = WriteFileAtomically(std::filesystem::path(out) / f.path, f.text); !w.ok())
-      return ReportError(w.error());
-  std::printf("wrote routine '%s' (%zu steps) as a Choregraphe project to %s (open %s)\n",
-              r.name.c_str(), r.steps.size(), out.c_str(),
-              (std::filesystem::path(out) / files->front().path).string().c_str());
-  return 0;
+  if (ec) return Fail(out, "cannot make the project folder: " + ec.message());
+  for (const space::ProjectFile& f : files)
+    ODORI_TRY(WriteFileAtomically(std::filesystem::path(out) / f.path, f.text));
+  return (std::filesystem::path(out) / files.front().path).string();
 }
 
 struct RoutineArgs {
@@ -275,21 +272,74 @@ struct RoutineArgs {
   std::string format = "motion";
   std::string out;
   double lead_in = 1.0;
+  bool keyposes = false;
+  double rate = 25;
+  double bpm = 0;
+  std::string beats;
+  int beats_per_step = 1;
+  bool fail_on_fall = false;
 };
 
+// The routine as `odori play` dances it, played in Bullet, sampled at the rate, with notes
+// saying what was checked. Sets *fell when the robot fell or the simulation blew up.
+Result<space::SampledMotion> PlayedMotion(const OpenedSpace& o, const space::Routine& r,
+                                          const RoutineArgs& a, bool* fell) {
+  RoutineTiming timing;
+  timing.bpm = a.bpm;
+  timing.beats_per_step = a.beats_per_step;
+  if (!a.beats.empty()) {
+    ODORI_ASSIGN_OR_RETURN(beats, ReadBeats(a.beats));
+    timing.beats = std::move(beats);
+    timing.beats_source = a.beats;
+  }
+  const robot::RobotModel& model = o.robot->model;
+  ODORI_ASSIGN_OR_RETURN(keyposes, TimedKeyposes(*o.space, model, r, timing));
+  ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(model, std::move(keyposes), {}, {}));
+  ODORI_ASSIGN_OR_RETURN(motion,
+                         SampleTrajectory(*o.space, model, played.plan.trajectory, a.rate, r.name));
+  motion.notes = PlayedNotes(*o.space, r, timing, a.rate, played);
+  *fell = played.report.fell || played.report.exploded;
+  return motion;
+}
+
 int RunExportRoutine(const RoutineArgs& a) {
+  if (!a.keyposes && a.format == "choregraphe" && a.rate > space::kChoregrapheFps)
+    return ReportError(Fail("--rate " + FormatNumber(a.rate),
+                            "a Choregraphe timeline holds at most 25 keys a second"));
   auto o = OpenSpace(a.target);
   if (!o.ok()) return ReportError(o.error());
   const space::Routine* r = o->space->FindRoutine(a.routine);
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
   space::ExportOptions options;
   options.lead_in = a.lead_in;
-  if (a.format == "choregraphe") return WriteChoregrapheProject(*o->space, *r, options, a.out);
-  auto text = a.format == "naoqi" ? space::ExportNaoqiScript(*o->space, *r, options)
-                                  : space::ExportWebotsMotion(*o->space, *r, options);
+
+  // The raw keyposes, or what odori play dances and Bullet checked.
+  bool fell = false;
+  auto motion =
+      a.keyposes ? space::RoutineKeyframes(*o->space, *r) : PlayedMotion(*o, *r, a, &fell);
+  if (!motion.ok()) return ReportError(motion.error());
+  for (const std::string& note : motion->notes) std::printf("%s\n", note.c_str());
+  if (fell && a.fail_on_fall) {
+    std::fprintf(stderr, "odori: the robot fell in Bullet: nothing written (--fail-on-fall)\n");
+    return 3;
+  }
+  const std::string what = a.keyposes ? std::to_string(motion->times.size()) + " keyposes"
+                                      : std::to_string(motion->times.size()) + " frames at " +
+                                            FormatNumber(a.rate) + " Hz";
+  if (a.format == "choregraphe") {
+    auto files = space::WriteChoregrapheProject(*o->space, *motion, options);
+    if (!files.ok()) return ReportError(files.error());
+    auto opened = WriteProjectFolder(*files, a.out);
+    if (!opened.ok()) return ReportError(opened.error());
+    std::printf("wrote routine '%s' (%s) as a Choregraphe project to %s (open %s)\n",
+                r->name.c_str(), what.c_str(), a.out.c_str(), opened->c_str());
+    return 0;
+  }
+  auto text = a.format == "naoqi" ? space::WriteNaoqiScript(*o->space, *motion, options)
+                                  : space::WriteWebotsMotion(*o->space, *motion, options);
   if (!text.ok()) return ReportError(text.error());
   if (auto w = WriteFileAtomically(a.out, *text); !w.ok()) return ReportError(w.error());
-  std::printf("wrote routine '%s' (%zu steps) as %s to %s\n", r->name.c_str(), r->steps.size(),
+  std::printf("wrote routine '%s' (%s) as %s to %s\n", r->name.c_str(), what.c_str(),
               a.format == "naoqi" ? "a NAOqi script" : "Webots .motion", a.out.c_str());
   return 0;
 }
@@ -447,6 +497,25 @@ void AddSpaceCommands(CLI::App& app, Action* action) {
     cmd->add_option("--lead-in", args->lead_in, "seconds before the first posture")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    auto* keyposes =
+        cmd->add_flag("--keyposes", args->keyposes,
+                      "write the raw keyposes instead of the trajectory odori play dances");
+    cmd->add_option("--rate", args->rate, "frames per second of the written trajectory")
+        ->check(CLI::Range(1.0, 1000.0))
+        ->capture_default_str();
+    cmd->add_option("--bpm", args->bpm, "retime the keyposes to this tempo (beats per minute)")
+        ->check(CLI::Range(1.0, 400.0))
+        ->excludes(keyposes);
+    cmd->add_option("--beats", args->beats,
+                    "retime the keyposes onto the beat times in this file (s)")
+        ->excludes("--bpm")
+        ->excludes(keyposes);
+    cmd->add_option("--beats-per-step", args->beats_per_step, "beats between keyposes")
+        ->check(CLI::Range(1, 64))
+        ->capture_default_str();
+    cmd->add_flag("--fail-on-fall", args->fail_on_fall,
+                  "write nothing and exit with status 3 if the robot falls in Bullet");
+    AddRobotMeshOptions(cmd, &args->target);
     cmd->callback([=] { *action = [=] { return RunExportRoutine(*args); }; });
   }
   {

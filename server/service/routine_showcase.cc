@@ -101,9 +101,18 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   options.record_states = renders_ != nullptr;
   options.record_period = 1.0 / fps_;
   ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
+  // How it fits its rhythm: its own keypose times are its beats (a session has no music).
+  std::vector<double> steps;
+  for (const robot::Keypose& k : job.keyposes) steps.push_back(k.time);
+  std::vector<std::string> feet;
+  for (const balance::Foot& f : played.feet) feet.push_back(f.sole_name);
+  const playback::DanceFit fit =
+      playback::MeasureDanceFit(played.plan, played.report, feet, std::move(steps), "steps");
   RoutineShowing showing;
   showing.report_json = playback::ReportJson({job.title, job.space, job.model->name()}, *job.model,
-                                             played.plan, options, played.report);
+                                             played.plan, options, played.report, &fit);
+  showing.beat_alignment = fit.beat_alignment;
+  showing.foot_skating = fit.skating.fraction;
   showing.fell = played.report.fell || played.report.exploded;
   showing.fall_time = played.report.fell ? played.report.fall_time : played.report.explode_time;
   showing.fall_reason = played.report.fell       ? played.report.fall_reason

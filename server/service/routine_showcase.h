@@ -27,6 +27,11 @@ struct RoutineShowing {
   bool fell = false;        ///< the robot fell (or the simulation blew up) ...
   double fall_time = 0.0;   ///< ... this many seconds into the dance
   std::string fall_reason;  ///< "tilt", "height", "contact" or "unstable simulation"
+  /// How it fits its rhythm (shown beside human scores, never in fitness): the beat alignment
+  /// score against its own keypose times (NaN if none) and the fraction of foot contacts that
+  /// slide in Bullet.
+  double beat_alignment = 0.0;
+  double foot_skating = 0.0;
 };
 
 /// Routines planned, played in Bullet (with balance compensation) and rendered, on a thread of

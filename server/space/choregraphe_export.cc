@@ -63,6 +63,17 @@ std::string StandardPorts(const std::string& indent) {
          "tooltip=\"Signal sent when box behavior is finished.\" id=\"4\" />\n";
 }
 
+// Text for an XML comment, which may not hold "--".
+std::string CommentText(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '-' && !out.empty() && out.back() == '-') continue;
+    out += (c == '\n' || c == '<' || c == '>') ? ' ' : c;
+  }
+  if (!out.empty() && out.back() == '-') out.pop_back();
+  return out;
+}
+
 std::string EmptyScript(const std::string& indent) {
   return indent + "<script language=\"4\">\n" + indent + "    <content>\n" + indent +
          "        <![CDATA[]]>\n" + indent + "    </content>\n" + indent + "</script>\n";
@@ -81,29 +92,31 @@ std::string ChoregrapheProjectName(const std::string& routine_name) {
   return name;
 }
 
-Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& space,
-                                                          const Routine& routine,
-                                                          const ExportOptions& options) {
-  if (routine.steps.empty()) return Fail("routine '" + routine.name + "'", "has no steps");
-  // Each step's robot values and frame: on the 25 fps grid, from frame 1, never two on one frame.
-  std::vector<std::vector<double>> values;
+Result<std::vector<ProjectFile>> WriteChoregrapheProject(const DanceSpace& space,
+                                                         const SampledMotion& motion,
+                                                         const ExportOptions& options) {
+  if (motion.times.empty()) return Fail("routine '" + motion.name + "'", "has no frames to export");
+  if (motion.values.size() != motion.times.size())
+    return Fail("routine '" + motion.name + "'", "frames and times differ in number");
+  // Each frame's key: on the 25 fps grid, from frame 1, never two on one frame.
   std::vector<long long> frames;
-  for (std::size_t s = 0; s < routine.steps.size(); ++s) {
-    const Posture* p = space.FindPosture(routine.steps[s].posture);
-    if (!p)
-      return Fail("routine '" + routine.name + "', step " + std::to_string(s),
-                  "posture " + std::to_string(routine.steps[s].posture) + " is not in the space");
-    values.push_back(space.PostureRobotValues(*p));
-    long long frame = std::llround((options.lead_in + routine.steps[s].time) * kChoregrapheFps);
+  for (std::size_t s = 0; s < motion.times.size(); ++s) {
+    if (motion.values[s].size() != space.joints().size())
+      return Fail("routine '" + motion.name + "', frame " + std::to_string(s),
+                  "has " + std::to_string(motion.values[s].size()) + " values for " +
+                      std::to_string(space.joints().size()) + " joints");
+    long long frame = std::llround((options.lead_in + motion.times[s]) * kChoregrapheFps);
     frame = std::max(frame, frames.empty() ? 1LL : frames.back() + 1);
     frames.push_back(frame);
   }
-  const std::string name = ChoregrapheProjectName(routine.name);
-  const std::string title = Escaped(routine.name);
+  const std::vector<std::vector<double>>& values = motion.values;
+  const std::string name = ChoregrapheProjectName(motion.name);
+  const std::string title = Escaped(motion.name);
 
   std::ostringstream xar;
-  xar << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
-      << "<ChoregrapheProject xmlns=\"http://www.aldebaran-robotics.com/schema/choregraphe/"
+  xar << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n";
+  for (const std::string& note : motion.notes) xar << "<!-- " << CommentText(note) << " -->\n";
+  xar << "<ChoregrapheProject xmlns=\"http://www.aldebaran-robotics.com/schema/choregraphe/"
          "project.xsd\" xar_version=\"3\">\n"
       << "    <Box name=\"root\" id=\"-1\" localization=\"8\" tooltip=\"Root box of "
          "Choregraphe&apos;s behavior. Highest level possible.\" x=\"0\" y=\"0\">\n"
@@ -114,7 +127,7 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
       << "                    <Diagram>\n"
       << "                        <Box name=\"" << title
       << "\" id=\"1\" localization=\"8\" tooltip=\"The odori routine '" << title << "' ("
-      << routine.steps.size() << " keyposes).\" x=\"200\" y=\"100\">\n"
+      << frames.size() << " keys).\" x=\"200\" y=\"100\">\n"
       << "                            <bitmap>media/images/box/movement/move.png</bitmap>\n"
       << EmptyScript("                            ")
       << StandardPorts("                            ")
@@ -198,6 +211,13 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
   return std::vector<ProjectFile>{{name + ".pml", pml.str()},
                                   {"manifest.xml", manifest.str()},
                                   {"behavior_1/behavior.xar", xar.str()}};
+}
+
+Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& space,
+                                                          const Routine& routine,
+                                                          const ExportOptions& options) {
+  ODORI_ASSIGN_OR_RETURN(motion, RoutineKeyframes(space, routine));
+  return WriteChoregrapheProject(space, motion, options);
 }
 
 }  // namespace odori::space

@@ -31,6 +31,13 @@ Result<std::vector<ProjectFile>> ExportChoregrapheProject(const DanceSpace& spac
                                                           const Routine& routine,
                                                           const ExportOptions& options = {});
 
+/// Any sampled motion (a planned trajectory, RoutineKeyframes) as such a project: a key per
+/// frame, placed as above; `notes` are XML comments at the top of behavior.xar. Errors for a
+/// motion without frames or with frames of the wrong size.
+Result<std::vector<ProjectFile>> WriteChoregrapheProject(const DanceSpace& space,
+                                                         const SampledMotion& motion,
+                                                         const ExportOptions& options = {});
+
 /// The project's file name stem for a routine name (see ExportChoregrapheProject).
 std::string ChoregrapheProjectName(const std::string& routine_name);
 

@@ -101,7 +101,7 @@ says "unlinked timeline flagged" "note: no Link from the behavior's start reache
 check "learn the behavior again" "$odori" space learn --db "$work/choregraphe.sqlite" "$work/party/behavior_1/behavior.xar"
 says "same timelines, nothing added" "already in the space (same content), nothing added"
 
-check "export a routine for Choregraphe" "$odori" space export-routine --db "$db" tap-phrase-a --format choregraphe -o "$work/tap-project"
+check "export a routine's keyposes for Choregraphe" "$odori" space export-routine --db "$db" tap-phrase-a --keyposes --format choregraphe -o "$work/tap-project"
 says "project written" "as a Choregraphe project to"
 check "project files" test -s "$work/tap-project/tap-phrase-a.pml" -a -s "$work/tap-project/manifest.xml" -a -s "$work/tap-project/behavior_1/behavior.xar"
 check "project is XML Choregraphe reads" /usr/bin/python3 -c "
@@ -120,10 +120,21 @@ check "the exported project learns back" "$odori" space learn --db "$work/choreg
 says "learned back" "learned 'tap-phrase-a/behavior_1/tap-phrase-a' from"
 says "same elements as the routine's" "L1 +0 L2 +0 L3 +0 elements, 4 postures, 1 routine"
 
-check "export motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
+check "export what play dances as motion" "$odori" space export-routine --db "$db" tap-phrase-a --format motion -o "$work/r.motion"
+says "sampled trajectory written" "wrote routine 'tap-phrase-a' (39 frames at 25 Hz) as Webots .motion"
+says "margins found in Bullet" "Bullet playback: stayed up; min COM margin"
 check "motion header" grep -q '^#WEBOTS_MOTION,V1.0,HeadYaw' "$work/r.motion"
-check "export naoqi" "$odori" space export-routine --db "$db" tap-phrase-a --format naoqi -o "$work/play.py"
+check "one row per frame" test "$(grep -c '^[0-9]' "$work/r.motion")" -eq 39
+check "export keyposes as motion" "$odori" space export-routine --db "$db" tap-phrase-a --keyposes --format motion -o "$work/k.motion"
+says "keyposes written" "wrote routine 'tap-phrase-a' (4 keyposes) as Webots .motion"
+check "one row per keypose" test "$(grep -c '^[0-9]' "$work/k.motion")" -eq 4
+check "export what play dances on a tempo for NAOqi" "$odori" space export-routine --db "$db" tap-phrase-a --format naoqi --bpm 100 --rate 50 --fail-on-fall -o "$work/play.py"
+says "retimed and sampled" "on 100 BPM, sampled at 50 Hz"
 check "naoqi script compiles" /usr/bin/python3 -m py_compile "$work/play.py"
+check "naoqi script says what Bullet found" grep -q 'Bullet playback: stayed up' "$work/play.py"
+check "export what play dances for Choregraphe" "$odori" space export-routine --db "$db" tap-phrase-a --format choregraphe -o "$work/played-project"
+check "project notes what Bullet found" grep -q '^<!-- Bullet playback: stayed up' "$work/played-project/behavior_1/behavior.xar"
+fails "Choregraphe holds 25 keys a second" "at most 25 keys a second" "$odori" space export-routine --db "$db" tap-phrase-a --format choregraphe --rate 50 -o "$work/x-project"
 fails "unknown routine" "no routine 'nope'" "$odori" space export-routine --db "$db" nope -o "$work/x.motion"
 
 check "export space" "$odori" space export --db "$db" -o "$work/space.json"

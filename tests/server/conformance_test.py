@@ -10,6 +10,7 @@ whole session with scripted evaluators, replay, and a SIGKILL in the middle of a
 import asyncio
 import base64
 import json
+import re
 import os
 import pathlib
 import signal
@@ -810,6 +811,17 @@ class WholeSession(unittest.TestCase):
         self.assertEqual(composed.returncode, 0, composed.stderr)
         self.assertIn("composed composed from 3 scored postures", composed.stdout)
         self.assertIn("in Bullet:", composed.stdout)
+        self.assertIn("variety:", composed.stdout)
+        self.assertIn("beat alignment", composed.stdout)
+        # Six postures: the repeat cost keeps the routine from rocking between two (the start and
+        # all three scored postures are danced); without it, Sarsa's values alone choose.
+        def distinct(name, *extra):
+            run = subprocess.run([ODORI, "compose", "--db", self.db, "--name", name, "--length", "6",
+                                  "--no-check", *extra], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            return int(re.search(r"variety: (\d+) distinct postures of 6", run.stdout).group(1))
+        self.assertGreaterEqual(distinct("varied"), 4)
+        self.assertLessEqual(distinct("plain", "--repeat-cost", "0"), distinct("varied-again"))
         again = subprocess.run([ODORI, "compose", "--db", self.db, "--name", "composed"], capture_output=True, text=True)
         self.assertEqual(again.returncode, 1)
         self.assertIn("already has a routine of that name", again.stderr)

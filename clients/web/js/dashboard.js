@@ -215,6 +215,7 @@ async function playRoutine(r, shown) {
   try {
     const report = await (await checked(fetch(`${base}.json`, { headers: { Authorization: `Bearer ${token}` } }))).json();
     const x = report.result;
+    const fit = report.dance_fit;
     const mm = (m) => (m === null || m === undefined ? '—' : `${(m * 1000).toFixed(1)} mm`);
     fill(shown,
       h('img', { src: withToken(`${base}.webp`, token), alt: `${r.routine} danced in simulation`, class: 'routine-video', width: 360, height: 360 }),
@@ -224,7 +225,12 @@ async function playRoutine(r, shown) {
         h('tr', {}, h('th', {}, 'Simulated'), h('td', {}, `${x.simulated_s} s`)),
         h('tr', {}, h('th', {}, 'Least ZMP margin'), h('td', {}, mm(x.min_zmp_margin_m))),
         h('tr', {}, h('th', {}, 'Least COM margin'), h('td', {}, mm(x.min_com_margin_m))),
-        h('tr', {}, h('th', {}, 'Worst tracking'), h('td', {}, `${(x.max_tracking_error_rad * 180 / Math.PI).toFixed(1)}° (${x.max_tracking_joint})`)))));
+        h('tr', {}, h('th', {}, 'Worst tracking'), h('td', {}, `${(x.max_tracking_error_rad * 180 / Math.PI).toFixed(1)}° (${x.max_tracking_joint})`)),
+        // How it fits its rhythm and the ground: beside the human scores, never in fitness.
+        fit ? h('tr', {}, h('th', {}, 'Beat alignment'), h('td', {}, fit.beat_alignment === null ? '—'
+          : `${fit.beat_alignment.toFixed(2)} (σ ${fit.beat_alignment_sigma_s} s, ${fit.beats_from === 'steps' ? 'its keyposes as beats' : fit.beats_from})`)) : null,
+        fit ? h('tr', {}, h('th', {}, 'Foot skating'), h('td', {},
+          `${(fit.foot_skating.fraction * 100).toFixed(1)}% of contacts slide (> ${fit.foot_skating.slide_speed_m_s} m/s)`)) : null)));
   } catch (e) {
     fill(shown, h('p', { class: 'error' }, e.message));
   }
