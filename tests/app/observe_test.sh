@@ -45,8 +45,11 @@ assert len(roles) == 15 and roles["left_forearm"] == {"joint": "LeftForeArm", "f
 for png in timeline keyposes; do
   check "$png.png is a PNG" bash -c "head -c 8 dancer-observed/$png.png | od -An -tx1 | grep -q '89 50 4e 47'"
 done
-check "routine exports" "$odori" space export-routine --db "$db" dancer --format motion -o "$work/dancer.motion"
+check "routine's keyposes export" "$odori" space export-routine --db "$db" dancer --keyposes --format motion -o "$work/dancer.motion"
 check "routine on the beats" grep -qE '^00:02:7[2-7][0-9],dancer/keypose 1 \(beat 4; frame 21[0-9]; STAND\),' "$work/dancer.motion"
+check "routine exports as danced" "$odori" space export-routine --db "$db" dancer --format motion -o "$work/dancer-played.motion"
+says "checked in Bullet" "Bullet playback: "
+says "sampled" "frames at 25 Hz) as Webots .motion"
 check "observe again" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/clicks.wav" --no-report
 says "idempotent" "already in the space"
 check "dry run" "$odori" observe --db "$db" "$m/dancer.bvh" --music "$m/band.wav" --dry-run --report "$work/band"
