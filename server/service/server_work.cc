@@ -1,6 +1,7 @@
 #include "server/service/server_work.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "protocol/messages.h"
 
@@ -86,17 +87,19 @@ void ServerWork::CheckRoutines(LiveSession& s) {
     if (!u.checking.insert(cid).second) continue;
     auto job = CandidatePictures::RoutineJob(s, cid, routine);
     if (!job.ok()) {
-      RoutineDanced(s.id, generation, {cid, true, 0.0, job.error().ToString()});
+      RoutineDanced(s.id, generation, {cid, true, 0.0, job.error().ToString(), {}, {}});
       continue;
     }
     showcase_.Submit(std::move(*job), [this, id = s.id, generation,
                                        cid](const Result<RoutineShowing>& shown) {
       if (!shown.ok() && shown.error().message == RoutineShowcase::kStopping) return;
-      session::RoutineCheck check{cid, true, 0.0, {}};
+      session::RoutineCheck check{cid, true, 0.0, {}, {}, {}};
       if (shown.ok()) {
         check.fell = shown->fell;
         check.at = shown->fell ? shown->fall_time : 0.0;
         check.reason = shown->fall_reason;
+        if (std::isfinite(shown->beat_alignment)) check.beat_alignment = shown->beat_alignment;
+        if (std::isfinite(shown->foot_skating)) check.foot_skating = shown->foot_skating;
       } else {
         check.reason = shown.error().ToString();  // a routine that cannot be danced is not shown
       }

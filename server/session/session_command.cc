@@ -61,11 +61,14 @@ std::string CommandToJson(const Command& command) {
           },
           [](const RoutinesCheckedCommand& c) {
             json checks = json::array();
-            for (const RoutineCheck& k : c.checks)
-              checks.push_back({{"candidate", k.candidate},
-                                {"fell", k.fell},
-                                {"at", k.at},
-                                {"reason", k.reason}});
+            for (const RoutineCheck& k : c.checks) {
+              json check{
+                  {"candidate", k.candidate}, {"fell", k.fell}, {"at", k.at}, {"reason", k.reason}};
+              // Only when measured: journals written before them read back the same.
+              if (k.beat_alignment) check["beat_alignment"] = *k.beat_alignment;
+              if (k.foot_skating) check["foot_skating"] = *k.foot_skating;
+              checks.push_back(std::move(check));
+            }
             return json{{"op", "routines_checked"},
                         {"generation", c.generation},
                         {"checks", checks}}
@@ -104,9 +107,18 @@ Result<Command> CommandFromJson(const std::string& text) {
     if (op == "routines_checked") {
       RoutinesCheckedCommand c;
       c.generation = j.at("generation").get<int>();
-      for (const json& k : j.at("checks"))
-        c.checks.push_back({k.at("candidate").get<std::string>(), k.at("fell").get<bool>(),
-                            k.at("at").get<double>(), k.at("reason").get<std::string>()});
+      for (const json& k : j.at("checks")) {
+        RoutineCheck check{k.at("candidate").get<std::string>(),
+                           k.at("fell").get<bool>(),
+                           k.at("at").get<double>(),
+                           k.at("reason").get<std::string>(),
+                           {},
+                           {}};
+        if (k.contains("beat_alignment"))
+          check.beat_alignment = k.at("beat_alignment").get<double>();
+        if (k.contains("foot_skating")) check.foot_skating = k.at("foot_skating").get<double>();
+        c.checks.push_back(std::move(check));
+      }
       return Command{std::move(c)};
     }
     if (op == "machine_learned")

@@ -295,6 +295,8 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
     unchecked_.erase(c.candidate);
     if (!c.fell) {
       stood.push_back(c.candidate);
+      if (c.beat_alignment || c.foot_skating)
+        rhythms_[c.candidate] = {c.beat_alignment, c.foot_skating};
       continue;
     }
     const std::size_t place = candidate_index_.at(c.candidate);

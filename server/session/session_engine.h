@@ -83,6 +83,17 @@ struct RoutineCheck {
   bool fell = false;
   double at = 0.0;     ///< seconds into the dance when it fell
   std::string reason;  ///< why it fell ("tilt", "height", "contact") or could not be danced
+  /// How it fits its rhythm, when measured: the beat alignment score against its own keypose
+  /// times and the fraction of foot contacts that slide. Reported beside the panel's scores,
+  /// never part of fitness or of what the session does next.
+  std::optional<double> beat_alignment;
+  std::optional<double> foot_skating;
+};
+
+/// A checked routine's rhythm figures (see RoutineCheck).
+struct RoutineRhythm {
+  std::optional<double> beat_alignment;
+  std::optional<double> foot_skating;
 };
 
 /// A scoring session as a deterministic state machine: commands in, events out. Everything it
@@ -154,6 +165,8 @@ class SessionEngine {
   }
   /// How many routines of the session fell in physics (and were never shown).
   [[nodiscard]] std::size_t fallen() const { return fallen_.size(); }
+  /// The rhythm figures of every routine that stood in physics, by candidate id.
+  [[nodiscard]] const std::map<std::string, RoutineRhythm>& rhythms() const { return rhythms_; }
   /// The order an evaluator sees the current generation in (candidate ids), if it has one.
   [[nodiscard]] std::optional<std::vector<std::string>> OrderOf(const std::string& evaluator) const;
   /// Whether the evaluator has scored the candidate in the current generation.
@@ -245,6 +258,7 @@ class SessionEngine {
   std::map<std::string, int> falls_;
   std::size_t next_candidate_ = 0;
   std::map<std::string, Genome> fallen_;
+  std::map<std::string, RoutineRhythm> rhythms_;  ///< reported only: never in the digest
   bool learning_ = false;  ///< the finished generation waits for MachineLearned ...
   std::vector<Scored> learning_scored_;  ///< ... and breeds the next one from these
 };

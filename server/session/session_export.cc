@@ -75,10 +75,16 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
         per[engine.criteria()[c].name] = {{"final", r->criteria[c].final},
                                           {"count", r->criteria[c].count},
                                           {"spread", r->criteria[c].spread}};
-      candidates.push_back({{"candidate", r->candidate},
-                            {engine.routine_rounds() ? "postures" : "elements", r->genome},
-                            {"criteria", per},
-                            {"fitness", r->fitness}});
+      json candidate{{"candidate", r->candidate},
+                     {engine.routine_rounds() ? "postures" : "elements", r->genome},
+                     {"criteria", per},
+                     {"fitness", r->fitness}};
+      // A routine's fit to its rhythm, measured in physics: beside the panel's scores.
+      if (auto it = engine.rhythms().find(r->candidate); it != engine.rhythms().end()) {
+        if (it->second.beat_alignment) candidate["beat_alignment"] = *it->second.beat_alignment;
+        if (it->second.foot_skating) candidate["foot_skating"] = *it->second.foot_skating;
+      }
+      candidates.push_back(std::move(candidate));
     }
     const CandidateResult& best = engine.history()[g].front();
     generations.push_back({{"generation", g},

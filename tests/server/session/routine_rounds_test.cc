@@ -192,7 +192,7 @@ RoutinesCheckedCommand Danced(const SessionEngine& engine, std::function<bool(co
   RoutinesCheckedCommand c{engine.generation(), {}};
   for (const auto& [cid, routine] : engine.Unchecked()) {
     const bool fell = falls(routine);
-    c.checks.push_back({cid, fell, fell ? 2.5 : 0.0, fell ? "tilt" : ""});
+    c.checks.push_back({cid, fell, fell ? 2.5 : 0.0, fell ? "tilt" : "", {}, {}});
   }
   return c;
 }
@@ -221,11 +221,27 @@ TEST(RoutineRoundsTest, NobodySeesARoutineBeforeItIsDancedInPhysics) {
   EXPECT_FALSE(Has(Ok(engine->Join("ben")), "candidates.assigned"));
   EXPECT_EQ(Refused(engine->Score("ana", ScoreFor("g0c0", "k1", 5, 5))).code,
             protocol::ErrorCode::kForbidden);
-  const Events checked =
-      Ok(Apply(*engine, Danced(*engine, [](const Genome&) { return false; })));
+  RoutinesCheckedCommand danced = Danced(*engine, [](const Genome&) { return false; });
+  danced.checks[0].beat_alignment = 0.5;  // what physics measured of the first, kept beside
+  danced.checks[0].foot_skating = 0.25;
+  const std::uint64_t digest = engine->Digest();
+  const Events checked = Ok(Apply(*engine, danced));
   EXPECT_TRUE(Has(checked, "routines.checked"));
   EXPECT_TRUE(Has(checked, "generation.started"));
   EXPECT_TRUE(engine->Unchecked().empty());
+  ASSERT_EQ(engine->rhythms().size(), 1u);
+  EXPECT_EQ(engine->rhythms().at(danced.checks[0].candidate).beat_alignment, 0.5);
+  EXPECT_EQ(engine->rhythms().at(danced.checks[0].candidate).foot_skating, 0.25);
+  // The figures change nothing the session does: the same events and digest without them.
+  auto twin = SessionEngine::Create("s1", s, CheckedConfig(s));
+  ASSERT_TRUE(twin.ok());
+  Ok(twin->Join("ana"));
+  Ok(twin->Start());
+  Ok(twin->Join("ben"));
+  EXPECT_NE(digest, 0u);
+  const Events plain = Ok(Apply(*twin, Danced(*twin, [](const Genome&) { return false; })));
+  EXPECT_EQ(twin->Digest(), engine->Digest());
+  EXPECT_EQ(plain.size(), checked.size());
   ASSERT_TRUE(engine->OrderOf("ana") && engine->OrderOf("ben"));
   EXPECT_EQ(engine->OrderOf("ben")->size(), 4u);
 }
@@ -299,11 +315,14 @@ TEST(RoutineRoundsTest, ChecksThatDoNotFitTheSessionAreRefusedAndTheirJournalTex
   ASSERT_TRUE(engine.ok());
   Ok(engine->Start());
   EXPECT_EQ(Refused(engine->RoutinesChecked(3, {})).code, protocol::ErrorCode::kConflict);
-  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g9c9", false, 0.0, ""}})).field, "candidate");
-  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g0c0", false, 0.0, ""}, {"g0c0", false, 0.0, ""}}))
+  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g9c9", false, 0.0, "", {}, {}}})).field,
+            "candidate");
+  EXPECT_EQ(Refused(engine->RoutinesChecked(
+                        0, {{"g0c0", false, 0.0, "", {}, {}}, {"g0c0", false, 0.0, "", {}, {}}}))
                 .code,
             protocol::ErrorCode::kBadRequest);
-  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g0c0", true, -1.0, "tilt"}})).field, "at");
+  EXPECT_EQ(Refused(engine->RoutinesChecked(0, {{"g0c0", true, -1.0, "tilt", {}, {}}})).field,
+            "at");
   const std::uint64_t before = engine->Digest();
   EXPECT_EQ(engine->Unchecked().size(), 4u) << "a refusal changes nothing";
   EXPECT_EQ(engine->Digest(), before);
@@ -312,7 +331,8 @@ TEST(RoutineRoundsTest, ChecksThatDoNotFitTheSessionAreRefusedAndTheirJournalTex
   ASSERT_TRUE(posture.ok());
   EXPECT_EQ(Refused(posture->RoutinesChecked(0, {})).code, protocol::ErrorCode::kBadRequest);
 
-  const RoutinesCheckedCommand c{0, {{"g0c0", true, 2.25, "contact"}, {"g0c1", false, 0.0, ""}}};
+  const RoutinesCheckedCommand c{
+      0, {{"g0c0", true, 2.25, "contact", {}, {}}, {"g0c1", false, 0.0, "", 0.75, 0.125}}};
   auto read = CommandFromJson(CommandToJson(c));
   ASSERT_TRUE(read.ok()) << read.error().ToString();
   const auto& back = std::get<RoutinesCheckedCommand>(*read);
@@ -323,6 +343,13 @@ TEST(RoutineRoundsTest, ChecksThatDoNotFitTheSessionAreRefusedAndTheirJournalTex
   EXPECT_EQ(back.checks[0].at, 2.25);
   EXPECT_EQ(back.checks[0].reason, "contact");
   EXPECT_FALSE(back.checks[1].fell);
+  // Rhythm figures read back where measured, and a check without them is journaled as before.
+  EXPECT_FALSE(back.checks[0].beat_alignment.has_value());
+  EXPECT_EQ(back.checks[1].beat_alignment, 0.75);
+  EXPECT_EQ(back.checks[1].foot_skating, 0.125);
+  EXPECT_EQ(CommandToJson(RoutinesCheckedCommand{0, {{"g0c0", true, 2.25, "contact", {}, {}}}}),
+            R"({"checks":[{"at":2.25,"candidate":"g0c0","fell":true,"reason":"contact"}],)"
+            R"("generation":0,"op":"routines_checked"})");
   // The setting reads back, and journals from before it existed did not check.
   auto config = ConfigFromJson(ConfigToJson(CheckedConfig(s)));
   ASSERT_TRUE(config.ok());
