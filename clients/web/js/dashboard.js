@@ -416,7 +416,10 @@ function replay(s) {
       h('figure', { class: i === 0 ? 'best' : '' },
         h('img', { src: withToken(`/renders/${s.session}.${c.candidate}.png`, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
         h('figcaption', {}, `${i + 1}. ${c.candidate} · ${c.fitness.toFixed(2)}`,
-          ...Object.entries(c.criteria).map(([name, v]) => h('div', {}, `${name}: ${v.final.toFixed(2)} (${v.count})`)))))));
+          ...Object.entries(c.criteria).map(([name, v]) => h('div', {}, `${name}: ${v.final.toFixed(2)} (${v.count})`)),
+          // Measured in physics beside the panel's scores; never part of fitness.
+          c.beat_alignment === undefined ? null : h('div', { class: 'hint' }, `beat alignment ${c.beat_alignment.toFixed(2)}`),
+          c.foot_skating === undefined ? null : h('div', { class: 'hint' }, `foot skating ${(c.foot_skating * 100).toFixed(0)}%`))))));
 }
 
 function charts(s) {
