@@ -130,7 +130,9 @@ std::string DanceFitLine(const playback::DanceFit& fit) {
 }
 
 std::string Millimetres(double metres) {
-  return std::isfinite(metres) ? FormatNumber(std::round(metres * 10000.0) / 10.0) + " mm" : "none";
+  // + 0.0: a margin that rounds to zero from below prints "0", not "-0".
+  return std::isfinite(metres) ? FormatNumber(std::round(metres * 10000.0) / 10.0 + 0.0) + " mm"
+                               : "none";
 }
 
 std::vector<std::string> PlayedNotes(const space::DanceSpace& space, const space::Routine& routine,
