@@ -30,7 +30,7 @@ target_compile_definitions(robot_tests PRIVATE ODORI_TEST_CORPUS_DIR="${ODORI_TE
 
 odori_test_binary(sim_tests
   SOURCES sim/physics/physics_world_test.cc sim/motion/trajectory_planner_test.cc
-    sim/balance/balance_test.cc sim/playback/playback_test.cc
+    sim/motion/dance_rhythm_test.cc sim/balance/balance_test.cc sim/playback/playback_test.cc
   DEPS odori_physics odori_balance odori_motion odori_playback)
 
 odori_test_binary(space_tests
@@ -56,6 +56,11 @@ odori_test_binary(session_tests
     server/evolve/network_scorer_test.cc
   DEPS odori_session odori_space odori_store odori_service odori_learn odori_evolve nlohmann_json::nlohmann_json
     SQLite::SQLite3)
+
+# A routine as odori play dances it, exported, read back and danced again (real Bullet).
+odori_test_binary(app_tests
+  SOURCES server/app/played_routine_test.cc
+  DEPS odori_played_routine odori_space odori_playback)
 
 # The server as clients meet it: a real `odori serve` on loopback, spoken to by an independent
 # client (Debian's python3-websockets and python3-jsonschema).

@@ -9,6 +9,7 @@
 #include "server/app/commands.h"
 #include "server/app/music_timing.h"
 #include "server/app/picture_options.h"
+#include "server/app/played_routine.h"
 #include "server/app/progress.h"
 #include "server/app/space_access.h"
 #include "server/space/robot_pose.h"
@@ -40,10 +41,6 @@ struct PlayArgs {
   double margin_mm = 30;
   bool fail_on_fall = false;
 };
-
-std::string Millimetres(double metres) {
-  return std::isfinite(metres) ? FormatNumber(std::round(metres * 10000.0) / 10.0) + " mm" : "none";
-}
 
 // COM and ZMP margins over time, with the fall marked.
 Result<void> WritePlot(const playback::PlaybackReport& report, const std::string& title,
@@ -77,14 +74,14 @@ int RunPlay(const PlayArgs& a) {
   const space::Routine* r = o->space->FindRoutine(a.routine);
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
   const robot::RobotModel& model = o->robot->model;
-  auto keyposes = space::RoutineKeyposes(*o->space, model, *r);
-  if (!keyposes.ok()) return ReportError(keyposes.error());
-
+  auto music = ReadMusicTiming(a.timing);
+  if (!music.ok()) return ReportError(music.error());
   if (!a.timing.music.empty() && a.video.out.empty() && !a.json)
     std::printf("(--music without --video: the keyposes go on its beats; nothing plays it)\n");
-  auto timing = RetimeToMusic(a.timing, &*keyposes);
-  if (!timing.ok()) return ReportError(timing.error());
-  if (!timing->summary.empty() && !a.json) std::printf("%s\n", timing->summary.c_str());
+  if (!music->summary.empty() && !a.json) std::printf("%s\n", music->summary.c_str());
+  const RoutineTiming& timing = music->timing;
+  auto keyposes = TimedKeyposes(*o->space, model, *r, timing);
+  if (!keyposes.ok()) return ReportError(keyposes.error());
 
   playback::RoutinePlanOptions plan_options;
   plan_options.static_compensation = !a.no_static;
@@ -101,13 +98,15 @@ int RunPlay(const PlayArgs& a) {
   // Recorded states become video frames; without a video every 10 ms is enough for the plot.
   options.record_period =
       std::max(options.physics.time_step, a.video.out.empty() ? 0.01 : 1.0 / a.fps);
+  const std::vector<robot::Keypose> timed = *keyposes;
   auto played = playback::PlanAndPlay(model, std::move(*keyposes), plan_options, options);
   if (!played.ok()) return ReportError(played.error());
+  const playback::DanceFit fit = FitToMusic(*played, timing, timed);
   const playback::RoutinePlan* plan = &played->plan;
   const playback::PlaybackReport* report = &played->report;
 
   const std::string json = playback::ReportJson({r->name, o->space->name(), model.name()}, model,
-                                                *plan, options, *report);
+                                                *plan, options, *report, &fit);
   if (!a.report.empty()) {
     if (auto w = WriteFileAtomically(a.report, json); !w.ok()) return ReportError(w.error());
   }
@@ -142,6 +141,7 @@ int RunPlay(const PlayArgs& a) {
         "  compensation: %d of %zu keyposes moved their legs; ZMP %s -> %s in %d iteration(s)\n",
         static_changed, plan->keyposes.size(), Millimetres(plan->zmp.min_margin_before).c_str(),
         Millimetres(plan->zmp.min_margin_after).c_str(), plan->zmp.iterations);
+    std::printf("  %s\n", DanceFitLine(fit).c_str());
     if (!a.report.empty()) std::printf("wrote %s\n", a.report.c_str());
   }
   if (!a.plot.empty()) {
@@ -157,8 +157,7 @@ int RunPlay(const PlayArgs& a) {
       frames.push_back({std::move(q), s.X_WR});
     }
     if (auto w = WriteVideo(model, o->space->name(), frames, 1.0 / options.record_period, a.video,
-                            "simulated " + r->name, a.workers,
-                            timing->sound ? &*timing->sound : nullptr);
+                            "simulated " + r->name, a.workers, SoundFrom(&*music, timed));
         !w.ok())
       return ReportError(w.error());
   }

@@ -145,11 +145,12 @@ int RunRoutine(const RoutineArgs& a) {
   if (!o.ok()) return ReportError(o.error());
   const space::Routine* r = o->space->FindRoutine(a.routine);
   if (!r) return ReportError(Fail("routine", "the space has no routine '" + a.routine + "'"));
-  auto keyposes = space::RoutineKeyposes(*o->space, o->robot->model, *r);
+  auto music = ReadMusicTiming(a.timing);
+  if (!music.ok()) return ReportError(music.error());
+  if (!music->summary.empty()) std::printf("%s\n", music->summary.c_str());
+  auto keyposes = TimedKeyposes(*o->space, o->robot->model, *r, music->timing);
   if (!keyposes.ok()) return ReportError(keyposes.error());
-  auto timing = RetimeToMusic(a.timing, &*keyposes);
-  if (!timing.ok()) return ReportError(timing.error());
-  if (!timing->summary.empty()) std::printf("%s\n", timing->summary.c_str());
+  const renders::Soundtrack* sound = SoundFrom(&*music, *keyposes);
   // The motion the robot would dance: trajectories under its limits, balance compensated.
   auto feet = balance::FindFeet(o->robot->model);
   if (!feet.ok()) return ReportError(feet.error());
@@ -158,9 +159,8 @@ int RunRoutine(const RoutineArgs& a) {
   if (!plan.ok()) return ReportError(plan.error());
   std::vector<renders::VideoFrame> frames;
   for (Eigen::VectorXd& q : plan->trajectory.Frames(a.fps)) frames.push_back({std::move(q), {}});
-  auto written =
-      WriteVideo(o->robot->model, o->space->name(), frames, a.fps, a.picture, "routine " + r->name,
-                 a.workers, timing->sound ? &*timing->sound : nullptr);
+  auto written = WriteVideo(o->robot->model, o->space->name(), frames, a.fps, a.picture,
+                            "routine " + r->name, a.workers, sound);
   return written.ok() ? 0 : ReportError(written.error());
 }
 

@@ -72,11 +72,14 @@ std::string CommandToJson(const Command& command) {
           },
           [](const RoutinesCheckedCommand& c) {
             json checks = json::array();
-            for (const RoutineCheck& k : c.checks)
-              checks.push_back({{"candidate", k.candidate},
-                                {"fell", k.fell},
-                                {"at", k.at},
-                                {"reason", k.reason}});
+            for (const RoutineCheck& k : c.checks) {
+              json check{
+                  {"candidate", k.candidate}, {"fell", k.fell}, {"at", k.at}, {"reason", k.reason}};
+              // Only when measured: journals written before them read back the same.
+              if (k.beat_alignment) check["beat_alignment"] = *k.beat_alignment;
+              if (k.foot_skating) check["foot_skating"] = *k.foot_skating;
+              checks.push_back(std::move(check));
+            }
             return json{{"op", "routines_checked"},
                         {"generation", c.generation},
                         {"checks", checks}}
@@ -116,9 +119,18 @@ Result<Command> CommandFromJson(const std::string& text) {
     if (op == "routines_checked") {
       RoutinesCheckedCommand c;
       c.generation = j.at("generation").get<int>();
-      for (const json& k : j.at("checks"))
-        c.checks.push_back({k.at("candidate").get<std::string>(), k.at("fell").get<bool>(),
-                            k.at("at").get<double>(), k.at("reason").get<std::string>()});
+      for (const json& k : j.at("checks")) {
+        RoutineCheck check{k.at("candidate").get<std::string>(),
+                           k.at("fell").get<bool>(),
+                           k.at("at").get<double>(),
+                           k.at("reason").get<std::string>(),
+                           {},
+                           {}};
+        if (k.contains("beat_alignment"))
+          check.beat_alignment = k.at("beat_alignment").get<double>();
+        if (k.contains("foot_skating")) check.foot_skating = k.at("foot_skating").get<double>();
+        c.checks.push_back(std::move(check));
+      }
       return Command{std::move(c)};
     }
     if (op == "machine_learned")
@@ -168,9 +180,17 @@ std::string ConfigToJson(const SessionConfig& c) {
                            {"trust", c.machine.trust_like_a_rater ? "like_a_rater" : "threshold"}}}};
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
-    out["routines"] = {{"length", r.length}, {"tau", r.tau},   {"alpha", r.alpha},
-                       {"gamma", r.gamma},   {"step", r.step}, {"smoothness", r.smoothness},
-                       {"warmup", r.warmup}, {"check", r.check}, {"fall_penalty", r.fall_penalty}};
+    out["routines"] = {{"length", r.length},
+                       {"tau", r.tau},
+                       {"alpha", r.alpha},
+                       {"gamma", r.gamma},
+                       {"step", r.step},
+                       {"smoothness", r.smoothness},
+                       {"warmup", r.warmup},
+                       {"check", r.check},
+                       {"fall_penalty", r.fall_penalty},
+                       {"repeat_cost", r.repeat_cost},
+                       {"repeat_window", r.repeat_window}};
   }
   return out.dump();
 }
@@ -216,6 +236,8 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.routines.warmup = r.at("warmup").get<int>();
       c.routines.check = r.value("check", false);  // or before routines were danced first
       c.routines.fall_penalty = r.value("fall_penalty", 1.0);
+      c.routines.repeat_cost = r.value("repeat_cost", 0.0);  // or before repeat costs
+      c.routines.repeat_window = r.value("repeat_window", 4);
     }
     return c;
   } catch (const json::exception& e) {
