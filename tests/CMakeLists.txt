@@ -47,7 +47,7 @@ odori_test_binary(session_tests
   SOURCES server/session/session_test.cc server/session/session_engine_test.cc
     server/session/semi_interactive_test.cc server/session/routine_rounds_test.cc
     server/session/session_journal_test.cc server/session/panel_agreement_test.cc
-    server/session/score_sheet_test.cc
+    server/session/score_sheet_test.cc server/session/session_export_test.cc
     server/store/commit_queue_test.cc
     server/service/tokens_test.cc server/service/routine_showcase_test.cc
     server/service/invitations_test.cc server/service/loaded_spaces_test.cc server/service/session_host_test.cc

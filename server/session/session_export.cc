@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 namespace odori::session {
 namespace {
@@ -18,14 +19,26 @@ json AgreementJson(const AgreementStatistics& s) {
           {"icc_candidates", s.icc_candidates}};
 }
 
-std::string Quoted(const std::string& field) {
-  if (field.find_first_of(",\"\n\r") == std::string::npos) return field;
+// RFC 4180: a field with a comma, a quote or a line break is quoted, its quotes doubled.
+std::string Quoted(const std::string& field, bool always = false) {
+  if (!always && field.find_first_of(",\"\n\r") == std::string::npos) return field;
   std::string out = "\"";
   for (char c : field) {
     if (c == '"') out += '"';
     out += c;
   }
   return out + "\"";
+}
+
+// A text cell. One that starts as a formula would (=, +, -, @, a tab or a carriage return) is
+// written with an apostrophe before it and quoted, so that a spreadsheet opening the export
+// shows it as text instead of running it (CSV injection). One that starts with an apostrophe
+// gets another, so that readers undo it exactly (docs/FORMATS.md).
+std::string TextCell(const std::string& field) {
+  constexpr std::string_view kFormulaStarts = "=+-@\t\r'";
+  if (!field.empty() && kFormulaStarts.find(field.front()) != std::string_view::npos)
+    return Quoted("'" + field, true);
+  return Quoted(field);
 }
 
 // Candidates of every finished generation in creation order ("g1c10" after "g1c9").
@@ -47,17 +60,17 @@ std::string ScoresCsv(const std::vector<protocol::Criterion>& criteria,
   std::map<std::string, std::string> names;
   for (const Invitation& i : invitations) names[i.id] = i.name;
   std::string out = "generation,candidate,evaluator,evaluator_name,score_id";
-  for (const protocol::Criterion& c : criteria) out += "," + Quoted(c.name);
+  for (const protocol::Criterion& c : criteria) out += "," + TextCell(c.name);
   out += ",comment,stored_at\n";
   for (const RawScore& s : scores) {
-    out += std::to_string(s.generation) + "," + Quoted(s.candidate) + "," + Quoted(s.evaluator) +
-           "," + Quoted(names[s.evaluator]) + "," + Quoted(s.score_id);
+    out += std::to_string(s.generation) + "," + TextCell(s.candidate) + "," +
+           TextCell(s.evaluator) + "," + TextCell(names[s.evaluator]) + "," + TextCell(s.score_id);
     for (const protocol::Criterion& c : criteria) {
       auto it = std::find_if(s.scores.begin(), s.scores.end(),
                              [&](const auto& p) { return p.first == c.name; });
       out += "," + (it == s.scores.end() ? std::string() : std::to_string(it->second));
     }
-    out += "," + Quoted(s.comment) + "," + s.at + "\n";
+    out += "," + TextCell(s.comment) + "," + TextCell(s.at) + "\n";
   }
   return out;
 }

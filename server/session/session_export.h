@@ -11,7 +11,10 @@
 namespace odori::session {
 
 /// Every raw score of a session as CSV: one row per score with one column per criterion, the
-/// evaluator's id and name, the comment (quoted as RFC 4180 wants), and when it was stored.
+/// evaluator's id and name, the comment (quoted as RFC 4180 wants), and when it was stored. A
+/// text cell that starts with `=`, `+`, `-`, `@`, a tab or a carriage return is written as
+/// `"'..."` so that spreadsheets read it as text, never as a formula (and one that starts with
+/// an apostrophe gets another, so that dropping a leading apostrophe restores every cell).
 std::string ScoresCsv(const std::vector<protocol::Criterion>& criteria,
                       const std::vector<RawScore>& scores,
                       const std::vector<Invitation>& invitations);
