@@ -189,6 +189,7 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     cr.name = c.String("name", 1, 64);
     cr.min = static_cast<int>(c.Integer("min", 0, 100, true, 1));
     cr.max = static_cast<int>(c.Integer("max", 0, 100, true, 10));
+    cr.description = c.String("description", 0, kMaxCriterionDescription, true);
     c.NoOthers();
     if (cr.min >= cr.max) Fail(path, "min must be below max");
     if (!seen.insert(cr.name).second) Fail(path + ".name", "is named twice");
@@ -470,8 +471,10 @@ std::string Serialize(const ClientMessage& message) {
       j["seed"] = m.seed;
       if (!m.criteria.empty()) {
         j["criteria"] = json::array();
-        for (const Criterion& c : m.criteria)
+        for (const Criterion& c : m.criteria) {
           j["criteria"].push_back({{"name", c.name}, {"min", c.min}, {"max", c.max}});
+          if (!c.description.empty()) j["criteria"].back()["description"] = c.description;
+        }
       }
       if (m.panel) j["panel"] = m.panel;
       if (m.base) j["base"] = m.base;

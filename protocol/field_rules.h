@@ -11,6 +11,7 @@ namespace odori::protocol {
 inline constexpr std::size_t kMaxIdLength = 64;
 inline constexpr std::size_t kMaxCriteria = 8;
 inline constexpr std::size_t kMaxCriterionName = 64;
+inline constexpr std::size_t kMaxCriterionDescription = 500;
 inline constexpr int kMaxScore = 100;
 inline constexpr std::size_t kMaxComment = 2000;
 

@@ -43,6 +43,9 @@ struct Criterion {
   std::string name;
   int min = 1;
   int max = 10;
+  /// What the criterion means, as evaluators are shown it (empty: none; the paper's two have
+  /// defaults).
+  std::string description{};
 };
 
 /// Operator: a new evolutionary session on a dance space.
@@ -53,7 +56,8 @@ struct SessionCreate {
   int population = 0;
   int generations = 0;
   std::uint64_t seed = 0;
-  /// Empty: the paper's two, "basic feature retention" and "innovation", 1-10.
+  /// Empty: the paper's two, "basic feature retention" and "innovation", 1-10, with their
+  /// descriptions.
   std::vector<Criterion> criteria;
   int panel = 0;  ///< evaluators a generation waits for (0: whoever has joined)
   /// The posture evolution starts from (0: the space's first learned posture).

@@ -67,6 +67,12 @@ void HttpHandlers::GetRender(std::string_view token, std::string_view id, std::s
     if (n >= 1 && n <= items.size()) genome = &items[n - 1]->elements;
     practice = true;
   }
+  // The base posture, drawn as plainly as a practice item: evaluators compare candidates with it.
+  if (cid == "base") {
+    if (const space::Posture* base = s->space->space->FindPosture(s->engine->config().base))
+      genome = &base->elements;
+    practice = true;
+  }
   if (!genome) genome = s->engine->GenomeOf(cid);
   if (!genome)
     return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});

@@ -109,8 +109,10 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   const space::DanceSpace& ds = *s.space->space;
   const bool routines = e.routine_rounds() != nullptr;
   json criteria = json::array();
-  for (const protocol::Criterion& c : e.criteria())
+  for (const protocol::Criterion& c : e.criteria()) {
     criteria.push_back({{"name", c.name}, {"min", c.min}, {"max", c.max}});
+    if (!c.description.empty()) criteria.back()["description"] = c.description;
+  }
   json limbs = json::array();
   for (int l : e.config().limbs) limbs.push_back(ds.limbs()[static_cast<std::size_t>(l)].name);
   json out{{"session", s.id},
@@ -136,6 +138,8 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
     practice.push_back(
         {{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k), routines)}});
   out["practice"] = practice;
+  // What "basic feature retention" is judged against, drawn like the candidates.
+  if (!routines) out["base_image"] = ImageUrl(s.id, "base", false);
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
     // Its own candidates, in its own order, and which it has scored.

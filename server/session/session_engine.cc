@@ -22,8 +22,14 @@ Refusal Refuse(ErrorCode code, std::string message, std::string field = {}) {
   return Refusal{code, std::move(message), std::move(field)};
 }
 
+// The first paper's two criteria, described as its evaluators were asked to judge them.
 std::vector<protocol::Criterion> PaperCriteria() {
-  return {{"basic feature retention", 1, 10}, {"innovation", 1, 10}};
+  return {{"basic feature retention", 1, 10,
+           "How much of the base posture's character the candidate keeps: its shape, the lines "
+           "of its limbs, its balance. 10: the base posture's style is plain to see."},
+          {"innovation", 1, 10,
+           "How new and interesting the candidate is as a dance posture, beside the base "
+           "posture: a fresh shape worth dancing. 10: striking and still dance-like."}};
 }
 
 }  // namespace
@@ -60,6 +66,10 @@ Result<SessionEngine> SessionEngine::Create(std::string id, const space::DanceSp
     return Error{"generations", "must be from 1 to 1000"};
   if (config.repeats < 0 || config.repeats > 5) return Error{"repeats", "must be from 0 to 5"};
   if (config.criteria.empty()) config.criteria = PaperCriteria();
+  // The paper's criteria, named without a description, are described as by default.
+  for (protocol::Criterion& c : config.criteria)
+    for (const protocol::Criterion& paper : PaperCriteria())
+      if (c.description.empty() && c.name == paper.name) c.description = paper.description;
   if (config.machine.enabled) {
     if (!scorer) return Error{"machine", "needs a machine evaluator"};
     if (!(config.machine.threshold > 0.0 && config.machine.threshold <= 1.0))

@@ -49,6 +49,20 @@ TEST(CodecTest, CriteriaDefaultToOneToTen) {
   EXPECT_EQ(c.panel, 0);
 }
 
+TEST(CodecTest, CriteriaCarryTheirDescriptions) {
+  const std::string head =
+      R"({"type":"session.create","id":"a","space":"s","limbs":["L1"],"population":4,)"
+      R"("generations":2,"seed":1,"criteria":[{"name":"flow","description":")";
+  const auto r = ParseClientMessage(head + R"(how one shape leads to the next"}]})");
+  const auto& c = std::get<SessionCreate>(Parsed(r));
+  EXPECT_EQ(c.criteria[0].description, "how one shape leads to the next");
+  EXPECT_NE(Serialize(ClientMessage{c}).find(R"("description":"how one shape leads to the next")"),
+            std::string::npos);
+  const auto long_one = ParseClientMessage(head + std::string(501, 'x') + R"("}]})");
+  ASSERT_TRUE(std::holds_alternative<Rejection>(long_one));
+  EXPECT_EQ(std::get<Rejection>(long_one).field, "criteria[0].description");
+}
+
 // The same table the schema test reads: each malformed frame, its code and the field named.
 TEST(CodecTest, MalformedFramesGetTheirTypedErrors) {
   std::ifstream in(std::string(ODORI_TEST_SOURCE_DIR) + "/protocol/malformed.json");

@@ -8,14 +8,15 @@ namespace odori::protocol::testing {
 
 /// One of every client message, with optional fields filled in.
 inline std::vector<ClientMessage> ClientSamples() {
-  SessionCreate create{"r2",
-                       "nao-tibetan-tap",
-                       {"L1", "L2"},
-                       12,
-                       5,
-                       18446744073709551615ull,
-                       {{"basic feature retention", 1, 10}, {"innovation", 1, 10}},
-                       3};
+  SessionCreate create{
+      "r2",
+      "nao-tibetan-tap",
+      {"L1", "L2"},
+      12,
+      5,
+      18446744073709551615ull,
+      {{"basic feature retention", 1, 10, "keeps the base posture's style"}, {"innovation", 1, 10}},
+      3};
   create.base = 13;
   create.practice = 2;
   create.reference = true;
