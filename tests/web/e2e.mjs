@@ -7,7 +7,13 @@
 //   server committed the score);
 // - an operator creates a session in the dashboard, invites an evaluator, starts it, and sees
 //   the scores arrive live, then the chart, the replay and the exports;
-// - both pages pass basic accessibility checks (names, contrast, focus) on a laptop and a tablet.
+// - both pages pass basic accessibility checks (names, contrast, focus) on a laptop and a tablet,
+//   and the 1-10 buttons stay on one row on a phone 360 px wide;
+// - the same link in two tabs: a score refused as a duplicate is said so and dropped, not kept
+//   waiting and sent again; the last score of a generation and of the session shows as saved;
+//   paused, finished and revoked screens say what is happening and show no dead controls;
+// - the dashboard without a token says what is missing; its Events panel shows only the selected
+//   session's events, evaluators by name; sessions are listed in natural order (s2 before s10).
 // Screenshots of both pages are written to ARTEFACT_DIR.
 
 import { spawn, execFileSync } from 'node:child_process';
@@ -185,12 +191,38 @@ async function evaluatorScoresAGeneration(browser, server) {
   assert.equal(total, 8, 'the demo generation gives this evaluator 8 candidates');
   assert.equal(await dotsIn(page, 'saved'), 0, 'practice scores are not counted');
 
+  // Each criterion says what it means (the paper's two have descriptions by default).
+  const definitions = await page.locator('#criteria .definition').allTextContents();
+  assert.equal(definitions.length, 2, 'both criteria are described');
+  assert.match(definitions[0], /base posture/);
+
   // Views switch with the arrow keys.
   const before = await page.locator('#candidate').getAttribute('src');
   await page.keyboard.press('ArrowRight');
   assert.notEqual(await page.locator('#candidate').getAttribute('src'), before, 'ArrowRight shows another view');
   assert.equal(await page.locator('.view[aria-selected="true"]').textContent(), 'front');
   await page.keyboard.press('ArrowLeft');
+
+  // B puts the base posture beside the candidate, in the same view; the button does the same.
+  assert.equal(await page.locator('#base-figure').isVisible(), false);
+  await page.keyboard.press('b');
+  await page.locator('#base-figure').waitFor({ state: 'visible', ...WAIT });
+  assert.match(await page.locator('#base').getAttribute('src'), /\.base\.png\?/);
+  await page.waitForFunction(() => {
+    const img = document.getElementById('base');
+    return img.complete && img.naturalWidth > 0;
+  }, null, WAIT);
+  await page.keyboard.press('ArrowRight');
+  assert.match(await page.locator('#base').getAttribute('src'), /view=front/, 'the base posture follows the view');
+  await page.keyboard.press('ArrowLeft');
+  const boxes = await page.evaluate(() => ['base', 'candidate'].map((id) => {
+    const r = document.getElementById(id).getBoundingClientRect();
+    return [Math.round(r.top), Math.round(r.width)];
+  }));
+  assert.deepEqual(boxes[0], boxes[1], 'side by side, the same size');
+  await page.screenshot({ path: path.join(artefacts, 'evaluator-compare.png') });
+  await page.locator('#compare').click();
+  assert.equal(await page.locator('#base-figure').isVisible(), false, 'the button puts it away again');
 
   let scored = 0;
   const byMouse = async (retention, innovation, comment) => {
@@ -213,7 +245,8 @@ async function evaluatorScoresAGeneration(browser, server) {
   assert.match(await page.locator('#status').textContent(), /Saved/, 'the page says the server has the score');
   await byKeyboard(7, 4);
   await savedCount(2);
-  await byMouse(10, 2);
+  // A comment a spreadsheet would run as a formula (CSV injection).
+  await byMouse(10, 2, '=HYPERLINK("http://x","y")');
   await savedCount(3);
 
   // The network goes away: the page says so, and scores wait in its outbox.
@@ -224,6 +257,8 @@ async function evaluatorScoresAGeneration(browser, server) {
   await byMouse(5, 9);
   assert.equal(await dotsIn(page, 'pending'), 2, 'two scores wait for the server');
   assert.equal(await dotsIn(page, 'saved'), 3);
+  // Three saved and two waiting: the candidate shown is the sixth, not the fourth.
+  assert.match(await page.locator('#progress').textContent(), /^6 of 8 /, 'the header gives the place of the candidate shown');
   await page.screenshot({ path: path.join(artefacts, 'evaluator-offline.png') });
   proxy.restore();
   await savedCount(5);
@@ -253,7 +288,7 @@ async function evaluatorScoresAGeneration(browser, server) {
   await recordScreens(page);
   await byKeyboard(4, 8);
   await byMouse(3, 10);
-  await page.locator('#progress', { hasText: 'generation 2 of 3' }).waitFor(WAIT);
+  await page.locator('#progress', { hasText: 'generation 1 of 0–2' }).waitFor(WAIT);
   const screens = await screensSeen(page);
   const done = screens.some((s) => s.saved === 8 && /scored every candidate/.test(s.notice));
   assert.ok(done, `the page said the generation was done (it showed ${JSON.stringify(screens.slice(-4))})`);
@@ -264,6 +299,8 @@ async function evaluatorScoresAGeneration(browser, server) {
   assert.equal(new Set(rows.map((r) => r.candidate)).size, 8, 'no candidate is scored twice');
   const first = rows.find((r) => r.comment && r.comment.includes('clean lines'));
   assert.ok(first, 'the comment reached the server');
+  const formula = rows.find((r) => r.comment.includes('HYPERLINK'));
+  assert.equal(formula.comment, `'=HYPERLINK("http://x","y")`, 'a formula is written as text, an apostrophe first');
 
   // A tablet: the same page, readable and usable.
   const tablet = await browser.newContext({ viewport: { width: 820, height: 1180 }, hasTouch: true });
@@ -272,6 +309,19 @@ async function evaluatorScoresAGeneration(browser, server) {
   await tabletPage.locator('#connection[data-state="online"]').waitFor(WAIT);
   await checkAccessibility(tabletPage, 'evaluator page on a tablet');
   await tablet.close();
+
+  // A phone 360 px wide: each criterion's 1-10 buttons on one row, nothing sticking out.
+  const phone = await browser.newContext({ viewport: { width: 360, height: 740 }, hasTouch: true });
+  const phonePage = await phone.newPage();
+  await phonePage.goto(link);
+  await phonePage.locator('#stage button.value').first().waitFor({ state: 'visible', ...WAIT });
+  const rowsOfButtons = await phonePage.evaluate(() => [...document.querySelectorAll('#criteria .values')]
+    .map((g) => new Set([...g.querySelectorAll('button.value')].map((b) => Math.round(b.getBoundingClientRect().top))).size));
+  assert.deepEqual(rowsOfButtons, [1, 1], `each criterion's buttons on one row at 360 px (rows: ${rowsOfButtons})`);
+  const sideways = await phonePage.evaluate(() => document.scrollingElement.scrollWidth - window.innerWidth);
+  assert.ok(sideways <= 1, `nothing sticks out sideways at 360 px (${sideways}px)`);
+  await phonePage.screenshot({ path: path.join(artefacts, 'evaluator-phone.png') });
+  await phone.close();
   await context.close();
   await proxy.close();
 }
@@ -300,6 +350,10 @@ async function operatorWatchesLive(browser, server) {
   await linkInput.waitFor(WAIT);
   const link = await linkInput.inputValue();
   assert.match(link, /\/\?token=/);
+  // On the panel before she opens her link.
+  await dashboard.locator('tr[data-invite] td', { hasText: 'Ms. Tanaka' }).waitFor(WAIT);
+  assert.match(await dashboard.locator('tr[data-invite]').innerText(), /has not opened the link/);
+  const invite = await dashboard.evaluate(() => window.odori.state.invites.s2[0].invite);
   await dashboard.locator('button[data-action="start"]').click();
   await dashboard.locator('#detail .phase.running').waitFor(WAIT);
 
@@ -324,6 +378,19 @@ async function operatorWatchesLive(browser, server) {
   }
   await dashboard.locator('#detail .phase.finished').waitFor(WAIT);
   await dashboard.locator('svg.chart').waitFor(WAIT);
+  // The Events panel names her as the operator did, never by her hashed id.
+  const events = await dashboard.locator('#events').innerText();
+  assert.match(events, /score\.accepted Ms\. Tanaka g0c/, 'events name the evaluator');
+  assert.ok(!events.includes(invite), 'events never show the evaluator\'s hashed id');
+
+  // Another session's events (s1 is paused and resumed) reach the dashboard, which follows s1
+  // too, but are not listed among s2's.
+  call(server, 'session.control', { session: 's1', action: 'pause' });
+  call(server, 'session.control', { session: 's1', action: 'resume' });
+  await until(() => dashboard.evaluate(() => window.odori.state.events.of('s1').some((e) => e.name === 'session.resumed')),
+    'the dashboard receives s1\'s events');
+  const shown = await dashboard.locator('#events').innerText();
+  assert.ok(!/session\.(paused|resumed)/.test(shown), `s2's Events panel lists no event of s1 (${shown.slice(0, 200)})`);
   // The machine evaluator learned from the first generation and was measured on the second.
   await dashboard.locator('.machine tr[data-generation="1"]').waitFor(WAIT);
   assert.match(await dashboard.locator('.machine tr[data-generation="0"]').innerText(), /4 \/ — \(learning\)/);
@@ -332,9 +399,9 @@ async function operatorWatchesLive(browser, server) {
 
   // Replay the finished session generation by generation.
   await dashboard.locator('button', { hasText: 'Replay generations' }).click();
-  await dashboard.locator('#replay h2', { hasText: 'generation 1 of 2' }).waitFor(WAIT);
+  await dashboard.locator('#replay h2', { hasText: 'generation 0 of 0–1' }).waitFor(WAIT);
   await dashboard.locator('#replay button', { hasText: 'Next' }).click();
-  await dashboard.locator('#replay h2', { hasText: 'generation 2 of 2' }).waitFor(WAIT);
+  await dashboard.locator('#replay h2', { hasText: 'generation 1 of 0–1' }).waitFor(WAIT);
   assert.equal(await dashboard.locator('#replay figure').count(), 4);
   await dashboard.screenshot({ path: path.join(artefacts, 'dashboard-replay.png'), fullPage: true });
 
@@ -354,7 +421,167 @@ async function operatorWatchesLive(browser, server) {
   ]);
   const csv = parseCsv(fs.readFileSync(await download.path(), 'utf8'));
   assert.equal(csv.length, 1 + 8, 'the CSV export holds the 8 scores');
+
+  // Close asks first: dismissed, the session runs on; accepted, it closes.
+  await dashboard.locator('#sessions button', { hasText: 's1 ·' }).click();
+  await dashboard.locator('#detail h2', { hasText: 'Session s1' }).waitFor(WAIT);
+  await dashboard.locator('#detail .phase.running').waitFor(WAIT);
+  let asked = '';
+  dashboard.once('dialog', (d) => { asked = d.message(); d.dismiss(); });
+  await dashboard.locator('button[data-action="close"]').click();
+  await until(async () => asked !== '', 'Close asks for confirmation');
+  assert.match(asked, /Close session s1\?/);
+  assert.equal(call(server, 'session.get', { session: 's1' }).phase, 'running', 'a dismissed Close changes nothing');
+  dashboard.once('dialog', (d) => d.accept());
+  await dashboard.locator('button[data-action="close"]').click();
+  await dashboard.locator('#detail .phase.closed').waitFor(WAIT);
   await context.close();
+}
+
+// The dashboard and the evaluator page opened without a token say what is missing, and
+// nothing on them fails.
+async function pagesWithoutAToken(browser, server) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`${server.base}/operator.html`);
+  await page.locator('#login-token').waitFor(WAIT);
+  assert.match(await page.locator('#connection').textContent(), /needs the operator token/);
+  assert.match(await page.locator('.login').innerText(), /needs the operator token/);
+  await page.goto(`${server.base}/`);
+  await page.locator('#notice:not([hidden])').waitFor(WAIT);
+  assert.match(await page.locator('#notice').textContent(), /needs an invitation link/);
+  assert.match(await page.locator('#connection').textContent(), /needs an invitation link/);
+  assert.equal(await page.locator('#stage').isVisible(), false, 'no controls to use');
+  assert.deepEqual(errors, [], 'no script error');
+  await context.close();
+}
+
+// One evaluator with the same link open in two tabs, both scoring the same candidate; then the
+// session to its end, with a pause on the way and the link revoked after.
+async function sameLinkInTwoTabs(browser, server) {
+  const space = call(server, 'space.list', {}).spaces[0];
+  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
+  const session = call(server, 'session.create', { space: space.space, limbs, population: 3, generations: 2, seed: 5 }).session;
+  call(server, 'session.control', { session, action: 'start' });
+  const invite = call(server, 'invite.create', { session, name: 'two tabs' });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const a = await context.newPage();
+  const b = await context.newPage();
+  // Tab B's WebSocket goes through the test, which can hold back what the server sends it
+  // (so that B has not heard of A's score when it submits its own) and sees what B sends.
+  const toB = { holding: false, held: [], sent: [], socket: null };
+  await b.routeWebSocket(/\/ws$/, (ws) => {
+    const upstream = ws.connectToServer();
+    toB.socket = ws;
+    ws.onMessage((m) => { toB.sent.push(JSON.parse(m)); upstream.send(m); });
+    upstream.onMessage((m) => { if (toB.holding) toB.held.push(m); else ws.send(m); });
+  });
+  for (const page of [a, b]) {
+    await page.goto(invite.url);
+    await page.locator('#stage button.value').first().waitFor({ state: 'visible', ...WAIT });
+  }
+  const shownIn = (page) => page.evaluate(() => window.odori.state.current.candidate);
+  const first = await shownIn(a);
+  assert.equal(await shownIn(b), first, 'both tabs show the same candidate');
+  const score = async (page, x, y) => {
+    await page.keyboard.press(String(x));
+    await page.keyboard.press(String(y));
+    await page.keyboard.press('Enter');
+  };
+
+  // A scores it; B, not knowing, scores it too.
+  toB.holding = true;
+  await score(a, 7, 8);
+  await until(async () => (await a.evaluate(() => window.odori.state.outbox.size)) === 0, 'A\'s score is acknowledged');
+  await score(b, 4, 4);
+  await until(async () => toB.held.some((m) => JSON.parse(m).type === 'error'), 'the server refuses B\'s score');
+  toB.holding = false;
+  for (const m of toB.held.splice(0)) toB.socket.send(m);
+  await until(async () => (await b.evaluate(() => window.odori.state.outbox.size)) === 0,
+    'tab B drops the refused duplicate from its outbox');
+  const status = await b.locator('#status').textContent();
+  assert.match(status, new RegExp(`already scored ${first}`), `B says why its score was not counted (${status})`);
+  assert.ok(!/resume/.test(status), 'B does not promise to send it when the session resumes');
+  assert.ok(!/waiting for the server/.test(await b.locator('#progress').textContent()), 'nothing waits');
+  assert.equal(await b.locator(`#strip .dot.saved[data-candidate="${first}"]`).count(), 1, 'B shows it saved');
+  // A reload sends nothing again.
+  toB.sent.length = 0;
+  await b.reload();
+  await b.locator('#connection[data-state="online"]').waitFor(WAIT);
+  assert.deepEqual(toB.sent.filter((m) => m.type === 'score.submit'), [],
+    `B sends no score after a reload (it sent ${JSON.stringify(toB.sent)})`);
+  const rows = await csvRows(server.base, session);
+  assert.deepEqual(rows.map((r) => [r.candidate, r['basic feature retention']]), [[first, '7']], 'A\'s score alone stands');
+  await b.close();
+
+  // The rest of generation 0 from A; then a pause: the page says so and offers nothing to press.
+  for (let i = 0; i < 2; ++i) await score(a, 5, 6);
+  await a.locator('#progress', { hasText: 'generation 1 of 0–1' }).waitFor(WAIT);
+  call(server, 'session.control', { session, action: 'pause' });
+  await a.locator('#notice', { hasText: 'paused' }).waitFor(WAIT);
+  assert.equal(await a.locator('#stage').isVisible(), false, 'paused: no scoring controls');
+  assert.equal(await a.locator('button.value:visible, #submit:visible').count(), 0, 'paused: no button that does nothing');
+  await a.screenshot({ path: path.join(artefacts, 'evaluator-paused.png') });
+  call(server, 'session.control', { session, action: 'resume' });
+  await a.locator('#stage button.value').first().waitFor({ state: 'visible', ...WAIT });
+
+  // The last score of the session shows as saved on the finished screen.
+  let last = '';
+  for (let i = 0; i < 3; ++i) {
+    last = await shownIn(a);
+    await score(a, 6, 3);
+  }
+  await a.locator('#notice', { hasText: 'finished' }).waitFor(WAIT);
+  await a.locator('#notice', { hasText: `Saved: the server has your score for ${last}` }).waitFor(WAIT);
+  assert.equal(await a.locator('#stage').isVisible(), false, 'finished: the last candidate is not left on screen');
+  assert.equal(await a.locator('button.value[aria-checked="true"]:visible').count(), 0, 'no choice stays selected');
+  assert.equal(await a.locator('#strip .dot.saved').count(), 3, 'every dot of the last generation is saved');
+  await a.screenshot({ path: path.join(artefacts, 'evaluator-finished.png') });
+
+  // The link revoked: the page says it no longer works and shows nothing else.
+  call(server, 'invite.revoke', { session, invite: invite.invite });
+  await a.locator('#notice', { hasText: 'no longer works' }).waitFor(WAIT);
+  assert.equal(await a.locator('#stage').isVisible(), false);
+  assert.equal(await a.locator('#strip .dot').count(), 0, 'revoked: no progress dots');
+  await context.close();
+}
+
+// Sessions are listed in natural order (s2 before s10), and a long name stays one line.
+async function sessionsInNaturalOrder(browser, server) {
+  const space = call(server, 'space.list', {}).spaces[0];
+  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
+  while (call(server, 'session.list', {}).sessions.length < 11)
+    call(server, 'session.create', { space: space.space, limbs, population: 2, generations: 1, seed: 1 });
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  const dashboard = await context.newPage();
+  await dashboard.goto(`${server.base}/operator.html#token=${OPERATOR}`);
+  await dashboard.locator('#connection[data-state="online"]').waitFor(WAIT);
+  await dashboard.locator('#sessions button', { hasText: 's11 ·' }).waitFor(WAIT);
+  const ids = (await dashboard.locator('#sessions button > span:first-child').allTextContents()).map((t) => t.split(' ')[0]);
+  const natural = [...ids].sort((x, y) => Number(x.slice(1)) - Number(y.slice(1)));
+  assert.deepEqual(ids, natural, 'sessions in natural order');
+  const heights = () => dashboard.evaluate(() => [...document.querySelectorAll('#sessions button')].map((e) => e.getBoundingClientRect().height));
+  const before = await heights();
+  await dashboard.evaluate(() => {
+    document.querySelector('#sessions button > span').textContent = 's1 · a space whose name is much longer than the list is wide';
+  });
+  const after = await heights();
+  assert.equal(after[0], before[1], `a long name keeps its button one line high (${after[0]} px against ${before[1]} px)`);
+  const pill = await dashboard.evaluate(() => {
+    const p = document.querySelector('#sessions .phase').getBoundingClientRect();
+    return { width: p.width, height: p.height };
+  });
+  assert.ok(pill.height < 2 * 16 && pill.width > pill.height, `the phase stays a pill (${JSON.stringify(pill)})`);
+  await dashboard.locator('#sessions').screenshot({ path: path.join(artefacts, 'dashboard-sessions.png') });
+  await context.close();
+}
+
+// A request to the server through `odori client call`, as the operator.
+function call(server, type, fields) {
+  const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
+  return JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
 }
 
 // An evaluator scores a routine session: each candidate is a routine of scored postures,
@@ -419,7 +646,12 @@ for (const [name, test] of [
   ['an evaluator scores a whole generation through two network cuts', evaluatorScoresAGeneration],
   ['an operator creates a session and watches the scores arrive', operatorWatchesLive],
   ['an evaluator scores routines, each the robot dancing in simulation', evaluatorScoresRoutines],
+  ['the dashboard and the evaluator page without a token say what is missing', pagesWithoutAToken],
+  ['the same link in two tabs, a pause, the end of the session and a revoked link', sameLinkInTwoTabs],
+  ['the sessions list is in natural order and keeps long names on one line', sessionsInNaturalOrder],
 ]) {
+  // ODORI_E2E_ONLY=regex runs only the tests whose names match (while working on one of them).
+  if (process.env.ODORI_E2E_ONLY && !new RegExp(process.env.ODORI_E2E_ONLY).test(name)) continue;
   try {
     await test(browser, server);
     console.log(`ok - ${name}`);

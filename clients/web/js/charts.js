@@ -27,7 +27,7 @@ export function lineChart(series, axes) {
     chart.append(svg('text', { x: L - 6, y: y(v) + 4, 'text-anchor': 'end' }, v));
   }
   for (let v = xMin; v <= xMax; ++v)
-    chart.append(svg('text', { x: x(v), y: H - B + 16, 'text-anchor': 'middle' }, v + 1));
+    chart.append(svg('text', { x: x(v), y: H - B + 16, 'text-anchor': 'middle' }, v));
   chart.append(svg('text', { x: (L + W - R) / 2, y: H - 4, 'text-anchor': 'middle' }, axes.xLabel));
   series.forEach((s, i) => {
     const colour = COLOURS[i % COLOURS.length];

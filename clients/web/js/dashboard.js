@@ -5,6 +5,9 @@
 import { Connection, tokenFromLocation } from './connection.js';
 import { h, fill, withToken, showConnection } from './dom.js';
 import { lineChart, COLOURS } from './charts.js';
+import { agreementPanel } from './agreement.js';
+import { EventLog } from './event_log.js';
+import { generationOf, GenerationOf } from './labels.js';
 
 const $ = (id) => document.getElementById(id);
 const token = tokenFromLocation() || sessionStorage.getItem('odori.operator') || '';
@@ -17,10 +20,14 @@ const state = {
   report: null, // report.json of the selected one
   replay: null, // generation shown in replay, or null for live
   invites: JSON.parse(sessionStorage.getItem('odori.invites') || '{}'), // session -> [{name, url, invite}]
-  log: [],
+  events: new EventLog(),
 };
 
-if (!token) showLogin();
+if (!token) {
+  showConnection($('connection'), 'signed-out', 'this page needs the operator token');
+  showLogin('This page needs the operator token: open the dashboard link `odori serve` prints, ' +
+    'or enter the token below.');
+}
 const connection = token
   ? new Connection({
       token,
@@ -66,7 +73,7 @@ async function ready(welcome) {
   const [spaces, sessions] = await Promise.all([
     connection.request('space.list'), connection.request('session.list')]);
   state.spaces = spaces.spaces;
-  state.sessions = sessions.sessions;
+  state.sessions = inNaturalOrder(sessions.sessions);
   renderCreate();
   renderRoutines();
   renderSessions();
@@ -75,9 +82,7 @@ async function ready(welcome) {
 }
 
 function onEvent(e) {
-  state.log.unshift(`#${e.seq} ${e.session} ${e.name}${e.data.evaluator ? ` ${e.data.evaluator}` : ''}` +
-    `${e.data.candidate ? ` ${e.data.candidate}` : ''}`);
-  state.log.length = Math.min(state.log.length, 60);
+  state.events.add(e);
   if (e.session !== state.selected) return;
   if (e.name === 'generation.completed' || e.name === 'session.finished') state.report = null;
   refreshSoon();
@@ -109,7 +114,7 @@ async function loadSelected() {
     connection.request('session.list'),
   ]);
   state.session = s;
-  state.sessions = list.sessions;
+  state.sessions = inNaturalOrder(list.sessions);
   if (!state.report || state.report.generations.length !== s.best.length) state.report = await fetchReport(s.session);
   renderSessions();
   renderDetail();
@@ -142,11 +147,16 @@ async function download(file) {
 
 // --- the session list and the creation form ---
 
+// s1, s2, …, s10, s11: numbers inside names compare as numbers.
+function inNaturalOrder(sessions) {
+  return [...sessions].sort((a, b) => a.session.localeCompare(b.session, 'en', { numeric: true }));
+}
+
 function renderSessions() {
   $('summary').textContent = `${state.sessions.length} session${state.sessions.length === 1 ? '' : 's'}`;
   fill($('sessions'), state.sessions.map((s) =>
     h('li', {}, h('button', {
-      type: 'button', 'aria-current': String(s.session === state.selected),
+      type: 'button', 'aria-current': String(s.session === state.selected), title: `${s.session} · ${s.space} · ${s.phase}`,
       onclick: () => select(s.session),
     }, h('span', {}, `${s.session} · ${s.space}`), h('span', { class: `phase ${s.phase}` }, s.phase)))));
 }
@@ -164,9 +174,10 @@ function renderCreate() {
   };
   select.onchange = limbsFor;
   limbsFor();
+  $('create').onsubmit = createSession;
 }
 
-$('create').addEventListener('submit', async (e) => {
+async function createSession(e) {
   e.preventDefault();
   const status = $('create-status');
   const number = (id) => Number($(id).value);
@@ -193,7 +204,7 @@ $('create').addEventListener('submit', async (e) => {
     status.className = 'wide error';
     status.textContent = err.message;
   }
-});
+}
 
 // --- routines, danced in physics ---
 
@@ -249,10 +260,17 @@ function renderDetail() {
     progress(s),
     state.replay === null ? sheet(s) : replay(s),
     charts(s),
-    agreement(s),
-    h('section', { class: 'panel' }, h('h2', {}, 'Events'),
-      h('ul', { class: 'log', 'aria-label': 'recent events' }, state.log.map((l) => h('li', {}, l)))));
+    agreementPanel(s),
+    state.events.panel(s.session, (id) => nameOf(s, id)));
   window.scrollTo(0, scroll);
+}
+
+// How the operator named an evaluator (its id is a hash of its token).
+function nameOf(s, evaluator) {
+  const joined = s.evaluators.find((e) => e.evaluator === evaluator);
+  if (joined && joined.name) return joined.name;
+  const invited = (state.invites[s.session] || []).find((i) => i.invite === evaluator);
+  return invited ? invited.name : `evaluator ${evaluator.slice(0, 8)}`;
 }
 
 function header(s) {
@@ -260,6 +278,8 @@ function header(s) {
     h('button', {
       type: 'button', disabled: !enabled, 'data-action': action,
       onclick: async () => {
+        if (action === 'close' && !confirm(`Close session ${s.session}? Evaluators can give no more ` +
+          'scores and it cannot be started again. What is scored so far is kept.')) return;
         try {
           await connection.request('session.control', { session: s.session, action });
         } catch (err) {
@@ -269,7 +289,7 @@ function header(s) {
     }, label);
   return h('section', { class: 'panel' },
     h('h2', {}, h('span', {}, `Session ${s.session} · ${s.space}`), h('span', { class: `phase ${s.phase}` }, s.phase)),
-    h('p', {}, `Generation ${Math.max(s.generation + 1, 0)} of ${s.generations} · population ${s.population} · ` +
+    h('p', {}, `${GenerationOf(s.generation, s.generations)} · population ${s.population} · ` +
       `seed ${s.seed} · limbs ${s.limbs.join(', ')} · base posture ${s.base}` +
       (s.practice.length ? ` · ${s.practice.length} practice postures` : '')),
     s.checking ? h('p', { class: 'hint', id: 'checking' },
@@ -340,21 +360,26 @@ function invitations(s) {
 
 function progress(s) {
   const total = s.evaluators.reduce((n, e) => n + e.scores, 0);
+  // Evaluators invited from here who have not opened their link yet are on the panel too.
+  const invited = (state.invites[s.session] || []).filter((i) => !s.evaluators.some((e) => e.evaluator === i.invite));
   return h('section', { class: 'panel' },
     h('h2', {}, 'Progress', h('span', { class: 'hint', id: 'score-total' }, `${total} scores in all`)),
-    s.evaluators.length === 0
-      ? h('p', { class: 'hint' }, 'No evaluator has joined yet.')
+    s.evaluators.length === 0 && invited.length === 0
+      ? h('p', { class: 'hint' }, 'No evaluator has been invited or has joined yet.')
       : h('table', {},
         h('thead', {}, h('tr', {}, h('th', {}, 'Evaluator'), h('th', {}, 'This generation'), h('th', {}, 'Scores in all'),
           s.evaluators.some((e) => e.checks) ? h('th', {}, 'Checks') : null)),
         h('tbody', {}, s.evaluators.map((e) =>
           h('tr', { 'data-evaluator': e.evaluator },
-            h('td', {}, `${e.name || e.evaluator}${e.revoked ? ' (revoked)' : ''}`),
+            h('td', {}, `${nameOf(s, e.evaluator)}${e.revoked ? ' (revoked)' : ''}`),
             h('td', {}, `${e.done} of ${e.of}`), h('td', { class: 'scores' }, e.scores),
             e.checks ? h('td', { class: 'checks' },
               `reference low ${e.checks.reference_low} of ${e.checks.reference_shown}` +
                 (e.checks.repeats ? ` · repeats ±${e.checks.repeat_difference.toFixed(1)}` : ''),
-              e.checks.flags.map((f) => h('div', { class: 'error' }, `⚑ ${f}`))) : null)))),
+              e.checks.flags.map((f) => h('div', { class: 'error' }, `⚑ ${f}`))) : null)),
+          invited.map((i) => h('tr', { 'data-invite': i.invite, class: 'invited' },
+            h('td', {}, i.name), h('td', {}, 'invited, has not opened the link yet'), h('td', { class: 'scores' }, 0),
+            s.evaluators.some((e) => e.checks) ? h('td', {}) : null)))),
     machine(s));
 }
 
@@ -373,7 +398,7 @@ function machine(s) {
       h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
         h('th', {}, 'Agreement (α)'), h('th', {}, 'Error (RMSE)'))),
       h('tbody', {}, s.machine.generations.map((m) => h('tr', { 'data-generation': m.generation },
-        h('td', {}, m.generation + 1),
+        h('td', {}, m.generation),
         h('td', {}, m.trusted ? `${m.human} / ${m.machine}` : `${m.human} / — (learning)`),
         h('td', {}, fixed(m.agreement)), h('td', {}, fixed(m.rmse)))))),
     h('p', { class: 'hint' }, 'Agreement and error are measured at the end of each generation on the candidates people scored that the machine had not learned from.'));
@@ -382,7 +407,7 @@ function machine(s) {
 function sheet(s) {
   const best = s.best.length ? s.best[s.best.length - 1] : null;
   return h('section', { class: 'panel' },
-    h('h2', {}, `Generation ${s.generation + 1}: candidates`),
+    h('h2', {}, `${GenerationOf(s.generation, s.generations)}: candidates`),
     h('div', { class: 'sheet' }, s.candidates.map((c) =>
       h('figure', {},
         h('img', { src: withToken(c.image, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
@@ -391,7 +416,7 @@ function sheet(s) {
       h('h3', {}, 'Best so far'),
       h('figure', { class: 'sheet' }, h('img', {
         src: withToken(`/renders/${s.session}.${best.candidate}.png`, token), alt: `best candidate ${best.candidate}`, width: 160, height: 160,
-      }), h('figcaption', {}, `${best.candidate} · generation ${best.generation + 1} · fitness ${best.fitness.toFixed(2)}`)))
+      }), h('figcaption', {}, `${best.candidate} · generation ${best.generation} · fitness ${best.fitness.toFixed(2)}`)))
       : null);
 }
 
@@ -402,7 +427,7 @@ function replay(s) {
   const ranked = [...generation.candidates].sort((a, b) => b.fitness - a.fitness);
   const step = (d) => () => { state.replay = Math.max(0, Math.min(report.generations.length - 1, g + d)); renderDetail(); };
   return h('section', { class: 'panel', id: 'replay' },
-    h('h2', {}, `Replay: generation ${g + 1} of ${report.generations.length}`,
+    h('h2', {}, `Replay: ${generationOf(g, report.generations.length)}`,
       h('span', { class: 'controls' },
         h('button', { type: 'button', onclick: step(-1), disabled: g === 0 }, '◀ Previous'),
         h('button', { type: 'button', onclick: step(1), disabled: g === report.generations.length - 1 }, 'Next ▶'))),
@@ -426,7 +451,7 @@ function charts(s) {
   }
   const lo = Math.min(...report.criteria.map((c) => c.min)), hi = Math.max(...report.criteria.map((c) => c.max));
   return h('section', { class: 'panel' }, h('h2', {}, 'Scores over generations'),
-    lineChart(series, { yMin: lo, yMax: hi, xLabel: 'generation', title: 'final scores per criterion over generations' }),
+    lineChart(series, { yMin: lo, yMax: hi, xLabel: 'generation (counted from 0)', title: 'final scores per criterion over generations' }),
     h('div', { class: 'legend' }, series.map((x, i) =>
       h('span', {}, h('span', { class: 'swatch', style: `background:${COLOURS[i % COLOURS.length]}` }), x.name))),
     newElements(report));
@@ -445,25 +470,6 @@ function newElements(report) {
         report.criteria.map((c) => h('td', {}, l.mean[c.name] === undefined ? '—' : l.mean[c.name].toFixed(2))),
         h('td', {}, l.machine_candidates ? `${l.candidates} (+${l.machine_candidates} by the machine)` : l.candidates),
         h('td', {}, l.human_ratings))))));
-}
-
-function agreement(s) {
-  const names = s.criteria.map((c) => c.name);
-  const stat = (v) => (v === null || v === undefined ? '—' : v.toFixed(2));
-  const cells = (statistics) => names.flatMap((n) => {
-    const st = (statistics || {})[n] || {};
-    return [h('td', {}, stat(st.alpha)), h('td', {}, stat(st.alpha_ordinal)), h('td', {}, stat(st.icc_average))];
-  });
-  const rows = s.agreement.map((a) => h('tr', {}, h('td', {}, a.generation + 1), cells(a.statistics)));
-  if (s.panel_agreement) rows.push(h('tr', { class: 'total' }, h('td', {}, 'session'), cells(s.panel_agreement)));
-  return h('section', { class: 'panel' },
-    h('h2', {}, 'Panel agreement'),
-    h('table', { id: 'agreement' },
-      h('thead', {},
-        h('tr', {}, h('th', { rowspan: 2 }, 'Generation'), names.map((n) => h('th', { colspan: 3 }, n))),
-        h('tr', {}, names.flatMap(() => [h('th', {}, 'α'), h('th', {}, 'α ord.'), h('th', {}, 'ICC(2,k)')]))),
-      h('tbody', {}, rows)),
-    h('p', { class: 'hint' }, 'Krippendorff’s alpha (interval and ordinal) and ICC(2,k), the reliability of the panel’s mean (over the candidates every evaluator scored); — until two evaluators have scored the same candidates.'));
 }
 
 function mean(values) {

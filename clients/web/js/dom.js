@@ -34,13 +34,15 @@ export function withToken(url, token, extra = {}) {
   return u.pathname + u.search;
 }
 
-/** Shows a connection state in a status element (role=status, so screen readers hear it). */
+/** Shows a connection state in a status element (role=status, so screen readers hear it):
+ *  'connecting', 'online', 'offline', 'closed' or 'signed-out' (no token), with `detail`. */
 export function showConnection(element, state, detail) {
   const text = {
     connecting: 'Connecting…',
     online: 'Online',
     offline: 'Offline — reconnecting. Nothing you entered is lost.',
     closed: `Disconnected: ${detail || 'the server closed the connection'}`,
+    'signed-out': `Not connected: ${detail}`, // the page has no token to connect with
   }[state];
   element.textContent = text;
   element.dataset.state = state;

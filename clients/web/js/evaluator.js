@@ -4,6 +4,8 @@
 
 import { Connection, tokenFromLocation } from './connection.js';
 import { h, fill, withToken, showConnection } from './dom.js';
+import { generationOf } from './labels.js';
+import { Outbox } from './outbox.js';
 
 const $ = (id) => document.getElementById(id);
 const token = tokenFromLocation();
@@ -16,24 +18,14 @@ const state = {
   practicing: false,
   practiceIndex: 0,
   view: 0,
+  compare: false, // the base posture shown beside the candidate
   active: 0, // index of the criterion digits go to
   drafts: new Map(), // candidate -> {values: {name: n}, comment}
-  outbox: loadOutbox(), // score_id -> score.submit fields, not yet acknowledged
+  outbox: new Outbox(storageKey('outbox')), // scores not yet acknowledged
   saved: new Set(), // candidates acknowledged in this generation
-  message: '',
+  message: '', // what became of the last score
+  closed: '', // why this link admits no one (then nothing else is shown)
 };
-
-function loadOutbox() {
-  try {
-    return new Map(Object.entries(JSON.parse(localStorage.getItem(storageKey('outbox')) || '{}')));
-  } catch (e) {
-    return new Map();
-  }
-}
-
-function saveOutbox() {
-  localStorage.setItem(storageKey('outbox'), JSON.stringify(Object.fromEntries(state.outbox)));
-}
 
 const connection = token
   ? new Connection({
@@ -41,17 +33,27 @@ const connection = token
       onReady: ready,
       onEvent: (e) => {
         if (e.name === 'score.accepted') state.saved.add(e.data.candidate);
+        // Scores kept while the session was paused go out as soon as it runs again.
+        if (e.name === 'session.resumed') flushOutbox();
         if (e.name !== 'panel.joined') refreshSoon();
       },
       onState: (s, detail) => {
         showConnection($('connection'), s, detail);
         document.body.dataset.connection = s;
-        if (s === 'closed') notice(`This link no longer works: ${detail}. Ask the session's operator for a new one.`);
+        if (s === 'closed') {
+          state.closed = `This link no longer works: ${detail}. Ask the session’s operator for a new one.`;
+          render();
+        }
       },
     })
   : null;
 
-if (!token) notice('This page needs an invitation link. Ask the session’s operator for yours.');
+if (!token) {
+  showConnection($('connection'), 'signed-out', 'this page needs an invitation link');
+  state.closed = 'This page needs an invitation link (the address the operator sent you, with ' +
+    '“?token=” in it). Ask the session’s operator for yours.';
+  render();
+}
 
 async function ready(welcome) {
   if (welcome.role === 'operator') {
@@ -92,7 +94,7 @@ async function refresh() {
 // scoring goes on with pictures through a short loss of the network.
 const preloaded = new Set();
 function preload(s) {
-  for (const item of [...s.practice, ...s.candidates]) {
+  for (const item of [...s.practice, ...s.candidates, ...(s.base_image ? [{ image: s.base_image }] : [])]) {
     const src = withToken(item.image, token);
     if (preloaded.has(src)) continue;
     preloaded.add(src);
@@ -106,21 +108,27 @@ async function flushOutbox() {
 }
 
 async function send(fields) {
+  const candidate = fields.candidate;
   try {
     await connection.request('score.submit', fields);
-    state.outbox.delete(fields.score_id);
-    saveOutbox();
-    state.saved.add(fields.candidate);
-    state.message = `Saved: the server has your score for ${fields.candidate}.`;
+    state.outbox.remove(fields.score_id);
+    state.saved.add(candidate);
+    state.message = `Saved: the server has your score for ${candidate}.`;
   } catch (e) {
     if (e.code === 'offline') {
       state.message = 'Offline: your score is kept here and will be sent when the connection is back.';
-    } else if (e.code === 'conflict') {
-      state.message = `Not counted yet: ${e.message}. It will be sent again when the session resumes.`;
+    } else if (e.code === 'conflict' && !e.field && /\bpaused\b/.test(e.message)) {
+      state.message = `Kept here: the session is paused. Your score for ${candidate} is sent when ` +
+        'the operator resumes it.';
+    } else if (e.code === 'conflict' && e.field === 'candidate') {
+      // This link scored the candidate already, in another tab or window: that score stands.
+      state.outbox.remove(fields.score_id);
+      state.saved.add(candidate);
+      state.message = `Not counted twice: you had already scored ${candidate} (is this link open ` +
+        'in another tab or window?). The server keeps your first score.';
     } else {
       // Refused for good (the candidate is no longer given to you, a value is out of range).
-      state.outbox.delete(fields.score_id);
-      saveOutbox();
+      state.outbox.remove(fields.score_id);
       state.message = `Not counted: ${e.message}`;
     }
   }
@@ -128,8 +136,7 @@ async function send(fields) {
 }
 
 function pending(candidate) {
-  for (const f of state.outbox.values()) if (f.candidate === candidate) return true;
-  return false;
+  return state.outbox.holds(candidate);
 }
 
 function pickCurrent() {
@@ -156,23 +163,37 @@ function notice(text, ...extra) {
   n.hidden = false;
 }
 
+// Only what the evaluator can act on is shown: a screen that says why there is nothing to score
+// (not started, paused, all scored, finished, a link that no longer works) hides the controls.
 function render() {
+  if (state.closed) {
+    $('stage').hidden = true;
+    fill($('strip'));
+    notice(state.closed);
+    return;
+  }
   const s = state.session;
   if (!s) return;
   const done = state.items.filter((c) => state.saved.has(c.candidate)).length;
   const waiting = state.outbox.size;
+  // The place of the candidate shown, which is not the saved count plus one while some wait.
+  const shown = state.current ? state.items.findIndex((c) => c.candidate === state.current.candidate) : -1;
   $('progress').textContent = state.practicing
     ? `Practice ${state.practiceIndex + 1} of ${s.practice.length}`
-    : `${Math.min(done + (state.current ? 1 : 0), state.items.length)} of ${state.items.length}` +
-      ` · generation ${s.generation + 1} of ${s.generations}` +
+    : `${shown >= 0 ? `${shown + 1} of ${state.items.length}` : `${done} of ${state.items.length} scored`}` +
+      ` · ${generationOf(s.generation, s.generations)}` +
       (waiting ? ` · ${waiting} waiting for the server` : '');
   renderStrip();
 
   let why = '';
-  if (s.phase === 'created') why = 'The session has not started yet. This page will update by itself.';
-  else if (s.phase === 'paused') why = 'The operator has paused the session. Your place is kept.';
-  else if (s.phase === 'closed') why = 'The operator has closed this session. Thank you!';
-  else if (s.phase === 'finished') why = 'The session is finished. Thank you for your scores!';
+  if (s.phase === 'created')
+    why = 'The session has not started yet. This page shows the first candidate by itself as soon ' +
+      'as the operator starts it.';
+  else if (s.phase === 'paused')
+    why = 'The operator has paused the session, so scores cannot be given for now. Your scores so ' +
+      'far are saved and your place is kept: scoring goes on here as soon as the operator resumes it.';
+  else if (s.phase === 'closed') why = 'The operator has closed this session: there is nothing more to score. Thank you!';
+  else if (s.phase === 'finished') why = 'The session is finished: there is nothing more to score. Thank you for your scores!';
   else if (!state.current && state.items.length === 0 && s.checking > 0)
     why = 'The robot is first dancing these routines in simulation, so that you only see those it ' +
       'can dance without falling. They will appear here by themselves.';
@@ -183,12 +204,21 @@ function render() {
       : 'You have scored every candidate of this generation. The next one will appear here by itself.';
   if (why && !(s.phase === 'paused' && state.practicing)) {
     $('stage').hidden = true;
-    notice(why);
+    // What became of the last score stays in view (the status line is on the hidden stage).
+    const last = state.message && !state.practicing
+      ? h('p', { class: 'status', role: 'status', 'data-tone': toneOf(state.message) }, state.message) : null;
+    const kept = waiting && s.phase === 'paused'
+      ? h('p', {}, `${waiting} score${waiting === 1 ? ' is' : 's are'} kept on this device and sent then.`) : null;
+    notice(why, kept, last);
     return;
   }
   $('notice').hidden = true;
   $('stage').hidden = false;
   renderItem();
+}
+
+function toneOf(message) {
+  return /^(Saved|Practice done)/.test(message) ? 'ok' : 'warn';
 }
 
 function renderStrip() {
@@ -223,6 +253,24 @@ function renderItem() {
   img.alt = view === 'motion'
     ? `Candidate ${c.candidate}: the robot dancing the routine, in simulation`
     : `${c.practice ? 'Practice posture' : `Candidate ${c.candidate}`}, ${view} view`;
+  // The base posture beside the candidate, in the same view ("basic feature retention" is judged
+  // against it); not beside practice items, which are learned postures themselves.
+  const compare = state.compare && !!s.base_image && !c.practice;
+  $('compare').hidden = !s.base_image || c.practice;
+  $('compare').setAttribute('aria-pressed', String(compare));
+  $('pair').classList.toggle('compare', compare);
+  $('base-figure').hidden = !compare;
+  $('candidate-caption').hidden = !compare;
+  $('candidate-caption').textContent = `Candidate ${c.candidate}`;
+  if (compare) {
+    const base = $('base');
+    const baseSrc = withToken(s.base_image, token, { view: view === views[0] ? '' : view });
+    if (base.dataset.src !== baseSrc) {
+      base.dataset.src = baseSrc;
+      base.src = baseSrc;
+    }
+    base.alt = `The base posture, ${view} view`;
+  }
   fill(
     $('views'),
     views.length < 2 ? [] : views.map((v, i) =>
@@ -247,9 +295,12 @@ function renderItem() {
     s.criteria.map((k, ci) => {
       const values = [];
       for (let v = k.min; v <= k.max; ++v) values.push(v);
+      // Up to ten values stay on one row, down to a phone's width.
+      const columns = values.length <= 10 ? `grid-template-columns: repeat(${values.length}, minmax(0, 1fr))` : null;
       return h('fieldset', { class: `criterion${ci === state.active ? ' active' : ''}` },
         h('legend', {}, k.name, h('span', { class: 'range' }, ` (${k.min} low – ${k.max} high)`)),
-        h('div', { class: 'values', role: 'radiogroup', 'aria-label': k.name },
+        k.description ? h('p', { class: 'definition' }, k.description) : null,
+        h('div', { class: 'values', role: 'radiogroup', 'aria-label': k.name, style: columns },
           values.map((v) =>
             h('button', {
               type: 'button', class: 'value', role: 'radio',
@@ -273,7 +324,7 @@ function renderItem() {
   $('submit').textContent = c.practice ? 'Next practice posture ' : 'Submit score ';
   $('submit').append(h('kbd', {}, 'Enter'));
   $('status').textContent = state.message;
-  $('status').dataset.tone = /^(Saved|Practice done)/.test(state.message) ? 'ok' : 'warn';
+  $('status').dataset.tone = toneOf(state.message);
 }
 
 function draftOf(candidate) {
@@ -308,8 +359,7 @@ function submit() {
     scores: { ...draft.values },
   };
   if (draft.comment) fields.comment = draft.comment;
-  state.outbox.set(fields.score_id, fields);
-  saveOutbox();
+  state.outbox.add(fields);
   state.message = `Sending your score for ${c.candidate}…`;
   state.view = 0;
   pickCurrent();
@@ -320,6 +370,10 @@ function submit() {
 $('scoring').addEventListener('submit', (e) => {
   e.preventDefault();
   submit();
+});
+$('compare').addEventListener('click', () => {
+  state.compare = !state.compare;
+  render();
 });
 $('comment').addEventListener('input', (e) => {
   if (state.current) draftOf(state.current.candidate).comment = e.target.value;
@@ -361,6 +415,10 @@ document.addEventListener('keydown', (e) => {
   } else if (e.key === 'ArrowLeft' || e.key === 'ArrowRight') {
     const n = state.session.views.length;
     state.view = (state.view + (e.key === 'ArrowRight' ? 1 : n - 1)) % n;
+    e.preventDefault();
+    render();
+  } else if (e.key === 'b' || e.key === 'B') {
+    state.compare = !state.compare;
     e.preventDefault();
     render();
   } else if (e.key === 'Enter') {
