@@ -14,6 +14,7 @@
 //   paused, finished and revoked screens say what is happening and show no dead controls;
 // - the dashboard without a token says what is missing; its Events panel shows only the selected
 //   session's events, evaluators by name; sessions are listed in natural order (s2 before s10).
+// - the agreement table says what good values are and marks a statistic that means nothing.
 // Screenshots of both pages are written to ARTEFACT_DIR.
 
 import { spawn, execFileSync } from 'node:child_process';
@@ -548,6 +549,30 @@ async function sameLinkInTwoTabs(browser, server) {
   await context.close();
 }
 
+// Two simulated evaluators score a small session: the agreement table says what good values
+// are, and an ICC over too few candidates is not meaningful, not a number to trust.
+async function agreementSaysWhatItMeans(browser, server) {
+  const space = call(server, 'space.list', {}).spaces[0];
+  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
+  const session = call(server, 'session.create', { space: space.space, limbs, population: 3, generations: 1, seed: 9, panel: 2 }).session;
+  call(server, 'session.control', { session, action: 'start' });
+  const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
+  execFileSync(odori, ['bots', '--session', session, '--count', '2', '--seed', '4'], { env, stdio: 'ignore' });
+  const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+  const dashboard = await context.newPage();
+  await dashboard.goto(`${server.base}/operator.html#token=${OPERATOR}`);
+  await dashboard.locator('#connection[data-state="online"]').waitFor(WAIT);
+  await dashboard.locator('#sessions button', { hasText: `${session} ·` }).click();
+  await dashboard.locator('#detail h2', { hasText: `Session ${session}` }).waitFor(WAIT);
+  const stats = call(server, 'session.get', { session }).agreement[0].statistics['innovation'];
+  assert.equal(stats.icc_candidates, 3, 'both scored the same three candidates');
+  assert.notEqual(stats.icc_average, null, 'the server computed an ICC');
+  const row = dashboard.locator('#agreement tbody tr').first();
+  assert.match(await row.innerText(), /not meaningful/, 'an ICC over three candidates is not meaningful');
+  assert.match(await dashboard.locator('#agreement-guide').innerText(), /0\.80 or more is reliable/);
+  await context.close();
+}
+
 // Sessions are listed in natural order (s2 before s10), and a long name stays one line.
 async function sessionsInNaturalOrder(browser, server) {
   const space = call(server, 'space.list', {}).spaces[0];
@@ -648,6 +673,7 @@ for (const [name, test] of [
   ['an evaluator scores routines, each the robot dancing in simulation', evaluatorScoresRoutines],
   ['the dashboard and the evaluator page without a token say what is missing', pagesWithoutAToken],
   ['the same link in two tabs, a pause, the end of the session and a revoked link', sameLinkInTwoTabs],
+  ['the agreement table says what good values are and what is not meaningful', agreementSaysWhatItMeans],
   ['the sessions list is in natural order and keeps long names on one line', sessionsInNaturalOrder],
 ]) {
   // ODORI_E2E_ONLY=regex runs only the tests whose names match (while working on one of them).
