@@ -24,6 +24,20 @@ int Truth(const Genome& g, std::size_t criterion) {
   return 1 + static_cast<int>((h >> 17) % 10);
 }
 
+// Each member rates the panel's truth with a disagreement of its own (up to 2 points either
+// way), so that a typical member agrees with the others well but not perfectly.
+int MemberRating(const char* member, const Genome& g, std::size_t criterion) {
+  std::uint64_t h = 0xcbf29ce484222325ull + criterion;
+  for (const char* c = member; *c; ++c) h = (h ^ static_cast<std::uint64_t>(*c)) * 0x100000001b3ull;
+  for (space::ElementId e : g) h = (h ^ static_cast<std::uint64_t>(e)) * 0x100000001b3ull;
+  const int off = static_cast<int>((h >> 23) % 5) - 2;
+  return std::clamp(Truth(g, criterion) + off, 1, 10);
+}
+
+// How a member of the test panel rates a genome on a criterion.
+using Rating = int (*)(const char* member, const Genome& g, std::size_t criterion);
+int TruthRating(const char*, const Genome& g, std::size_t criterion) { return Truth(g, criterion); }
+
 // A machine evaluator that knows the panel's mind once it has learned anything (or, with
 // `contrary`, says the opposite).
 class ScriptedScorer final : public MachineScorer {
@@ -80,8 +94,9 @@ SessionConfig MachineConfigured(std::uint64_t seed) {
   return c;
 }
 
-// Three evaluators score whatever they are given, as the panel's truth says.
-std::vector<std::uint64_t> Play(SessionEngine* engine) {
+// Three evaluators score whatever they are given, as `rate` says (by default all give the
+// panel's truth).
+std::vector<std::uint64_t> Play(SessionEngine* engine, Rating rate = TruthRating) {
   std::vector<std::uint64_t> digests;
   for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
   Ok(engine->Start());
@@ -92,7 +107,8 @@ std::vector<std::uint64_t> Play(SessionEngine* engine) {
       const std::vector<std::string> order = *engine->OrderOf(e);
       for (const std::string& cid : order) {
         const Genome& g = *engine->GenomeOf(cid);
-        Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), Truth(g, 0), Truth(g, 1))));
+        Ok(engine->Score(e,
+                         ScoreFor(cid, "k" + std::to_string(n++), rate(e, g, 0), rate(e, g, 1))));
         digests.push_back(engine->Digest());
       }
       if (engine->generation() != generation) break;
@@ -208,37 +224,6 @@ TEST(SemiInteractiveTest, RoutingFollowsFromTheSeedAndTheCommands) {
   EXPECT_TRUE(a->machine_log().back().trusted);
 }
 
-// Each member rates the panel's truth with a disagreement of its own (up to 2 points either
-// way), so that a typical member agrees with the others well but not perfectly.
-int MemberRating(const char* member, const Genome& g, std::size_t criterion) {
-  std::uint64_t h = 0xcbf29ce484222325ull + criterion;
-  for (const char* c = member; *c; ++c) h = (h ^ static_cast<std::uint64_t>(*c)) * 0x100000001b3ull;
-  for (space::ElementId e : g) h = (h ^ static_cast<std::uint64_t>(e)) * 0x100000001b3ull;
-  const int off = static_cast<int>((h >> 23) % 5) - 2;
-  return std::clamp(Truth(g, criterion) + off, 1, 10);
-}
-
-std::vector<std::uint64_t> PlayWithMembersOwnRatings(SessionEngine* engine) {
-  std::vector<std::uint64_t> digests;
-  for (const char* e : {"ana", "ben", "chie"}) Ok(engine->Join(e));
-  Ok(engine->Start());
-  int n = 0;
-  while (engine->phase() == Phase::kRunning) {
-    const int generation = engine->generation();
-    for (const char* e : {"ana", "ben", "chie"}) {
-      const std::vector<std::string> order = *engine->OrderOf(e);
-      for (const std::string& cid : order) {
-        const Genome& g = *engine->GenomeOf(cid);
-        Ok(engine->Score(e, ScoreFor(cid, "k" + std::to_string(n++), MemberRating(e, g, 0),
-                                     MemberRating(e, g, 1))));
-        digests.push_back(engine->Digest());
-      }
-      if (engine->generation() != generation) break;
-    }
-  }
-  return digests;
-}
-
 SessionConfig TrustedLikeARater(std::uint64_t seed) {
   SessionConfig c = MachineConfigured(seed);
   c.generations = 9;
@@ -250,7 +235,7 @@ TEST(SemiInteractiveTest, AMachineAsGoodAsATypicalMemberIsTrustedOnceEnoughIsPoo
   auto engine = SessionEngine::Create("s1", Space(), TrustedLikeARater(5), {},
                                       std::make_shared<ScriptedScorer>(false, false));
   ASSERT_TRUE(engine.ok()) << engine.error().ToString();
-  PlayWithMembersOwnRatings(&*engine);
+  Play(&*engine, MemberRating);
   const std::vector<MachineGeneration>& log = engine->machine_log();
   ASSERT_EQ(log.size(), 9u);
   // Generation 0 is learned from; later ones are measured on their candidates not learned
@@ -287,7 +272,7 @@ TEST(SemiInteractiveTest, AMachineWorseThanATypicalMemberIsNeverTrustedLikeARate
   auto engine = SessionEngine::Create("s1", Space(), TrustedLikeARater(5), {},
                                       std::make_shared<ScriptedScorer>(true, false));
   ASSERT_TRUE(engine.ok());
-  PlayWithMembersOwnRatings(&*engine);
+  Play(&*engine, MemberRating);
   for (const MachineGeneration& m : engine->machine_log()) {
     EXPECT_FALSE(m.trusted);
     EXPECT_EQ(m.human, 10);
@@ -301,7 +286,7 @@ TEST(SemiInteractiveTest, TrustLikeARaterIsJournaledAndReplaysTheSame) {
   auto b = SessionEngine::Create("s1", Space(), TrustedLikeARater(9), {},
                                  std::make_shared<ScriptedScorer>(false, false));
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(PlayWithMembersOwnRatings(&*b), PlayWithMembersOwnRatings(&*a));
+  EXPECT_EQ(Play(&*b, MemberRating), Play(&*a, MemberRating));
   const json config = json::parse(ConfigToJson(TrustedLikeARater(9)));
   EXPECT_EQ(config["machine"]["trust"], "like_a_rater");
   auto read = ConfigFromJson(config.dump());
