@@ -397,6 +397,9 @@ async function operatorWatchesLive(browser, server) {
   assert.match(await dashboard.locator('.machine tr[data-generation="0"]').innerText(), /4 \/ — \(learning\)/);
   assert.match(await dashboard.locator('.machine tr[data-generation="1"]').innerText(), /\d\.\d\d/,
     'its error on the second generation is shown');
+  // Trust is earned as a panel member earns it: the table says against whom it is measured.
+  assert.match(await dashboard.locator('.machine h3').innerText(), /as well as a typical member does/);
+  assert.match(await dashboard.locator('.machine thead').innerText(), /Typical member \(α\)\s+Confidence/);
 
   // Replay the finished session generation by generation.
   await dashboard.locator('button', { hasText: 'Replay generations' }).click();
