@@ -47,3 +47,11 @@ add_executable(beat_accuracy_bench beat_accuracy_bench.cc)
 target_link_libraries(beat_accuracy_bench PRIVATE odori_observe)
 target_include_directories(beat_accuracy_bench PRIVATE ${PROJECT_SOURCE_DIR})
 odori_target_defaults(beat_accuracy_bench)
+
+# How soon a routine round is in front of an evaluator: the real `odori serve` over the protocol.
+add_executable(routine_round_bench routine_round_bench.cc)
+target_link_libraries(routine_round_bench PRIVATE odori_bots odori_client nlohmann_json::nlohmann_json)
+target_include_directories(routine_round_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(routine_round_bench PRIVATE ODORI_BENCH_ODORI="$<TARGET_FILE:odori>")
+add_dependencies(routine_round_bench odori)
+odori_target_defaults(routine_round_bench)

@@ -169,6 +169,8 @@ HttpReply HttpHandlers::MetricsPage() const {
   const RoutineShowcase::Stats shown = parts_.showcase.stats();
   g.routines_danced = shown.danced;
   g.routine_cache_bytes = shown.kept_bytes;
+  g.routine_dance_seconds = shown.dance_seconds;
+  g.routine_render_seconds = shown.render_seconds;
   const store::CommitQueue::Stats c = parts_.host.commit_stats();
   g.commit_waiting = c.waiting;
   g.commits = c.transactions;

@@ -105,6 +105,12 @@ std::string Metrics::Text(const Gauges& g) const {
   Header(&out, "odori_routines_danced_total", "counter",
          "Routines planned and danced in Bullet (checks, videos, reports).");
   Line(&out, "odori_routines_danced_total", "", static_cast<double>(g.routines_danced));
+  Header(&out, "odori_routine_dance_seconds_total", "counter",
+         "Wall time spent planning routines and dancing them in Bullet.");
+  Line(&out, "odori_routine_dance_seconds_total", "", g.routine_dance_seconds);
+  Header(&out, "odori_routine_render_seconds_total", "counter",
+         "Wall time spent drawing and encoding the danced routines' videos.");
+  Line(&out, "odori_routine_render_seconds_total", "", g.routine_render_seconds);
   Header(&out, "odori_routine_cache_bytes", "gauge",
          "Bytes of routine videos and reports kept for the next asking.");
   Line(&out, "odori_routine_cache_bytes", "", static_cast<double>(g.routine_cache_bytes));

@@ -33,6 +33,8 @@ class Metrics {
     int render_worker_processes = 0;
     std::uint64_t routines_danced = 0;     ///< routines planned and danced in Bullet
     std::size_t routine_cache_bytes = 0;   ///< videos and reports kept for the next asking
+    double routine_dance_seconds = 0.0;    ///< wall time planning and dancing them ...
+    double routine_render_seconds = 0.0;   ///< ... and drawing their videos
     std::size_t commit_waiting = 0;
     std::uint64_t commits = 0;
     std::uint64_t committed_writes = 0;

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,10 @@ void RoutineShowcase::Work() {
     {
       std::lock_guard lock(mutex_);
       ++stats_.danced;
+      if (result.ok()) {
+        stats_.dance_seconds += result->dance_seconds;
+        stats_.render_seconds += result->render_seconds;
+      }
       if (auto again = shown_.find(job.key); again != shown_.end()) {
         stats_.kept_bytes -= again->second.bytes;
         recent_.erase(again->second.recent);
@@ -97,6 +102,10 @@ RoutineShowcase::Stats RoutineShowcase::stats() const {
 }
 
 Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
+  const auto started = std::chrono::steady_clock::now();
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   playback::PlaybackOptions options;
   options.record_states = renders_ != nullptr;
   options.record_period = 1.0 / fps_;
@@ -118,7 +127,9 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   showing.fall_reason = played.report.fell       ? played.report.fall_reason
                         : played.report.exploded ? "unstable simulation"
                                                  : "";
+  showing.dance_seconds = seconds_since(started);
   if (!renders_) return showing;
+  const auto rendering = std::chrono::steady_clock::now();
   std::vector<renders::VideoFrame> frames;
   for (const physics::RobotState& s : played.report.states) {
     Eigen::VectorXd q = s.q;
@@ -148,6 +159,7 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   std::filesystem::remove(file, ignored);
   showing.webp = bytes.str();
   if (showing.webp.empty()) return Error{"routine", "the video came out empty"};
+  showing.render_seconds = seconds_since(rendering);
   return showing;
 }
 

@@ -32,6 +32,8 @@ struct RoutineShowing {
   /// slide in Bullet.
   double beat_alignment = 0.0;
   double foot_skating = 0.0;
+  double dance_seconds = 0.0;   ///< wall time planning it and dancing it in Bullet ...
+  double render_seconds = 0.0;  ///< ... and drawing and encoding its video
 };
 
 /// Routines planned, played in Bullet (with balance compensation) and rendered, on a thread of
@@ -54,6 +56,8 @@ class RoutineShowcase {
     std::uint64_t danced = 0;  ///< routines planned and danced (again, once forgotten)
     std::size_t kept = 0;      ///< results kept for the next asking
     std::size_t kept_bytes = 0;
+    double dance_seconds = 0.0;   ///< wall time planning and dancing, over every routine danced
+    double render_seconds = 0.0;  ///< and drawing their videos
   };
 
   /// Keeps what it showed up to `keep_bytes` (videos and reports), forgetting the least

@@ -1,0 +1,237 @@
+// Readiness of a routine round: how long after an operator starts a routine session the first
+// and the last of its routines are in front of an evaluator, against the real `odori serve`
+// over the protocol (its routines danced in Bullet and rendered as videos before anyone sees
+// them), and where the time goes (the server's own /metrics: planning and dancing, drawing the
+// videos). Targets: the first routine within 2 s of the round's start, all of them within 5 s.
+//
+//   routine_round_bench [--routines N] [--length N] [--rounds N]
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/child_process.h"
+#include "clients/bots/bot_panel.h"
+#include "clients/cli/protocol_client.h"
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kOperatorToken = "bench-operator-token-0123456789abcdef";
+
+// GET `target` over plain HTTP/1.0 on loopback: the body, or empty on failure.
+std::string HttpGet(int port, const std::string& target) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return {};
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_port = htons(static_cast<std::uint16_t>(port));
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string reply;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&at), sizeof at) == 0) {
+    const std::string request = "GET " + target + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+    if (::send(fd, request.data(), request.size(), 0) == static_cast<ssize_t>(request.size())) {
+      char buffer[8192];
+      for (ssize_t n; (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;) reply.append(buffer, n);
+    }
+  }
+  ::close(fd);
+  const auto body = reply.find("\r\n\r\n");
+  return body == std::string::npos ? std::string{} : reply.substr(body + 4);
+}
+
+// A counter's value off a /metrics page (0 when absent).
+double Metric(const std::string& page, const std::string& name) {
+  const std::string line = "\n" + name + " ";
+  const auto at = page.find(line);
+  return at == std::string::npos ? 0.0 : std::atof(page.c_str() + at + line.size());
+}
+
+struct Round {
+  double first = 0.0, last = 0.0;    ///< s from the start to the first and last routine assigned
+  int shown = 0;                     ///< routines in front of the evaluator
+  double dance = 0.0, render = 0.0;  ///< the server's wall time over the round's routines
+  int danced = 0;
+};
+
+std::optional<Round> RunRound(const std::string& url, int port, const std::string& space,
+                              int routines, int length, std::uint64_t seed) {
+  odori::client::ProtocolClient::Options o;
+  o.url = url;
+  o.token = kOperatorToken;
+  o.client_name = "routine_round_bench";
+  auto op = odori::client::ProtocolClient::Connect(o);
+  if (!op.ok()) return std::nullopt;
+  auto created = (*op)->Request("session.create", {{"space", space},
+                                                   {"population", routines},
+                                                   {"generations", 1},
+                                                   {"seed", seed},
+                                                   {"routines", {{"length", length}}}});
+  if (!created.ok()) {
+    std::fprintf(stderr, "routine_round_bench: %s\n", created.error().ToString().c_str());
+    return std::nullopt;
+  }
+  const std::string session = (*created)["session"].get<std::string>();
+  auto invite = (*op)->Request("invite.create", {{"session", session}, {"name", "evaluator"}});
+  if (!invite.ok()) return std::nullopt;
+  odori::client::ProtocolClient::Options e = o;
+  e.token = (*invite)["token"].get<std::string>();
+  e.client_name = "routine_round_bench evaluator";
+  auto evaluator = odori::client::ProtocolClient::Connect(e);
+  if (!evaluator.ok() || !(*evaluator)->Follow(session, 0).ok()) return std::nullopt;
+  const std::string before = HttpGet(port, "/metrics");
+  const auto start = Clock::now();
+  if (!(*op)->Request("session.control", {{"session", session}, {"action", "start"}}).ok())
+    return std::nullopt;
+  Round round;
+  std::vector<double> assigned;
+  while (round.shown < routines) {
+    auto event = (*evaluator)->NextEvent(std::chrono::seconds(120));
+    if (!event.ok()) {
+      std::fprintf(stderr, "routine_round_bench: %s\n", event.error().ToString().c_str());
+      return std::nullopt;
+    }
+    if ((*event)["name"] != "candidates.assigned") continue;
+    const double at = std::chrono::duration<double>(Clock::now() - start).count();
+    const auto order = (*event)["data"]["order"].size();
+    for (std::size_t k = static_cast<std::size_t>(round.shown); k < order; ++k)
+      assigned.push_back(at);
+    round.shown = static_cast<int>(std::max<std::size_t>(order, round.shown));
+  }
+  round.first = assigned.front();
+  round.last = assigned.back();
+  const std::string after = HttpGet(port, "/metrics");
+  round.dance = Metric(after, "odori_routine_dance_seconds_total") -
+                Metric(before, "odori_routine_dance_seconds_total");
+  round.render = Metric(after, "odori_routine_render_seconds_total") -
+                 Metric(before, "odori_routine_render_seconds_total");
+  round.danced = static_cast<int>(Metric(after, "odori_routines_danced_total") -
+                                  Metric(before, "odori_routines_danced_total"));
+  // Closed so that the next round starts on a quiet server; a refusal changes nothing measured.
+  (void)(*op)->Request("session.control", {{"session", session}, {"action", "close"}});
+  (*evaluator)->Close();
+  (*op)->Close();
+  return round;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int routines = 8, length = 6, rounds = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    const int v = std::atoi(argv[i + 1]);
+    if (flag == "--routines")
+      routines = v;
+    else if (flag == "--length")
+      length = v;
+    else if (flag == "--rounds")
+      rounds = v;
+    else {
+      std::fprintf(stderr, "usage: routine_round_bench [--routines N] [--length N] [--rounds N]\n");
+      return 2;
+    }
+  }
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("odori-routine-round-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string db = (dir / "odori.sqlite").string();
+  if (std::system(
+          (std::string(ODORI_BENCH_ODORI) + " space demo --db " + db + " >/dev/null").c_str()) !=
+      0) {
+    std::fprintf(stderr, "routine_round_bench: odori space demo failed\n");
+    return 1;
+  }
+  const odori::bench::Child server = odori::bench::Spawn(
+      {ODORI_BENCH_ODORI, "serve", "--db", db, "--port", "0", "--operator-token", kOperatorToken},
+      "odori: serving on http://127.0.0.1:");
+  const std::string url = "ws://127.0.0.1:" + std::to_string(server.port) + "/ws";
+  // Routines are composed from scored postures: a posture session scored by simulated
+  // evaluators leaves them.
+  std::string space;
+  {
+    odori::client::ProtocolClient::Options o;
+    o.url = url;
+    o.token = kOperatorToken;
+    auto op = odori::client::ProtocolClient::Connect(o);
+    json limbs = json::array();
+    if (op.ok())
+      if (auto spaces = (*op)->Request("space.list"); spaces.ok() && !(*spaces)["spaces"].empty()) {
+        space = (*spaces)["spaces"][0]["space"].get<std::string>();
+        for (const json& l : (*spaces)["spaces"][0]["limbs"])
+          if (l.value("free", false) && l.value("elements", 0) > 1) limbs.push_back(l["limb"]);
+      }
+    std::string session;
+    if (!space.empty() && !limbs.empty())
+      if (auto created = (*op)->Request("session.create", {{"space", space},
+                                                           {"limbs", limbs},
+                                                           {"population", 6},
+                                                           {"generations", 1},
+                                                           {"seed", 1}});
+          created.ok() && (*op)
+                              ->Request("session.control",
+                                        {{"session", (*created)["session"]}, {"action", "start"}})
+                              .ok())
+        session = (*created)["session"].get<std::string>();
+    odori::bots::BotOptions bots;
+    bots.url = url;
+    bots.session = session;
+    bots.operator_token = kOperatorToken;
+    bots.count = 2;
+    if (session.empty() || !odori::bots::RunBots(bots).ok()) space.clear();
+  }
+  if (space.empty()) {
+    odori::bench::Stop(server);
+    std::fprintf(stderr, "routine_round_bench: no scored postures to compose routines from\n");
+    return 1;
+  }
+  std::printf(
+      "routine rounds: %d routines of %d steps, each danced in Bullet and rendered as a "
+      "video before an evaluator sees it; %d rounds, 2 cores, one evaluator over the "
+      "protocol\n",
+      routines, length, rounds);
+  std::vector<double> first, last, dance, render;
+  for (int r = 0; r < rounds; ++r) {
+    const auto round = RunRound(url, server.port, space, routines, length, 100 + r);
+    if (!round) {
+      odori::bench::Stop(server);
+      return 1;
+    }
+    std::printf(
+        "  round %d: first routine shown at %.2f s, all %d at %.2f s; the server danced "
+        "%d routines in %.2f s and drew their videos in %.2f s (one thread for both, "
+        "the videos on the render workers)\n",
+        r + 1, round->first, round->shown, round->last, round->danced, round->dance, round->render);
+    first.push_back(round->first);
+    last.push_back(round->last);
+    dance.push_back(round->danced > 0 ? round->dance / round->danced : 0.0);
+    render.push_back(round->danced > 0 ? round->render / round->danced : 0.0);
+  }
+  odori::bench::Stop(server);
+  fs::remove_all(dir);
+  std::printf(
+      "per routine (median over rounds): %.2f s planning and dancing, %.2f s drawing its "
+      "video\n",
+      Median(dance), Median(render));
+  std::printf("BM_RoutineRoundFirstShown  %.2f s (median of %d rounds)   target < 2 s\n",
+              Median(first), rounds);
+  std::printf("BM_RoutineRoundAllShown    %.2f s (median of %d rounds)   target < 5 s\n",
+              Median(last), rounds);
+  return 0;
+}
