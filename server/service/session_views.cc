@@ -7,6 +7,8 @@
 
 #include "server/service/candidate_images.h"
 #include "server/session/panel_agreement.h"
+#include "server/session/session_command.h"
+#include "server/session/session_command.h"
 #include "server/session/session_export.h"
 
 namespace odori::service {
@@ -180,18 +182,9 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
     out["panel_agreement"] = SessionAgreementJson(e);
   }
   out["candidates"] = candidates;
-  if (e.routine_rounds()) {
-    const session::RoutineRoundsConfig& r = e.config().routines;
-    out["routines"] = {{"length", r.length},
-                       {"tau", r.tau},
-                       {"alpha", r.alpha},
-                       {"gamma", r.gamma},
-                       {"step", r.step},
-                       {"smoothness", r.smoothness},
-                       {"warmup", r.warmup},
-                       {"repeat_cost", r.repeat_cost},
-                       {"repeat_window", r.repeat_window}};
-  }
+  // A routine session's settings, as its journal keeps them.
+  if (e.routine_rounds())
+    out["routines"] = json::parse(session::ConfigToJson(e.config()))["routines"];
   return out.dump();
 }
 
