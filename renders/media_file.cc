@@ -181,7 +181,7 @@ Result<std::unique_ptr<MediaFileWriter>> MediaFileWriter::Open(const std::filesy
   v->framerate = rate;
   v->time_base = av_inv_q(rate);
   v->gop_size = std::max(1, static_cast<int>(std::lround(2 * fps)));
-  v->thread_count = 1;  // frames already come from every core; one thread keeps output stable
+  v->thread_count = 2;  // x264 stays deterministic with frame threads (the bytes repeat)
   v->flags |= AV_CODEC_FLAG_BITEXACT;
   if (global_header) v->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* video_options = nullptr;
