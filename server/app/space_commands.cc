@@ -10,6 +10,7 @@
 #include "common/text.h"
 #include "server/app/commands.h"
 #include "server/app/data_paths.h"
+#include "server/app/music_timing.h"
 #include "server/app/played_routine.h"
 #include "server/app/progress.h"
 #include "server/app/robot_files.h"
@@ -274,9 +275,7 @@ struct RoutineArgs {
   double lead_in = 1.0;
   bool keyposes = false;
   double rate = 25;
-  double bpm = 0;
-  std::string beats;
-  int beats_per_step = 1;
+  MusicTimingArgs timing;
   bool fail_on_fall = false;
 };
 
@@ -284,14 +283,8 @@ struct RoutineArgs {
 // saying what was checked. Sets *fell when the robot fell or the simulation blew up.
 Result<space::SampledMotion> PlayedMotion(const OpenedSpace& o, const space::Routine& r,
                                           const RoutineArgs& a, bool* fell) {
-  RoutineTiming timing;
-  timing.bpm = a.bpm;
-  timing.beats_per_step = a.beats_per_step;
-  if (!a.beats.empty()) {
-    ODORI_ASSIGN_OR_RETURN(beats, ReadBeats(a.beats));
-    timing.beats = std::move(beats);
-    timing.beats_source = a.beats;
-  }
+  ODORI_ASSIGN_OR_RETURN(music, ReadMusicTiming(a.timing));
+  const RoutineTiming& timing = music.timing;
   const robot::RobotModel& model = o.robot->model;
   ODORI_ASSIGN_OR_RETURN(keyposes, TimedKeyposes(*o.space, model, r, timing));
   ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(model, std::move(keyposes), {}, {}));
@@ -503,16 +496,11 @@ void AddSpaceCommands(CLI::App& app, Action* action) {
     cmd->add_option("--rate", args->rate, "frames per second of the written trajectory")
         ->check(CLI::Range(1.0, 1000.0))
         ->capture_default_str();
-    cmd->add_option("--bpm", args->bpm, "retime the keyposes to this tempo (beats per minute)")
-        ->check(CLI::Range(1.0, 400.0))
-        ->excludes(keyposes);
-    cmd->add_option("--beats", args->beats,
-                    "retime the keyposes onto the beat times in this file (s)")
-        ->excludes("--bpm")
-        ->excludes(keyposes);
-    cmd->add_option("--beats-per-step", args->beats_per_step, "beats between keyposes")
-        ->check(CLI::Range(1, 64))
-        ->capture_default_str();
+    AddMusicTimingOptions(cmd, &args->timing,
+                          "music (.wav, .flac, .ogg, .mp3): the keyposes go on its beats (or on "
+                          "--beats)");
+    for (const char* timing : {"--bpm", "--beats", "--music"})
+      cmd->get_option(timing)->excludes(keyposes);
     cmd->add_flag("--fail-on-fall", args->fail_on_fall,
                   "write nothing and exit with status 3 if the robot falls in Bullet");
     AddRobotMeshOptions(cmd, &args->target);

@@ -128,6 +128,8 @@ check "webm: VP9 and Opus, the music on the beats" media_check "$work/dancer.web
 fails "webp has no sound" "no sound" "$odori" render routine --db "$db" dancer -o "$work/dancer.webp" --music "$m/clicks.wav" --fps 5
 check "no partial webp" test ! -e "$work/dancer.webp"
 fails "music and tempo" "--bpm" "$odori" play --db "$db" dancer --music "$m/clicks.wav" --bpm 100
+check "export on the music's beats" "$odori" space export-routine --db "$db" dancer --format naoqi --music "$m/clicks.wav" -o "$work/dancer.py"
+check "the script says which beats" grep -q "on the beats of $m/clicks.wav" "$work/dancer.py"
 printf "not audio at all" >"$work/notmusic.wav"
 fails "music unreadable" "--music $work/notmusic.wav" "$odori" play --db "$db" dancer --music "$work/notmusic.wav"
 
