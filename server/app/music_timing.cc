@@ -36,6 +36,7 @@ Result<MusicTiming> ReadMusicTiming(const MusicTimingArgs& a) {
       if (!beats.ok()) return Fail("--music " + a.music, beats.error().ToString());
       out.timing.beats = beats->times;
       out.timing.beats_source = a.music;
+      out.timing.beats_from_music = true;
       out.summary = "keyposes on the beats of " + a.music + " (" +
                     FormatNumber(std::round(beats->bpm * 10) / 10) + " BPM, " +
                     std::to_string(beats->times.size()) + " beats)";

@@ -96,7 +96,7 @@ Result<space::SampledMotion> SampleTrajectory(const space::DanceSpace& space,
 playback::DanceFit FitToMusic(const playback::PlayedRoutine& played, const RoutineTiming& timing,
                               const std::vector<robot::Keypose>& keyposes) {
   std::vector<double> beats = timing.beats;
-  std::string from = "beats";
+  std::string from = timing.beats_from_music ? "music" : "beats";
   const motion::JointTrajectory& t = played.plan.trajectory;
   if (beats.empty() && timing.bpm > 0) {
     beats = playback::TempoBeats(t.t0, t.t0 + t.duration(), timing.bpm);
@@ -113,6 +113,7 @@ playback::DanceFit FitToMusic(const playback::PlayedRoutine& played, const Routi
 
 std::string DanceFitLine(const playback::DanceFit& fit) {
   const char* of = fit.beats_from == "beats"   ? "beats of the beats file"
+                   : fit.beats_from == "music" ? "beats of the music"
                    : fit.beats_from == "tempo" ? "beats of the tempo"
                                                : "keypose times as beats (no music given)";
   char buf[320];

@@ -22,6 +22,7 @@ struct RoutineTiming {
   std::vector<double> beats;  ///< non-empty: keyposes on these beat times (s)
   int beats_per_step = 1;     ///< beats between keyposes
   std::string beats_source;   ///< where the beats came from, for notes
+  bool beats_from_music = false;  ///< tracked in the music `beats_source` names (else a file)
 };
 
 /// Beat times (s) from a text file: numbers separated by spaces, commas or newlines; '#' starts

@@ -18,7 +18,7 @@ struct DanceFitOptions {
 /// How a played routine fits its music and the ground: reported beside balance and human
 /// scores, never part of fitness.
 struct DanceFit {
-  std::string beats_from;               ///< "beats" (a file), "tempo" or "steps" (its own keyposes)
+  std::string beats_from;               ///< "beats" (a file), "music" (tracked in it), "tempo" or "steps" (its own keyposes)
   std::vector<double> music_beats;      ///< s, those within the motion
   std::vector<double> kinematic_beats;  ///< s, of the planned trajectory (every joint)
   double beat_alignment = 0.0;          ///< mean over music beats; NaN without any
