@@ -9,6 +9,8 @@
 # Run as root or with sudo. On a machine that has everything, it only rebuilds what changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache (below) shares objects between clones: paths are hashed relative to the checkout.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 
 # Every dependency is a Debian 12 package.
 PACKAGES=(
@@ -19,7 +21,7 @@ PACKAGES=(
   libsndfile1-dev libssl-dev libtinyxml2-dev libassimp-dev
   libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libswresample-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-jsonschema python3-websockets
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev ccache
 )
 
 # Only the tests need a browser and Node.js (the web client's end-to-end tests drive Debian's
@@ -61,7 +63,8 @@ install_web_test_modules() {
 build() {  # build <preset>
   local preset=$1
   if [[ ! -f "build/$preset/build.ninja" ]]; then
-    cmake --preset "$preset" >/dev/null
+    # ccache keeps compiled objects between builds, so a rebuild compiles only what changed.
+    CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache cmake --preset "$preset" >/dev/null
   fi
   cmake --build --preset "$preset"
 }
