@@ -8,10 +8,11 @@ Result<Image> RenderPosture(SceneRenderer& renderer, const robot::RobotModel& mo
                             const Eigen::VectorXd& q, const PostureView& view) {
   auto scene = BuildScene(model, q, view.scene);
   if (!scene.ok()) return scene.error();
+  const Eigen::AlignedBox3d framed = view.frame ? view.frame->merged(scene->bounds) : scene->bounds;
   auto render = [&](View v, const RenderSettings& settings) {
     const double aspect = static_cast<double>(settings.width) / settings.height;
     const Camera camera =
-        view.camera && !view.sheet ? *view.camera : PresetCamera(v, scene->bounds, aspect);
+        view.camera && !view.sheet ? *view.camera : PresetCamera(v, framed, aspect);
     return renderer.Render(*scene, camera, settings);
   };
   Result<Image> image = Image{};

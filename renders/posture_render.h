@@ -18,6 +18,10 @@ struct PostureView {
   std::optional<Camera> camera;  ///< any camera; overrides the preset view
   RenderSettings settings;
   SceneOptions scene;  ///< e.g. joints to highlight
+  /// The box preset cameras frame (world, metres, the robot on the floor as BuildScene puts
+  /// it), grown to hold this posture; the posture's own bounds when unset. Pictures of several
+  /// postures given the same box show them at the same scale.
+  std::optional<Eigen::AlignedBox3d> frame;
   /// Front, side and three-quarter views side by side, labelled; each panel is a third of the
   /// requested width.
   bool sheet = false;

@@ -50,6 +50,8 @@ std::string RenderService::CacheKey(const RenderJob& job) {
     key << v.camera->position.transpose() << ' ' << v.camera->target.transpose() << ' '
         << v.camera->up.transpose() << ' ' << v.camera->fov_y_deg;
   key << '|';
+  if (v.frame) key << v.frame->min().transpose() << ' ' << v.frame->max().transpose();
+  key << '|' << v.scene.face << '|';
   for (const std::string& j : v.scene.highlight_joints) key << j << ',';
   if (v.scene.root_pose) key << '|' << v.scene.root_pose->matrix().reshaped().transpose();
   key << '|' << v.caption << '|' << (job.raw ? -1 : static_cast<int>(job.format));

@@ -1,5 +1,8 @@
 #include "renders/scene.h"
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -14,6 +17,7 @@ const Eigen::Vector3f kLeft(0.93f, 0.50f, 0.16f);
 const Eigen::Vector3f kRight(0.16f, 0.46f, 0.90f);
 const Eigen::Vector3f kBody(0.85f, 0.85f, 0.83f);
 const Eigen::Vector3f kHighlight(1.0f, 0.84f, 0.10f);
+const Eigen::Vector3f kEye(0.10f, 0.11f, 0.14f);
 
 Eigen::Vector3f ColorOf(const robot::Shape& s) {
   if (s.material == "left") return kLeft;
@@ -80,6 +84,51 @@ Eigen::AlignedBox3d WorldBounds(const robot::Shape& s, const Eigen::Isometry3d& 
   return box;
 }
 
+// The box a link's drawn shapes fill, in the link's own frame.
+Eigen::AlignedBox3d LinkBounds(const robot::Link& link) {
+  Eigen::AlignedBox3d box;
+  for (const robot::Shape& s : link.drawn) {
+    if (s.kind != robot::Shape::Kind::kMesh) {
+      box.extend(WorldBounds(s, s.X_LS));
+    } else if (s.mesh) {
+      Eigen::Affine3d X(s.X_LS);
+      X.scale(ShapeScale(s));
+      box.extend(MeshBounds(*s.mesh, X));
+    }
+  }
+  return box;
+}
+
+// Two eyes on the front (+x) of the head, a little above its middle: which way it faces. The
+// head is the link named "head" in any case; none when there is no such link or it has no shape.
+std::vector<DrawItem> Eyes(const robot::RobotModel& model, const robot::KinematicsData& data) {
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    std::string name = model.links()[l].name;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (name != "head") continue;
+    const Eigen::AlignedBox3d head = LinkBounds(model.links()[l]);
+    if (head.isEmpty()) return {};
+    const Eigen::Vector3d size = head.sizes();
+    const double radius = 0.1 * std::min(size.y(), size.z());
+    std::vector<DrawItem> eyes;
+    for (double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d p_L(head.max().x() - 0.6 * radius,
+                                head.center().y() + side * 0.22 * size.y(),
+                                head.center().z() + 0.12 * size.z());
+      Eigen::Affine3d X(data.X_WL[l] * Eigen::Translation3d(p_L));
+      X.scale(radius);
+      DrawItem eye;
+      eye.kind = robot::Shape::Kind::kSphere;
+      eye.X_WS = X.matrix().cast<float>();
+      eye.color = kEye;
+      eyes.push_back(std::move(eye));
+    }
+    return eyes;
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string_view ViewName(View view) {
@@ -104,8 +153,7 @@ std::optional<View> ParseView(std::string_view name) {
 
 Camera PresetCamera(View view, const Eigen::AlignedBox3d& bounds, double aspect) {
   Camera c;
-  const Eigen::Vector3d center = bounds.center();
-  c.target = center;
+  c.target = bounds.center();
   Eigen::Vector3d direction(1.0, 0.0, 0.12);  // from the target towards the camera
   switch (view) {
     case View::kFront:
@@ -123,12 +171,49 @@ Camera PresetCamera(View view, const Eigen::AlignedBox3d& bounds, double aspect)
       break;
   }
   direction.normalize();
-  // Back off until the bounding sphere fits both the vertical and horizontal field of view.
-  const double radius = 0.5 * bounds.diagonal().norm() + 0.02;
-  const double half_v = 0.5 * c.fov_y_deg * std::numbers::pi / 180.0;
-  const double half_h = std::atan(std::tan(half_v) * aspect);
-  const double distance = radius / std::sin(std::min(half_v, half_h)) * 1.05;
-  c.position = center + distance * direction;
+  // The camera's own axes: right and up in the picture.
+  Eigen::Vector3d right = (-direction).cross(c.up);
+  if (right.norm() < 1e-9) right = (-direction).cross(Eigen::Vector3d::UnitX());
+  right.normalize();
+  const Eigen::Vector3d up = right.cross(-direction);
+  // Tangents of the half-angles the box may fill: the picture less the margin on each side.
+  const double fill = 1.0 - 2.0 * kFrameMargin;
+  const double tan_v = std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180.0) * fill;
+  const double tan_h = tan_v * aspect;
+  const std::array<Eigen::Vector3d, 8> corners = [&] {
+    std::array<Eigen::Vector3d, 8> out;
+    for (int k = 0; k < 8; ++k)
+      out[static_cast<std::size_t>(k)] =
+          bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+    return out;
+  }();
+  // Back off until every corner of the box is inside the filled part of the picture.
+  auto fit = [&] {
+    double d = 0.05;
+    for (const Eigen::Vector3d& corner : corners) {
+      const Eigen::Vector3d o = corner - c.target;
+      const double toward = o.dot(direction);
+      d = std::max(
+          {d, toward + std::abs(o.dot(right)) / tan_h, toward + std::abs(o.dot(up)) / tan_v});
+    }
+    return d;
+  };
+  double distance = fit();
+  // Aim at the middle of the box's projection and fit again: a few rounds settle it.
+  for (int round = 0; round < 3; ++round) {
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (const Eigen::Vector3d& corner : corners) {
+      const Eigen::Vector3d o = corner - c.target;
+      const double depth = distance - o.dot(direction);
+      x0 = std::min(x0, o.dot(right) / depth);
+      x1 = std::max(x1, o.dot(right) / depth);
+      y0 = std::min(y0, o.dot(up) / depth);
+      y1 = std::max(y1, o.dot(up) / depth);
+    }
+    c.target += distance * (0.5 * (x0 + x1) * right + 0.5 * (y0 + y1) * up);
+    distance = fit();
+  }
+  c.position = c.target + distance * direction;
   return c;
 }
 
@@ -238,6 +323,14 @@ Result<Scene> BuildScene(const robot::RobotModel& model, const Eigen::VectorXd& 
     }
   }
   if (scene.items.empty()) return Fail("robot '" + model.name() + "'", "has nothing to draw");
+  if (options.face)
+    for (DrawItem& eye : Eyes(model, data)) {
+      const Eigen::Vector3d c = eye.X_WS.block<3, 1>(0, 3).cast<double>();
+      const double r = eye.X_WS.block<3, 1>(0, 0).norm();
+      scene.bounds.extend(c - Eigen::Vector3d::Constant(r));
+      scene.bounds.extend(c + Eigen::Vector3d::Constant(r));
+      scene.items.push_back(std::move(eye));
+    }
 
   // Stand the robot on the floor: its lowest point at z = 0 (a given root pose stays put).
   const double lift = options.root_pose ? 0.0 : -scene.bounds.min().z();

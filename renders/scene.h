@@ -29,8 +29,14 @@ struct Camera {
   double fov_y_deg = 30.0;
 };
 
+/// Share of the picture's height (or width) left free above and below (or on either side of)
+/// the framed box: the box fills the rest in its tighter dimension.
+inline constexpr double kFrameMargin = 0.05;
+
 /// A preset camera that frames `bounds` (the robot's world bounding box) for an image of the
-/// given aspect ratio (width / height).
+/// given aspect ratio (width / height): aimed at the middle of the box's projection, as near as
+/// lets every corner of the box fit inside the picture less kFrameMargin on each side. Two
+/// pictures framing the same box show the robot at the same scale.
 Camera PresetCamera(View view, const Eigen::AlignedBox3d& bounds, double aspect);
 
 /// The GL clip transform (projection * view) of a camera for an image of the given aspect
@@ -74,6 +80,9 @@ struct SceneOptions {
   /// Where the root link is (a simulated state); without it the robot is lowered so that its
   /// lowest point touches the floor.
   std::optional<Eigen::Isometry3d> root_pose;
+  /// Eyes on the front of the head (the link named "Head", any case), so that a picture shows
+  /// which way the robot faces; a robot without such a link gets none.
+  bool face = true;
 };
 
 /// Poses the robot at configuration q (radians; hands as fractions), lowers it so that its lowest

@@ -255,6 +255,116 @@ TEST(RendererTest, BadSettingsAreErrors) {
   EXPECT_FALSE(SharedRenderer().Render(*scene, Camera{}, huge).ok());
 }
 
+// The picture as a server sends it: drawn, encoded as PNG and read back.
+Image ThroughPng(const Eigen::VectorXd& q, PostureView view) {
+  view.settings.floor = false;
+  auto image = RenderPosture(SharedRenderer(), Nao(), q, view);
+  EXPECT_TRUE(image.ok()) << image.error().ToString();
+  auto png = EncodeImage(*image, ImageFormat::kPng);
+  EXPECT_TRUE(png.ok());
+  auto back = DecodeImage(*png);
+  EXPECT_TRUE(back.ok());
+  return *back;
+}
+
+TEST(FramingTest, TheRobotFillsMostOfThePictureHeight) {
+  // A standing NAO is taller than wide: the height is the tight dimension. Its bounding box
+  // fills all but kFrameMargin above and below; the silhouette, inside the box, a little less.
+  for (View v : {View::kFront, View::kSide, View::kThreeQuarter}) {
+    PostureView view;
+    view.view = v;
+    view.settings.width = view.settings.height = 400;
+    const Image image = ThroughPng(Standing(), view);
+    const Bounds b = Silhouette(image);
+    const double share = static_cast<double>(b.bottom - b.top + 1) / image.height;
+    EXPECT_GE(share, 0.80) << ViewName(v);
+    EXPECT_LE(share, 1.0 - 2 * kFrameMargin + 0.01) << ViewName(v);
+    // Centred: as much free above as below, and on either side.
+    EXPECT_NEAR(b.top, image.height - 1 - b.bottom, 0.03 * image.height) << ViewName(v);
+    EXPECT_NEAR(b.left, image.width - 1 - b.right, 0.08 * image.width) << ViewName(v);
+  }
+}
+
+TEST(FramingTest, WideRobotsFillTheWidthOfATallPicture) {
+  // Arms out to the sides in a picture taller than wide: the width is the tight dimension.
+  Eigen::VectorXd spread = Standing();
+  spread[*Nao().FindPosition("LShoulderPitch")] = 0.0;
+  spread[*Nao().FindPosition("RShoulderPitch")] = 0.0;
+  spread[*Nao().FindPosition("LShoulderRoll")] = 1.3;
+  spread[*Nao().FindPosition("RShoulderRoll")] = -1.3;
+  PostureView view;
+  view.settings.width = 240;
+  view.settings.height = 480;
+  const Image image = ThroughPng(spread, view);
+  const Bounds b = Silhouette(image);
+  EXPECT_GE(static_cast<double>(b.right - b.left + 1) / image.width, 0.80);
+}
+
+TEST(FramingTest, PosturesFramedWithOneBoxShareTheirScale) {
+  Eigen::VectorXd raised = Standing();
+  raised[*Nao().FindPosition("LShoulderPitch")] = -90 * kDeg;  // the left arm straight up
+  auto down = BuildScene(Nao(), Standing());
+  auto up = BuildScene(Nao(), raised);
+  ASSERT_TRUE(down.ok() && up.ok());
+  PostureView view;
+  view.settings.width = view.settings.height = 320;
+  view.frame = down->bounds.merged(up->bounds);
+  const Image a = ThroughPng(Standing(), view), b = ThroughPng(raised, view);
+  // The same camera: the feet and the right arm's side are where they were, and the standing
+  // robot is smaller than when framed alone (the raised arm needs room).
+  const Bounds feet_a = Silhouette(a, 0, 160), feet_b = Silhouette(b, 0, 160);
+  EXPECT_NEAR(feet_a.bottom, feet_b.bottom, 1);
+  EXPECT_NEAR(feet_a.left, feet_b.left, 1);
+  EXPECT_LT(Silhouette(b).top, Silhouette(a).top - 10);
+  PostureView alone = view;
+  alone.frame.reset();
+  const Bounds own = Silhouette(ThroughPng(Standing(), alone)), shared = Silhouette(a);
+  EXPECT_GT(own.bottom - own.top, shared.bottom - shared.top + 10);
+}
+
+// Pixels about as dark and neutral as the eyes.
+int EyePixels(const Image& image) {
+  int n = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.pixel(x, y);
+      n += p[0] < 70 && p[1] < 70 && p[2] < 80 && std::abs(p[0] - p[2]) < 25 ? 1 : 0;
+    }
+  return n;
+}
+
+TEST(FaceTest, EyesAreOnTheFrontOfTheHeadAndTurnWithIt) {
+  SceneOptions without;
+  without.face = false;
+  auto plain = BuildScene(Nao(), Standing(), without);
+  auto faced = BuildScene(Nao(), Standing());
+  ASSERT_TRUE(plain.ok() && faced.ok());
+  ASSERT_EQ(faced->items.size(), plain->items.size() + 2) << "two eyes";
+  Shot shot;
+  shot.q = Standing();
+  shot.scene = *faced;
+  const Eigen::Vector3d head = InScene(shot, "Head", {0, 0, 0.053});
+  for (std::size_t k : {faced->items.size() - 2, faced->items.size() - 1}) {
+    const Eigen::Vector3d eye = faced->items[k].X_WS.block<3, 1>(0, 3).cast<double>();
+    EXPECT_GT(eye.x(), head.x() + 0.04) << "in front: the robot faces +x";
+    EXPECT_GT(eye.z(), head.z()) << "a little above the head's middle";
+  }
+  // Looking left (HeadYaw +90 degrees), the eyes are on the robot's left (+y).
+  Eigen::VectorXd left = Standing();
+  left[*Nao().FindPosition("HeadYaw")] = 90 * kDeg;
+  auto turned = BuildScene(Nao(), left);
+  ASSERT_TRUE(turned.ok());
+  for (std::size_t k : {turned->items.size() - 2, turned->items.size() - 1})
+    EXPECT_GT(turned->items[k].X_WS(1, 3), head.y() + 0.04);
+  // Seen from the front the eyes show as dark pixels the robot without them lacks.
+  PostureView front;
+  front.settings.width = front.settings.height = 320;
+  PostureView no_face = front;
+  no_face.scene.face = false;
+  EXPECT_GT(EyePixels(ThroughPng(Standing(), front)),
+            EyePixels(ThroughPng(Standing(), no_face)) + 30);
+}
+
 TEST(ImageIoTest, FormatsEncodeAndDecodeAtTheirSize) {
   const Shot shot = Take(Standing(), View::kFront, true);
   for (ImageFormat f : {ImageFormat::kPng, ImageFormat::kJpeg, ImageFormat::kWebp}) {
