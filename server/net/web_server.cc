@@ -294,8 +294,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       // /renders/<session>.<candidate>.<png|webp|json>: a posture's picture, a routine's video
       // or its playback report
       const std::string id = path.substr(renders.size(), ext - renders.size());
+      const service::PictureQuery picture{QueryParam(query, "view"), QueryParam(query, "w"),
+                                          QueryParam(query, "h"), QueryParam(query, "frame")};
       server_->service->GetRender(
-          token, id, path.substr(ext + 1), QueryParam(query, "view"),
+          token, id, path.substr(ext + 1), picture,
           [self = shared_from_this(), request = std::move(request)](service::HttpReply reply) {
             self->Reply(request, std::move(reply), "private, max-age=3600");
           });

@@ -39,4 +39,23 @@ std::vector<const space::Posture*> PracticePostures(const space::DanceSpace& spa
   return items;
 }
 
+std::optional<session::Genome> LearnedParents(const space::DanceSpace& space,
+                                              const session::Genome& genome) {
+  session::Genome parents = genome;
+  bool imagined = false;
+  for (space::ElementId& id : parents) {
+    // Parents have smaller ids than their children, so the walk ends.
+    for (int step = 0; step < 1 << 20; ++step) {
+      const std::optional<space::ElementRef> at = space.FindElement(id);
+      if (!at) return std::nullopt;
+      const space::ElementTable& table = space.elements(at->limb);
+      if (table.origin(at->row) == space::Origin::kLearned) break;
+      imagined = true;
+      id = table.source(at->row);
+    }
+  }
+  if (!imagined) return std::nullopt;
+  return parents;
+}
+
 }  // namespace odori::service

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,11 @@ void AddImageUrls(const std::string& session, bool routines,
 /// teaches the scale without biasing the real items); at most `config.practice`.
 std::vector<const space::Posture*> PracticePostures(const space::DanceSpace& space,
                                                     const session::SessionConfig& config);
+
+/// The learned elements an imagined posture came from: `genome` with each imagined element
+/// replaced by its first learned ancestor (parent of parent ... until a learned one); nullopt
+/// when every element of it is learned, or an element is not in the space.
+std::optional<session::Genome> LearnedParents(const space::DanceSpace& space,
+                                              const session::Genome& genome);
 
 }  // namespace odori::service

@@ -1,8 +1,12 @@
 #include "server/service/candidate_pictures.h"
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 
 #include "renders/render_service.h"
+#include "server/service/candidate_images.h"
 #include "server/session/routine_rounds.h"
 #include "server/space/robot_pose.h"
 
@@ -13,7 +17,48 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// A side in pixels: digits only, within the limits; nullopt otherwise.
+std::optional<int> Side(std::string_view text) {
+  int n = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() ||
+      n < kMinPictureSide || n > kMaxPictureSide)
+    return std::nullopt;
+  return n;
+}
+
 }  // namespace
+
+Result<PictureSize> ParsePictureSize(std::string_view w, std::string_view h, PictureSize fallback) {
+  const std::string limits =
+      std::to_string(kMinPictureSide) + " to " + std::to_string(kMaxPictureSide);
+  std::optional<int> width, height;
+  if (!w.empty() && !(width = Side(w)))
+    return Fail("w", "must be a whole number of pixels from " + limits + ", not '" +
+                         std::string(w.substr(0, 20)) + "'");
+  if (!h.empty() && !(height = Side(h)))
+    return Fail("h", "must be a whole number of pixels from " + limits + ", not '" +
+                         std::string(h.substr(0, 20)) + "'");
+  // One side alone: the other follows the default aspect ratio.
+  const double aspect = static_cast<double>(fallback.width) / fallback.height;
+  auto held = [](double side) {
+    return std::clamp(static_cast<int>(std::lround(side)), kMinPictureSide, kMaxPictureSide);
+  };
+  if (width && !height) height = held(*width / aspect);
+  if (height && !width) width = held(*height * aspect);
+  if (!width) return fallback;
+  return PictureSize{*width, *height};
+}
+
+std::vector<session::Genome> CandidatePictures::FramedWith(const LiveSession& s,
+                                                           const session::Genome& candidate) {
+  std::vector<session::Genome> frame{candidate};
+  if (const space::Posture* base = s.space->space->FindPosture(s.engine->config().base))
+    frame.push_back(base->elements);
+  if (auto parents = LearnedParents(*s.space->space, candidate))
+    frame.push_back(std::move(*parents));
+  return frame;
+}
 
 void CandidatePictures::Prerender(const LiveSession& s) {
   if (!renders_) return;
@@ -24,24 +69,38 @@ void CandidatePictures::Prerender(const LiveSession& s) {
   }
   const renders::View view = renders::ParseView(view_).value_or(renders::View::kThreeQuarter);
   for (const auto& [cid, genome] : s.engine->candidates())
-    DrawPosture(s, genome, view, true, Now(), [](HttpReply) {});
+    DrawPosture(s, genome, view, default_size(), FramedWith(s, genome), true, Now(),
+                [](HttpReply) {});
 }
 
 void CandidatePictures::DrawPosture(const LiveSession& s, const session::Genome& genome,
-                                    renders::View view, bool highlight, double started,
-                                    std::function<void(HttpReply)> done) {
+                                    renders::View view, PictureSize size,
+                                    const std::vector<session::Genome>& frame, bool highlight,
+                                    double started, std::function<void(HttpReply)> done) {
   const space::DanceSpace& ds = *s.space->space;
-  space::Posture posture;
-  posture.elements = genome;
-  auto q = space::ToConfiguration(ds, s.space->robot->model, ds.PostureRobotValues(posture));
+  const robot::RobotModel& model = s.space->robot->model;
+  auto configuration = [&](const session::Genome& g) {
+    space::Posture posture;
+    posture.elements = g;
+    return space::ToConfiguration(ds, model, ds.PostureRobotValues(posture));
+  };
+  auto q = configuration(genome);
   if (!q.ok()) return done({500, "text/plain; charset=utf-8", q.error().message});
   renders::RenderJob job;
   job.robot_key = s.space_name;
-  job.model = &s.space->robot->model;
+  job.model = &model;
   job.q = std::move(*q);
   job.view.view = view;
-  job.view.settings.width = width_;
-  job.view.settings.height = height_;
+  job.view.settings.width = size.width;
+  job.view.settings.height = size.height;
+  // One box for the postures shown together: the same camera, the same scale.
+  for (const session::Genome& other : frame) {
+    auto q_other = configuration(other);
+    if (!q_other.ok()) continue;
+    auto scene = renders::BuildScene(model, *q_other);
+    if (!scene.ok()) continue;
+    job.view.frame = job.view.frame ? job.view.frame->merged(scene->bounds) : scene->bounds;
+  }
   // Tint what evolution changed: the evolving limbs whose element differs from the base.
   const space::Posture* base = ds.FindPosture(s.engine->config().base);
   for (int l : s.engine->config().limbs)

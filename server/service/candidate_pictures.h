@@ -1,7 +1,10 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "common/result.h"
 #include "server/service/completion_queue.h"
@@ -17,6 +20,30 @@ enum class View;
 }  // namespace odori::renders
 
 namespace odori::service {
+
+/// Limits of a picture's side asked for in its URL (`?w=`, `?h=`), in pixels.
+inline constexpr int kMinPictureSide = 128;
+inline constexpr int kMaxPictureSide = 1600;
+
+/// A posture picture's size in pixels.
+struct PictureSize {
+  int width = 0;
+  int height = 0;
+};
+
+/// What a picture's URL asks for beyond which picture: `?view=`, `?w=`, `?h=` and `?frame=`
+/// (a candidate whose framing the base posture takes), each empty when not given.
+struct PictureQuery {
+  std::string view;
+  std::string width;
+  std::string height;
+  std::string frame;
+};
+
+/// The size a URL asks for: `w` and `h` whole pixels from kMinPictureSide to kMaxPictureSide;
+/// one alone keeps `fallback`'s aspect ratio (the other side held within the limits); neither
+/// gives `fallback`. Error naming `w` or `h` and the value for anything else.
+Result<PictureSize> ParsePictureSize(std::string_view w, std::string_view h, PictureSize fallback);
 
 /// How the server pictures a session's candidates: a posture through the render service (off
 /// screen, kept in its cache), a routine through the showcase (planned, danced in Bullet,
@@ -43,11 +70,21 @@ class CandidatePictures {
   /// The view a posture is seen from unless a request names another.
   [[nodiscard]] const std::string& default_view() const { return view_; }
 
-  /// Draws one posture of the session's space seen from `view` (from the cache when it was
-  /// drawn before), the evolving limbs that differ from the base tinted when `highlight`;
-  /// `done` runs on the service thread with the PNG. Precondition: drawing().
+  /// The default picture size (the server's `--image-size`).
+  [[nodiscard]] PictureSize default_size() const { return {width_, height_}; }
+
+  /// The postures a candidate's pictures are framed with, so that the candidate, the base
+  /// posture and the learned parents shown beside it are at one scale: the candidate, the base
+  /// posture and, when the candidate uses imagined elements, its learned parents.
+  static std::vector<session::Genome> FramedWith(const LiveSession& session,
+                                                 const session::Genome& candidate);
+  /// Draws one posture of the session's space seen from `view` at `size` (from the cache when
+  /// it was drawn before), framed to hold it and every posture of `frame`; the evolving limbs
+  /// that differ from the base tinted when `highlight`; `done` runs on the service thread with
+  /// the PNG. Precondition: drawing().
   void DrawPosture(const LiveSession& session, const session::Genome& genome, renders::View view,
-                   bool highlight, double started, std::function<void(HttpReply)> done);
+                   PictureSize size, const std::vector<session::Genome>& frame, bool highlight,
+                   double started, std::function<void(HttpReply)> done);
   /// The showcase's job for a routine session's candidate (one key per candidate, so that
   /// checking it and showing it share one dance); Error if its postures cannot be posed.
   static Result<RoutineShowcase::Job> RoutineJob(const LiveSession& session,

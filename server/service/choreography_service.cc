@@ -92,9 +92,9 @@ void ChoreographyService::OnClose(const std::shared_ptr<ClientLink>& link) {
 }
 
 void ChoreographyService::GetRender(std::string_view token, std::string_view id,
-                                    std::string_view format, std::string_view view,
+                                    std::string_view format, const PictureQuery& query,
                                     std::function<void(HttpReply)> done) {
-  http_->GetRender(token, id, format, view, std::move(done));
+  http_->GetRender(token, id, format, query, std::move(done));
 }
 
 void ChoreographyService::GetRoutine(std::string_view token, std::string_view space,

@@ -9,6 +9,7 @@
 
 #include "common/result.h"
 #include "protocol/messages.h"
+#include "server/service/candidate_pictures.h"
 #include "server/service/client_link.h"
 #include "server/service/completion_queue.h"
 #include "server/service/http_reply.h"
@@ -73,7 +74,7 @@ class ChoreographyService {
 
   // HTTP (service thread): see HttpHandlers; `done` may run later, on the service thread.
   void GetRender(std::string_view token, std::string_view id, std::string_view format,
-                 std::string_view view, std::function<void(HttpReply)> done);
+                 const PictureQuery& query, std::function<void(HttpReply)> done);
   void GetRoutine(std::string_view token, std::string_view space, std::string_view routine,
                   std::string_view file, std::function<void(HttpReply)> done);
   void GetExport(std::string_view token, std::string_view session, std::string_view file,

@@ -22,7 +22,8 @@ double Now() {
 }  // namespace
 
 void HttpHandlers::GetRender(std::string_view token, std::string_view id, std::string_view format,
-                             std::string_view view_name, std::function<void(HttpReply)> done) {
+                             const PictureQuery& query, std::function<void(HttpReply)> done) {
+  const std::string_view view_name = query.view;
   const double started = Now();
   auto who = parts_.invitations.Authenticate(token);
   if (!who.ok()) return done({401, "text/plain; charset=utf-8", "token: " + who.error().message});
@@ -55,8 +56,14 @@ void HttpHandlers::GetRender(std::string_view token, std::string_view id, std::s
   if (!view)
     return done({400, "text/plain; charset=utf-8",
                  "view: must be front, side, three-quarter or top, not " + std::string(view_name)});
+  auto size = ParsePictureSize(query.width, query.height, parts_.pictures.default_size());
+  if (!size.ok()) return done({400, "text/plain; charset=utf-8", size.error().ToString()});
   const session::Genome* genome = nullptr;
   bool practice = false;
+  std::vector<session::Genome> frame;
+  auto no_candidate = [&](const std::string& c) {
+    return HttpReply{404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + c};
+  };
   if (cid.rfind("practice-", 0) == 0) {
     const std::vector<const space::Posture*> items =
         PracticePostures(*s->space->space, s->engine->config());
@@ -67,18 +74,41 @@ void HttpHandlers::GetRender(std::string_view token, std::string_view id, std::s
     if (n >= 1 && n <= items.size()) genome = &items[n - 1]->elements;
     practice = true;
   }
-  // The base posture, drawn as plainly as a practice item: evaluators compare candidates with it.
+  // The base posture, drawn as plainly as a practice item: evaluators compare candidates with
+  // it, framed as the candidate beside it is.
   if (cid == "base") {
     if (const space::Posture* base = s->space->space->FindPosture(s->engine->config().base))
       genome = &base->elements;
     practice = true;
+    if (!query.frame.empty()) {
+      const session::Genome* beside = s->engine->GenomeOf(query.frame);
+      if (!beside) return done(no_candidate(query.frame));
+      frame = CandidatePictures::FramedWith(*s, *beside);
+    }
   }
-  if (!genome) genome = s->engine->GenomeOf(cid);
-  if (!genome)
-    return done({404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
+  // The learned elements an imagined candidate came from, drawn plainly and framed like it.
+  std::optional<session::Genome> parents;
+  if (cid.rfind("parent-", 0) == 0) {
+    const session::Genome* child = s->engine->GenomeOf(cid.substr(7));
+    if (!child) return done(no_candidate(cid.substr(7)));
+    parents = LearnedParents(*s->space->space, *child);
+    if (!parents)
+      return done({404, "text/plain; charset=utf-8",
+                   "candidate " + cid.substr(7) + " of session " + sid +
+                       " has no imagined element, so no learned parent"});
+    genome = &*parents;
+    frame = CandidatePictures::FramedWith(*s, *child);
+    practice = true;
+  }
+  if (!genome) {
+    genome = s->engine->GenomeOf(cid);
+    if (genome) frame = CandidatePictures::FramedWith(*s, *genome);
+  }
+  if (!genome) return done(no_candidate(cid));
   if (!parts_.pictures.drawing())
     return done({503, "text/plain; charset=utf-8", "rendering is off on this server"});
-  parts_.pictures.DrawPosture(*s, *genome, *view, !practice, started, std::move(done));
+  parts_.pictures.DrawPosture(*s, *genome, *view, *size, frame, !practice, started,
+                              std::move(done));
 }
 
 void HttpHandlers::GetRoutine(std::string_view token, std::string_view space_name,

@@ -46,13 +46,15 @@ class HttpHandlers {
         export_journal_(std::move(export_journal)),
         server_name_(std::move(server_name)) {}
 
-  /// GET /renders/<session>.<candidate>.png?view=<view> for `token` (operator, or an evaluator
-  /// of that session); <candidate> may also be practice-<k>, the session's k-th practice posture;
-  /// an empty view is the server's default. A routine session's candidates are `.webp`: the
-  /// routine planned, danced in Bullet and rendered (and, for operators, `.json`: its playback
-  /// report).
+  /// GET /renders/<session>.<candidate>.png?view=&w=&h= for `token` (operator, or an evaluator
+  /// of that session); <candidate> may also be practice-<k>, the session's k-th practice
+  /// posture, base (the base posture; with `frame=<candidate>`, framed as that candidate's
+  /// pictures are) or parent-<candidate> (the learned elements an imagined candidate came from,
+  /// framed like it). An empty view is the server's default, an empty size its default size (see
+  /// ParsePictureSize). A routine session's candidates are `.webp`: the routine planned, danced
+  /// in Bullet and rendered (and, for operators, `.json`: its playback report).
   void GetRender(std::string_view token, std::string_view id, std::string_view format,
-                 std::string_view view, std::function<void(HttpReply)> done);
+                 const PictureQuery& query, std::function<void(HttpReply)> done);
   /// GET /routines/<space>/<routine>.webp|.json for the operator: the routine planned, danced
   /// in Bullet and rendered (once, then kept): its video, or its balance report.
   void GetRoutine(std::string_view token, std::string_view space, std::string_view routine,

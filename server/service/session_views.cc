@@ -113,6 +113,15 @@ json EvaluatorsJson(const LiveSession& s, const Invitations& invitations) {
   return evaluators;
 }
 
+// A posture candidate made of imagined elements also names the picture of the learned
+// elements they came from ("basic feature retention" is judged against them too).
+void AddParentImage(const LiveSession& s, const std::string& candidate, json* out) {
+  if (s.engine->routine_rounds()) return;
+  const session::Genome* genome = s.engine->GenomeOf(candidate);
+  if (genome && LearnedParents(*s.space->space, *genome))
+    (*out)["parent_image"] = ImageUrl(s.id, "parent-" + candidate, false);
+}
+
 }  // namespace
 
 std::string SessionJson(const LiveSession& s, const Principal& who,
@@ -156,15 +165,18 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   if (who.role == Role::kEvaluator) {
     // Its own candidates, in its own order, and which it has scored.
     if (auto order = e.OrderOf(who.evaluator))
-      for (const std::string& c : *order)
+      for (const std::string& c : *order) {
         candidates.push_back({{"candidate", c},
                               {"image", ImageUrl(s.id, c, routines)},
                               {"scored", e.HasScored(who.evaluator, c)}});
+        AddParentImage(s, c, &candidates.back());
+      }
   } else {
     for (const auto& [c, genome] : e.candidates()) {
       candidates.push_back({{"candidate", c},
                             {e.routine_rounds() ? "postures" : "elements", genome},
                             {"image", ImageUrl(s.id, c, routines)}});
+      AddParentImage(s, c, &candidates.back());
       if (e.config().machine.enabled)
         candidates.back()["scored_by"] = e.MachineScores(c) ? "machine" : "panel";
     }

@@ -392,6 +392,66 @@ class Conformance(unittest.TestCase):
 
     # --- evaluators and roles -------------------------------------------------------------------
 
+    def test_pictures_come_at_the_size_asked_within_limits(self):
+        def png_size(png):
+            self.assertTrue(png.startswith(b"\x89PNG"))
+            return int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+
+        def hits():
+            _, _, text = self.server.http("/metrics")
+            line = next(l for l in text.decode().splitlines() if l.startswith("odori_render_cache_hits_total"))
+            return float(line.split()[-1])
+
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            judge = await self.invite(op, sid)
+            ev = await Client.open(self.server.ws, judge["token"], "evaluator")
+            got = await ev.result({"type": "session.get", "session": sid})
+            image = got["candidates"][0]["image"]
+            token = judge["token"]
+            # The server's own size, then the sizes asked for; one side alone keeps the shape.
+            self.assertEqual(png_size(self.server.http(image, token)[2]), (256, 256))
+            status, _, png = self.server.http(image + "?w=320&h=480", token)
+            self.assertEqual((status, png_size(png)), (200, (320, 480)))
+            self.assertEqual(png_size(self.server.http(image + "?w=640", token)[2]), (640, 640))
+            self.assertEqual(png_size(self.server.http(image + "?h=1600&view=front", token)[2]), (1600, 1600))
+            # A size asked for again comes from the cache.
+            before = hits()
+            self.assertEqual(self.server.http(image + "?w=320&h=480", token)[2], png)
+            self.assertEqual(hits(), before + 1)
+            # Outside the limits, or not a whole number: 400, naming the field and the limits.
+            for query, field in (("w=127", b"w"), ("h=1601", b"h"), ("w=abc", b"w"), ("w=320&h=-5", b"h"),
+                                 ("w=3.5", b"w"), ("w=", None)):
+                status, kind, text = self.server.http(f"{image}?{query}", token)
+                if field is None:
+                    self.assertEqual(status, 200, query)
+                    continue
+                self.assertEqual((status, kind), (400, "text/plain; charset=utf-8"), query)
+                self.assertTrue(text.startswith(field + b":"), text)
+                self.assertIn(b"128 to 1600", text)
+            # The base posture framed as a candidate is, at its size; an unknown candidate is 404.
+            first = got["candidates"][0]["candidate"]
+            status, _, png = self.server.http(f"{got['base_image']}?frame={first}&w=200&h=200", token)
+            self.assertEqual((status, png_size(png)), (200, (200, 200)))
+            self.assertEqual(self.server.http(f"{got['base_image']}?frame=g9c9", token)[0], 404)
+            # An imagined candidate names the learned posture it came from; a learned one has none.
+            for c in got["candidates"]:
+                parent = f"/renders/{sid}.parent-{c['candidate']}.png"
+                if "parent_image" in c:
+                    self.assertEqual(c["parent_image"], parent)
+                    status, _, png = self.server.http(parent + "?w=256", token)
+                    self.assertEqual((status, png_size(png)), (200, (256, 256)))
+                else:
+                    self.assertEqual(self.server.http(parent, token)[0], 404)
+            self.assertTrue(any("parent_image" in c for c in got["candidates"]),
+                            "the demo's first generation has imagined candidates")
+            self.assertEqual(self.server.http(f"/renders/{sid}.parent-g9c9.png", token)[0], 404)
+            await ev.close()
+            await op.close()
+        run(body())
+
     def test_evaluator_roles_images_and_scores(self):
         async def body():
             op = await self.operator()
