@@ -15,6 +15,8 @@
 // - the dashboard without a token says what is missing; its Events panel shows only the selected
 //   session's events, evaluators by name; sessions are listed in natural order (s2 before s10).
 // - the agreement table says what good values are and marks a statistic that means nothing.
+// - pictures are asked for at the size shown times the pixel ratio and drawn at it; a legend names
+//   the colours; B shows the base posture, then an imagined candidate's learned parent.
 // Screenshots of both pages are written to ARTEFACT_DIR.
 
 import { spawn, execFileSync } from 'node:child_process';
@@ -221,9 +223,38 @@ async function evaluatorScoresAGeneration(browser, server) {
     return [Math.round(r.top), Math.round(r.width)];
   }));
   assert.deepEqual(boxes[0], boxes[1], 'side by side, the same size');
+  const shown = await page.evaluate(() => window.odori.state.current);
+  assert.match(await page.locator('#base').getAttribute('src'), new RegExp(`frame=${shown.candidate}`),
+    'the base posture is framed as the candidate beside it is');
   await page.screenshot({ path: path.join(artefacts, 'evaluator-compare.png') });
+  if (shown.parent_image) {
+    // An imagined candidate: the button (as B) goes on to the learned posture it came from.
+    await page.locator('#compare').click();
+    await page.locator('#base-caption', { hasText: 'Learned parent' }).waitFor(WAIT);
+    assert.match(await page.locator('#base').getAttribute('src'), new RegExp(`\\.parent-${shown.candidate}\\.png\\?`));
+    await page.waitForFunction(() => {
+      const img = document.getElementById('base');
+      return img.complete && img.naturalWidth > 0;
+    }, null, WAIT);
+    await page.screenshot({ path: path.join(artefacts, 'evaluator-parent.png') });
+  }
   await page.locator('#compare').click();
   assert.equal(await page.locator('#base-figure').isVisible(), false, 'the button puts it away again');
+
+  // The picture is asked for at the size it is shown (this screen's pixel ratio is 1), and a
+  // legend names the colours the renderer uses.
+  const asked = await page.evaluate(() => {
+    const img = document.getElementById('candidate');
+    const u = new URL(img.src);
+    return { w: u.searchParams.get('w'), h: u.searchParams.get('h'), css: img.getBoundingClientRect().width };
+  });
+  assert.equal(asked.w, asked.h);
+  assert.ok(Number(asked.w) >= asked.css && Number(asked.w) < asked.css * 1.6,
+    `a picture shown ${asked.css}px wide is asked for at ${asked.w}px`);
+  assert.ok(await page.locator('#legend').isVisible(), 'the legend is shown beside the picture');
+  const legend = await page.locator('#legend li:visible').allTextContents();
+  for (const name of ['left side', 'right side', 'limbs changed from the base posture', 'their joints', 'eyes'])
+    assert.ok(legend.some((t) => t.includes(name)), `the legend names ${name} (${legend})`);
 
   let scored = 0;
   const byMouse = async (retention, innovation, comment) => {
@@ -312,7 +343,9 @@ async function evaluatorScoresAGeneration(browser, server) {
   await tablet.close();
 
   // A phone 360 px wide: each criterion's 1-10 buttons on one row, nothing sticking out.
-  const phone = await browser.newContext({ viewport: { width: 360, height: 740 }, hasTouch: true });
+  // Its screen has three device pixels to a CSS pixel: the picture is asked for, and drawn, that
+  // much larger, rounded up to one of the sizes the server keeps.
+  const phone = await browser.newContext({ viewport: { width: 360, height: 740 }, hasTouch: true, deviceScaleFactor: 3 });
   const phonePage = await phone.newPage();
   await phonePage.goto(link);
   await phonePage.locator('#stage button.value').first().waitFor({ state: 'visible', ...WAIT });
@@ -321,6 +354,18 @@ async function evaluatorScoresAGeneration(browser, server) {
   assert.deepEqual(rowsOfButtons, [1, 1], `each criterion's buttons on one row at 360 px (rows: ${rowsOfButtons})`);
   const sideways = await phonePage.evaluate(() => document.scrollingElement.scrollWidth - window.innerWidth);
   assert.ok(sideways <= 1, `nothing sticks out sideways at 360 px (${sideways}px)`);
+  await phonePage.waitForFunction(() => {
+    const img = document.getElementById('candidate');
+    return img.complete && img.naturalWidth > 0;
+  }, null, WAIT);
+  const sharp = await phonePage.evaluate(() => {
+    const img = document.getElementById('candidate');
+    return { css: img.getBoundingClientRect().width, w: Number(new URL(img.src).searchParams.get('w')), natural: img.naturalWidth };
+  });
+  const steps = [240, 320, 480, 640, 800, 960, 1280, 1600];
+  assert.equal(sharp.w, steps.find((step) => step >= Math.ceil(sharp.css * 3)),
+    `shown ${sharp.css} CSS px wide at a pixel ratio of 3, asked for at ${sharp.w}`);
+  assert.equal(sharp.natural, sharp.w, 'the server drew it at the size asked for');
   await phonePage.screenshot({ path: path.join(artefacts, 'evaluator-phone.png') });
   await phone.close();
   await context.close();

@@ -12,19 +12,19 @@ const token = tokenFromLocation();
 const storageKey = (what) => `odori.${what}.${token.slice(-16)}`;
 
 const state = {
-  session: null, // session.get result
-  items: [], // this generation's candidates in this evaluator's order
-  current: null, // the candidate (or practice item) shown
+  session: null,  // session.get result
+  items: [],      // this generation's candidates in this evaluator's order
+  current: null,  // the candidate (or practice item) shown
   practicing: false,
   practiceIndex: 0,
   view: 0,
-  compare: false, // the base posture shown beside the candidate
-  active: 0, // index of the criterion digits go to
-  drafts: new Map(), // candidate -> {values: {name: n}, comment}
-  outbox: new Outbox(storageKey('outbox')), // scores not yet acknowledged
-  saved: new Set(), // candidates acknowledged in this generation
-  message: '', // what became of the last score
-  closed: '', // why this link admits no one (then nothing else is shown)
+  beside: '',  // what is shown beside the candidate: '', 'base' or 'parent' (its learned parent)
+  active: 0,   // index of the criterion digits go to
+  drafts: new Map(),                         // candidate -> {values: {name: n}, comment}
+  outbox: new Outbox(storageKey('outbox')),  // scores not yet acknowledged
+  saved: new Set(),                          // candidates acknowledged in this generation
+  message: '',                               // what became of the last score
+  closed: '',  // why this link admits no one (then nothing else is shown)
 };
 
 const connection = token
@@ -94,8 +94,9 @@ async function refresh() {
 // scoring goes on with pictures through a short loss of the network.
 const preloaded = new Set();
 function preload(s) {
-  for (const item of [...s.practice, ...s.candidates, ...(s.base_image ? [{ image: s.base_image }] : [])]) {
-    const src = withToken(item.image, token);
+  const size = s.base_image ? state.pictureSize || pictureSize($('candidate')) : '';
+  for (const item of [...s.practice, ...s.candidates]) {
+    const src = withToken(item.image, token, {w: size, h: size});
     if (preloaded.has(src)) continue;
     preloaded.add(src);
     new Image().src = src;
@@ -238,13 +239,59 @@ function renderStrip() {
   );
 }
 
+// Pictures are asked for at the size they are shown times the screen's pixel ratio, rounded up
+// to one of a few sizes so that the server's cache and the browser's serve them again.
+const PICTURE_STEPS = [240, 320, 480, 640, 800, 960, 1280, 1600];
+function pictureSize(img) {
+  const shown = img.getBoundingClientRect().width || img.width;
+  const wanted = Math.ceil(shown * (window.devicePixelRatio || 1));
+  return String(
+      PICTURE_STEPS.find((step) => step >= wanted) || PICTURE_STEPS[PICTURE_STEPS.length - 1]);
+}
+state.pictureSize = '';
+
+// What B and the button go through for this candidate: nothing beside it, the base posture,
+// and for an imagined candidate the learned posture it came from.
+function besideChoices(c) {
+  const s = state.session;
+  if (!s || !s.base_image || !c || c.practice) return [''];
+  return c.parent_image ? ['', 'base', 'parent'] : ['', 'base'];
+}
+function nextBeside() {
+  const choices = besideChoices(state.current);
+  state.beside = choices[(Math.max(0, choices.indexOf(state.beside)) + 1) % choices.length];
+}
+
 function renderItem() {
   const s = state.session;
   const c = state.current;
   const views = s.views;
   const view = views[state.view % views.length];
   const img = $('candidate');
-  const src = withToken(c.image, token, { view: view === views[0] ? '' : view });
+  // The base posture (or the learned parent) beside the candidate, in the same view and framing
+  // ("basic feature retention" is judged against it); not beside practice items, which are
+  // learned postures themselves.
+  const choices = besideChoices(c);
+  // A candidate without a learned parent shows the base posture instead.
+  const beside = choices.includes(state.beside) ? state.beside :
+      state.beside && choices.includes('base')  ? 'base' :
+                                                  '';
+  $('compare').hidden = choices.length < 2;
+  $('compare').setAttribute('aria-pressed', String(!!beside));
+  $('compare-label').textContent =
+      beside === 'parent' ? 'Learned parent beside it' : 'Base posture beside it';
+  $('pair').classList.toggle('compare', !!beside);
+  $('base-figure').hidden = !beside;
+  $('candidate-caption').hidden = !beside;
+  $('candidate-caption').textContent = `Candidate ${c.candidate}`;
+  $('base-caption').textContent =
+      beside === 'parent' ? 'Learned parent (what it was imagined from)' : 'Base posture';
+  // A routine is a video at the server's size; a posture is drawn at the size shown.
+  const posture = view !== 'motion';
+  const size = posture ? pictureSize(img) : '';
+  if (posture) state.pictureSize = size;
+  const picture = {view: view === views[0] ? '' : view, w: size, h: size};
+  const src = withToken(c.image, token, picture);
   if (img.dataset.src !== src) {
     img.dataset.src = src;
     img.src = src;
@@ -253,24 +300,23 @@ function renderItem() {
   img.alt = view === 'motion'
     ? `Candidate ${c.candidate}: the robot dancing the routine, in simulation`
     : `${c.practice ? 'Practice posture' : `Candidate ${c.candidate}`}, ${view} view`;
-  // The base posture beside the candidate, in the same view ("basic feature retention" is judged
-  // against it); not beside practice items, which are learned postures themselves.
-  const compare = state.compare && !!s.base_image && !c.practice;
-  $('compare').hidden = !s.base_image || c.practice;
-  $('compare').setAttribute('aria-pressed', String(compare));
-  $('pair').classList.toggle('compare', compare);
-  $('base-figure').hidden = !compare;
-  $('candidate-caption').hidden = !compare;
-  $('candidate-caption').textContent = `Candidate ${c.candidate}`;
-  if (compare) {
+  if (beside) {
     const base = $('base');
-    const baseSrc = withToken(s.base_image, token, { view: view === views[0] ? '' : view });
+    const baseSrc = beside === 'parent' ?
+        withToken(c.parent_image, token, picture) :
+        withToken(s.base_image, token, {...picture, frame: c.candidate});
     if (base.dataset.src !== baseSrc) {
       base.dataset.src = baseSrc;
       base.src = baseSrc;
     }
-    base.alt = `The base posture, ${view} view`;
+    base.alt = beside === 'parent' ?
+        `The learned posture candidate ${c.candidate} was imagined from, ${view} view` :
+        `The base posture, ${view} view`;
   }
+  // The legend names what the picture's colours mean; practice items have nothing tinted.
+  $('legend').hidden = !posture;
+  for (const item of $('legend').querySelectorAll('[data-when="changed"]'))
+    item.hidden = !!c.practice;
   fill(
     $('views'),
     views.length < 2 ? [] : views.map((v, i) =>
@@ -372,8 +418,16 @@ $('scoring').addEventListener('submit', (e) => {
   submit();
 });
 $('compare').addEventListener('click', () => {
-  state.compare = !state.compare;
+  nextBeside();
   render();
+});
+// A wider or narrower window (or another screen) may want pictures of another size.
+let resizeTimer = null;
+window.addEventListener('resize', () => {
+  clearTimeout(resizeTimer);
+  resizeTimer = setTimeout(() => {
+    if (state.current && !$('stage').hidden) render();
+  }, 150);
 });
 $('comment').addEventListener('input', (e) => {
   if (state.current) draftOf(state.current.candidate).comment = e.target.value;
@@ -418,7 +472,7 @@ document.addEventListener('keydown', (e) => {
     e.preventDefault();
     render();
   } else if (e.key === 'b' || e.key === 'B') {
-    state.compare = !state.compare;
+    nextBeside();
     e.preventDefault();
     render();
   } else if (e.key === 'Enter') {
