@@ -186,6 +186,13 @@ class Conformance(unittest.TestCase):
     async def invite(self, op, session, name="judge"):
         return await op.result({"type": "invite.create", "session": session, "name": name})
 
+    async def running_with_judge(self, op):
+        """A new session, started, with one evaluator connected: (session, invitation, client)."""
+        sid = await self.new_session(op)
+        await op.result({"type": "session.control", "session": sid, "action": "start"})
+        judge = await self.invite(op, sid)
+        return sid, judge, await Client.open(self.server.ws, judge["token"], "evaluator")
+
     # --- handshake ------------------------------------------------------------------------------
 
     def test_hello_welcome_names_role_and_limits(self):
@@ -404,10 +411,7 @@ class Conformance(unittest.TestCase):
 
         async def body():
             op = await self.operator()
-            sid = await self.new_session(op)
-            await op.result({"type": "session.control", "session": sid, "action": "start"})
-            judge = await self.invite(op, sid)
-            ev = await Client.open(self.server.ws, judge["token"], "evaluator")
+            sid, judge, ev = await self.running_with_judge(op)
             got = await ev.result({"type": "session.get", "session": sid})
             image = got["candidates"][0]["image"]
             token = judge["token"]
@@ -870,10 +874,7 @@ class Conformance(unittest.TestCase):
     def test_a_write_the_database_refuses_is_internal_and_changes_nothing(self):
         async def body():
             op = await self.operator()
-            sid = await self.new_session(op)
-            await op.result({"type": "session.control", "session": sid, "action": "start"})
-            judge = await self.invite(op, sid)
-            ev = await Client.open(self.server.ws, judge["token"], "evaluator")
+            sid, judge, ev = await self.running_with_judge(op)
             first = (await ev.result({"type": "session.get", "session": sid}))["candidates"][0]["candidate"]
             score = {"type": "score.submit", "session": sid, "candidate": first, "score_id": "locked-1",
                      "scores": {PAPER[0]: 6, PAPER[1]: 5}}
