@@ -284,6 +284,7 @@ ClientMessage ParseScoreSubmit(Fields& f, std::string id) {
   m.session = f.Id("session");
   m.candidate = f.Id("candidate");
   m.score_id = f.Id("score_id");
+  if (f.Has("revises")) m.revises = f.Id("revises");
   const json& scores = f.Object("scores");
   if (scores.empty() || scores.size() > kMaxCriteria)
     Fail(f.Path("scores"), "must have 1 to " + std::to_string(kMaxCriteria) + " criteria");
@@ -373,6 +374,8 @@ std::string_view ErrorCodeName(ErrorCode code) {
       return "too_large";
     case ErrorCode::kVersionUnsupported:
       return "version_unsupported";
+    case ErrorCode::kGenerationClosed:
+      return "generation_closed";
     case ErrorCode::kInternal:
       return "internal";
   }
@@ -548,6 +551,7 @@ std::string Serialize(const ClientMessage& message) {
       j["session"] = m.session;
       j["candidate"] = m.candidate;
       j["score_id"] = m.score_id;
+      if (!m.revises.empty()) j["revises"] = m.revises;
       j["scores"] = json::object();
       for (const auto& [name, value] : m.scores) j["scores"][name] = value;
       if (!m.comment.empty()) j["comment"] = m.comment;

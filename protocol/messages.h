@@ -22,6 +22,7 @@ enum class ErrorCode {
   kRateLimited,
   kTooLarge,
   kVersionUnsupported,
+  kGenerationClosed,
   kInternal,
 };
 
@@ -146,12 +147,15 @@ struct InviteRevoke {
 };
 
 /// Evaluator: scores for one candidate it was given. `score_id` is the client's own id for the
-/// score: sending it again is harmless.
+/// score: sending it again is harmless. With `revises`, the score is a new version of the
+/// evaluator's own earlier score of the same candidate in the generation under way, which it
+/// replaces in everything that counts.
 struct ScoreSubmit {
   std::string id;
   std::string session;
   std::string candidate;
   std::string score_id;
+  std::string revises;  ///< the score_id this score revises; empty for a first score
   std::vector<std::pair<std::string, int>> scores;  ///< criterion name -> score
   std::string comment;
 };

@@ -1,5 +1,6 @@
 #include "server/service/choreography_service.h"
 
+#include "common/utc_time.h"
 #include "renders/render_service.h"
 #include "server/service/candidate_pictures.h"
 #include "server/service/http_handlers.h"
@@ -123,7 +124,8 @@ const std::vector<Error>& ChoreographyService::recovery_problems() const {
 Result<std::string> ChoreographyService::PrepareDemo(const std::string& evaluator_name) {
   ODORI_ASSIGN_OR_RETURN(sid, host_->EnsureDemoSession());
   const std::string token = NewToken();
-  session::Invitation invitation{"e" + NewId(), sid, evaluator_name, HashToken(token), false};
+  session::Invitation invitation{"e" + NewId(),    sid,   evaluator_name,
+                                 HashToken(token), false, UtcTimestampNow()};
   ODORI_TRY(host_->StoreInvitationNow(invitation));
   invitations_->Admit(invitation);
   return options_.public_url + "/?token=" + token;

@@ -1,6 +1,7 @@
 #include "server/service/invitations.h"
 
 #include <algorithm>
+#include <tuple>
 
 #include "server/service/tokens.h"
 
@@ -47,6 +48,17 @@ void Invitations::Revoke(const std::string& invite) {
     it = open_.erase(it);
   }
   if (!revoked_.count(invite)) revoked_[invite].id = invite;
+}
+
+std::vector<const session::Invitation*> Invitations::OpenIn(const std::string& session) const {
+  std::vector<const session::Invitation*> out;
+  for (const auto& [hash, invitation] : open_)
+    if (invitation.session == session) out.push_back(&invitation);
+  // Kept by token hash: put back in the order they were made.
+  std::sort(out.begin(), out.end(), [](const session::Invitation* a, const session::Invitation* b) {
+    return std::tie(a->created_at, a->id) < std::tie(b->created_at, b->id);
+  });
+  return out;
 }
 
 std::map<std::string, std::string> Invitations::NamesIn(const std::string& session) const {

@@ -34,6 +34,8 @@ class Invitations {
   [[nodiscard]] bool IsRevoked(const std::string& evaluator) const {
     return revoked_.count(evaluator) > 0;
   }
+  /// The open (not revoked) invitations to `session`, oldest first.
+  [[nodiscard]] std::vector<const session::Invitation*> OpenIn(const std::string& session) const;
   /// How the operator named each evaluator invited to `session`, revoked ones included.
   [[nodiscard]] std::map<std::string, std::string> NamesIn(const std::string& session) const;
 

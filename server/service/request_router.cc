@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/json_writer.h"
+#include "common/utc_time.h"
 #include "protocol/codec.h"
 #include "server/evolve/network_scorer.h"
 #include "server/service/event_fanout.h"
@@ -409,7 +410,8 @@ void RequestRouter::OnInviteCreate(const RequestPtr& r, const protocol::InviteCr
   if (!parts_.host.Find(m.session))
     return r->Fail(ErrorCode::kNotFound, "session: no session " + m.session, "session");
   const std::string token = NewToken();
-  session::Invitation invitation{"e" + NewId(), m.session, m.name, HashToken(token), false};
+  session::Invitation invitation{"e" + NewId(),    m.session, m.name,
+                                 HashToken(token), false,     UtcTimestampNow()};
   parts_.host.StoreInvitation(invitation, [this, r, invitation, token](Result<void> written) {
     if (!written.ok())
       return r->Fail(ErrorCode::kInternal,

@@ -1,5 +1,6 @@
 #include "server/service/session_views.h"
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -7,7 +8,6 @@
 
 #include "server/service/candidate_images.h"
 #include "server/session/panel_agreement.h"
-#include "server/session/session_command.h"
 #include "server/session/session_command.h"
 #include "server/session/session_export.h"
 
@@ -113,6 +113,17 @@ json EvaluatorsJson(const LiveSession& s, const Invitations& invitations) {
   return evaluators;
 }
 
+// Evaluators invited (and not revoked) who have not joined yet: the server keeps the list, so
+// that every operator's dashboard shows it.
+json InvitedJson(const LiveSession& s, const Invitations& invitations) {
+  const std::vector<std::string>& panel = s.engine->panel();
+  json invited = json::array();
+  for (const session::Invitation* i : invitations.OpenIn(s.id))
+    if (std::find(panel.begin(), panel.end(), i->id) == panel.end())
+      invited.push_back({{"invite", i->id}, {"name", i->name}, {"invited_at", i->created_at}});
+  return invited;
+}
+
 }  // namespace
 
 std::string SessionJson(const LiveSession& s, const Principal& who,
@@ -154,12 +165,20 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   if (!routines) out["base_image"] = ImageUrl(s.id, "base", false);
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
-    // Its own candidates, in its own order, and which it has scored.
+    // Its own candidates, in its own order, and which it has scored: with the score as it
+    // stands, so that the page can show it again and send a revision of it.
     if (auto order = e.OrderOf(who.evaluator))
-      for (const std::string& c : *order)
+      for (const std::string& c : *order) {
+        const session::StoredScore* score = e.ScoreOf(who.evaluator, c);
         candidates.push_back({{"candidate", c},
                               {"image", ImageUrl(s.id, c, routines)},
-                              {"scored", e.HasScored(who.evaluator, c)}});
+                              {"scored", score != nullptr}});
+        if (!score) continue;
+        json values = json::object();
+        for (const auto& [name, value] : score->scores) values[name] = value;
+        candidates.back()["score"] = {
+            {"score_id", score->score_id}, {"scores", values}, {"comment", score->comment}};
+      }
   } else {
     for (const auto& [c, genome] : e.candidates()) {
       candidates.push_back({{"candidate", c},
@@ -178,6 +197,7 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
                         {"fitness", e.history()[g].front().fitness}});
     out["best"] = best;
     out["evaluators"] = EvaluatorsJson(s, invitations);
+    out["invited"] = InvitedJson(s, invitations);
     out["agreement"] = AgreementJson(e);
     out["panel_agreement"] = SessionAgreementJson(e);
   }

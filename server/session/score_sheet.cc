@@ -3,6 +3,15 @@
 #include <algorithm>
 
 namespace odori::session {
+namespace {
+
+// A checked score as the sheet keeps it (a first score's `revises` is empty).
+StoredScore Kept(const std::string& evaluator, const protocol::ScoreSubmit& score, int generation) {
+  return {evaluator,     score.candidate, score.score_id, score.scores,
+          score.comment, generation,      score.revises,  {}};
+}
+
+}  // namespace
 
 std::string ScoreSheet::PairKey(const std::string& evaluator, const std::string& candidate) {
   std::string key;
@@ -28,11 +37,21 @@ void ScoreSheet::BeginGeneration() {
 std::size_t ScoreSheet::Record(std::string pair, const std::string& evaluator,
                                const protocol::ScoreSubmit& score, int generation) {
   std::string key = PairKey(evaluator, score.score_id);
-  scores_.emplace(key, StoredScore{evaluator, score.candidate, score.score_id, score.scores,
-                                   score.comment, generation});
+  scores_.emplace(key, Kept(evaluator, score, generation));
   scored_.emplace(std::move(pair), std::move(key));
   --unscored_;
   return ++done_[evaluator];
+}
+
+void ScoreSheet::Revise(const std::string& pair, const std::string& evaluator,
+                        const protocol::ScoreSubmit& score, int generation) {
+  std::string key = PairKey(evaluator, score.score_id);
+  std::string& current = scored_.at(pair);
+  auto old = scores_.extract(current);
+  old.mapped().superseded_by = score.score_id;
+  superseded_.insert(std::move(old));
+  scores_.emplace(key, Kept(evaluator, score, generation));
+  current = std::move(key);
 }
 
 RatingTable ScoreSheet::Ratings(int generation, const std::string& criterion,

@@ -64,8 +64,10 @@ std::string CommandToJson(const Command& command) {
                 .Key("candidate").String(c.score.candidate)
                 .Key("comment").String(c.score.comment)
                 .Key("evaluator").String(c.evaluator)
-                .Key("op").String("score")
-                .Key("score_id").String(c.score.score_id)
+                .Key("op").String("score");
+            // Only on revisions: journals written before them read back the same.
+            if (!c.score.revises.empty()) w.Key("revises").String(c.score.revises);
+            w.Key("score_id").String(c.score.score_id)
                 .Key("scores");
             WriteScores(w, c.score.scores);
             return w.EndObject().Take();
@@ -111,6 +113,7 @@ Result<Command> CommandFromJson(const std::string& text) {
       c.score.candidate = j.at("candidate").get<std::string>();
       c.score.score_id = j.at("score_id").get<std::string>();
       c.score.comment = j.at("comment").get<std::string>();
+      c.score.revises = j.value("revises", std::string());
       auto scores = ScoresOf(j.at("scores"));
       if (!scores.ok()) return Error{"journal command score", scores.error().message};
       c.score.scores = std::move(*scores);

@@ -471,11 +471,37 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
   // A score_id is the evaluator's own: only its own earlier scores can collide with it.
   if (const StoredScore* used = scores_.Find(evaluator, s.score_id)) {
     const StoredScore& prior = *used;
-    if (prior.candidate == s.candidate && prior.scores == s.scores && prior.comment == s.comment)
+    if (prior.candidate == s.candidate && prior.scores == s.scores && prior.comment == s.comment &&
+        prior.revises == s.revises)
       return std::vector<SessionEvent>{};  // the same score again: already counted
     return Refuse(ErrorCode::kConflict,
                   "score_id " + s.score_id + " was used for another of this evaluator's scores",
                   "score_id");
+  }
+  // A revision names the evaluator's own latest score of the candidate, while its generation
+  // is open: once a generation has completed, what was decided from it stays decided.
+  if (!s.revises.empty()) {
+    const StoredScore* revised = scores_.Find(evaluator, s.revises);
+    if (!revised)
+      return Refuse(ErrorCode::kNotFound, "this evaluator has no score " + s.revises, "revises");
+    if (revised->candidate != s.candidate)
+      return Refuse(
+          ErrorCode::kBadRequest,
+          "score " + s.revises + " is of candidate " + revised->candidate + ", not " + s.candidate,
+          "candidate");
+    // A closed session's generation is over too, completed or not.
+    if (revised->generation != generation_ ||
+        history_.size() > static_cast<std::size_t>(generation_) || phase_ == Phase::kClosed)
+      return Refuse(ErrorCode::kGenerationClosed,
+                    "score " + s.revises + " is of generation " +
+                        std::to_string(revised->generation) +
+                        ", which is over: its scores can no longer be revised",
+                    "revises");
+    if (!revised->superseded_by.empty())
+      return Refuse(ErrorCode::kConflict,
+                    "score " + s.revises + " was revised already, by " + revised->superseded_by +
+                        ": a revision names the latest version",
+                    "revises");
   }
   if (phase_ == Phase::kPaused) return Refuse(ErrorCode::kConflict, "the session is paused");
   if (phase_ != Phase::kRunning)
@@ -500,7 +526,7 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
     return Refuse(ErrorCode::kForbidden,
                   "candidate " + s.candidate + " was not given to this evaluator", "candidate");
   std::string pair = ScoreSheet::PairKey(evaluator, s.candidate);
-  if (scores_.HasScored(pair))
+  if (s.revises.empty() && scores_.HasScored(pair))
     return Refuse(ErrorCode::kConflict, "candidate " + s.candidate + " is already scored",
                   "candidate");
   // Exactly the session's criteria, each within its range.
@@ -522,24 +548,30 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
       return Refuse(ErrorCode::kBadRequest, "scores." + c.name + ": is missing",
                     "scores." + c.name);
 
-  const std::size_t done = scores_.Record(std::move(pair), evaluator, s, generation_);
+  // A revision replaces the pair's score; it scores nothing new, so the count stays.
+  std::size_t done = 0;
+  if (s.revises.empty()) {
+    done = scores_.Record(std::move(pair), evaluator, s, generation_);
+  } else {
+    scores_.Revise(pair, evaluator, s, generation_);
+    done = scores_.DoneBy(evaluator);
+  }
   for (const auto& [name, value] : s.scores) Fold(name + "=" + std::to_string(value));
   Fold(s.comment);
+  if (!s.revises.empty()) Fold(s.revises);  // journals before revisions keep their digests
   std::vector<SessionEvent> events;
   // Only the evaluator and operators learn how far one evaluator has got.
-  events.push_back(Emit("score.accepted",
-                        JsonWriter()
-                            .BeginObject()
-                            .Key("candidate").String(s.candidate)
-                            .Key("done").Int(static_cast<std::int64_t>(done))
-                            .Key("evaluator").String(evaluator)
-                            .Key("generation").Int(generation_)
-                            .Key("of").Int(static_cast<std::int64_t>(order->second.size()))
-                            .Key("score_id").String(s.score_id)
-                            .EndObject()
-                            .Take(),
-                        evaluator));
-  FinishGenerationIfComplete(&events);
+  JsonWriter accepted;
+  accepted.BeginObject()
+      .Key("candidate").String(s.candidate)
+      .Key("done").Int(static_cast<std::int64_t>(done))
+      .Key("evaluator").String(evaluator)
+      .Key("generation").Int(generation_)
+      .Key("of").Int(static_cast<std::int64_t>(order->second.size()));
+  if (!s.revises.empty()) accepted.Key("revises").String(s.revises);
+  accepted.Key("score_id").String(s.score_id).EndObject();
+  events.push_back(Emit("score.accepted", accepted.Take(), evaluator));
+  if (s.revises.empty()) FinishGenerationIfComplete(&events);
   return events;
 }
 

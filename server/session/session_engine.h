@@ -131,7 +131,10 @@ class SessionEngine {
   /// A score. score_ids are the evaluator's own (another evaluator may use the same). Resending
   /// the same score_id with the same content (in any later generation too) returns no events
   /// and is accepted (idempotent); other content under the evaluator's used score_id is a
-  /// conflict.
+  /// conflict. A score with `revises` replaces the evaluator's own latest score of the
+  /// candidate in the generation under way (fitness, spread, agreement and the machine's
+  /// lessons see only the latest version; the earlier ones stay in the record); once that
+  /// generation has completed, it is refused with kGenerationClosed.
   std::variant<std::vector<SessionEvent>, Refusal> Score(const std::string& evaluator,
                                                          const protocol::ScoreSubmit& score);
   /// What dancing the current generation's unchecked routines in physics showed (a checked
@@ -179,6 +182,12 @@ class SessionEngine {
   /// Whether the evaluator has scored the candidate in the current generation.
   [[nodiscard]] bool HasScored(const std::string& evaluator, const std::string& candidate) const {
     return scores_.HasScored(ScoreSheet::PairKey(evaluator, candidate));
+  }
+  /// The latest version of the evaluator's score of a candidate of the current generation;
+  /// null if it has none.
+  [[nodiscard]] const StoredScore* ScoreOf(const std::string& evaluator,
+                                           const std::string& candidate) const {
+    return scores_.ScoreOf(ScoreSheet::PairKey(evaluator, candidate));
   }
   /// How many of the current generation's candidates the evaluator has scored.
   [[nodiscard]] std::size_t DoneBy(const std::string& evaluator) const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string_view>
 
 namespace odori::session {
@@ -52,6 +53,50 @@ std::vector<const CandidateResult*> InCreationOrder(const std::vector<CandidateR
   return out;
 }
 
+// Every revised score, each with all its versions in the order they came: which was sent when,
+// and which one counts (the latest). Scores never revised are not listed: scores.csv has them.
+json RevisionsJson(const StoredSession& stored) {
+  struct Version {
+    const ScoreCommand* score;
+    const std::string* at;
+  };
+  // Versions chain by score_id; a chain is named by its evaluator and its first score_id.
+  std::map<std::pair<std::string, std::string>, std::string> first_of;  // (evaluator, id) -> first
+  std::map<std::pair<std::string, std::string>, std::vector<Version>> chains;
+  for (const JournalEntry& e : stored.commands) {
+    const auto* score = std::get_if<ScoreCommand>(&e.command);
+    if (!score) continue;
+    const std::string& evaluator = score->evaluator;
+    std::string first = score->score.score_id;
+    if (auto it = first_of.find({evaluator, score->score.revises});
+        !score->score.revises.empty() && it != first_of.end())
+      first = it->second;
+    first_of[{evaluator, score->score.score_id}] = first;
+    chains[{evaluator, first}].push_back({score, &e.at});
+  }
+  json out = json::array();
+  for (const auto& [key, versions] : chains) {
+    if (versions.size() < 2) continue;
+    json list = json::array();
+    for (std::size_t v = 0; v < versions.size(); ++v) {
+      const protocol::ScoreSubmit& s = versions[v].score->score;
+      json values = json::object();
+      for (const auto& [name, value] : s.scores) values[name] = value;
+      list.push_back({{"score_id", s.score_id},
+                      {"scores", values},
+                      {"comment", s.comment},
+                      {"stored_at", *versions[v].at},
+                      {"counts", v + 1 == versions.size()}});
+    }
+    const std::string& candidate = versions.front().score->score.candidate;
+    out.push_back({{"evaluator", key.first},
+                   {"candidate", candidate},
+                   {"generation", GenerationOfCandidate(candidate).value_or(-1)},
+                   {"versions", list}});
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string ScoresCsv(const std::vector<protocol::Criterion>& criteria,
@@ -59,9 +104,13 @@ std::string ScoresCsv(const std::vector<protocol::Criterion>& criteria,
                       const std::vector<Invitation>& invitations) {
   std::map<std::string, std::string> names;
   for (const Invitation& i : invitations) names[i.id] = i.name;
+  // A version some later score revised is kept, and does not count.
+  std::set<std::pair<std::string, std::string>> revised;  // (evaluator, score_id)
+  for (const RawScore& s : scores)
+    if (!s.revises.empty()) revised.emplace(s.evaluator, s.revises);
   std::string out = "generation,candidate,evaluator,evaluator_name,score_id";
   for (const protocol::Criterion& c : criteria) out += "," + TextCell(c.name);
-  out += ",comment,stored_at\n";
+  out += ",comment,stored_at,revises,latest\n";
   for (const RawScore& s : scores) {
     out += std::to_string(s.generation) + "," + TextCell(s.candidate) + "," +
            TextCell(s.evaluator) + "," + TextCell(names[s.evaluator]) + "," + TextCell(s.score_id);
@@ -70,7 +119,8 @@ std::string ScoresCsv(const std::vector<protocol::Criterion>& criteria,
                              [&](const auto& p) { return p.first == c.name; });
       out += "," + (it == s.scores.end() ? std::string() : std::to_string(it->second));
     }
-    out += "," + TextCell(s.comment) + "," + TextCell(s.at) + "\n";
+    out += "," + TextCell(s.comment) + "," + TextCell(s.at) + "," + TextCell(s.revises) + "," +
+           (revised.count({s.evaluator, s.score_id}) ? "0" : "1") + "\n";
   }
   return out;
 }
@@ -131,6 +181,7 @@ std::string ReportJson(const StoredSession& stored, const SessionEngine& engine)
               {"panel", engine.panel()},
               {"revoked", engine.revoked()},
               {"criteria", criteria},
+              {"revisions", RevisionsJson(stored)},
               {"commands", stored.commands.size()},
               {"final_digest", DigestText(engine.Digest())},
               {"generations", generations}}

@@ -48,9 +48,10 @@ Result<void> SessionJournal::Append(const std::string& session, const JournalEnt
 
 Result<void> SessionJournal::CreateInvitation(const Invitation& i) {
   Statement s(db_->handle(),
-              "INSERT INTO invitation (id, session, name, token_hash) VALUES (?, ?, ?, ?)");
+              "INSERT INTO invitation (id, session, name, token_hash, created_at) VALUES (?, ?, ?, "
+              "?, COALESCE(NULLIF(?, ''), strftime('%Y-%m-%dT%H:%M:%fZ', 'now')))");
   if (!s.ok()) return db_->Failure("create invitation");
-  s.Bind(1, i.id).Bind(2, i.session).Bind(3, i.name).Bind(4, i.token_hash);
+  s.Bind(1, i.id).Bind(2, i.session).Bind(3, i.name).Bind(4, i.token_hash).Bind(5, i.created_at);
   if (!s.Run()) return db_->Failure("create invitation for " + i.session);
   return {};
 }
@@ -120,13 +121,13 @@ Result<std::optional<StoredSession>> SessionJournal::LoadSession(const std::stri
 
 Result<std::vector<Invitation>> SessionJournal::Invitations() {
   Statement s(db_->handle(),
-              "SELECT id, session, name, token_hash, revoked_at IS NOT NULL FROM invitation "
-              "ORDER BY created_at, id");
+              "SELECT id, session, name, token_hash, revoked_at IS NOT NULL, created_at "
+              "FROM invitation ORDER BY created_at, id");
   if (!s.ok()) return db_->Failure("load invitations");
   std::vector<Invitation> out;
   int rc;
   while ((rc = s.Step()) == SQLITE_ROW)
-    out.push_back({s.Text(0), s.Text(1), s.Text(2), s.Text(3), s.Int(4) != 0});
+    out.push_back({s.Text(0), s.Text(1), s.Text(2), s.Text(3), s.Int(4) != 0, s.Text(5)});
   if (rc != SQLITE_DONE) return db_->Failure("load invitations");
   return out;
 }
@@ -173,7 +174,8 @@ Result<std::vector<RawScore>> SessionJournal::Scores(const std::string& session)
                     "scores '" + score->score.candidate + "', which is not a candidate id");
       out.push_back({*generation, std::move(score->score.score_id), std::move(score->evaluator),
                      std::move(score->score.candidate), std::move(score->score.scores),
-                     std::move(score->score.comment), std::move(row.at)});
+                     std::move(score->score.comment), std::move(row.at),
+                     std::move(score->score.revises)});
     }
   } while (rows.size() == static_cast<std::size_t>(kRowsPerRead));
   return out;

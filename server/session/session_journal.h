@@ -38,6 +38,7 @@ struct Invitation {
   std::string name;
   std::string token_hash;
   bool revoked = false;
+  std::string created_at;  ///< when it was made (UTC, ISO 8601); empty: the database's now
 };
 
 /// A raw score as received, for export: read back from its journaled command.
@@ -49,6 +50,7 @@ struct RawScore {
   std::vector<std::pair<std::string, int>> scores;
   std::string comment;
   std::string at;
+  std::string revises;  ///< the score_id of the earlier version this one revised, if any
 };
 
 /// Sessions, their command journal, raw scores and invitations in the odori database. Writes

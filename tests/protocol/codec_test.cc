@@ -78,6 +78,19 @@ TEST(CodecTest, AWholeNumberWrittenWithAFractionIsThatInteger) {
   }
 }
 
+// A revision names the score it replaces; written back, the field is there only when set.
+TEST(CodecTest, AScoreMayReviseAnother) {
+  const auto r = ParseClientMessage(
+      R"({"type":"score.submit","id":"a","session":"s1","candidate":"g0c1","score_id":"k2",)"
+      R"("revises":"k1","scores":{"innovation":7}})");
+  const auto& s = std::get<ScoreSubmit>(Parsed(r));
+  EXPECT_EQ(s.revises, "k1");
+  EXPECT_NE(Serialize(ClientMessage{s}).find(R"("revises":"k1")"), std::string::npos);
+  ScoreSubmit first = s;
+  first.revises.clear();
+  EXPECT_EQ(Serialize(ClientMessage{first}).find("revises"), std::string::npos);
+}
+
 TEST(CodecTest, CriteriaCarryTheirDescriptions) {
   const std::string head =
       R"({"type":"session.create","id":"a","space":"s","limbs":["L1"],"population":4,)"

@@ -41,6 +41,7 @@ inline std::vector<ClientMessage> ClientSamples() {
                       "s1",
                       "c-17",
                       "k-1",
+                      "k-0",
                       {{"innovation", 7}, {"basic feature retention", 9}},
                       "graceful arms"},
           EventsResume{"r9", "s1", 41},

@@ -628,6 +628,98 @@ class Conformance(unittest.TestCase):
         self.assertEqual(replay.returncode, 0, replay.stderr)
         self.assertIn("every digest matches", replay.stdout)
 
+    def test_an_evaluator_revises_its_own_score_while_the_generation_is_open(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op, population=3, generations=2)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            (_, a), (_, b) = await self.panel(op, sid, ["a", "b"])
+            orders = [(await c.event("candidates.assigned"))["data"]["order"] for c in (a, b)]
+
+            def score(order, k, score_id, value, **extra):
+                return {"type": "score.submit", "session": sid, "candidate": order[k],
+                        "score_id": score_id, "scores": {PAPER[0]: value, PAPER[1]: value}, **extra}
+            await a.result(score(orders[0], 0, "a1", 2))
+            await b.result(score(orders[1], 0, "b1", 6))
+            # Revise own: a new version under a new score_id, announced with what it revises,
+            # idempotent by that score_id, and counted once.
+            revised = score(orders[0], 0, "a1r", 9, revises="a1")
+            first = await a.result(revised)
+            self.assertEqual(await a.result(revised), first)
+            accepted = await a.event("score.accepted", score_id="a1r")
+            self.assertEqual((accepted["data"]["revises"], accepted["data"]["done"]), ("a1", 1))
+            got = await a.result({"type": "session.get", "session": sid})
+            mine = next(c for c in got["candidates"] if c["candidate"] == orders[0][0])
+            self.assertEqual(mine["score"], {"score_id": "a1r", "scores": {PAPER[0]: 9, PAPER[1]: 9},
+                                             "comment": ""})
+            got = await op.result({"type": "session.get", "session": sid})
+            self.assertEqual(next(e for e in got["evaluators"] if e["name"] == "a")["scores"], 1)
+            # Revise another's: b's score_id is not among a's scores.
+            other = await a.request(score(orders[0], 0, "a1x", 3, revises="b1"))
+            self.assertEqual((other["code"], other["field"]), ("not_found", "revises"))
+            # A superseded version, or another candidate, is refused too.
+            stale = await a.request(score(orders[0], 0, "a1y", 3, revises="a1"))
+            self.assertEqual((stale["code"], stale["field"]), ("conflict", "revises"))
+            elsewhere = await a.request(score(orders[0], 1, "a1z", 3, revises="a1r"))
+            self.assertEqual((elsewhere["code"], elsewhere["field"]), ("bad_request", "candidate"))
+            # Both finish the generation: the revised candidate's result rests on a's latest
+            # version and b's score, one each.
+            for k in (1, 2):
+                await a.result(score(orders[0], k, f"a{k + 1}", 5))
+                await b.result(score(orders[1], k, f"b{k + 1}", 5))
+            done = await op.event("generation.completed", session=sid, generation=0)
+            result = next(r for r in done["data"]["results"] if r["candidate"] == orders[0][0])
+            b_value = 6 if orders[1][0] == orders[0][0] else 5
+            self.assertEqual(result["criteria"][PAPER[0]]["count"], 2)
+            self.assertAlmostEqual(result["criteria"][PAPER[0]]["final"], (9 + b_value) / 2)
+            # Revise after the generation closed: refused with its own code.
+            late = await a.request(score(orders[0], 0, "a1late", 1, revises="a1r"))
+            self.assertEqual((late["code"], late["field"]), ("generation_closed", "revises"))
+            # The export has both versions with their times, and says which one counts.
+            status, _, csv_text = self.server.http(f"/sessions/{sid}/scores.csv", OPERATOR)
+            self.assertEqual(status, 200)
+            rows = [r for r in csv.DictReader(io.StringIO(csv_text.decode()))
+                    if r["candidate"] == orders[0][0] and r["evaluator_name"] == "a"]
+            self.assertEqual([(r["score_id"], r["revises"], r["latest"]) for r in rows],
+                             [("a1", "", "0"), ("a1r", "a1", "1")])
+            self.assertTrue(all(r["stored_at"] for r in rows))
+            status, _, report = self.server.http(f"/sessions/{sid}/report.json", OPERATOR)
+            revisions = json.loads(report)["revisions"]
+            self.assertEqual(len(revisions), 1)
+            self.assertEqual([(v["score_id"], v["counts"]) for v in revisions[0]["versions"]],
+                             [("a1", False), ("a1r", True)])
+            self.assertTrue(all(v["stored_at"] for v in revisions[0]["versions"]))
+            for client in (a, b, op):
+                await client.close()
+            return sid, result["fitness"]
+        sid, fitness = run(body())
+        # The journal replays the revision: the same digests, so the same fitness.
+        replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
+        self.assertEqual(replay.returncode, 0, replay.stderr)
+        self.assertIn("every digest matches", replay.stdout)
+
+    def test_the_operator_sees_who_is_invited_and_has_not_joined(self):
+        async def body():
+            op = await self.operator()
+            sid = await self.new_session(op)
+            ida = await self.invite(op, sid, "ida")
+            await self.invite(op, sid, "jun")
+            gone = await self.invite(op, sid, "gone")
+            await op.result({"type": "invite.revoke", "session": sid, "invite": gone["invite"]})
+            ev = await Client.open(self.server.ws, ida["token"], "evaluator")
+            # Another operator connection (another browser) sees the same list: the server keeps it.
+            other = await self.operator()
+            got = await other.result({"type": "session.get", "session": sid})
+            self.assertEqual([i["name"] for i in got["invited"]], ["jun"])
+            self.assertRegex(got["invited"][0]["invited_at"], r"^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d")
+            self.assertIn(ida["invite"], got["panel"])
+            # An evaluator does not see the list.
+            mine = await ev.result({"type": "session.get", "session": sid})
+            self.assertNotIn("invited", mine)
+            for c in (ev, other, op):
+                await c.close()
+        run(body())
+
     def test_scores_are_json_integers_and_name_every_criterion(self):
         async def body():
             op = await self.operator()

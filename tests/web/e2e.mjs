@@ -14,7 +14,9 @@
 //   paused, finished and revoked screens say what is happening and show no dead controls;
 // - the dashboard without a token says what is missing; its Events panel shows only the selected
 //   session's events, evaluators by name; sessions are listed in natural order (s2 before s10).
-// - the agreement table says what good values are and marks a statistic that means nothing.
+// - the agreement table says what good values are and marks a statistic that means nothing;
+// - an evaluator reopens a scored candidate from the numbered strip (mouse and keyboard), finds
+//   its choices selected, and changes its score: the export keeps both versions, one counting.
 // Screenshots of both pages are written to ARTEFACT_DIR.
 
 import { spawn, execFileSync } from 'node:child_process';
@@ -355,6 +357,13 @@ async function operatorWatchesLive(browser, server) {
   await dashboard.locator('tr[data-invite] td', { hasText: 'Ms. Tanaka' }).waitFor(WAIT);
   assert.match(await dashboard.locator('tr[data-invite]').innerText(), /has not opened the link/);
   const invite = await dashboard.evaluate(() => window.odori.state.invites.s2[0].invite);
+  // The server keeps who is invited: another browser's dashboard lists her too.
+  const elsewhere = await (await browser.newContext({ viewport: { width: 1400, height: 1000 } })).newPage();
+  await elsewhere.goto(`${server.base}/operator.html#token=${OPERATOR}`);
+  await elsewhere.locator('#sessions button', { hasText: 's2 ·' }).click();
+  await elsewhere.locator(`tr[data-invite="${invite}"] td`, { hasText: 'Ms. Tanaka' }).waitFor(WAIT);
+  assert.match(await elsewhere.locator(`tr[data-invite="${invite}"]`).innerText(), /invited at .*has not opened the link/);
+  await elsewhere.context().close();
   await dashboard.locator('button[data-action="start"]').click();
   await dashboard.locator('#detail .phase.running').waitFor(WAIT);
 
@@ -552,6 +561,65 @@ async function sameLinkInTwoTabs(browser, server) {
   await context.close();
 }
 
+// An evaluator changes its mind: the numbered strip opens a scored candidate with the choices
+// given before, and submitting sends a revision that replaces that score (the export keeps
+// both versions, marks the one that counts); the strip works from the keyboard too.
+async function evaluatorRevisesAScore(browser, server) {
+  const space = call(server, 'space.list', {}).spaces[0];
+  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
+  // A panel of two: the generation stays open after this evaluator has scored all of it.
+  const session = call(server, 'session.create', { space: space.space, limbs, population: 3, generations: 1, seed: 11, panel: 2 }).session;
+  call(server, 'session.control', { session, action: 'start' });
+  const invite = call(server, 'invite.create', { session, name: 'second thoughts' });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const page = await context.newPage();
+  await page.goto(invite.url);
+  await page.locator('#stage button.value').first().waitFor({ state: 'visible', ...WAIT });
+  const order = await page.evaluate(() => window.odori.state.items.map((c) => c.candidate));
+  for (const v of [5, 6, 7]) {
+    await page.keyboard.press(String(v));
+    await page.keyboard.press(String(v));
+    await page.keyboard.press('Enter');
+  }
+  await page.locator('#notice', { hasText: 'scored every candidate' }).waitFor(WAIT);
+  assert.deepEqual(await page.locator('#strip button.dot').allInnerTexts(), ['1', '2', '3'], 'the candidates are numbered');
+  assert.equal(await page.locator('#strip button.dot.saved').count(), 3);
+
+  // With the mouse: the first one opens with its choices, a change replaces its score.
+  await page.locator(`#strip button[data-candidate="${order[0]}"]`).click();
+  await page.locator('#stage:not([hidden]) #submit', { hasText: 'Submit changed score' }).waitFor(WAIT);
+  assert.equal(await page.locator('#item-title').textContent(), `Candidate ${order[0]}`);
+  assert.equal(await page.locator('button.value[aria-checked="true"]').count(), 2, 'its two choices are selected');
+  assert.deepEqual(await page.locator('button.value[aria-checked="true"]').evaluateAll((b) => b.map((x) => x.dataset.value)),
+    ['5', '5'], 'the choices given before are selected');
+  await page.keyboard.press('9');
+  await page.keyboard.press('2');
+  await page.keyboard.press('Enter');
+  await page.locator('#notice', { hasText: `changed score for ${order[0]}` }).waitFor(WAIT);
+  await until(async () => (await page.evaluate(() => window.odori.state.outbox.size)) === 0, 'the revision is acknowledged');
+
+  // With the keyboard: the second one opens with Enter, Escape keeps its score.
+  await page.locator(`#strip button[data-candidate="${order[1]}"]`).focus();
+  await page.keyboard.press('Enter');
+  await page.locator('#stage:not([hidden]) #submit', { hasText: 'Submit changed score' }).waitFor(WAIT);
+  assert.deepEqual(await page.locator('button.value[aria-checked="true"]').evaluateAll((b) => b.map((x) => x.dataset.value)),
+    ['6', '6'], 'the keyboard opens it with its choices too');
+  await page.keyboard.press('Escape');
+  await page.locator('#notice', { hasText: 'scored every candidate' }).waitFor(WAIT);
+  await checkAccessibility(page, 'evaluator page with numbered candidates');
+
+  // The export: both versions of the first score, with times, the latest the one that counts.
+  const rows = await csvRows(server.base, session);
+  const first = rows.filter((r) => r.candidate === order[0]);
+  assert.deepEqual(first.map((r) => [r['basic feature retention'], r.latest, r.revises !== '']),
+    [['5', '0', false], ['9', '1', true]], `both versions, the revision counting (${JSON.stringify(first)})`);
+  assert.ok(first.every((r) => r.stored_at), 'each version has its time');
+  assert.equal(rows.filter((r) => r.candidate === order[1]).length, 1, 'Escape sent nothing');
+  const got = call(server, 'session.get', { session });
+  assert.equal(got.evaluators[0].scores, 3, 'the revised score is counted once');
+  await context.close();
+}
+
 // Two simulated evaluators score a small session: the agreement table says what good values
 // are, and an ICC over too few candidates is not meaningful, not a number to trust.
 async function agreementSaysWhatItMeans(browser, server) {
@@ -676,6 +744,7 @@ for (const [name, test] of [
   ['an evaluator scores routines, each the robot dancing in simulation', evaluatorScoresRoutines],
   ['the dashboard and the evaluator page without a token say what is missing', pagesWithoutAToken],
   ['the same link in two tabs, a pause, the end of the session and a revoked link', sameLinkInTwoTabs],
+  ['an evaluator reopens a scored candidate from the numbered strip and changes its score', evaluatorRevisesAScore],
   ['the agreement table says what good values are and what is not meaningful', agreementSaysWhatItMeans],
   ['the sessions list is in natural order and keeps long names on one line', sessionsInNaturalOrder],
 ]) {

@@ -275,7 +275,7 @@ function renderDetail() {
 function nameOf(s, evaluator) {
   const joined = s.evaluators.find((e) => e.evaluator === evaluator);
   if (joined && joined.name) return joined.name;
-  const invited = (state.invites[s.session] || []).find((i) => i.invite === evaluator);
+  const invited = [...(s.invited || []), ...(state.invites[s.session] || [])].find((i) => i.invite === evaluator);
   return invited ? invited.name : `evaluator ${evaluator.slice(0, 8)}`;
 }
 
@@ -335,6 +335,7 @@ function invitations(s) {
           state.invites[s.session] = [...mine, { name, url: r.url, invite: r.invite }];
           sessionStorage.setItem('odori.invites', JSON.stringify(state.invites));
           renderDetail();
+          refreshSoon(); // the server's list of who is invited now holds her
         } catch (err) {
           alert(err.message);
         }
@@ -358,16 +359,27 @@ function invitations(s) {
             state.invites[s.session] = mine.filter((x) => x !== i);
             sessionStorage.setItem('odori.invites', JSON.stringify(state.invites));
             renderDetail();
+            refreshSoon();
           },
         }, 'Revoke'));
     })),
     h('p', { class: 'hint' }, 'Links are shown only here, once: the server keeps only their hashes.'));
 }
 
+// When an invitation was made, in the browser's own time ("14:05", or "24 Dec 14:05" another day).
+function invitedAt(iso) {
+  const t = new Date(iso);
+  if (Number.isNaN(t.getTime())) return '';
+  const time = t.toLocaleTimeString([], { hour: '2-digit', minute: '2-digit' });
+  return t.toDateString() === new Date().toDateString()
+    ? `at ${time}` : `on ${t.toLocaleDateString([], { day: 'numeric', month: 'short' })} ${time}`;
+}
+
 function progress(s) {
   const total = s.evaluators.reduce((n, e) => n + e.scores, 0);
-  // Evaluators invited from here who have not opened their link yet are on the panel too.
-  const invited = (state.invites[s.session] || []).filter((i) => !s.evaluators.some((e) => e.evaluator === i.invite));
+  // Evaluators invited who have not opened their link yet are on the panel too: the server
+  // keeps the list, so it is the same in every browser.
+  const invited = (s.invited || []).filter((i) => !s.evaluators.some((e) => e.evaluator === i.invite));
   return h('section', { class: 'panel' },
     h('h2', {}, 'Progress', h('span', { class: 'hint', id: 'score-total' }, `${total} scores in all`)),
     s.evaluators.length === 0 && invited.length === 0
@@ -384,7 +396,8 @@ function progress(s) {
                 (e.checks.repeats ? ` · repeats ±${e.checks.repeat_difference.toFixed(1)}` : ''),
               e.checks.flags.map((f) => h('div', { class: 'error' }, `⚑ ${f}`))) : null)),
           invited.map((i) => h('tr', { 'data-invite': i.invite, class: 'invited' },
-            h('td', {}, i.name), h('td', {}, 'invited, has not opened the link yet'), h('td', { class: 'scores' }, 0),
+            h('td', {}, i.name), h('td', { title: `invited at ${i.invited_at}` },
+              `invited ${invitedAt(i.invited_at)}, has not opened the link yet`), h('td', { class: 'scores' }, 0),
             s.evaluators.some((e) => e.checks) ? h('td', {}) : null)))),
     machine(s));
 }

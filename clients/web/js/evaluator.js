@@ -1,6 +1,8 @@
 // The evaluator's page: one candidate at a time, its criteria as buttons, scores kept in an
 // outbox (localStorage) until the server acknowledges them, so a lost connection or a reload
-// never loses a score and resending under the same score_id never counts one twice.
+// never loses a score and resending under the same score_id never counts one twice. The
+// numbered strip of candidates opens any of them again: a scored one shows the score given,
+// and submitting it sends a revision (score.submit with `revises`) while the generation is open.
 
 import { Connection, tokenFromLocation } from './connection.js';
 import { h, fill, withToken, showConnection } from './dom.js';
@@ -23,6 +25,8 @@ const state = {
   drafts: new Map(), // candidate -> {values: {name: n}, comment}
   outbox: new Outbox(storageKey('outbox')), // scores not yet acknowledged
   saved: new Set(), // candidates acknowledged in this generation
+  given: new Map(), // candidate -> its score as the server holds it: {score_id, scores, comment}
+  revising: null, // the scored candidate opened again from the strip, if any
   message: '', // what became of the last score
   closed: '', // why this link admits no one (then nothing else is shown)
 };
@@ -76,8 +80,15 @@ function refreshSoon() {
 
 async function refresh() {
   const s = await connection.request('session.get', { session: connection.welcome.session });
-  if (!state.session || state.session.generation !== s.generation) state.saved.clear();
-  for (const c of s.candidates) if (c.scored) state.saved.add(c.candidate);
+  if (!state.session || state.session.generation !== s.generation) {
+    state.saved.clear();
+    state.given.clear();
+    state.revising = null;
+  }
+  for (const c of s.candidates) {
+    if (c.scored) state.saved.add(c.candidate);
+    if (c.score) state.given.set(c.candidate, c.score);
+  }
   state.session = s;
   state.items = s.candidates;
   preload(s);
@@ -113,13 +124,27 @@ async function send(fields) {
     await connection.request('score.submit', fields);
     state.outbox.remove(fields.score_id);
     state.saved.add(candidate);
-    state.message = `Saved: the server has your score for ${candidate}.`;
+    state.given.set(candidate, { score_id: fields.score_id, scores: fields.scores, comment: fields.comment || '' });
+    state.message = fields.revises
+      ? `Saved: the server has your changed score for ${candidate}; it replaces the one before.`
+      : `Saved: the server has your score for ${candidate}.`;
   } catch (e) {
     if (e.code === 'offline') {
       state.message = 'Offline: your score is kept here and will be sent when the connection is back.';
     } else if (e.code === 'conflict' && !e.field && /\bpaused\b/.test(e.message)) {
       state.message = `Kept here: the session is paused. Your score for ${candidate} is sent when ` +
         'the operator resumes it.';
+    } else if (e.code === 'generation_closed') {
+      // The generation completed before the change arrived: the score given before stands.
+      state.outbox.remove(fields.score_id);
+      state.message = `Not changed: the generation of ${candidate} has completed, so its scores ` +
+        'are final. Your earlier score for it stands.';
+    } else if (e.field === 'revises') {
+      // The score changed meanwhile (another tab): look again at what the server holds.
+      state.outbox.remove(fields.score_id);
+      state.message = `Not changed: your score for ${candidate} was changed elsewhere meanwhile ` +
+        '(is this link open in another tab?). Open it again to see it.';
+      refreshSoon();
     } else if (e.code === 'conflict' && e.field === 'candidate') {
       // This link scored the candidate already, in another tab or window: that score stands.
       state.outbox.remove(fields.score_id);
@@ -152,6 +177,13 @@ function choose() {
     return;
   }
   const open = state.items.find((c) => !state.saved.has(c.candidate) && !pending(c.candidate));
+  // A scored candidate opened again from the strip stays until its change is submitted.
+  const again = state.revising && state.items.find((c) => c.candidate === state.revising);
+  if (again && !pending(again.candidate)) {
+    state.current = again;
+    return;
+  }
+  state.revising = null;
   if (!state.current || state.current.practice || state.saved.has(state.current.candidate) ||
       pending(state.current.candidate) || !state.items.some((c) => c.candidate === state.current.candidate))
     state.current = open || null;
@@ -221,21 +253,64 @@ function toneOf(message) {
   return /^(Saved|Practice done)/.test(message) ? 'ok' : 'warn';
 }
 
+// The generation's candidates as numbered buttons: any of them opens; a scored one shows the
+// score given, to change while the generation is open.
 function renderStrip() {
   if (state.practicing) return fill($('strip'));
+  const running = state.session && state.session.phase === 'running';
+  const focused = document.activeElement && document.activeElement.closest &&
+    document.activeElement.closest('#strip') ? document.activeElement.dataset.candidate : null;
   fill(
     $('strip'),
     state.items.map((c, i) => {
       const mark = state.saved.has(c.candidate) ? 'saved' : pending(c.candidate) ? 'pending' : 'open';
-      const label = { saved: 'saved', pending: 'waiting for the server', open: 'not scored' }[mark];
-      return h('span', {
-        class: `dot ${mark}${state.current && state.current.candidate === c.candidate ? ' current' : ''}`,
+      const label = {
+        saved: running ? 'scored; open it to change your score' : 'scored',
+        pending: 'waiting for the server',
+        open: 'not scored',
+      }[mark];
+      const current = state.current && state.current.candidate === c.candidate;
+      return h('button', {
+        type: 'button',
+        class: `dot ${mark}${current ? ' current' : ''}`,
         title: `${i + 1}: ${c.candidate}, ${label}`,
-        'aria-label': `${i + 1}: ${label}`,
+        'aria-label': `Candidate ${i + 1} of ${state.items.length}: ${label}`,
+        'aria-current': current ? 'true' : null,
         'data-candidate': c.candidate,
-      });
+        disabled: pending(c.candidate) || !running,
+        onclick: () => openCandidate(c.candidate),
+      }, String(i + 1));
     }),
   );
+  if (focused) {
+    const again = $('strip').querySelector(`[data-candidate="${CSS.escape(focused)}"]`);
+    if (again && !again.disabled) again.focus();
+  }
+}
+
+// Shows a candidate chosen from the strip; a scored one with its score selected, so that
+// submitting it again changes that score.
+function openCandidate(candidate) {
+  const c = state.items.find((x) => x.candidate === candidate);
+  if (!c || pending(candidate)) return;
+  const given = state.saved.has(candidate) ? state.given.get(candidate) : null;
+  if (given) {
+    state.drafts.set(candidate, { values: { ...given.scores }, comment: given.comment || '' });
+    state.revising = candidate;
+    state.message = `You scored ${candidate} already: change what you like and submit to replace ` +
+      'that score (Escape keeps it).';
+  } else {
+    state.revising = null;
+    state.message = '';
+  }
+  state.current = c;
+  state.active = 0;
+  state.view = 0;
+  render();
+  // The keyboard goes on from the candidate's first criterion, its choice selected.
+  const first = $('criteria').querySelector('fieldset');
+  const focus = first && (first.querySelector('button.value[aria-checked="true"]') || first.querySelector('button.value'));
+  if (focus) focus.focus();
 }
 
 function renderItem() {
@@ -321,7 +396,8 @@ function renderItem() {
   if (document.activeElement !== comment) comment.value = draft.comment || '';
   const complete = s.criteria.every((k) => draft.values[k.name] !== undefined);
   $('submit').disabled = !complete || (s.phase !== 'running' && !c.practice);
-  $('submit').textContent = c.practice ? 'Next practice posture ' : 'Submit score ';
+  $('submit').textContent = c.practice ? 'Next practice posture '
+    : state.revising === c.candidate ? 'Submit changed score ' : 'Submit score ';
   $('submit').append(h('kbd', {}, 'Enter'));
   $('status').textContent = state.message;
   $('status').dataset.tone = toneOf(state.message);
@@ -359,8 +435,12 @@ function submit() {
     scores: { ...draft.values },
   };
   if (draft.comment) fields.comment = draft.comment;
+  // A change of a score given before names the version it replaces.
+  const given = state.revising === c.candidate ? state.given.get(c.candidate) : null;
+  if (given) fields.revises = given.score_id;
+  state.revising = null;
   state.outbox.add(fields);
-  state.message = `Sending your score for ${c.candidate}…`;
+  state.message = given ? `Sending your changed score for ${c.candidate}…` : `Sending your score for ${c.candidate}…`;
   state.view = 0;
   pickCurrent();
   render();
@@ -392,6 +472,18 @@ $('candidate').addEventListener('error', (e) => {
 $('candidate').addEventListener('load', () => { pictureRetries = 0; });
 
 document.addEventListener('keydown', (e) => {
+  // On the strip, Enter and Space open the candidate (the button's own click).
+  if ((e.key === 'Enter' || e.key === ' ') && e.target instanceof HTMLButtonElement &&
+      e.target.closest('#strip')) return;
+  if (e.key === 'Escape' && state.revising && !(e.target instanceof HTMLTextAreaElement)) {
+    // Leaves the score as it was and goes back to the candidates still to score.
+    state.revising = null;
+    state.message = '';
+    state.current = null;
+    pickCurrent();
+    e.preventDefault();
+    return render();
+  }
   if (!state.session || !state.current || $('stage').hidden) return;
   if (e.target instanceof HTMLTextAreaElement) {
     if (e.key === 'Escape') e.target.blur();

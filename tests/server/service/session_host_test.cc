@@ -247,7 +247,8 @@ TEST_F(SessionHostTest, ARevocationIsJournaledWithTheInvitationsAndSurvivesARest
   ASSERT_NE(s, nullptr);
   const std::string id = s->id;
   for (const char* who : {"e1", "e2"})
-    ASSERT_TRUE(host_->StoreInvitationNow({who, id, who, std::string("hash-") + who, false}).ok());
+    ASSERT_TRUE(
+        host_->StoreInvitationNow({who, id, who, std::string("hash-") + who, false, ""}).ok());
   ASSERT_TRUE(Durably(*s, session::StartCommand{}));
   ASSERT_TRUE(Durably(*s, session::JoinCommand{"e1"}));
   ASSERT_TRUE(Durably(*s, session::JoinCommand{"e2"}));

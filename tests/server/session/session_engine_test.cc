@@ -517,5 +517,87 @@ TEST(SessionEngineTest, AGenerationWhoseWholePanelIsRevokedWaitsForANewEvaluator
   run.ExpectReplays(Config());
 }
 
+// A revision of one's own score within the open generation replaces it in everything that
+// counts; a revision of another's, of a superseded version or of a completed generation is
+// refused, and the whole run replays from its journal text.
+TEST(SessionEngineTest, ARevisedScoreCountsOnceAsItsLatestVersion) {
+  auto engine = SessionEngine::Create("s1", Space(), Config());
+  ASSERT_TRUE(engine.ok());
+  Recorder run{&*engine, {}, {}};
+  Ok(run.Run(JoinCommand{"ana"}));
+  Ok(run.Run(JoinCommand{"ben"}));
+  Ok(run.Run(StartCommand{}));
+  const std::vector<std::string> ana = *engine->OrderOf("ana"), ben = *engine->OrderOf("ben");
+  Ok(run.Run(ScoreCommand{"ana", ScoreFor(ana[0], "a0", 2, 2)}));
+  Ok(run.Run(ScoreCommand{"ben", ScoreFor(ben[0], "b0", 4, 4)}));
+
+  // ana changes her mind about her first candidate: the event says so, her count stays.
+  protocol::ScoreSubmit revision = ScoreFor(ana[0], "a0r", 9, 7);
+  revision.revises = "a0";
+  const Events revised = Ok(run.Run(ScoreCommand{"ana", revision}));
+  ASSERT_EQ(revised.size(), 1u);
+  EXPECT_EQ(json::parse(revised[0].data_json), json({{"evaluator", "ana"},
+                                                     {"candidate", ana[0]},
+                                                     {"score_id", "a0r"},
+                                                     {"revises", "a0"},
+                                                     {"generation", 0},
+                                                     {"done", 1},
+                                                     {"of", ana.size()}}));
+  EXPECT_EQ(engine->DoneBy("ana"), 1u);
+  EXPECT_EQ(engine->ScoresBy("ana"), 1u);
+  // Sent again it is harmless; a revision of the superseded version, of ben's score, of a
+  // score of another candidate or of nothing is refused.
+  EXPECT_TRUE(Ok(run.Run(ScoreCommand{"ana", revision})).empty());
+  protocol::ScoreSubmit stale = ScoreFor(ana[0], "a0s", 1, 1);
+  stale.revises = "a0";
+  EXPECT_EQ(Refused(run.Run(ScoreCommand{"ana", stale})).field, "revises");
+  protocol::ScoreSubmit others = ScoreFor(ben[0], "a0o", 1, 1);
+  others.revises = "b0";
+  const Refusal not_hers = Refused(run.Run(ScoreCommand{"ana", others}));
+  EXPECT_EQ(not_hers.code, ErrorCode::kNotFound);
+  EXPECT_EQ(not_hers.field, "revises");
+  protocol::ScoreSubmit elsewhere = ScoreFor(ana[1], "a0e", 1, 1);
+  elsewhere.revises = "a0r";
+  EXPECT_EQ(Refused(run.Run(ScoreCommand{"ana", elsewhere})).field, "candidate");
+  // A revision of a revision is a third version; the last one counts.
+  protocol::ScoreSubmit third = ScoreFor(ana[0], "a0t", 10, 6);
+  third.revises = "a0r";
+  Ok(run.Run(ScoreCommand{"ana", third}));
+
+  // Both score everything else; the revised candidate's result rests on two scores, ana's
+  // latest and ben's.
+  int n = 1;
+  for (std::size_t i = 1; i < ana.size(); ++i)
+    Ok(run.Run(ScoreCommand{"ana", ScoreFor(ana[i], "a" + std::to_string(n++), 5, 5)}));
+  const std::size_t ben_scores = ben.size();
+  for (std::size_t i = 1; i < ben_scores; ++i)
+    Ok(run.Run(ScoreCommand{"ben", ScoreFor(ben[i], "b" + std::to_string(n++), 5, 5)}));
+  ASSERT_EQ(engine->history().size(), 1u);
+  const auto result = std::find_if(engine->history()[0].begin(), engine->history()[0].end(),
+                                   [&](const CandidateResult& r) { return r.candidate == ana[0]; });
+  ASSERT_NE(result, engine->history()[0].end());
+  const std::size_t ben_own =
+      static_cast<std::size_t>(std::find(ben.begin(), ben.end(), ana[0]) - ben.begin());
+  const int ben_retention = ben_own == 0 ? 4 : 5;
+  EXPECT_EQ(result->criteria[0].count, 2);
+  EXPECT_DOUBLE_EQ(result->criteria[0].final, (10 + ben_retention) / 2.0);
+  // The panel's agreement sees the latest version too.
+  const auto ana_column = static_cast<std::size_t>(
+      std::find(engine->panel().begin(), engine->panel().end(), "ana") - engine->panel().begin());
+  bool seen = false;
+  for (const auto& row : engine->Ratings(0, 0))
+    if (row[ana_column] == 10.0) seen = true;
+  EXPECT_TRUE(seen);
+  for (const auto& row : engine->Ratings(0, 0)) EXPECT_NE(row[ana_column], 2.0);
+
+  // The generation has completed: its scores are final.
+  protocol::ScoreSubmit late = ScoreFor(ana[0], "a0late", 1, 1);
+  late.revises = "a0t";
+  const Refusal closed = Refused(run.Run(ScoreCommand{"ana", late}));
+  EXPECT_EQ(closed.code, ErrorCode::kGenerationClosed);
+  EXPECT_EQ(closed.field, "revises");
+  run.ExpectReplays(Config());
+}
+
 }  // namespace
 }  // namespace odori::session

@@ -172,18 +172,29 @@ TEST_F(JournalTest, ASecondSessionWithTheSameIdIsRefusedAndNothingChanges) {
 TEST_F(JournalTest, InvitationsAreStoredHashedAndRevokedOnce) {
   SessionJournal journal(db_);
   ASSERT_TRUE(journal.CreateSession("s1", "space", Config()).ok());
-  ASSERT_TRUE(journal.CreateInvitation({"e1", "s1", "Ana", std::string(64, 'a'), false}).ok());
-  EXPECT_FALSE(journal.CreateInvitation({"e2", "s1", "Bo", std::string(64, 'a'), false}).ok())
+  ASSERT_TRUE(journal.CreateInvitation({"e1", "s1", "Ana", std::string(64, 'a'), false, ""}).ok());
+  EXPECT_FALSE(journal.CreateInvitation({"e2", "s1", "Bo", std::string(64, 'a'), false, ""}).ok())
       << "two invitations with one token hash";
   auto revoked = journal.RevokeInvitation("s1", "e1");
   ASSERT_TRUE(revoked.ok());
   EXPECT_TRUE(*revoked);
   EXPECT_FALSE(*journal.RevokeInvitation("s1", "e1"));
   EXPECT_FALSE(*journal.RevokeInvitation("s9", "e1"));
+  // When each was made: the time given, or the database's now.
+  ASSERT_TRUE(journal
+                  .CreateInvitation(
+                      {"e3", "s1", "Cy", std::string(64, 'c'), false, "2026-12-24T10:00:00.000Z"})
+                  .ok());
   auto all = journal.Invitations();
   ASSERT_TRUE(all.ok());
-  ASSERT_EQ(all->size(), 1u);
-  EXPECT_TRUE(all->front().revoked);
+  ASSERT_EQ(all->size(), 2u);
+  EXPECT_TRUE(all->at(0).id == "e1" ? all->at(0).revoked : all->at(1).revoked);
+  for (const Invitation& i : *all) {
+    if (i.id == "e3") {
+      EXPECT_EQ(i.created_at, "2026-12-24T10:00:00.000Z");
+    }
+    EXPECT_EQ(i.created_at.size(), 24u) << i.created_at;  // 2026-12-24T10:00:00.000Z
+  }
 }
 
 // The export's raw scores are the journal's score commands: every accepted score once, in
