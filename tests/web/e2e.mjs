@@ -592,6 +592,7 @@ async function evaluatorRevisesAScore(browser, server) {
   assert.equal(await page.locator('button.value[aria-checked="true"]').count(), 2, 'its two choices are selected');
   assert.deepEqual(await page.locator('button.value[aria-checked="true"]').evaluateAll((b) => b.map((x) => x.dataset.value)),
     ['5', '5'], 'the choices given before are selected');
+  await page.screenshot({ path: path.join(artefacts, 'evaluator-revising.png') });
   await page.keyboard.press('9');
   await page.keyboard.press('2');
   await page.keyboard.press('Enter');
