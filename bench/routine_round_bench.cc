@@ -1,8 +1,11 @@
 // Readiness of a routine round: how long after an operator starts a routine session the first
 // and the last of its routines are in front of an evaluator, against the real `odori serve`
-// over the protocol (its routines danced in Bullet and rendered as videos before anyone sees
-// them), and where the time goes (the server's own /metrics: planning and dancing, drawing the
-// videos). Targets: the first routine within 2 s of the round's start, all of them within 5 s.
+// over the protocol (each routine danced in Bullet before anyone is given it, its video drawn
+// while the next is danced), and where the time goes (the server's own /metrics: planning and
+// dancing, drawing the videos). Two moments per routine: given to the evaluator
+// (candidates.assigned) and its video in hand (the evaluator's GET of it answered, which waits
+// for the drawing). Targets: the first routine within 2 s of the round's start, all of them
+// within 5 s.
 //
 //   routine_round_bench [--routines N] [--length N] [--rounds N]
 #include <netinet/in.h>
@@ -13,9 +16,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench/child_process.h"
@@ -59,6 +64,8 @@ double Metric(const std::string& page, const std::string& name) {
 
 struct Round {
   double first = 0.0, last = 0.0;    ///< s from the start to the first and last routine assigned
+  double first_video = 0.0, last_video = 0.0;  ///< ... and to the first and last video in hand
+  int videos = 0;
   int shown = 0;                     ///< routines in front of the evaluator
   double dance = 0.0, render = 0.0;  ///< the server's wall time over the round's routines
   int danced = 0;
@@ -95,6 +102,16 @@ std::optional<Round> RunRound(const std::string& url, int port, const std::strin
     return std::nullopt;
   Round round;
   std::vector<double> assigned;
+  // Each routine's video fetched as the evaluator's page does, as soon as it is given.
+  std::mutex fetched_mutex;
+  std::vector<double> fetched;
+  struct Fetchers {  // joined on every way out, before what they write goes
+    std::vector<std::thread> threads;
+    ~Fetchers() {
+      for (std::thread& t : threads)
+        if (t.joinable()) t.join();
+    }
+  } fetchers;
   while (round.shown < routines) {
     auto event = (*evaluator)->NextEvent(std::chrono::seconds(120));
     if (!event.ok()) {
@@ -103,13 +120,29 @@ std::optional<Round> RunRound(const std::string& url, int port, const std::strin
     }
     if ((*event)["name"] != "candidates.assigned") continue;
     const double at = std::chrono::duration<double>(Clock::now() - start).count();
-    const auto order = (*event)["data"]["order"].size();
-    for (std::size_t k = static_cast<std::size_t>(round.shown); k < order; ++k)
+    const json& data = (*event)["data"];
+    const auto order = data["order"].size();
+    for (std::size_t k = static_cast<std::size_t>(round.shown); k < order; ++k) {
       assigned.push_back(at);
+      const std::string video = data["images"][k].get<std::string>() + "?token=" + e.token;
+      fetchers.threads.emplace_back([&, video] {
+        const std::string body = HttpGet(port, video);
+        const double done = std::chrono::duration<double>(Clock::now() - start).count();
+        std::lock_guard lock(fetched_mutex);
+        if (body.rfind("RIFF", 0) == 0) fetched.push_back(done);  // an animated WebP
+      });
+    }
     round.shown = static_cast<int>(std::max<std::size_t>(order, round.shown));
   }
+  for (std::thread& t : fetchers.threads) t.join();
   round.first = assigned.front();
   round.last = assigned.back();
+  std::sort(fetched.begin(), fetched.end());
+  round.videos = static_cast<int>(fetched.size());
+  if (!fetched.empty()) {
+    round.first_video = fetched.front();
+    round.last_video = fetched.back();
+  }
   const std::string after = HttpGet(port, "/metrics");
   round.dance = Metric(after, "odori_routine_dance_seconds_total") -
                 Metric(before, "odori_routine_dance_seconds_total");
@@ -202,11 +235,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf(
-      "routine rounds: %d routines of %d steps, each danced in Bullet and rendered as a "
-      "video before an evaluator sees it; %d rounds, 2 cores, one evaluator over the "
-      "protocol\n",
+      "routine rounds: %d routines of %d steps, each danced in Bullet before an evaluator is "
+      "given it and drawn as a video while the next is danced; %d rounds, 2 cores, one "
+      "evaluator over the protocol\n",
       routines, length, rounds);
-  std::vector<double> first, last, dance, render;
+  std::vector<double> first, last, first_video, last_video, dance, render;
   for (int r = 0; r < rounds; ++r) {
     const auto round = RunRound(url, server.port, space, routines, length, 100 + r);
     if (!round) {
@@ -214,12 +247,15 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::printf(
-        "  round %d: first routine shown at %.2f s, all %d at %.2f s; the server danced "
-        "%d routines in %.2f s and drew their videos in %.2f s (one thread for both, "
-        "the videos on the render workers)\n",
-        r + 1, round->first, round->shown, round->last, round->danced, round->dance, round->render);
+        "  round %d: first routine given at %.2f s, all %d at %.2f s; first video in hand at "
+        "%.2f s, all %d at %.2f s; the server danced %d routines in %.2f s (one thread) and "
+        "drew their videos in %.2f s (another, beside it, the frames on the render workers)\n",
+        r + 1, round->first, round->shown, round->last, round->first_video, round->videos,
+        round->last_video, round->danced, round->dance, round->render);
     first.push_back(round->first);
     last.push_back(round->last);
+    first_video.push_back(round->first_video);
+    last_video.push_back(round->last_video);
     dance.push_back(round->danced > 0 ? round->dance / round->danced : 0.0);
     render.push_back(round->danced > 0 ? round->render / round->danced : 0.0);
   }
@@ -231,7 +267,11 @@ int main(int argc, char** argv) {
       Median(dance), Median(render));
   std::printf("BM_RoutineRoundFirstShown  %.2f s (median of %d rounds)   target < 2 s\n",
               Median(first), rounds);
+  std::printf("BM_RoutineRoundFirstVideo  %.2f s (median of %d rounds)   target < 2 s\n",
+              Median(first_video), rounds);
   std::printf("BM_RoutineRoundAllShown    %.2f s (median of %d rounds)   target < 5 s\n",
               Median(last), rounds);
+  std::printf("BM_RoutineRoundAllVideos   %.2f s (median of %d rounds)   target < 5 s\n",
+              Median(last_video), rounds);
   return 0;
 }

@@ -67,7 +67,7 @@ class Bot {
   void Handle(const json& e) {
     const std::string name = e.value("name", "");
     const json& data = e["data"];
-    if (name == "generation.started") {
+    if (name == "generation.started" || name == "generation.grown") {
       // A posture's elements, or a routine's postures' (its steps).
       for (const json& c : data["candidates"])
         genomes_[c["candidate"].get<std::string>()] =

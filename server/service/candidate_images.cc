@@ -14,7 +14,7 @@ std::string ImageUrl(const std::string& session, const std::string& candidate, b
 void AddImageUrls(const std::string& session, bool routines,
                   std::vector<session::SessionEvent>* events) {
   for (session::SessionEvent& e : *events) {
-    if (e.name == "generation.started") {
+    if (e.name == "generation.started" || e.name == "generation.grown") {
       json data = json::parse(e.data_json);
       for (json& c : data["candidates"]) c["image"] = ImageUrl(session, c["candidate"], routines);
       e.data_json = data.dump();

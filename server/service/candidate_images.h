@@ -12,8 +12,8 @@ namespace odori::service {
 /// animated WebP (`routines`).
 std::string ImageUrl(const std::string& session, const std::string& candidate, bool routines);
 
-/// Adds image URLs to the events that name candidates (generation.started and
-/// candidates.assigned), so that clients need not build them.
+/// Adds image URLs to the events that name candidates (generation.started, generation.grown
+/// and candidates.assigned), so that clients need not build them.
 void AddImageUrls(const std::string& session, bool routines,
                   std::vector<session::SessionEvent>* events);
 

@@ -87,18 +87,21 @@ void CandidatePictures::DrawRoutine(const LiveSession& s, const std::string& can
 
 void CandidatePictures::Show(RoutineShowcase::Job job, bool video,
                              std::function<void(HttpReply)> done) {
-  showcase_.Submit(std::move(job), [this, done, video](const Result<RoutineShowing>& shown) {
-    HttpReply reply;
-    if (!shown.ok())
-      reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
-    else if (video && shown->webp.empty())
-      reply = {503, "text/plain; charset=utf-8", "rendering is off on this server"};
-    else if (video)
-      reply = {200, "image/webp", shown->webp};
-    else
-      reply = {200, "application/json", shown->report_json};
-    completions_.Add([done, reply = std::move(reply)] { done(reply); });
-  });
+  showcase_.Submit(
+      std::move(job),
+      [this, done, video](const Result<RoutineShowing>& shown) {
+        HttpReply reply;
+        if (!shown.ok())
+          reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
+        else if (video && shown->webp.empty())
+          reply = {503, "text/plain; charset=utf-8", "rendering is off on this server"};
+        else if (video)
+          reply = {200, "image/webp", shown->webp};
+        else
+          reply = {200, "application/json", shown->report_json};
+        completions_.Add([done, reply = std::move(reply)] { done(reply); });
+      },
+      video ? RoutineShowcase::Wanted::kVideo : RoutineShowcase::Wanted::kDance);
 }
 
 }  // namespace odori::service

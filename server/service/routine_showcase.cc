@@ -14,6 +14,14 @@
 
 namespace odori::service {
 
+struct RoutineShowcase::ToDraw {
+  std::string key;
+  std::string title, space;
+  const robot::RobotModel* model = nullptr;
+  std::vector<renders::VideoFrame> frames;
+  RoutineShowing showing;  ///< what dancing it showed, the video to be added
+};
+
 RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int height, double fps,
                                  std::size_t keep_bytes)
     : renders_(renders),
@@ -21,7 +29,8 @@ RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int
       height_(height),
       fps_(fps),
       keep_bytes_(keep_bytes),
-      worker_([this] { Work(); }) {}
+      dancer_([this] { Dance(); }),
+      drawer_([this] { Draw(); }) {}
 
 RoutineShowcase::~RoutineShowcase() {
   {
@@ -29,69 +38,129 @@ RoutineShowcase::~RoutineShowcase() {
     stopping_ = true;
   }
   wake_.notify_all();
-  worker_.join();
+  dancer_.join();
+  drawer_.join();
+  // Whoever still waits hears that the server stopped.
+  const Result<RoutineShowing> stopped = Error{"routine", kStopping};
+  for (auto& [key, waiting] : waiting_)
+    for (const auto& [wanted, done] : waiting) done(stopped);
 }
 
-void RoutineShowcase::Submit(Job job, Done done) {
+void RoutineShowcase::Submit(Job job, Done done, Wanted wanted) {
   std::unique_lock lock(mutex_);
-  if (auto it = shown_.find(job.key); it != shown_.end()) {
+  if (auto it = shown_.find(job.key);
+      it != shown_.end() && (it->second.drawn || wanted == Wanted::kDance)) {
     recent_.splice(recent_.begin(), recent_, it->second.recent);
     const Result<RoutineShowing> result = it->second.result;
     lock.unlock();
     return done(result);
   }
-  auto& waiting = waiting_[job.key];
-  waiting.push_back(std::move(done));
-  if (waiting.size() == 1) queue_.push_back(std::move(job));
-  wake_.notify_one();
+  waiting_[job.key].emplace_back(wanted, std::move(done));
+  // Danced or drawn already: it comes to those waiting when it is done.
+  if (!underway_.insert(job.key).second) return;
+  queue_.push_back(std::move(job));
+  wake_.notify_all();
 }
 
-void RoutineShowcase::Work() {
+std::vector<RoutineShowcase::Done> RoutineShowcase::Keep(const std::string& key,
+                                                         const Result<RoutineShowing>& result,
+                                                         bool drawn) {
+  const std::size_t bytes =
+      result.ok() ? result->webp.size() + result->report_json.size() + result->fall_reason.size()
+                  : result.error().message.size();
+  if (auto again = shown_.find(key); again != shown_.end()) {
+    stats_.kept_bytes -= again->second.bytes;
+    recent_.erase(again->second.recent);
+    shown_.erase(again);
+  }
+  recent_.push_front(key);
+  shown_.insert_or_assign(key, Kept{result, drawn, recent_.begin(), bytes});
+  stats_.kept_bytes += bytes;
+  // Forget the least recently asked for, keeping at least the one just shown (one forgotten
+  // while it is drawn comes back when drawn).
+  while (stats_.kept_bytes > keep_bytes_ && recent_.size() > 1) {
+    auto oldest = shown_.find(recent_.back());
+    stats_.kept_bytes -= oldest->second.bytes;
+    shown_.erase(oldest);
+    recent_.pop_back();
+  }
+  if (drawn) underway_.erase(key);
+  // Those it satisfies: everyone once drawn, those waiting for the dance only before.
+  std::vector<Done> ready;
+  auto waiting = waiting_.find(key);
+  if (waiting == waiting_.end()) return ready;
+  auto& list = waiting->second;
+  for (auto it = list.begin(); it != list.end();) {
+    if (drawn || it->first == Wanted::kDance) {
+      ready.push_back(std::move(it->second));
+      it = list.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (list.empty()) waiting_.erase(waiting);
+  return ready;
+}
+
+void RoutineShowcase::Dance() {
   for (;;) {
     Job job;
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-      if (stopping_) break;
+      if (stopping_) return;
       job = std::move(queue_.front());
       queue_.pop_front();
     }
-    Result<RoutineShowing> result = Show(job);
-    const std::size_t bytes =
-        result.ok() ? result->webp.size() + result->report_json.size() + result->fall_reason.size()
-                    : result.error().message.size();
-    std::vector<Done> waiting;
+    auto draw = std::make_unique<ToDraw>();
+    const Result<RoutineShowing> result = DanceOne(job, draw.get());
+    const bool drawn = !result.ok() || !renders_;
+    std::vector<Done> ready;
     {
       std::lock_guard lock(mutex_);
       ++stats_.danced;
-      if (result.ok()) {
-        stats_.dance_seconds += result->dance_seconds;
-        stats_.render_seconds += result->render_seconds;
+      if (result.ok()) stats_.dance_seconds += result->dance_seconds;
+      ready = Keep(job.key, result, drawn);
+      if (!drawn) {
+        draw->key = job.key;
+        draw->showing = *result;
+        drawing_.push_back(std::move(draw));
+        wake_.notify_all();
       }
-      if (auto again = shown_.find(job.key); again != shown_.end()) {
-        stats_.kept_bytes -= again->second.bytes;
-        recent_.erase(again->second.recent);
-        shown_.erase(again);
-      }
-      recent_.push_front(job.key);
-      shown_.insert_or_assign(job.key, Kept{result, recent_.begin(), bytes});
-      stats_.kept_bytes += bytes;
-      // Forget the least recently asked for, keeping at least the one just shown.
-      while (stats_.kept_bytes > keep_bytes_ && recent_.size() > 1) {
-        auto oldest = shown_.find(recent_.back());
-        stats_.kept_bytes -= oldest->second.bytes;
-        shown_.erase(oldest);
-        recent_.pop_back();
-      }
-      waiting = std::move(waiting_[job.key]);
-      waiting_.erase(job.key);
     }
-    for (const Done& done : waiting) done(result);
+    for (const Done& done : ready) done(result);
   }
-  // Whoever still waits hears that the server stopped.
-  const Result<RoutineShowing> stopped = Error{"routine", kStopping};
-  for (auto& [key, waiting] : waiting_)
-    for (const Done& done : waiting) done(stopped);
+}
+
+void RoutineShowcase::Draw() {
+  for (;;) {
+    std::unique_ptr<ToDraw> draw;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || !drawing_.empty(); });
+      if (stopping_) return;
+      draw = std::move(drawing_.front());
+      drawing_.pop_front();
+    }
+    const auto started = std::chrono::steady_clock::now();
+    Result<std::string> webp = DrawOne(*draw);
+    Result<RoutineShowing> result = Error{"routine", "not drawn"};
+    if (webp.ok()) {
+      draw->showing.webp = std::move(*webp);
+      draw->showing.render_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      result = std::move(draw->showing);
+    } else {
+      result = webp.error();
+    }
+    std::vector<Done> ready;
+    {
+      std::lock_guard lock(mutex_);
+      if (result.ok()) stats_.render_seconds += result->render_seconds;
+      ready = Keep(draw->key, result, true);
+    }
+    for (const Done& done : ready) done(result);
+  }
 }
 
 RoutineShowcase::Stats RoutineShowcase::stats() const {
@@ -101,11 +170,8 @@ RoutineShowcase::Stats RoutineShowcase::stats() const {
   return s;
 }
 
-Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
+Result<RoutineShowing> RoutineShowcase::DanceOne(const Job& job, ToDraw* draw) const {
   const auto started = std::chrono::steady_clock::now();
-  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
   playback::PlaybackOptions options;
   options.record_states = renders_ != nullptr;
   options.record_period = 1.0 / fps_;
@@ -127,20 +193,26 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   showing.fall_reason = played.report.fell       ? played.report.fall_reason
                         : played.report.exploded ? "unstable simulation"
                                                  : "";
-  showing.dance_seconds = seconds_since(started);
+  showing.dance_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!renders_) return showing;
-  const auto rendering = std::chrono::steady_clock::now();
-  std::vector<renders::VideoFrame> frames;
+  draw->title = job.title;
+  draw->space = job.space;
+  draw->model = job.model;
   for (const physics::RobotState& s : played.report.states) {
     Eigen::VectorXd q = s.q;
     job.model->ClampToLimits(&q);  // limit constraints are soft: a joint may sit a hair past
-    frames.push_back({std::move(q), s.X_WR});
+    draw->frames.push_back({std::move(q), s.X_WR});
   }
+  return showing;
+}
+
+Result<std::string> RoutineShowcase::DrawOne(const ToDraw& draw) const {
   renders::RoutineVideo video;
   video.settings.width = width_;
   video.settings.height = height_;
   video.fps = fps_;
-  video.caption = "simulated " + job.title;
+  video.caption = "simulated " + draw.title;
   // The writer wants a file: a private temporary one, read back and removed.
   static std::atomic<int> serial{0};
   const std::filesystem::path file =
@@ -150,17 +222,16 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
     ODORI_ASSIGN_OR_RETURN(
         writer, renders::VideoWriter::Open(file, renders::VideoFormat::kAnimatedWebp, width_,
                                            height_, fps_));
-    ODORI_TRY(renders::RenderVideo(*renders_, job.space, *job.model, frames, video, writer.get()));
+    ODORI_TRY(
+        renders::RenderVideo(*renders_, draw.space, *draw.model, draw.frames, video, writer.get()));
   }
   std::ifstream in(file, std::ios::binary);
   std::ostringstream bytes;
   bytes << in.rdbuf();
   std::error_code ignored;
   std::filesystem::remove(file, ignored);
-  showing.webp = bytes.str();
-  if (showing.webp.empty()) return Error{"routine", "the video came out empty"};
-  showing.render_seconds = seconds_since(rendering);
-  return showing;
+  if (bytes.str().empty()) return Error{"routine", "the video came out empty"};
+  return bytes.str();
 }
 
 }  // namespace odori::service

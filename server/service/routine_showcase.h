@@ -5,7 +5,9 @@
 #include <functional>
 #include <list>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,9 +38,11 @@ struct RoutineShowing {
   double render_seconds = 0.0;  ///< ... and drawing and encoding its video
 };
 
-/// Routines planned, played in Bullet (with balance compensation) and rendered, on a thread of
-/// its own so the server never waits for physics; each routine is shown once and then kept.
-/// Without a render service routines are only danced (their reports, no video).
+/// Routines planned, played in Bullet (with balance compensation) and rendered, away from the
+/// server's thread so it never waits for physics: one thread dances routine after routine and
+/// hands each to a second that draws and encodes its video, so the next routine is danced
+/// while the last is drawn. Each routine is shown once and then kept. Without a render
+/// service routines are only danced (their reports, no video).
 class RoutineShowcase {
  public:
   struct Job {
@@ -49,6 +53,9 @@ class RoutineShowcase {
     std::vector<robot::Keypose> keyposes;
   };
   using Done = std::function<void(const Result<RoutineShowing>&)>;
+  /// What the asker waits for: the dance only (whether it stood, its report; `webp` may still
+  /// be empty), or the video too.
+  enum class Wanted { kDance, kVideo };
   /// The error message those still waiting hear when the showcase stops.
   static constexpr const char* kStopping = "the server is stopping";
 
@@ -68,13 +75,23 @@ class RoutineShowcase {
   RoutineShowcase(const RoutineShowcase&) = delete;
   RoutineShowcase& operator=(const RoutineShowcase&) = delete;
 
-  /// `done` runs on the showcase's thread (or at once, when the routine was shown before).
-  void Submit(Job job, Done done);
+  /// `done` runs on one of the showcase's threads (or at once, when what it wants was shown
+  /// before): once the routine is danced for kDance, once its video is drawn too for kVideo (at
+  /// the same time without rendering, or when dancing it failed).
+  void Submit(Job job, Done done, Wanted wanted = Wanted::kVideo);
   [[nodiscard]] Stats stats() const;
 
  private:
-  void Work();
-  Result<RoutineShowing> Show(const Job& job) const;
+  /// A danced routine on its way to be drawn: the robot's recorded states as video frames.
+  struct ToDraw;
+  void Dance();
+  void Draw();
+  /// Plans and dances a job; fills `frames` when there is a video to draw.
+  Result<RoutineShowing> DanceOne(const Job& job, ToDraw* frames) const;
+  Result<std::string> DrawOne(const ToDraw& draw) const;
+  /// Keeps `result` under `key` (drawn: nothing more comes for it) and hands back those
+  /// waiting that it satisfies. Under the lock.
+  std::vector<Done> Keep(const std::string& key, const Result<RoutineShowing>& result, bool drawn);
 
   renders::RenderService* renders_;
   int width_, height_;
@@ -82,10 +99,14 @@ class RoutineShowcase {
   std::size_t keep_bytes_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<Job> queue_;
-  std::map<std::string, std::vector<Done>> waiting_;  ///< by key, while it is being shown
+  std::deque<Job> queue_;                        ///< to dance
+  std::deque<std::unique_ptr<ToDraw>> drawing_;  ///< danced, to draw
+  std::set<std::string> underway_;               ///< keys being danced or drawn
+  /// By key, while it is being shown: who waits, for what.
+  std::map<std::string, std::vector<std::pair<Wanted, Done>>> waiting_;
   struct Kept {
     Result<RoutineShowing> result;
+    bool drawn = false;                       ///< its video is drawn (or there is none to draw)
     std::list<std::string>::iterator recent;  ///< its place in recent_
     std::size_t bytes = 0;
   };
@@ -93,7 +114,7 @@ class RoutineShowcase {
   std::list<std::string> recent_;  ///< keys of shown_, the most recently asked for first
   Stats stats_;
   bool stopping_ = false;
-  std::thread worker_;
+  std::thread dancer_, drawer_;
 };
 
 }  // namespace odori::service

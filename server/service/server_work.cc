@@ -1,5 +1,6 @@
 #include "server/service/server_work.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -90,21 +91,24 @@ void ServerWork::CheckRoutines(LiveSession& s) {
       RoutineDanced(s.id, generation, {cid, true, 0.0, job.error().ToString(), {}, {}});
       continue;
     }
-    showcase_.Submit(std::move(*job), [this, id = s.id, generation,
-                                       cid](const Result<RoutineShowing>& shown) {
-      if (!shown.ok() && shown.error().message == RoutineShowcase::kStopping) return;
-      session::RoutineCheck check{cid, true, 0.0, {}, {}, {}};
-      if (shown.ok()) {
-        check.fell = shown->fell;
-        check.at = shown->fell ? shown->fall_time : 0.0;
-        check.reason = shown->fall_reason;
-        if (std::isfinite(shown->beat_alignment)) check.beat_alignment = shown->beat_alignment;
-        if (std::isfinite(shown->foot_skating)) check.foot_skating = shown->foot_skating;
-      } else {
-        check.reason = shown.error().ToString();  // a routine that cannot be danced is not shown
-      }
-      completions_.Add([this, id, generation, check] { RoutineDanced(id, generation, check); });
-    });
+    showcase_.Submit(
+        std::move(*job),
+        [this, id = s.id, generation, cid](const Result<RoutineShowing>& shown) {
+          if (!shown.ok() && shown.error().message == RoutineShowcase::kStopping) return;
+          session::RoutineCheck check{cid, true, 0.0, {}, {}, {}};
+          if (shown.ok()) {
+            check.fell = shown->fell;
+            check.at = shown->fell ? shown->fall_time : 0.0;
+            check.reason = shown->fall_reason;
+            if (std::isfinite(shown->beat_alignment)) check.beat_alignment = shown->beat_alignment;
+            if (std::isfinite(shown->foot_skating)) check.foot_skating = shown->foot_skating;
+          } else {
+            // A routine that cannot be danced is not shown.
+            check.reason = shown.error().ToString();
+          }
+          completions_.Add([this, id, generation, check] { RoutineDanced(id, generation, check); });
+        },
+        RoutineShowcase::Wanted::kDance);  // its video follows while the next one is danced
   }
 }
 
@@ -114,6 +118,15 @@ void ServerWork::RoutineDanced(const std::string& id, int generation, session::R
   const session::Phase phase = s->engine->phase();
   if (phase == session::Phase::kClosed || phase == session::Phase::kFinished) return;
   Underway& u = UnderwayFor(*s);
+  if (s->engine->config().routines.show_as_checked) {
+    // Each check is journaled as it comes: a routine that stood is shown at once.
+    const auto unchecked = s->engine->Unchecked();
+    if (std::none_of(unchecked.begin(), unchecked.end(),
+                     [&](const auto& c) { return c.first == check.candidate; }))
+      return;
+    Journal(*s, session::RoutinesCheckedCommand{generation, {std::move(check)}}, "routines.check");
+    return;
+  }
   u.checked[check.candidate] = std::move(check);
   session::RoutinesCheckedCommand command{generation, {}};
   for (const auto& [cid, routine] : s->engine->Unchecked()) {

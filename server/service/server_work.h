@@ -20,9 +20,9 @@ namespace odori::service {
 /// What the server does of its own accord once a change to a session is durable, away from the
 /// service thread, and journals as the session's own commands: a new generation's candidates
 /// drawn before anyone asks, a checked routine session's unchecked routines danced in physics
-/// (RoutinesChecked once all are in), and a semi-interactive session's machine evaluator taught
-/// on the learning thread at a generation's end (MachineLearned), so that training never holds
-/// up other clients' replies. Each is started once per session (rebuilt sessions start
+/// (RoutinesChecked as each comes in, or once all are in), and a semi-interactive session's machine
+/// evaluator taught on the learning thread at a generation's end (MachineLearned), so that training
+/// never holds up other clients' replies. Each is started once per session (rebuilt sessions start
 /// anew). Service thread only.
 class ServerWork {
  public:
@@ -53,7 +53,8 @@ class ServerWork {
   /// Has the showcase dance the session's unchecked routines (each once); what it sees comes
   /// back to RoutineDanced.
   void CheckRoutines(LiveSession& session);
-  /// Once every unchecked routine of the generation has been danced, journals what was seen.
+  /// Journals what was seen: at once where routines are shown as they are checked, otherwise
+  /// once every unchecked routine of the generation has been danced.
   void RoutineDanced(const std::string& id, int generation, session::RoutineCheck check);
   /// Has the learning thread train the session's machine evaluator when the finished
   /// generation waits for it (once); the lesson comes back to MachineTaught.

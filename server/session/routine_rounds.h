@@ -34,6 +34,10 @@ struct RoutineRoundsConfig {
   /// the move it fell in is worth -`fall_penalty` to Sarsa, and another is composed instead.
   bool check = false;
   double fall_penalty = 1.0;
+  /// With `check`: each routine that stood is shown as soon as its check is in (the generation
+  /// opens with the first and the rest join it), rather than the whole generation once every
+  /// routine is checked; off for sessions journaled before it, which waited for all.
+  bool show_as_checked = false;
   /// Taken off Q for a posture among the routine's last `repeat_window` (learn::RoutineSettings);
   /// 0 here, as sessions journaled before it were composed; the protocol's default is 1.
   double repeat_cost = 0.0;

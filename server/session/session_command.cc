@@ -189,6 +189,7 @@ std::string ConfigToJson(const SessionConfig& c) {
                        {"warmup", r.warmup},
                        {"check", r.check},
                        {"fall_penalty", r.fall_penalty},
+                       {"show_as_checked", r.show_as_checked},
                        {"repeat_cost", r.repeat_cost},
                        {"repeat_window", r.repeat_window}};
   }
@@ -236,6 +237,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.routines.warmup = r.at("warmup").get<int>();
       c.routines.check = r.value("check", false);  // or before routines were danced first
       c.routines.fall_penalty = r.value("fall_penalty", 1.0);
+      c.routines.show_as_checked = r.value("show_as_checked", false);  // or shown all at once
       c.routines.repeat_cost = r.value("repeat_cost", 0.0);  // or before repeat costs
       c.routines.repeat_window = r.value("repeat_window", 4);
     }

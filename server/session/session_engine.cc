@@ -201,7 +201,7 @@ Outcome SessionEngine::Join(const std::string& evaluator) {
   panel_.push_back(evaluator);
   std::vector<SessionEvent> events;
   events.push_back(Emit("panel.joined", json({{"evaluator", evaluator}}).dump()));
-  if (generation_ >= 0 && unchecked_.empty() && !learning_) Assign(evaluator, &events);
+  if (generation_ >= 0 && open_ && !learning_) Assign(evaluator, &events);
   return events;
 }
 
@@ -247,6 +247,8 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   candidate_index_.clear();
   hidden_.BeginGeneration();
   unchecked_.clear();
+  open_ = false;
+  shown_.clear();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
     const std::string cid = CandidateId(generation_, i);
     candidate_index_[cid] = i;
@@ -268,28 +270,36 @@ void SessionEngine::BeginGeneration(std::vector<Genome> genomes,
   ShowGeneration(events);
 }
 
+json SessionEngine::CandidateJson(const std::string& cid, const Genome& genome) const {
+  json item{{"candidate", cid}};
+  if (rounds_) {
+    // A routine: its postures, and each one's elements for clients that judge them.
+    json steps = json::array();
+    for (space::PostureId p : genome) steps.push_back(space_->FindPosture(p)->elements);
+    item["postures"] = genome;
+    item["steps"] = steps;
+  } else {
+    item["elements"] = genome;
+  }
+  if (machine_) {
+    item["scored_by"] = machine_->ScoresAlone(cid) ? "machine" : "panel";
+    if (const MachineEstimate* e = machine_->EstimateOf(cid))
+      item["predicted"] = {{"mean", e->mean}, {"spread", e->spread}};
+  }
+  return item;
+}
+
 void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
   if (machine_) machine_->Route(generation_, candidates_);
   json ids = json::array();
   for (const auto& [cid, genome] : candidates_) {
-    json item{{"candidate", cid}};
-    if (rounds_) {
-      // A routine: its postures, and each one's elements for clients that judge them.
-      json steps = json::array();
-      for (space::PostureId p : genome) steps.push_back(space_->FindPosture(p)->elements);
-      item["postures"] = genome;
-      item["steps"] = steps;
-    } else {
-      item["elements"] = genome;
-    }
-    if (machine_) {
-      item["scored_by"] = machine_->ScoresAlone(cid) ? "machine" : "panel";
-      if (const MachineEstimate* e = machine_->EstimateOf(cid))
-        item["predicted"] = {{"mean", e->mean}, {"spread", e->spread}};
-    }
-    ids.push_back(std::move(item));
+    if (unchecked_.count(cid)) continue;  // shown once it has stood (show_as_checked)
+    shown_.insert(cid);
+    ids.push_back(CandidateJson(cid, genome));
   }
+  open_ = true;
   json data{{"generation", generation_}, {"candidates", ids}};
+  if (config_.routines.show_as_checked) data["checking"] = unchecked_.size();
   if (config_.balance_check) data["unbalanced_redrawn"] = *rejected_;
   if (machine_) {
     const MachineGeneration& m = machine_->log().back();
@@ -379,6 +389,26 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
   events.push_back(Emit(
       "routines.checked",
       json({{"generation", generation_}, {"stood", stood}, {"fell", fell}}).dump()));
+  if (config_.routines.show_as_checked) {
+    // What stood and nobody has been given yet, in creation order: it opens the generation or
+    // joins it.
+    std::vector<std::size_t> ready;
+    for (std::size_t i = 0; i < candidates_.size(); ++i)
+      if (!unchecked_.count(candidates_[i].first) && !shown_.count(candidates_[i].first))
+        ready.push_back(i);
+    if (!ready.empty()) {
+      if (open_)
+        GrowGeneration(ready, &events);
+      else
+        ShowGeneration(&events);
+      return events;
+    }
+    // A place left out may have been all the panel was waiting for.
+    if (open_) {
+      FinishGenerationIfComplete(&events);
+      return events;
+    }
+  }
   if (!unchecked_.empty()) return events;
   if (candidates_.empty()) {
     phase_ = Phase::kClosed;
@@ -393,11 +423,46 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
   return events;
 }
 
+void SessionEngine::GrowGeneration(const std::vector<std::size_t>& ready,
+                                   std::vector<SessionEvent>* events) {
+  json ids = json::array();
+  for (std::size_t i : ready) {
+    shown_.insert(candidates_[i].first);
+    ids.push_back(CandidateJson(candidates_[i].first, candidates_[i].second));
+  }
+  events->push_back(
+      Emit("generation.grown",
+           json({{"generation", generation_}, {"candidates", ids}, {"checking", unchecked_.size()}})
+               .dump()));
+  // Routine sessions have no hidden items and no machine: an evaluator's order is the
+  // generation's shown candidates, those that joined last at its end.
+  for (const std::string& evaluator : panel_) {
+    if (revoked_.count(evaluator)) continue;
+    auto order = orders_.find(evaluator);
+    if (order == orders_.end()) {
+      Assign(evaluator, events);
+      continue;
+    }
+    for (std::size_t k : ShuffledOrder(ready.size(), &random_))
+      order->second.push_back(candidates_[ready[k]].first);
+    scores_.Give(ready.size());
+    events->push_back(
+        Emit("candidates.assigned",
+             json({{"evaluator", evaluator}, {"generation", generation_}, {"order", order->second}})
+                 .dump(),
+             evaluator));
+  }
+}
+
 void SessionEngine::Assign(const std::string& evaluator, std::vector<SessionEvent>* events) {
   std::vector<std::string> order;
   if (!machine_ || machine_->scored_alone().empty()) {
-    for (std::size_t i : ShuffledOrder(candidates_.size(), &random_))
-      order.push_back(candidates_[i].first);
+    // What has been shown: the whole generation, but for routines still being checked.
+    std::vector<std::size_t> pool;
+    for (std::size_t i = 0; i < candidates_.size(); ++i)
+      if (shown_.count(candidates_[i].first)) pool.push_back(i);
+    for (std::size_t i : ShuffledOrder(pool.size(), &random_))
+      order.push_back(candidates_[pool[i]].first);
   } else {
     std::vector<std::string> human;
     for (const auto& [cid, genome] : candidates_)
@@ -544,8 +609,11 @@ Outcome SessionEngine::Score(const std::string& evaluator, const protocol::Score
 }
 
 void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events) {
-  // A generation waits for the expected panel, then for everyone who was given it.
-  if (orders_.empty() || scores_.unscored() > 0 || static_cast<int>(orders_.size()) < config_.panel) return;
+  // A generation waits for every routine being checked, for the expected panel, then for
+  // everyone who was given it.
+  if (!unchecked_.empty() || orders_.empty() || scores_.unscored() > 0 ||
+      static_cast<int>(orders_.size()) < config_.panel)
+    return;
 
   std::vector<CandidateResult> results;
   std::vector<Scored> scored;

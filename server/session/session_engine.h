@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <set>
 #include <string>
@@ -137,7 +138,10 @@ class SessionEngine {
   /// What dancing the current generation's unchecked routines in physics showed (a checked
   /// routine session only). A routine that fell is never shown: Sarsa learns the fall and a
   /// new routine takes its place, to be checked in turn (after three falls in one place the
-  /// generation does without it). Once every routine is checked, the generation starts.
+  /// generation does without it). With routines.show_as_checked, a routine that stood is
+  /// given to the panel at once: the first opens the generation (generation.started), the rest
+  /// join it (generation.grown) and the generation cannot complete while any is unchecked;
+  /// otherwise (sessions journaled before) the generation starts once every routine is checked.
   std::variant<std::vector<SessionEvent>, Refusal> RoutinesChecked(
       int generation, const std::vector<RoutineCheck>& checks);
   /// The machine evaluator has learned every human score up to the end of `generation` (a
@@ -235,8 +239,15 @@ class SessionEngine {
   SessionEvent Emit(std::string name, std::string data_json, std::string evaluator = {});
   void Fold(std::string_view text);
   void BeginGeneration(std::vector<Genome> genomes, std::vector<SessionEvent>* events);
-  /// The generation's candidates go to the panel.
+  /// The generation's candidates that stood go to the panel (all of them, but for routines
+  /// still being checked when routines are shown as they are checked).
   void ShowGeneration(std::vector<SessionEvent>* events);
+  /// Routines that stood since the generation opened join it: to every evaluator given it,
+  /// after what it was given, in a random order of their own.
+  void GrowGeneration(const std::vector<std::size_t>& ready, std::vector<SessionEvent>* events);
+  /// A candidate as generation.started and generation.grown name it.
+  [[nodiscard]] nlohmann::json CandidateJson(const std::string& candidate,
+                                             const Genome& genome) const;
   void Assign(const std::string& evaluator, std::vector<SessionEvent>* events);
   void FinishGenerationIfComplete(std::vector<SessionEvent>* events);
   /// After a finished generation (scored as `scored`): the next one, or the session's end.
@@ -276,6 +287,10 @@ class SessionEngine {
   std::size_t next_candidate_ = 0;
   std::map<std::string, Genome> fallen_;
   std::map<std::string, RoutineRhythm> rhythms_;  ///< reported only: never in the digest
+  /// Whether the current generation has been shown (generation.started), and which of its
+  /// candidates have been given to the panel so far.
+  bool open_ = false;
+  std::set<std::string> shown_;
   bool learning_ = false;  ///< the finished generation waits for MachineLearned ...
   std::vector<Scored> learning_scored_;  ///< ... and breeds the next one from these
 };

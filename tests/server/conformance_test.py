@@ -305,11 +305,24 @@ class Conformance(unittest.TestCase):
             # Nobody sees a routine before the server has danced it in physics.
             checking = await op.event("routines.checking", session=sid)
             self.assertEqual(len(checking["data"]["candidates"]), 2)
-            checked = await op.event("routines.checked", session=sid)
-            self.assertEqual(len(checked["data"]["stood"]) + len(checked["data"]["fell"]), 2)
+            # Each check is journaled as it comes; every place ends standing or left out.
+            stood, fell = set(), []
+            while len(stood) + sum(f["replaced_by"] is None for f in fell) < 2:
+                checked = await op.event("routines.checked", session=sid)
+                self.assertEqual(len(checked["data"]["stood"]) + len(checked["data"]["fell"]), 1)
+                stood |= set(checked["data"]["stood"])
+                fell += checked["data"]["fell"]
+            # The first routine that stood opens the generation, the others join it.
             started = await op.event("generation.started", session=sid)
+            self.assertEqual(len(started["data"]["candidates"]), 1)
+            self.assertLessEqual(started["data"]["checking"], 1)
             shown = {c["candidate"] for c in started["data"]["candidates"]}
-            self.assertTrue(shown.isdisjoint(f["candidate"] for f in checked["data"]["fell"]))
+            for _ in range(len(stood) - 1):
+                grown = await op.event("generation.grown", session=sid)
+                self.assertEqual(grown["data"]["checking"], 0)
+                shown |= {c["candidate"] for c in grown["data"]["candidates"]}
+            self.assertEqual(shown, stood)
+            self.assertTrue(shown.isdisjoint(f["candidate"] for f in fell))
             dancer = await self.invite(op, sid)
             c = await Client.open(self.server.ws, dancer["token"], "evaluator")
             await c.result({"type": "events.resume", "session": sid, "after_seq": 0})

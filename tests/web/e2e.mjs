@@ -633,11 +633,9 @@ async function evaluatorScoresRoutines(browser, server) {
   const page = await context.newPage();
   await page.goto(invite.url);
   await page.locator('#connection[data-state="online"]').waitFor(WAIT);
-  // The server dances each routine in physics before anyone sees it.
+  // The server dances each routine in physics before anyone sees it; each one that stands
+  // joins the page as it does.
   await page.locator('#strip .dot').first().waitFor(WAIT);
-  const shown = call('session.get', { session }).candidates.length;
-  assert.equal(await page.locator('#strip .dot').count(), shown, 'every routine that stood to score');
-  assert.ok(shown >= 1, 'a routine to score');
   assert.match(await page.locator('#candidate').getAttribute('src'), /\.webp/);
   await page.waitForFunction(() => {
     const img = document.getElementById('candidate');
@@ -646,9 +644,24 @@ async function evaluatorScoresRoutines(browser, server) {
   assert.match(await page.locator('#candidate').getAttribute('alt'), /dancing the routine/);
   assert.equal(await page.locator('.view').count(), 0, 'one motion: no view tabs');
   await page.screenshot({ path: path.join(artefacts, 'evaluator-routine.png') });
-  for (const [a, b] of [[7, 8], [4, 6]].slice(0, shown)) {
-    await page.keyboard.press(String(a));
-    await page.keyboard.press(String(b));
+  // Scored before the other has stood, the page waits for the next routine rather than
+  // saying the generation is done (unless the other is shown, or left out, meanwhile).
+  await page.keyboard.press('7');
+  await page.keyboard.press('8');
+  await page.keyboard.press('Enter');
+  await until(async () => (await dotsIn(page, 'saved')) === 1, 'the first score is saved');
+  await until(async () => {
+    const notice = (await page.locator('#notice').isVisible()) ? await page.locator('#notice').innerText() : '';
+    return /still dancing 1 more/.test(notice) || (await page.locator('#strip .dot').count()) === 2 ||
+      call('session.get', { session }).checking === 0;
+  }, 'the page waits for the next routine, or shows it');
+  await until(async () => call('session.get', { session }).checking === 0, 'every routine is danced');
+  const shown = call('session.get', { session }).candidates.length;
+  assert.ok(shown >= 1, 'a routine to score');
+  await until(async () => (await page.locator('#strip .dot').count()) === shown, 'every routine that stood to score');
+  if (shown === 2) {
+    await page.keyboard.press('4');
+    await page.keyboard.press('6');
     await page.keyboard.press('Enter');
   }
   await until(async () => call('session.get', { session }).phase === 'finished', 'the routine session finishes');

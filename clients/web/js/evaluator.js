@@ -198,6 +198,10 @@ function render() {
     why = 'The robot is first dancing these routines in simulation, so that you only see those it ' +
       'can dance without falling. They will appear here by themselves.';
   else if (!state.current && state.items.length === 0) why = 'Waiting for the next generation…';
+  else if (!state.current && s.checking > 0 && !waiting)
+    // Routines join the generation as the robot dances them: this one is not finished yet.
+    why = `You have scored every routine ready so far. The robot is still dancing ${s.checking} ` +
+      `more in simulation; the next one appears here by itself as soon as it stands.`;
   else if (!state.current)
     why = waiting
       ? 'Sending your last scores…'

@@ -7,6 +7,7 @@
 #include <future>
 #include <nlohmann/json.hpp>
 
+#include "renders/render_service.h"
 #include "server/session/routine_rounds.h"
 #include "server/space/robot_pose.h"
 #include "tests/server/space/test_space.h"
@@ -25,10 +26,12 @@ class RoutineShowcaseTest : public ::testing::Test {
   }
 
   // Asks for a routine under `key` and waits for what the showcase saw.
-  Result<RoutineShowing> Show(RoutineShowcase* showcase, const std::string& key) {
+  Result<RoutineShowing> Show(RoutineShowcase* showcase, const std::string& key,
+                              RoutineShowcase::Wanted wanted = RoutineShowcase::Wanted::kVideo) {
     std::promise<Result<RoutineShowing>> seen;
-    showcase->Submit({key, key, "space", model_, keyposes_},
-                     [&](const Result<RoutineShowing>& r) { seen.set_value(r); });
+    showcase->Submit(
+        {key, key, "space", model_, keyposes_},
+        [&](const Result<RoutineShowing>& r) { seen.set_value(r); }, wanted);
     return seen.get_future().get();
   }
 
@@ -68,6 +71,37 @@ TEST_F(RoutineShowcaseTest, ItKeepsWhatItSawWithinItsBudgetAndDancesAForgottenRo
   EXPECT_EQ(roomy.stats().danced, 2u);
   EXPECT_EQ(roomy.stats().kept, 2u);
   EXPECT_GT(roomy.stats().kept_bytes, 0u);
+}
+
+TEST_F(RoutineShowcaseTest, ItAnswersTheDanceBeforeDrawingAndDrawingChangesNothingDanced) {
+  renders::RenderService::Options one;
+  one.workers = 1;
+  one.worker_processes = false;
+  auto renders = renders::RenderService::Start(one);
+  ASSERT_TRUE(renders.ok()) << renders.error().ToString();
+  RoutineShowcase drawing(renders->get(), 64, 64, 12.0);
+  const auto danced = Show(&drawing, "a", RoutineShowcase::Wanted::kDance);
+  ASSERT_TRUE(danced.ok()) << danced.error().ToString();
+  // What physics showed is the same whether or not a video is drawn after it.
+  RoutineShowcase bare(nullptr, 64, 64, 12.0);
+  const auto plain = Show(&bare, "a");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(danced->fell, plain->fell);
+  EXPECT_EQ(danced->fall_time, plain->fall_time);
+  nlohmann::json seen = nlohmann::json::parse(danced->report_json)["result"];
+  nlohmann::json seen_bare = nlohmann::json::parse(plain->report_json)["result"];
+  seen.erase("wall_s");  // the one figure that is the machine's
+  seen_bare.erase("wall_s");
+  EXPECT_EQ(seen, seen_bare);
+  // The video comes from the same dance.
+  const auto video = Show(&drawing, "a");
+  ASSERT_TRUE(video.ok()) << video.error().ToString();
+  EXPECT_FALSE(video->webp.empty());
+  EXPECT_EQ(video->report_json, danced->report_json);
+  EXPECT_EQ(drawing.stats().danced, 1u);
+  // Asked for again, both are kept.
+  EXPECT_FALSE(Show(&drawing, "a", RoutineShowcase::Wanted::kDance)->webp.empty());
+  EXPECT_EQ(drawing.stats().danced, 1u);
 }
 
 }  // namespace

@@ -361,5 +361,128 @@ TEST(RoutineRoundsTest, ChecksThatDoNotFitTheSessionAreRefusedAndTheirJournalTex
   EXPECT_FALSE(before_checks->routines.check);
 }
 
+SessionConfig ShownAsCheckedConfig(const space::DanceSpace& s) {
+  SessionConfig c = CheckedConfig(s);
+  c.routines.show_as_checked = true;
+  return c;
+}
+
+// One routine's check: it stood, or fell 2.5 s in.
+RoutinesCheckedCommand CheckOf(const SessionEngine& engine, std::size_t k, bool fell = false) {
+  const std::string cid = engine.Unchecked().at(k).first;
+  return {engine.generation(), {{cid, fell, fell ? 2.5 : 0.0, fell ? "tilt" : "", {}, {}}}};
+}
+
+const SessionEvent* Find(const Events& events, const std::string& name) {
+  const auto it = std::find_if(events.begin(), events.end(),
+                               [&](const SessionEvent& e) { return e.name == name; });
+  return it == events.end() ? nullptr : &*it;
+}
+
+TEST(RoutineRoundsTest, EvaluatorsStartOnTheFirstRoutineThatStandsAndTheRestJoinIt) {
+  const space::DanceSpace s = ScoredSpace(5);
+  auto engine = SessionEngine::Create("s1", s, ShownAsCheckedConfig(s));
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  Ok(engine->Join("ana"));
+  Ok(engine->Start());
+  EXPECT_FALSE(engine->OrderOf("ana"));
+  // The first routine that stands opens the generation, with the three still being danced.
+  const std::string first = engine->Unchecked()[0].first;
+  const Events opened = Ok(Apply(*engine, CheckOf(*engine, 0)));
+  const SessionEvent* started = Find(opened, "generation.started");
+  ASSERT_TRUE(started);
+  const json data = json::parse(started->data_json);
+  ASSERT_EQ(data["candidates"].size(), 1u);
+  EXPECT_EQ(data["candidates"][0]["candidate"], first);
+  EXPECT_EQ(data["checking"], 3);
+  EXPECT_EQ(*engine->OrderOf("ana"), std::vector<std::string>{first});
+  EXPECT_FALSE(engine->Withheld(first));
+  EXPECT_TRUE(engine->Withheld(engine->Unchecked()[0].first));
+  // Scored before the rest are checked: the generation waits for them, not finished.
+  Ok(engine->Score("ana", ScoreFor(first, "k1", 5, 5)));
+  EXPECT_EQ(engine->history().size(), 0u);
+  EXPECT_EQ(Refused(engine->Score("ana", ScoreFor(engine->Unchecked()[0].first, "k2", 5, 5))).code,
+            protocol::ErrorCode::kForbidden)
+      << "a routine still being danced is given to nobody";
+  // Someone joining now is given what has stood.
+  EXPECT_TRUE(Has(Ok(engine->Join("ben")), "candidates.assigned"));
+  EXPECT_EQ(engine->OrderOf("ben")->size(), 1u);
+  // A fall shows nothing new: its replacement is danced in turn.
+  const Events fell = Ok(Apply(*engine, CheckOf(*engine, 0, true)));
+  EXPECT_FALSE(Has(fell, "generation.grown"));
+  EXPECT_EQ(engine->Unchecked().size(), 3u);
+  // The next that stands joins the generation, at the end of each evaluator's order.
+  const std::string second = engine->Unchecked()[0].first;
+  const Events grown = Ok(Apply(*engine, CheckOf(*engine, 0)));
+  const SessionEvent* joined = Find(grown, "generation.grown");
+  ASSERT_TRUE(joined);
+  EXPECT_EQ(json::parse(joined->data_json)["candidates"][0]["candidate"], second);
+  EXPECT_EQ(json::parse(joined->data_json)["checking"], 2);
+  EXPECT_EQ(*engine->OrderOf("ana"), (std::vector<std::string>{first, second}));
+  EXPECT_EQ(std::count_if(grown.begin(), grown.end(),
+                          [](const SessionEvent& e) { return e.name == "candidates.assigned"; }),
+            2);
+  while (!engine->Unchecked().empty()) Ok(Apply(*engine, CheckOf(*engine, 0)));
+  EXPECT_EQ(engine->OrderOf("ana")->size(), 4u);
+  // The generation completes once both have scored every routine.
+  for (const std::string who : {"ana", "ben"}) {
+    const std::vector<std::string> order = *engine->OrderOf(who);
+    for (const std::string& c : order)
+      if (!engine->HasScored(who, c)) Ok(engine->Score(who, ScoreFor(c, who + c, 6, 6)));
+  }
+  EXPECT_EQ(engine->history().size(), 1u);
+  EXPECT_EQ(engine->generation(), 1);
+}
+
+TEST(RoutineRoundsTest, APlaceLeftOutLastCompletesAGenerationScoredAlready) {
+  const space::DanceSpace s = ScoredSpace(5);
+  auto engine = SessionEngine::Create("s1", s, ShownAsCheckedConfig(s));
+  ASSERT_TRUE(engine.ok());
+  Ok(engine->Join("ana"));
+  Ok(engine->Start());
+  // Three stand and are scored; the last place falls three times.
+  for (int k = 0; k < 3; ++k) Ok(Apply(*engine, CheckOf(*engine, 0)));
+  const std::vector<std::string> order = *engine->OrderOf("ana");
+  for (const std::string& c : order) Ok(engine->Score("ana", ScoreFor(c, c, 6, 6)));
+  EXPECT_EQ(engine->history().size(), 0u);
+  Ok(Apply(*engine, CheckOf(*engine, 0, true)));
+  Ok(Apply(*engine, CheckOf(*engine, 0, true)));
+  const Events last = Ok(Apply(*engine, CheckOf(*engine, 0, true)));
+  EXPECT_TRUE(Has(last, "generation.completed"));
+  EXPECT_EQ(engine->history().at(0).size(), 3u);
+}
+
+TEST(RoutineRoundsTest, RoutinesShownAsCheckedReplayFromTheJournalAndOldSessionsWaitForAll) {
+  const space::DanceSpace s = ScoredSpace(5);
+  // The order of the checks decides: the same commands give the same digests.
+  std::vector<std::uint64_t> digests[2];
+  for (auto& d : digests) {
+    auto engine = SessionEngine::Create("s1", s, ShownAsCheckedConfig(s));
+    ASSERT_TRUE(engine.ok());
+    Ok(engine->Join("ana"));
+    Ok(engine->Start());
+    for (std::size_t k : {2u, 0u, 1u}) {
+      Ok(Apply(*engine, CheckOf(*engine, std::min(k, engine->Unchecked().size() - 1), k == 0)));
+      d.push_back(engine->Digest());
+    }
+  }
+  EXPECT_EQ(digests[0], digests[1]);
+  // The setting is journaled; a journal without it (written before) shows a round whole.
+  auto config = ConfigFromJson(ConfigToJson(ShownAsCheckedConfig(s)));
+  ASSERT_TRUE(config.ok());
+  EXPECT_TRUE(config->routines.show_as_checked);
+  json old = json::parse(ConfigToJson(ShownAsCheckedConfig(s)));
+  old["routines"].erase("show_as_checked");
+  auto before = ConfigFromJson(old.dump());
+  ASSERT_TRUE(before.ok());
+  EXPECT_FALSE(before->routines.show_as_checked);
+  auto engine = SessionEngine::Create("s1", s, *before);
+  ASSERT_TRUE(engine.ok());
+  Ok(engine->Join("ana"));
+  Ok(engine->Start());
+  EXPECT_FALSE(Has(Ok(Apply(*engine, CheckOf(*engine, 0))), "generation.started"));
+  EXPECT_FALSE(engine->OrderOf("ana"));
+}
+
 }  // namespace
 }  // namespace odori::session
