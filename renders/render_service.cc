@@ -155,11 +155,12 @@ void RenderService::WorkerLoop(std::promise<Result<void>> ready) {
       result->render_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
               .count();
-    Finish(key, std::move(result));
+    // A video's frames are asked for once: kept, they would push the pictures out.
+    Finish(key, std::move(result), !job.raw);
   }
 }
 
-void RenderService::Finish(const std::string& key, Result<RenderedImage> result) {
+void RenderService::Finish(const std::string& key, Result<RenderedImage> result, bool keep) {
   std::vector<Callback> waiters;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -169,7 +170,7 @@ void RenderService::Finish(const std::string& key, Result<RenderedImage> result)
       ++metrics_.rendered;
       metrics_.render_seconds += result->render_ms / 1000.0;
       metrics_.last_render_ms = result->render_ms;
-      Insert(key, *result);
+      if (keep) Insert(key, *result);
     } else {
       ++metrics_.failed;
     }

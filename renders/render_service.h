@@ -30,7 +30,8 @@ struct RenderJob {
   Eigen::VectorXd q;
   PostureView view;
   ImageFormat format = ImageFormat::kPng;
-  /// Hand back the pixels instead of encoded bytes (video frames are encoded by the video).
+  /// Hand back the pixels instead of encoded bytes (video frames are encoded by the video);
+  /// such frames are not cached.
   bool raw = false;
 };
 
@@ -105,7 +106,8 @@ class RenderService {
 
   explicit RenderService(Options options);
   void WorkerLoop(std::promise<Result<void>> ready);
-  void Finish(const std::string& key, Result<RenderedImage> result);
+  /// Hands the result to those waiting for it, and caches it when `keep`.
+  void Finish(const std::string& key, Result<RenderedImage> result, bool keep);
   void Insert(const std::string& key, const RenderedImage& image);
 
   Options options_;

@@ -177,8 +177,10 @@ Outcome SessionEngine::Resume() {
                                             ", only a paused one resumes");
   phase_ = Phase::kRunning;
   std::vector<SessionEvent> events{Emit("session.resumed", "{}")};
-  // A revocation while paused may have left the generation with nobody to wait for.
-  if (!revoked_.empty() && !learning_) FinishGenerationIfComplete(&events);
+  // A revocation, or a routine left out, while paused may have left the generation with
+  // nobody to wait for.
+  if ((!revoked_.empty() || config_.routines.show_as_checked) && !learning_)
+    FinishGenerationIfComplete(&events);
   return events;
 }
 
@@ -403,9 +405,10 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
         ShowGeneration(&events);
       return events;
     }
-    // A place left out may have been all the panel was waiting for.
+    // A place left out may have been all the panel was waiting for (in a paused session,
+    // the generation completes when it resumes).
     if (open_) {
-      FinishGenerationIfComplete(&events);
+      if (phase_ == Phase::kRunning) FinishGenerationIfComplete(&events);
       return events;
     }
   }

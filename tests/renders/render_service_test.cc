@@ -56,6 +56,22 @@ TEST(RenderServiceTest, CacheReturnsTheSameImageWithoutRenderingAgain) {
   EXPECT_EQ(service->metrics().rendered, 2u);
 }
 
+TEST(RenderServiceTest, AVideosFramesAreHandedBackButNotCached) {
+  auto service = Service(1);
+  ASSERT_TRUE(service->Submit(Job(10)).get().ok());
+  RenderJob frame = Job(10);
+  frame.raw = true;
+  for (int k = 0; k < 2; ++k) {
+    auto drawn = service->Submit(frame).get();
+    ASSERT_TRUE(drawn.ok()) << drawn.error().ToString();
+    ASSERT_TRUE(drawn->pixels);
+    EXPECT_FALSE(drawn->from_cache);
+  }
+  const RenderMetrics m = service->metrics();
+  EXPECT_EQ(m.rendered, 3u) << "a frame asked for again is drawn again";
+  EXPECT_EQ(m.cache_entries, 1u) << "only the picture is kept";
+}
+
 TEST(RenderServiceTest, EachWorkerDrawsInAProcessOfItsOwnUnlessAskedNotTo) {
   EXPECT_EQ(Service(2)->metrics().worker_processes, 2);
   RenderService::Options in_process;
