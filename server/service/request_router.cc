@@ -77,7 +77,8 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.routines.warmup = m.routines.warmup;
   config.routines.check = m.routines.check;
   config.routines.fall_penalty = m.routines.fall_penalty;
-  config.routines.show_as_checked = true;  // evaluators start on the first routine that stands
+  // Evaluators start on the first routine that stands.
+  config.routines.show_as_checked = m.routines.enabled;
   config.routines.repeat_cost = m.routines.repeat_cost;
   config.routines.repeat_window = m.routines.repeat_window;
   return config;

@@ -179,8 +179,7 @@ Outcome SessionEngine::Resume() {
   std::vector<SessionEvent> events{Emit("session.resumed", "{}")};
   // A revocation, or a routine left out, while paused may have left the generation with
   // nobody to wait for.
-  if ((!revoked_.empty() || config_.routines.show_as_checked) && !learning_)
-    FinishGenerationIfComplete(&events);
+  if ((!revoked_.empty() || ShowsAsChecked()) && !learning_) FinishGenerationIfComplete(&events);
   return events;
 }
 
@@ -301,7 +300,7 @@ void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
   }
   open_ = true;
   json data{{"generation", generation_}, {"candidates", ids}};
-  if (config_.routines.show_as_checked) data["checking"] = unchecked_.size();
+  if (ShowsAsChecked()) data["checking"] = unchecked_.size();
   if (config_.balance_check) data["unbalanced_redrawn"] = *rejected_;
   if (machine_) {
     const MachineGeneration& m = machine_->log().back();
@@ -391,7 +390,7 @@ Outcome SessionEngine::RoutinesChecked(int generation, const std::vector<Routine
   events.push_back(Emit(
       "routines.checked",
       json({{"generation", generation_}, {"stood", stood}, {"fell", fell}}).dump()));
-  if (config_.routines.show_as_checked) {
+  if (ShowsAsChecked()) {
     // What stood and nobody has been given yet, in creation order: it opens the generation or
     // joins it.
     std::vector<std::size_t> ready;

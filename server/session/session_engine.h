@@ -237,6 +237,10 @@ class SessionEngine {
   SessionEngine(std::string id, const space::DanceSpace& space, SessionConfig config,
                 EvolutionSettings settings, space::Posture base);
   SessionEvent Emit(std::string name, std::string data_json, std::string evaluator = {});
+  /// A checked routine session that shows each routine as soon as it stood.
+  [[nodiscard]] bool ShowsAsChecked() const {
+    return rounds_ && config_.routines.check && config_.routines.show_as_checked;
+  }
   void Fold(std::string_view text);
   void BeginGeneration(std::vector<Genome> genomes, std::vector<SessionEvent>* events);
   /// The generation's candidates that stood go to the panel (all of them, but for routines

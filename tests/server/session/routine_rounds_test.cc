@@ -452,6 +452,20 @@ TEST(RoutineRoundsTest, APlaceLeftOutLastCompletesAGenerationScoredAlready) {
   EXPECT_EQ(engine->history().at(0).size(), 3u);
 }
 
+TEST(RoutineRoundsTest, ShowingAsCheckedChangesNothingOutsideACheckedRoutineSession) {
+  // The setting is journaled with routines only: a posture session must run as it replays.
+  SessionConfig c = Config();
+  auto plain = SessionEngine::Create("s1", Space(), c);
+  c.routines.show_as_checked = true;
+  auto flagged = SessionEngine::Create("s1", Space(), c);
+  ASSERT_TRUE(plain.ok() && flagged.ok());
+  for (SessionEngine* e : {&*plain, &*flagged}) {
+    Ok(e->Join("ana"));
+    Ok(e->Start());
+  }
+  EXPECT_EQ(plain->Digest(), flagged->Digest());
+}
+
 TEST(RoutineRoundsTest, RoutinesShownAsCheckedReplayFromTheJournalAndOldSessionsWaitForAll) {
   const space::DanceSpace s = ScoredSpace(5);
   // The order of the checks decides: the same commands give the same digests.
