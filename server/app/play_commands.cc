@@ -95,9 +95,9 @@ int RunPlay(const PlayArgs& a) {
   options.realtime = a.realtime;
   options.tail = a.tail;
   options.record_states = !a.video.out.empty();
-  // Recorded states become video frames; without a video every 10 ms is enough for the plot.
-  options.record_period =
-      std::max(options.physics.time_step, a.video.out.empty() ? 0.01 : 1.0 / a.fps);
+  // Balance every 10 ms whether or not there is a video; recorded states become its frames.
+  options.record_period = std::max(options.physics.time_step, 0.01);
+  options.state_period = std::max(options.physics.time_step, 1.0 / a.fps);
   const std::vector<robot::Keypose> timed = *keyposes;
   auto played = playback::PlanAndPlay(model, std::move(*keyposes), plan_options, options);
   if (!played.ok()) return ReportError(played.error());
@@ -156,7 +156,7 @@ int RunPlay(const PlayArgs& a) {
       model.ClampToLimits(&q);  // limit constraints are soft: a joint may sit a hair past
       frames.push_back({std::move(q), s.X_WR});
     }
-    if (auto w = WriteVideo(model, o->space->name(), frames, 1.0 / options.record_period, a.video,
+    if (auto w = WriteVideo(model, o->space->name(), frames, 1.0 / options.state_period, a.video,
                             "simulated " + r->name, a.workers, SoundFrom(&*music, timed));
         !w.ok())
       return ReportError(w.error());

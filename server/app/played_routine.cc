@@ -48,8 +48,16 @@ Result<std::vector<robot::Keypose>> TimedKeyposes(const space::DanceSpace& space
   for (const robot::Keypose& k : keyposes) times.push_back(k.time);
   Result<std::vector<double>> retimed = times;
   if (timing.bpm > 0) retimed = motion::RetimeToTempo(times, timing.bpm, timing.beats_per_step);
-  if (!timing.beats.empty())
+  if (!timing.beats.empty()) {
     retimed = motion::RetimeToBeats(times, timing.beats, timing.beats_per_step);
+    // Name where the beats came from: a beats file, or those tracked in the music.
+    if (!retimed.ok() && !timing.beats_source.empty()) {
+      const Error& e = retimed.error();
+      return Error{(timing.beats_from_music ? "beats tracked in the music " : "beats file ") +
+                       timing.beats_source,
+                   (e.where == "beats" ? "" : e.where + ": ") + e.message};
+    }
+  }
   if (!retimed.ok()) return retimed.error();
   for (std::size_t k = 0; k < keyposes.size(); ++k) keyposes[k].time = (*retimed)[k];
   return keyposes;

@@ -108,7 +108,7 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   };
   playback::PlaybackOptions options;
   options.record_states = renders_ != nullptr;
-  options.record_period = 1.0 / fps_;
+  options.state_period = 1.0 / fps_;
   ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
   // How it fits its rhythm: its own keypose times are its beats (a session has no music).
   std::vector<double> steps;

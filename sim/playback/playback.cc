@@ -37,6 +37,8 @@ Result<PlaybackReport> Play(const robot::RobotModel& model, const std::vector<ba
   if (!trajectory.q.allFinite()) return Error{"trajectory", "has values that are not finite"};
   if (!(options.record_period >= options.physics.time_step))
     return Error{"playback.record_period", "must be at least one physics step"};
+  if (options.record_states && !(options.state_period >= options.physics.time_step))
+    return Error{"playback.state_period", "must be at least one physics step"};
   if (!(options.tail >= 0) || !(options.after_fall >= 0))
     return Error{"playback", "tail and after_fall must be >= 0 s"};
 
@@ -60,6 +62,8 @@ Result<PlaybackReport> Play(const robot::RobotModel& model, const std::vector<ba
   const double duration = trajectory.duration() + options.tail;
   const auto total_steps = static_cast<long>(std::ceil(duration / dt - 1e-9));
   const long record_every = std::max(1L, std::lround(options.record_period / dt));
+  // States (video frames) are thinned on their own grid; balance is sampled finer whatever it is.
+  const long state_every = std::max(1L, std::lround(options.state_period / dt));
   long stop_at = total_steps;
 
   Eigen::VectorXd target_q, target_qd;
@@ -155,10 +159,10 @@ Result<PlaybackReport> Play(const robot::RobotModel& model, const std::vector<ba
         }
       }
       report.series.push_back(s);
-      if (options.record_states) report.states.push_back(state);
       window.Clear();
       window_tracking = 0.0;
     }
+    if (options.record_states && step % state_every == 0) report.states.push_back(state);
     if (options.realtime)
       std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(t));
   }

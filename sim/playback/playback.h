@@ -23,8 +23,11 @@ struct PlaybackOptions {
   double tail = 1.0;        ///< s simulated after the trajectory ends: does it stay up?
   double after_fall = 0.5;  ///< s simulated after a fall (so a video shows it), then stop
   FallThresholds fall;
-  double record_period = 0.01;  ///< s between recorded samples and states
-  bool record_states = false;   ///< keep the robot's state every record_period (for video)
+  /// s between balance samples (the series, the smallest margins, foot skating): fine enough to
+  /// catch a short dip whatever the video's frame rate.
+  double record_period = 0.01;
+  bool record_states = false;   ///< keep the robot's state every state_period (for video)
+  double state_period = 0.04;   ///< s between recorded states: a video's frame period
   bool realtime = false;        ///< pace the simulation to the wall clock
   /// N for a foot contact point to count in the support polygon (0: every touching point).
   double min_support_force = 0.0;

@@ -176,11 +176,20 @@ check "play json" bash -c "\"\$0\" play --db \"\$1\" tap_phrase_b --json --tail 
 check "json on stdout" /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['plan']['zmp_compensation']['iterations'] == 0" "$work/stdout.json"
 check "play video" "$odori" play --db "$db" tap_phrase_b --video "$work/sim.mp4" --size 320x256 --fps 10 --tail 0
 check "video written" test -s "$work/sim.mp4"
+# A 10 fps video thins only its frames: balance is sampled every 10 ms with or without it.
+check "play json with a video" "$odori" play --db "$db" tap_phrase_b --json --report "$work/video.json" --video "$work/sim10.mp4" --size 320x256 --fps 10 --tail 0
+check "play json without a video" "$odori" play --db "$db" tap_phrase_b --json --report "$work/novideo.json" --tail 0
+check "same margins with and without a video" /usr/bin/python3 -c '
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for key in ("min_com_margin_m", "min_com_margin_time_s", "min_zmp_margin_m", "min_zmp_margin_time_s"):
+    assert a["result"][key] == b["result"][key], (key, a["result"][key], b["result"][key])
+' "$work/video.json" "$work/novideo.json"
 printf '0.0 0.6\n1.2, 1.8 # the last beats\n2.4\n' >"$work/beats.txt"
 check "play on beats" "$odori" play --db "$db" tap_phrase_b --beats "$work/beats.txt" --beats-per-step 2 --tail 0
 printf '0.0 0.6\n1.2 one\n' >"$work/badbeats.txt"
 fails "bad beats" "badbeats.txt:2: 'one' is not a time" "$odori" play --db "$db" tap_phrase_b --beats "$work/badbeats.txt"
-fails "too few beats" "need 9 beats" "$odori" play --db "$db" tap_phrase_b --beats "$work/beats.txt" --beats-per-step 4
+fails "too few beats, named by their file" "beats file $work/beats.txt: 3 keyposes every 4 beat(s) from beat 0 need 9 beats, there are 5" "$odori" play --db "$db" tap_phrase_b --beats "$work/beats.txt" --beats-per-step 4
 fails "unknown routine to play" "no routine 'nope'" "$odori" play --db "$db" nope
 fails "plot not png" "the plot is a .png" "$odori" play --db "$db" tap_phrase_b --plot "$work/m.jpg"
 fails "video not mp4" "renders to .mp4, .webm or .webp" "$odori" play --db "$db" tap_phrase_b --video "$work/v.avi"

@@ -130,6 +130,7 @@ check "no partial webp" test ! -e "$work/dancer.webp"
 fails "music and tempo" "--bpm" "$odori" play --db "$db" dancer --music "$m/clicks.wav" --bpm 100
 check "export on the music's beats" "$odori" space export-routine --db "$db" dancer --format naoqi --music "$m/clicks.wav" -o "$work/dancer.py"
 check "the script says which beats" grep -q "on the beats of $m/clicks.wav" "$work/dancer.py"
+fails "too few beats in the music" "beats tracked in the music $m/clicks.wav:" "$odori" play --db "$db" dancer --music "$m/clicks.wav" --beats-per-step 64
 printf "not audio at all" >"$work/notmusic.wav"
 fails "music unreadable" "--music $work/notmusic.wav" "$odori" play --db "$db" dancer --music "$work/notmusic.wav"
 

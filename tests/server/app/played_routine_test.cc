@@ -173,5 +173,25 @@ TEST(PlayedRoutineTest, ReadBeatsNamesTheBadWord) {
   std::filesystem::remove(path);
 }
 
+TEST(PlayedRoutineTest, TooFewBeatsNamesWhereTheBeatsCameFrom) {
+  space::DanceSpace ds = st::LearnedBundledSpace();
+  const robot::RobotModel& model = st::BundledCase().robot.model;
+  const space::Routine* routine = ds.FindRoutine("tap-phrase-a");
+  ASSERT_NE(routine, nullptr);
+  RoutineTiming timing;
+  timing.beats = {0.5, 1.0};
+  timing.beats_source = "song.mp3";
+  timing.beats_from_music = true;
+  auto tracked = TimedKeyposes(ds, model, *routine, timing);
+  ASSERT_FALSE(tracked.ok());
+  EXPECT_EQ(tracked.error().where, "beats tracked in the music song.mp3");
+  EXPECT_THAT(tracked.error().message, HasSubstr("there are 2"));
+  timing.beats_from_music = false;
+  timing.beats_source = "beats.txt";
+  auto from_file = TimedKeyposes(ds, model, *routine, timing);
+  ASSERT_FALSE(from_file.ok());
+  EXPECT_EQ(from_file.error().where, "beats file beats.txt");
+}
+
 }  // namespace
 }  // namespace odori::app

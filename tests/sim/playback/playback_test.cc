@@ -34,6 +34,18 @@ Eigen::VectorXd Leaning() {
   return q;
 }
 
+// Arms out and one knee bent over 0.8 s, and back: a routine that stays up, with compensation.
+Result<RoutinePlan> ArmSwingAndKneeBend() {
+  Eigen::VectorXd arms = Standing();
+  Set(&arms, "LShoulderPitch", -0.8);
+  Set(&arms, "RShoulderRoll", -0.9);
+  Set(&arms, "LKneePitch", 0.5);
+  Set(&arms, "LHipPitch", -0.25);
+  Set(&arms, "LAnklePitch", -0.25);
+  balance::LegIk ik(Nao(), Feet());
+  return PlanRoutine(ik, {{0.0, Standing()}, {0.8, arms}, {1.6, Standing()}});
+}
+
 TEST(PlaybackTest, StandingPoseStaysUpForTenSeconds) {
   PlaybackOptions options;
   options.tail = 0;
@@ -136,14 +148,7 @@ TEST(PlaybackTest, StaticCompensationTurnsAFallIntoAStand) {
 
 TEST(PlaybackTest, SameRoutineTwiceGivesIdenticalReports) {
   const robot::RobotModel& nao = Nao();
-  Eigen::VectorXd arms = Standing();
-  Set(&arms, "LShoulderPitch", -0.8);
-  Set(&arms, "RShoulderRoll", -0.9);
-  Set(&arms, "LKneePitch", 0.5);
-  Set(&arms, "LHipPitch", -0.25);
-  Set(&arms, "LAnklePitch", -0.25);
-  balance::LegIk ik(nao, Feet());
-  auto plan = PlanRoutine(ik, {{0.0, Standing()}, {0.8, arms}, {1.6, Standing()}});
+  auto plan = ArmSwingAndKneeBend();
   ASSERT_TRUE(plan.ok()) << plan.error().ToString();
   auto a = Play(nao, Feet(), plan->trajectory);
   auto b = Play(nao, Feet(), plan->trajectory);
@@ -164,6 +169,28 @@ TEST(PlaybackTest, SameRoutineTwiceGivesIdenticalReports) {
     EXPECT_LE(a->peak_torques[j].torque, a->peak_torques[j].effort * (1 + 1e-9))
         << a->peak_torques[j].joint;
   }
+}
+
+TEST(PlaybackTest, RecordingStatesForAVideoLeavesTheBalanceSamplingAlone) {
+  // A video at 10 fps keeps states every 0.1 s, while the
+  // margins are still found on the 10 ms grid (a dip between two frames is not missed).
+  const robot::RobotModel& nao = Nao();
+  auto plan = ArmSwingAndKneeBend();
+  ASSERT_TRUE(plan.ok()) << plan.error().ToString();
+  PlaybackOptions plain;
+  PlaybackOptions video = plain;
+  video.record_states = true;
+  video.state_period = 0.1;
+  auto a = Play(nao, Feet(), plan->trajectory, plain);
+  auto b = Play(nao, Feet(), plan->trajectory, video);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(a->states.empty());
+  EXPECT_EQ(b->states.size(), static_cast<std::size_t>(std::floor(b->simulated / 0.1 + 1e-9)));
+  EXPECT_EQ(a->series.size(), b->series.size());
+  EXPECT_NEAR(b->series[1].time - b->series[0].time, 0.01, 1e-12);
+  EXPECT_EQ(a->min_com_margin, b->min_com_margin);
+  EXPECT_EQ(a->min_zmp_margin, b->min_zmp_margin);
+  EXPECT_EQ(a->min_zmp_margin_time, b->min_zmp_margin_time);
 }
 
 TEST(PlaybackTest, InputsThatCannotBeSimulatedAreRefused) {
