@@ -252,6 +252,13 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     r.fall_penalty = g.Number("fall_penalty", 0.0, 10.0, r.fall_penalty);
     r.repeat_cost = g.Number("repeat_cost", 0.0, 100.0, r.repeat_cost);
     r.repeat_window = static_cast<int>(g.Integer("repeat_window", 1, 50, true, r.repeat_window));
+    if (g.Has("music")) {
+      r.music = g.String("music", 1, kMaxMusicName);
+      if (!IsMusicFileName(r.music))
+        Fail(g.Path("music"),
+             "names a sound file of the server's music folder: letters, digits and - _ . "
+             "(no folders), ending .wav, .mp3, .flac or .ogg");
+    }
     g.NoOthers();
   }
   f.NoOthers();
@@ -527,6 +534,8 @@ std::string Serialize(const ClientMessage& message) {
                          {"fall_penalty", m.routines.fall_penalty},
                          {"repeat_cost", m.routines.repeat_cost},
                          {"repeat_window", m.routines.repeat_window}};
+      if (m.routines.enabled && !m.routines.music.empty())
+        j["routines"]["music"] = m.routines.music;
     }
     void operator()(const SessionControl& m) const {
       static const char* kNames[] = {"start", "pause", "resume", "close"};

@@ -25,4 +25,22 @@ inline bool IsIdentifier(std::string_view s) {
   return !s.empty() && s.size() <= kMaxIdLength && std::all_of(s.begin(), s.end(), IsIdChar);
 }
 
+inline constexpr std::size_t kMaxMusicName = 128;
+
+/// A sound file's name inside the server's music folder, never a path: up to kMaxMusicName
+/// letters, digits and - _ . (not starting with '.'), ending .wav, .mp3, .flac or .ogg (any case).
+inline bool IsMusicFileName(std::string_view s) {
+  if (s.empty() || s.size() > kMaxMusicName || s.front() == '.') return false;
+  for (char c : s)
+    if (!(IsIdChar(c) && c != ':')) return false;
+  const std::size_t dot = s.rfind('.');
+  if (dot == std::string_view::npos) return false;
+  std::string_view ext = s.substr(dot + 1);
+  auto is = [&](std::string_view want) {
+    return ext.size() == want.size() && std::equal(ext.begin(), ext.end(), want.begin(),
+                                                   [](char a, char b) { return (a | 0x20) == b; });
+  };
+  return is("wav") || is("mp3") || is("flac") || is("ogg");
+}
+
 }  // namespace odori::protocol

@@ -103,6 +103,9 @@ struct SessionCreate {
     /// `repeat_window` postures, so that routines do not rock between two postures.
     double repeat_cost = 1.0;
     int repeat_window = 4;
+    /// A sound file of the server's music folder (IsMusicFileName): the routines go on its
+    /// tracked beats and evaluators watch them with it as sound. Empty: no music.
+    std::string music{};
   };
   Routines routines{};
 };

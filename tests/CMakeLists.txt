@@ -164,5 +164,5 @@ set_tests_properties(corpus_test PROPERTIES TIMEOUT 1200)
 # The layer under each WebSocket connection, on real loopback sockets.
 find_package(Boost 1.81 REQUIRED)
 odori_test_binary(net_tests
-  SOURCES server/net/coalescing_stream_test.cc
-  DEPS Boost::headers Threads::Threads)
+  SOURCES server/net/coalescing_stream_test.cc server/net/byte_range_test.cc
+  DEPS odori_net Boost::headers Threads::Threads)

@@ -28,6 +28,7 @@ struct ServeArgs {
   std::string image_size = "480x480";
   std::string image_view = "three-quarter";
   std::vector<std::string> mesh_paths;
+  std::string music_dir;
   protocol::Limits limits;
 };
 
@@ -48,6 +49,15 @@ int Serve(ServeArgs a) {
   o.render_workers = a.render_workers;
   o.image_view = a.image_view;
   o.mesh_paths.assign(a.mesh_paths.begin(), a.mesh_paths.end());
+  // Routine sessions name their music by file name in this folder, never by a path.
+  o.music_dir = a.music_dir;
+  if (o.music_dir.empty()) {
+    const std::filesystem::path data = FindDataDir("");
+    if (!data.empty() && std::filesystem::is_directory(data / "music"))
+      o.music_dir = data / "music";
+  } else if (!std::filesystem::is_directory(o.music_dir)) {
+    return ReportError(Fail("--music-dir " + a.music_dir, "is not a folder"));
+  }
   auto size = ParseImageSize("--image-size", a.image_size);
   if (!size.ok()) return ReportError(size.error());
   o.image_width = size->first;
@@ -119,6 +129,9 @@ void AddServeCommands(CLI::App& app, Action* action) {
   cmd->add_option("--public-url", args->public_url,
                   "how clients reach this server (default http://HOST:PORT)");
   cmd->add_option("--web", args->web, "folder of the web client (default: the bundled one)");
+  cmd->add_option("--music-dir", args->music_dir,
+                  "folder of the sound files routine sessions may dance to, by file name "
+                  "(routines.music; default: the data folder's music/)");
   cmd->add_option("--operator-token", args->operator_token,
                   "the operator's token, at least 16 characters (default: a new random one)")
       ->envname("ODORI_OPERATOR_TOKEN");

@@ -2,6 +2,6 @@
 # compile).
 find_package(Boost 1.81 REQUIRED)
 odori_library(odori_net
-  SOURCES web_server.cc
+  SOURCES web_server.cc byte_range.cc
   PUBLIC_DEPS odori_common odori_service
   PRIVATE_DEPS Boost::headers Threads::Threads)

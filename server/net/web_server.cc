@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 
+#include "server/net/byte_range.h"
 #include "server/net/coalescing_stream.h"
 
 namespace odori::net {
@@ -290,9 +291,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::string renders = "/renders/";
     const std::size_t ext = path.rfind('.');
     if (path.rfind(renders, 0) == 0 && ext != std::string::npos && ext > renders.size() &&
-        (path.substr(ext) == ".png" || path.substr(ext) == ".webp" || path.substr(ext) == ".json")) {
-      // /renders/<session>.<candidate>.<png|webp|json>: a posture's picture, a routine's video
-      // or its playback report
+        (path.substr(ext) == ".png" || path.substr(ext) == ".webp" || path.substr(ext) == ".mp4" ||
+         path.substr(ext) == ".json")) {
+      // /renders/<session>.<candidate>.<png|webp|mp4|json>: a posture's picture, a routine's
+      // video (MP4 with sound when danced to music) or its playback report
       const std::string id = path.substr(renders.size(), ext - renders.size());
       server_->service->GetRender(
           token, id, path.substr(ext + 1), QueryParam(query, "view"),
@@ -329,6 +331,24 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     response->set(http::field::content_type, reply.content_type);
     response->set(http::field::cache_control, cache);
     response->keep_alive(request.keep_alive() && !server_->shutting_down);
+    // Videos answer byte ranges: a browser's <video> asks for them to find its length and seek.
+    const bool media =
+        reply.content_type.rfind("video/", 0) == 0 || reply.content_type.rfind("audio/", 0) == 0;
+    if (media && reply.status == 200) {
+      response->set(http::field::accept_ranges, "bytes");
+      const std::size_t size = reply.body.size();
+      const ByteRange range = ParseByteRange(std::string(request[http::field::range]), size);
+      if (range.kind != ByteRange::Kind::kWhole) {
+        response->set(http::field::content_range, range.ContentRange(size));
+        if (range.kind == ByteRange::Kind::kUnsatisfiable) {
+          response->result(http::status::range_not_satisfiable);
+          reply.body.clear();
+        } else {
+          response->result(http::status::partial_content);
+          reply.body = reply.body.substr(range.first, range.last - range.first + 1);
+        }
+      }
+    }
     if (request.method() != http::verb::head) response->body() = std::move(reply.body);
     response->prepare_payload();
     http::async_write(stream_, *response,

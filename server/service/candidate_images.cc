@@ -6,22 +6,31 @@ namespace odori::service {
 
 using nlohmann::json;
 
-std::string ImageUrl(const std::string& session, const std::string& candidate, bool routines) {
-  // Routine sessions have no practice round, so every item of theirs is a routine.
-  return "/renders/" + session + "." + candidate + (routines ? ".webp" : ".png");
+CandidateMedia MediaOf(const session::SessionConfig& config) {
+  if (!config.routines.enabled) return CandidateMedia::kPicture;
+  return config.routines.music.empty() ? CandidateMedia::kAnimation : CandidateMedia::kVideo;
 }
 
-void AddImageUrls(const std::string& session, bool routines,
+std::string ImageUrl(const std::string& session, const std::string& candidate,
+                     CandidateMedia media) {
+  // Routine sessions have no practice round, so every item of theirs is a routine.
+  const char* ext = media == CandidateMedia::kVideo       ? ".mp4"
+                    : media == CandidateMedia::kAnimation ? ".webp"
+                                                          : ".png";
+  return "/renders/" + session + "." + candidate + ext;
+}
+
+void AddImageUrls(const std::string& session, CandidateMedia media,
                   std::vector<session::SessionEvent>* events) {
   for (session::SessionEvent& e : *events) {
     if (e.name == "generation.started") {
       json data = json::parse(e.data_json);
-      for (json& c : data["candidates"]) c["image"] = ImageUrl(session, c["candidate"], routines);
+      for (json& c : data["candidates"]) c["image"] = ImageUrl(session, c["candidate"], media);
       e.data_json = data.dump();
     } else if (e.name == "candidates.assigned") {
       json data = json::parse(e.data_json);
       json images = json::array();
-      for (const json& c : data["order"]) images.push_back(ImageUrl(session, c, routines));
+      for (const json& c : data["order"]) images.push_back(ImageUrl(session, c, media));
       data["images"] = images;
       e.data_json = data.dump();
     }

@@ -8,13 +8,21 @@
 
 namespace odori::service {
 
-/// Where a candidate's picture is: /renders/<session>.<candidate>.png, or a routine session's
-/// animated WebP (`routines`).
-std::string ImageUrl(const std::string& session, const std::string& candidate, bool routines);
+/// How a session's candidates are seen: postures as pictures, routines as animated pictures,
+/// routines danced to music as videos with its sound.
+enum class CandidateMedia { kPicture, kAnimation, kVideo };
+
+/// What the session's configuration makes of its candidates.
+CandidateMedia MediaOf(const session::SessionConfig& config);
+
+/// Where a candidate's picture is: /renders/<session>.<candidate>.png, a routine session's
+/// animated WebP, or the MP4 (with its music) of a routine session on music.
+std::string ImageUrl(const std::string& session, const std::string& candidate,
+                     CandidateMedia media);
 
 /// Adds image URLs to the events that name candidates (generation.started and
 /// candidates.assigned), so that clients need not build them.
-void AddImageUrls(const std::string& session, bool routines,
+void AddImageUrls(const std::string& session, CandidateMedia media,
                   std::vector<session::SessionEvent>* events);
 
 /// The postures a session's practice round shows, in order: learned postures other than the

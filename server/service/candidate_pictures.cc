@@ -1,10 +1,12 @@
 #include "server/service/candidate_pictures.h"
 
 #include <chrono>
+#include <cstdio>
 
 #include "renders/render_service.h"
 #include "server/session/routine_rounds.h"
 #include "server/space/robot_pose.h"
+#include "sim/motion/retime.h"
 
 namespace odori::service {
 namespace {
@@ -62,10 +64,27 @@ Result<RoutineShowcase::Job> CandidatePictures::RoutineJob(const LiveSession& s,
                                                            const std::string& candidate,
                                                            const session::Genome& routine) {
   const space::DanceSpace& ds = *s.space->space;
-  const space::Routine r =
-      session::DancedRoutine(routine, s.engine->config().routines.step, s.id + " " + candidate);
+  const session::RoutineRoundsConfig& config = s.engine->config().routines;
+  const space::Routine r = session::DancedRoutine(routine, config.step, s.id + " " + candidate);
   ODORI_ASSIGN_OR_RETURN(keyposes, space::RoutineKeyposes(ds, s.space->robot->model, r));
   RoutineShowcase::Job job;
+  if (!config.music.empty()) {
+    // Posture i on beat i of the journaled beats: the same dance whether or not the song is
+    // still there; the song only gives the video its sound.
+    std::vector<double> times;
+    for (const robot::Keypose& k : keyposes) times.push_back(k.time);
+    ODORI_ASSIGN_OR_RETURN(on_beats, motion::RetimeToBeats(times, config.beats, 1));
+    for (std::size_t k = 0; k < keyposes.size(); ++k) keyposes[k].time = on_beats[k];
+    job.music_beats = config.beats;
+    if (music_) {
+      auto song = music_->Open(config.music);
+      if (song.ok())
+        job.music = *song;
+      else
+        std::fprintf(stderr, "odori: session %s danced without its sound: %s\n", s.id.c_str(),
+                     song.error().ToString().c_str());
+    }
+  }
   job.key = "session/" + s.id + "/" + candidate;
   job.title = r.name;
   job.space = ds.name();
@@ -91,8 +110,10 @@ void CandidatePictures::Show(RoutineShowcase::Job job, bool video,
     HttpReply reply;
     if (!shown.ok())
       reply = {500, "text/plain; charset=utf-8", shown.error().ToString()};
-    else if (video && shown->webp.empty())
+    else if (video && shown->webp.empty() && shown->mp4.empty())
       reply = {503, "text/plain; charset=utf-8", "rendering is off on this server"};
+    else if (video && !shown->mp4.empty())
+      reply = {200, "video/mp4", shown->mp4};
     else if (video)
       reply = {200, "image/webp", shown->webp};
     else

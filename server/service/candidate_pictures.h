@@ -7,6 +7,7 @@
 #include "server/service/completion_queue.h"
 #include "server/service/http_reply.h"
 #include "server/service/metrics.h"
+#include "server/service/music_library.h"
 #include "server/service/routine_showcase.h"
 #include "server/service/session_host.h"
 #include "server/session/evolution.h"
@@ -29,14 +30,15 @@ class CandidatePictures {
   /// three-quarter or top) unless a request names another.
   CandidatePictures(renders::RenderService* renders, RoutineShowcase& showcase,
                     CompletionQueue& completions, Metrics& metrics, int width, int height,
-                    std::string view)
+                    std::string view, MusicLibrary* music = nullptr)
       : renders_(renders),
         showcase_(showcase),
         completions_(completions),
         metrics_(metrics),
         width_(width),
         height_(height),
-        view_(std::move(view)) {}
+        view_(std::move(view)),
+        music_(music) {}
 
   /// Whether postures are drawn at all.
   [[nodiscard]] bool drawing() const { return renders_ != nullptr; }
@@ -49,10 +51,11 @@ class CandidatePictures {
   void DrawPosture(const LiveSession& session, const session::Genome& genome, renders::View view,
                    bool highlight, double started, std::function<void(HttpReply)> done);
   /// The showcase's job for a routine session's candidate (one key per candidate, so that
-  /// checking it and showing it share one dance); Error if its postures cannot be posed.
-  static Result<RoutineShowcase::Job> RoutineJob(const LiveSession& session,
-                                                 const std::string& candidate,
-                                                 const session::Genome& routine);
+  /// checking it and showing it share one dance); on music, its postures on the journaled
+  /// beats and the song as its video's sound (none, said on stderr, when the song cannot be
+  /// read now: the dance is the same). Error if its postures cannot be posed.
+  Result<RoutineShowcase::Job> RoutineJob(const LiveSession& session, const std::string& candidate,
+                                          const session::Genome& routine);
   /// A routine session's candidate, danced and rendered once and then kept: its video, or its
   /// playback report; `done` runs on the service thread.
   void DrawRoutine(const LiveSession& session, const std::string& candidate,
@@ -71,6 +74,7 @@ class CandidatePictures {
   Metrics& metrics_;
   int width_, height_;
   std::string view_;
+  MusicLibrary* music_;
 };
 
 }  // namespace odori::service

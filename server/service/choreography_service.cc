@@ -5,6 +5,7 @@
 #include "server/service/http_handlers.h"
 #include "server/service/invitations.h"
 #include "server/service/loaded_spaces.h"
+#include "server/service/music_library.h"
 #include "server/service/request_router.h"
 #include "server/service/routine_showcase.h"
 #include "server/service/server_work.h"
@@ -39,6 +40,7 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
   robot::UrdfOptions urdf;
   urdf.mesh_paths = o.mesh_paths;
   s->spaces_ = std::make_unique<LoadedSpaces>(std::move(read_spaces), std::move(urdf));
+  s->music_ = std::make_unique<MusicLibrary>(o.music_dir);
   ODORI_ASSIGN_OR_RETURN(write_db, store::Database::Open(o.db));
   ODORI_ASSIGN_OR_RETURN(write_spaces, space::OpenSqliteStore(write_db));
   s->host_ = std::make_unique<SessionHost>(read_db, write_db, std::move(write_spaces), *s->spaces_,
@@ -57,9 +59,9 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
     s->renders_ = std::move(*renders);
   }
   s->showcase_ = std::make_unique<RoutineShowcase>(s->renders_.get(), 360, 360, 12.0);
-  s->pictures_ =
-      std::make_unique<CandidatePictures>(s->renders_.get(), *s->showcase_, s->completions_,
-                                          s->metrics_, o.image_width, o.image_height, o.image_view);
+  s->pictures_ = std::make_unique<CandidatePictures>(s->renders_.get(), *s->showcase_,
+                                                     s->completions_, s->metrics_, o.image_width,
+                                                     o.image_height, o.image_view, s->music_.get());
   s->work_ = std::make_unique<ServerWork>(*s->host_, *s->pictures_, *s->showcase_, *s->learner_,
                                           s->completions_, s->metrics_);
   s->http_ = std::make_unique<HttpHandlers>(
@@ -68,7 +70,8 @@ Result<std::unique_ptr<ChoreographyService>> ChoreographyService::Start(Options 
       std::move(export_journal), o.server_name);
   s->router_ = std::make_unique<RequestRouter>(
       RequestRouter::Settings{o.limits, o.server_name, o.public_url},
-      RequestRouter::Parts{*s->invitations_, *s->host_, *s->spaces_, *s->work_, s->metrics_});
+      RequestRouter::Parts{*s->invitations_, *s->host_, *s->spaces_, *s->work_, s->metrics_,
+                           *s->music_});
   s->work_->ResumeAll();
   return s;
 }

@@ -24,6 +24,7 @@ class CandidatePictures;
 class HttpHandlers;
 class Invitations;
 class LoadedSpaces;
+class MusicLibrary;
 class RequestRouter;
 class RoutineShowcase;
 class ServerWork;
@@ -51,6 +52,8 @@ class ChoreographyService {
     /// Where the spaces' robots find their `package://` and relative meshes, before
     /// $ROS_PACKAGE_PATH (`odori serve --mesh-path`).
     std::vector<std::filesystem::path> mesh_paths;
+    /// The sound files routine sessions may name (`routines.music`); empty: none.
+    std::filesystem::path music_dir;
   };
   /// Runs a task on the service thread.
   using Post = CompletionQueue::Post;
@@ -102,6 +105,7 @@ class ChoreographyService {
   // The rooms, each with what it needs from those above it; the destructor stops the threads
   // (and the writer) before any room goes.
   std::unique_ptr<LoadedSpaces> spaces_;
+  std::unique_ptr<MusicLibrary> music_;
   std::unique_ptr<Invitations> invitations_;
   std::unique_ptr<SessionHost> host_;
   std::unique_ptr<renders::RenderService> renders_;

@@ -36,12 +36,14 @@ void HttpHandlers::GetRender(std::string_view token, std::string_view id, std::s
   LiveSession* s = parts_.host.Find(sid);
   if (!s) return done({404, "text/plain; charset=utf-8", "no session " + sid});
   const bool routines = s->engine->routine_rounds() != nullptr;
-  if (routines ? format != "webp" && format != "json" : format != "png")
+  // Routines danced to music are videos with its sound; without music, animated pictures.
+  const std::string video = s->engine->config().routines.music.empty() ? "webp" : "mp4";
+  if (routines ? format != video && format != "json" : format != "png")
     return done({404, "text/plain; charset=utf-8",
                  "session " + sid + "'s candidates are " +
-                     (routines ? "routines, shown as <candidate>.webp (and <candidate>.json, "
-                                 "how the robot danced it)"
-                               : "postures, shown as <candidate>.png")});
+                     (routines ? "routines, shown as <candidate>." + video +
+                                     " (and <candidate>.json, how the robot danced it)"
+                               : std::string("postures, shown as <candidate>.png"))});
   if (routines) {
     if (format == "json" && who->role != Role::kOperator)
       return done({403, "text/plain; charset=utf-8", "playback reports are for operators"});
@@ -49,7 +51,7 @@ void HttpHandlers::GetRender(std::string_view token, std::string_view id, std::s
     if (!routine || (who->role == Role::kEvaluator && s->engine->Withheld(cid)))
       return done(
           {404, "text/plain; charset=utf-8", "session " + sid + " has no candidate " + cid});
-    return parts_.pictures.DrawRoutine(*s, cid, *routine, format == "webp", std::move(done));
+    return parts_.pictures.DrawRoutine(*s, cid, *routine, format == video, std::move(done));
   }
   auto view = renders::ParseView(view_name.empty() ? parts_.pictures.default_view() : view_name);
   if (!view)

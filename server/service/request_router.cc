@@ -38,6 +38,7 @@ std::string_view RoleName(Role role) {
 // The protocol field an engine error is about.
 std::string FieldOf(const Error& e) {
   if (e.where == "base posture") return "base";
+  if (e.where.rfind("routines.", 0) == 0) return e.where;
   if (e.where == "evolving limbs" || e.where.rfind("limb ", 0) == 0) return "limbs";
   if (e.where.rfind("criteria", 0) == 0) return "criteria";
   if (e.where == "population" || e.where == "generations" || e.where == "elite")
@@ -79,6 +80,7 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.routines.fall_penalty = m.routines.fall_penalty;
   config.routines.repeat_cost = m.routines.repeat_cost;
   config.routines.repeat_window = m.routines.repeat_window;
+  config.routines.music = m.routines.music;  // its beats are the caller's to track
   return config;
 }
 
@@ -333,6 +335,13 @@ void RequestRouter::OnSessionCreate(const RequestPtr& r, const protocol::Session
                      "space: " + ds.name() + " has no posture to start from", "space");
   }
   config.below_id = ds.next_id();
+  // A song of the server's own folder, listened to now: its beats go into the journal.
+  if (!config.routines.music.empty()) {
+    auto song = parts_.music.Open(config.routines.music);
+    if (!song.ok())
+      return r->Fail(ErrorCode::kBadRequest, song.error().ToString(), "routines.music");
+    config.routines.beats = (*song)->beats;
+  }
   const std::string id = parts_.host.NewSessionId();
   auto screen = parts_.spaces.ScreenFor(**loaded, config);
   if (!screen.ok()) return r->Fail(ErrorCode::kInternal, screen.error().ToString());

@@ -9,6 +9,7 @@
 #include "server/service/invitations.h"
 #include "server/service/loaded_spaces.h"
 #include "server/service/metrics.h"
+#include "server/service/music_library.h"
 #include "server/service/server_work.h"
 #include "server/service/session_host.h"
 #include "server/session/session_command.h"
@@ -33,6 +34,7 @@ class RequestRouter {
     LoadedSpaces& spaces;
     ServerWork& work;
     Metrics& metrics;
+    MusicLibrary& music;  ///< the songs a routine session may dance to
   };
   RequestRouter(Settings settings, Parts parts) : settings_(std::move(settings)), parts_(parts) {}
 

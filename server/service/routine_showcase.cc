@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "renders/routine_render.h"
@@ -57,9 +58,10 @@ void RoutineShowcase::Work() {
       queue_.pop_front();
     }
     Result<RoutineShowing> result = Show(job);
-    const std::size_t bytes =
-        result.ok() ? result->webp.size() + result->report_json.size() + result->fall_reason.size()
-                    : result.error().message.size();
+    const std::size_t bytes = result.ok()
+                                  ? result->webp.size() + result->mp4.size() +
+                                        result->report_json.size() + result->fall_reason.size()
+                                  : result.error().message.size();
     std::vector<Done> waiting;
     {
       std::lock_guard lock(mutex_);
@@ -110,13 +112,15 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   options.record_states = renders_ != nullptr;
   options.state_period = 1.0 / fps_;
   ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
-  // How it fits its rhythm: its own keypose times are its beats (a session has no music).
-  std::vector<double> steps;
-  for (const robot::Keypose& k : job.keyposes) steps.push_back(k.time);
+  // How it fits its rhythm: the music's beats, or its own keypose times without music.
+  std::vector<double> beats = job.music_beats;
+  const bool on_music = !beats.empty();
+  if (!on_music)
+    for (const robot::Keypose& k : job.keyposes) beats.push_back(k.time);
   std::vector<std::string> feet;
   for (const balance::Foot& f : played.feet) feet.push_back(f.sole_name);
-  const playback::DanceFit fit =
-      playback::MeasureDanceFit(played.plan, played.report, feet, std::move(steps), "steps");
+  const playback::DanceFit fit = playback::MeasureDanceFit(
+      played.plan, played.report, feet, std::move(beats), on_music ? "music" : "steps");
   RoutineShowing showing;
   showing.report_json = playback::ReportJson({job.title, job.space, job.model->name()}, *job.model,
                                              played.plan, options, played.report, &fit);
@@ -141,15 +145,23 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   video.settings.height = height_;
   video.fps = fps_;
   video.caption = "simulated " + job.title;
+  // Danced to music: an MP4 whose sound starts on the first keypose's beat, as `odori play`.
+  const bool mp4 = on_music;
+  std::optional<renders::Soundtrack> sound;
+  if (mp4 && job.music) {
+    sound = job.music->sound;
+    sound->start = job.keyposes.empty() ? 0.0 : job.keyposes.front().time;
+  }
   // The writer wants a file: a private temporary one, read back and removed.
   static std::atomic<int> serial{0};
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() /
-      ("odori-routine-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".webp");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("odori-routine-" + std::to_string(::getpid()) + "-" +
+                                      std::to_string(serial++) + (mp4 ? ".mp4" : ".webp"));
   {
     ODORI_ASSIGN_OR_RETURN(
-        writer, renders::VideoWriter::Open(file, renders::VideoFormat::kAnimatedWebp, width_,
-                                           height_, fps_));
+        writer, renders::VideoWriter::Open(
+                    file, mp4 ? renders::VideoFormat::kMp4 : renders::VideoFormat::kAnimatedWebp,
+                    width_, height_, fps_, sound ? &*sound : nullptr));
     ODORI_TRY(renders::RenderVideo(*renders_, job.space, *job.model, frames, video, writer.get()));
   }
   std::ifstream in(file, std::ios::binary);
@@ -157,8 +169,9 @@ Result<RoutineShowing> RoutineShowcase::Show(const Job& job) const {
   bytes << in.rdbuf();
   std::error_code ignored;
   std::filesystem::remove(file, ignored);
-  showing.webp = bytes.str();
-  if (showing.webp.empty()) return Error{"routine", "the video came out empty"};
+  (mp4 ? showing.mp4 : showing.webp) = bytes.str();
+  if (showing.webp.empty() && showing.mp4.empty())
+    return Error{"routine", "the video came out empty"};
   showing.render_seconds = seconds_since(rendering);
   return showing;
 }

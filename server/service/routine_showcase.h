@@ -5,12 +5,14 @@
 #include <functional>
 #include <list>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "common/result.h"
+#include "server/service/music_library.h"
 #include "sim/robot/keypose.h"
 #include "sim/robot/robot_model.h"
 
@@ -23,6 +25,7 @@ namespace odori::service {
 /// A routine as the dashboard shows it: danced in physics and seen moving.
 struct RoutineShowing {
   std::string webp;         ///< the simulated robot, an animated WebP (empty: rendering is off)
+  std::string mp4{};        ///< ... or, danced to music, an MP4 (H.264, AAC) with it as sound
   std::string report_json;  ///< the playback report: fall, COM and ZMP margins, tracking
   bool fell = false;        ///< the robot fell (or the simulation blew up) ...
   double fall_time = 0.0;   ///< ... this many seconds into the dance
@@ -47,6 +50,11 @@ class RoutineShowcase {
     std::string space;
     const robot::RobotModel* model = nullptr;  ///< outlives the showcase, never changed
     std::vector<robot::Keypose> keyposes;
+    /// Danced to music (keyposes on these beats, s): its fit is measured on them, and its video
+    /// is an MP4 instead of an animated WebP, with `music` as sound from the first keypose on
+    /// (silent when the song could not be read).
+    std::vector<double> music_beats{};
+    std::shared_ptr<const Song> music{};
   };
   using Done = std::function<void(const Result<RoutineShowing>&)>;
   /// The error message those still waiting hear when the showcase stops.

@@ -85,7 +85,7 @@ void ServerWork::CheckRoutines(LiveSession& s) {
   Underway& u = UnderwayFor(s);
   for (const auto& [cid, routine] : s.engine->Unchecked()) {
     if (!u.checking.insert(cid).second) continue;
-    auto job = CandidatePictures::RoutineJob(s, cid, routine);
+    auto job = pictures_.RoutineJob(s, cid, routine);
     if (!job.ok()) {
       RoutineDanced(s.id, generation, {cid, true, 0.0, job.error().ToString(), {}, {}});
       continue;

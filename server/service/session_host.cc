@@ -45,7 +45,7 @@ Result<std::unique_ptr<LiveSession>> SessionHost::Rebuild(const session::StoredS
   s->space = *space;
   s->engine = std::make_unique<session::SessionEngine>(std::move(replayed.engine));
   s->events = std::move(replayed.events);
-  AddImageUrls(s->id, s->engine->routine_rounds() != nullptr, &s->events);
+  AddImageUrls(s->id, MediaOf(s->engine->config()), &s->events);
   s->ordinal = static_cast<std::int64_t>(stored.commands.size());
   s->durable_seq = s->engine->last_seq();
   return s;
@@ -142,7 +142,7 @@ std::optional<session::Refusal> SessionHost::Execute(LiveSession& s, session::Co
     else
       postures = BestPostures(s);
   }
-  AddImageUrls(s.id, s.engine->routine_rounds() != nullptr, &events);
+  AddImageUrls(s.id, MediaOf(s.engine->config()), &events);
   for (SessionEvent& e : events) s.events.push_back(std::move(e));
   session::JournalEntry entry{
       ++s.ordinal, std::move(command), s.engine->last_seq(), s.engine->Digest(), {}};

@@ -120,6 +120,7 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   const session::SessionEngine& e = *s.engine;
   const space::DanceSpace& ds = *s.space->space;
   const bool routines = e.routine_rounds() != nullptr;
+  const CandidateMedia media = MediaOf(e.config());
   json criteria = json::array();
   for (const protocol::Criterion& c : e.criteria()) {
     criteria.push_back({{"name", c.name}, {"min", c.min}, {"max", c.max}});
@@ -148,23 +149,23 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   int k = 0;
   for (const space::Posture* p : PracticePostures(ds, e.config()))
     practice.push_back(
-        {{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k), routines)}});
+        {{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k), media)}});
   out["practice"] = practice;
   // What "basic feature retention" is judged against, drawn like the candidates.
-  if (!routines) out["base_image"] = ImageUrl(s.id, "base", false);
+  if (!routines) out["base_image"] = ImageUrl(s.id, "base", CandidateMedia::kPicture);
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
     // Its own candidates, in its own order, and which it has scored.
     if (auto order = e.OrderOf(who.evaluator))
       for (const std::string& c : *order)
         candidates.push_back({{"candidate", c},
-                              {"image", ImageUrl(s.id, c, routines)},
+                              {"image", ImageUrl(s.id, c, media)},
                               {"scored", e.HasScored(who.evaluator, c)}});
   } else {
     for (const auto& [c, genome] : e.candidates()) {
       candidates.push_back({{"candidate", c},
                             {e.routine_rounds() ? "postures" : "elements", genome},
-                            {"image", ImageUrl(s.id, c, routines)}});
+                            {"image", ImageUrl(s.id, c, media)}});
       if (e.config().machine.enabled)
         candidates.back()["scored_by"] = e.MachineScores(c) ? "machine" : "panel";
     }
@@ -183,8 +184,12 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   }
   out["candidates"] = candidates;
   // A routine session's settings, as its journal keeps them.
-  if (e.routine_rounds())
+  if (e.routine_rounds()) {
     out["routines"] = json::parse(session::ConfigToJson(e.config()))["routines"];
+    // The song's name and how many beats were tracked in it; the journal keeps their times.
+    if (out["routines"].contains("beats"))
+      out["routines"]["beats"] = out["routines"]["beats"].size();
+  }
   return out.dump();
 }
 

@@ -51,6 +51,19 @@ space::Routine DancedRoutine(const Genome& postures, double step, std::string na
   return r;
 }
 
+double OnStepGrid(double at, const std::vector<double>& beats, std::size_t postures, double step) {
+  const std::size_t n = std::min(postures, beats.size());
+  if (n < 2) return at;
+  const double start = beats[0];
+  for (std::size_t i = 1; i < n; ++i)
+    if (at <= beats[i] - start) {
+      const double from = beats[i - 1] - start, to = beats[i] - start;
+      const double fraction = to > from ? (at - from) / (to - from) : 1.0;
+      return step * (static_cast<double>(i - 1) + std::max(0.0, fraction));
+    }
+  return step * static_cast<double>(n - 1) + (at - (beats[n - 1] - start));
+}
+
 RoutineRounds::RoutineRounds(space::PostureId base, RoutineRoundsConfig config,
                              std::vector<learn::PostureKey> postures, PostureMoves moves)
     : base_(base),
@@ -83,6 +96,11 @@ Result<RoutineRounds> RoutineRounds::Create(const space::DanceSpace& space,
     return Error{"routines.repeat_cost", "must be from 0 to 100"};
   if (config.repeat_window < 1 || config.repeat_window > 50)
     return Error{"routines.repeat_window", "must be from 1 to 50"};
+  if (!config.music.empty() && config.beats.size() < static_cast<std::size_t>(config.length))
+    return Error{"routines.music", config.music + " has " + std::to_string(config.beats.size()) +
+                                       " beats tracked in it; routines of " +
+                                       std::to_string(config.length) + " postures need " +
+                                       std::to_string(config.length)};
   std::vector<learn::PostureKey> postures;
   for (const space::Posture& p : space.postures())
     if (p.aesthetic && p.id != base.id && (!below_id || p.id < below_id)) postures.push_back(p.id);
@@ -144,6 +162,9 @@ Genome RoutineRounds::ComposeOne(const std::set<Genome>& avoid, Random* random) 
 
 void RoutineRounds::LearnFall(const Genome& routine, double at) {
   if (routine.size() < 2) return;
+  // On music, posture i is danced at beats[i] - beats[0] into the dance: the same point between
+  // the same two postures on the step grid.
+  if (!config_.beats.empty()) at = OnStepGrid(at, config_.beats, routine.size(), config_.step);
   // Posture i is reached at step * (i + 1): a fall at `at` happened on the way to posture
   // ceil(at / step) - 1, the move from the one before it (the first move when it fell while
   // reaching the base, the last when it fell holding the end).

@@ -38,6 +38,11 @@ struct RoutineRoundsConfig {
   /// 0 here, as sessions journaled before it were composed; the protocol's default is 1.
   double repeat_cost = 0.0;
   int repeat_window = 4;
+  /// The sound file (of the server's music folder) the routines dance to, and the beat times
+  /// (s) tracked in it when the session was created: posture i of a routine is danced on beat i
+  /// (instead of `step` apart). Journaled with the beats, so that replay needs no file.
+  std::string music{};
+  std::vector<double> beats{};
 };
 
 /// The reward for moving from one scored posture to the next within a routine: the next
@@ -63,6 +68,11 @@ class PostureMoves {
 /// `step`.
 space::Routine DancedRoutine(const Genome& postures, double step, std::string name);
 
+/// A time `at` s into a routine danced with posture i on `beats[i]` (relative to the first),
+/// moved onto the step grid (posture i at `step` * i) at the same point between the same two
+/// postures; past the last posture, the time after it is kept.
+double OnStepGrid(double at, const std::vector<double>& beats, std::size_t postures, double step);
+
 /// Sarsa values over the scored postures and the routines they compose.
 class RoutineRounds {
  public:
@@ -83,8 +93,8 @@ class RoutineRounds {
   /// routine's score scaled to [0, 1].
   void Learn(const std::vector<Scored>& round, double low, double high);
   /// Learns from a routine that fell `at` seconds into its dance (postures `step` seconds
-  /// apart, the first reached at `step`): the move under way then ends the episode with reward
-  /// -fall_penalty.
+  /// apart, the first reached at `step`; on music, on its beats): the move under way then ends
+  /// the episode with reward -fall_penalty.
   void LearnFall(const Genome& routine, double at);
 
   [[nodiscard]] const learn::SarsaTable& table() const { return table_; }

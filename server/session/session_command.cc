@@ -191,6 +191,10 @@ std::string ConfigToJson(const SessionConfig& c) {
                        {"fall_penalty", r.fall_penalty},
                        {"repeat_cost", r.repeat_cost},
                        {"repeat_window", r.repeat_window}};
+    if (!r.music.empty()) {
+      out["routines"]["music"] = r.music;
+      out["routines"]["beats"] = r.beats;
+    }
   }
   return out.dump();
 }
@@ -238,6 +242,8 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.routines.fall_penalty = r.value("fall_penalty", 1.0);
       c.routines.repeat_cost = r.value("repeat_cost", 0.0);  // or before repeat costs
       c.routines.repeat_window = r.value("repeat_window", 4);
+      c.routines.music = r.value("music", "");  // or before routines on music
+      c.routines.beats = r.value("beats", std::vector<double>{});
     }
     return c;
   } catch (const json::exception& e) {

@@ -30,6 +30,10 @@ inline std::vector<ClientMessage> ClientSamples() {
   routines.generations = 3;
   routines.seed = 9;
   routines.routines = {true, 5, 0.25, 0.4, 0.8, 1.5, 0.2, 50};
+  // A routine session on a song of the server's music folder.
+  SessionCreate music = routines;
+  music.id = "r12";
+  music.routines.music = "tibetan-bells_120bpm.mp3";
   return {Hello{"r1", kProtocolVersion, "op-token", "odori-cli 0.1"},
           create,
           SessionControl{"r3", "s1", SessionControl::Action::kPause},
@@ -45,7 +49,8 @@ inline std::vector<ClientMessage> ClientSamples() {
                       "graceful arms"},
           EventsResume{"r9", "s1", 41},
           SpaceList{"r10"},
-          routines};
+          routines,
+          music};
 }
 
 }  // namespace odori::protocol::testing

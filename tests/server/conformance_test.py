@@ -956,6 +956,37 @@ class Limits(unittest.TestCase):
         self.assertEqual(status, 200)
 
 
+async def finished_posture_session(server, op, space, limbs):
+    """A posture session scored to its end by one evaluator, who is returned: it leaves scored
+    postures in the space to compose routines from."""
+    posture_sid = (await op.result({"type": "session.create", "space": space, "limbs": limbs[:2],
+                                    "population": 3, "generations": 1, "seed": 2}))["session"]
+    await op.result({"type": "session.control", "session": posture_sid, "action": "start"})
+    judge = await op.result({"type": "invite.create", "session": posture_sid, "name": "j"})
+    scorer = await Client.open(server.ws, judge["token"], "evaluator")
+    await scorer.result({"type": "events.resume", "session": posture_sid, "after_seq": 0})
+    await score_all(scorer, posture_sid, 0, lambda c: (6, 4))
+    await op.event("session.finished", session=posture_sid)
+    return scorer
+
+
+def write_clicks(path, bpm, seconds, rate=22050):
+    """A mono 16-bit WAV of short 1 kHz clicks on every beat: music whose beats are known."""
+    import math
+    import wave
+    samples = [0.0] * int(seconds * rate)
+    for k in range(int(seconds * bpm / 60)):
+        start = int(k * 60 / bpm * rate)
+        for i in range(int(0.03 * rate)):
+            if start + i < len(samples):
+                samples[start + i] = math.sin(2 * math.pi * 1000 * i / rate) * math.exp(-i / (0.005 * rate))
+    with wave.open(path, "wb") as w:
+        w.setnchannels(1)
+        w.setsampwidth(2)
+        w.setframerate(rate)
+        w.writeframes(b"".join(struct.pack("<h", int(0.8 * 32767 * x)) for x in samples))
+
+
 async def score_all(client, sid, generation, scores_for):
     """Scores every candidate assigned to this evaluator in `generation`."""
     assigned = await client.event("candidates.assigned", generation=generation)
@@ -1134,20 +1165,71 @@ class WholeSession(unittest.TestCase):
         replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
         self.assertEqual(replay.returncode, 0, replay.stderr)
 
+    def test_a_routine_session_on_music_shows_videos_with_its_sound(self):
+        music = os.path.join(self.tmp.name, "music")
+        os.makedirs(music, exist_ok=True)
+        write_clicks(os.path.join(music, "clicks.wav"), bpm=120, seconds=10)
+        server = Server(self.db, "--render-workers", "1", "--music-dir", music).start()
+
+        async def body():
+            op = await Client.open(server.ws, OPERATOR, "operator")
+            scorer = await finished_posture_session(server, op, self.space, self.limbs)
+            create = {"type": "session.create", "space": self.space, "population": 2,
+                      "generations": 1, "seed": 6}
+            # A name in the server's music folder, never a path; a missing file is named.
+            for name, says in (("../clicks.wav", "no folders"), ("/etc/passwd", "no folders"),
+                               ("absent.mp3", "absent.mp3")):
+                refused = await op.request({**create, "routines": {"length": 3, "music": name}})
+                self.assertEqual((refused["code"], refused["field"]), ("bad_request", "routines.music"))
+                self.assertIn(says, refused["message"])
+            sid = (await op.result({**create, "routines": {"length": 3, "warmup": 10,
+                                                           "music": "clicks.wav"}}))["session"]
+            got = await op.result({"type": "session.get", "session": sid})
+            self.assertEqual(got["routines"]["music"], "clicks.wav")
+            self.assertGreaterEqual(got["routines"]["beats"], 3)
+            await op.result({"type": "session.control", "session": sid, "action": "start"})
+            await op.event("generation.started", session=sid)
+            dancer = await op.result({"type": "invite.create", "session": sid, "name": "d"})
+            c = await Client.open(server.ws, dancer["token"], "evaluator")
+            mine = await c.result({"type": "session.get", "session": sid})
+            image = mine["candidates"][0]["image"]
+            self.assertTrue(image.endswith(".mp4"), image)
+            status, kind, video = server.http(image, dancer["token"])
+            self.assertEqual((status, kind, video[4:8]), (200, "video/mp4", b"ftyp"))
+            # H.264 and AAC, the index ahead of the frames (faststart) for playing while loading.
+            self.assertIn(b"avc1", video)
+            self.assertIn(b"mp4a", video)
+            self.assertLess(video.find(b"moov"), video.find(b"mdat"))
+            # Byte ranges, which a browser's <video> asks for to seek.
+            request = urllib.request.Request(f"http://127.0.0.1:{server.port}{image}",
+                                             headers={"Authorization": "Bearer " + dancer["token"],
+                                                      "Range": "bytes=100-199"})
+            with urllib.request.urlopen(request, timeout=60) as r:
+                self.assertEqual(r.status, 206)
+                self.assertEqual(r.headers["Content-Range"], f"bytes 100-199/{len(video)}")
+                self.assertEqual(r.headers["Accept-Ranges"], "bytes")
+                self.assertEqual(r.read(), video[100:200])
+            self.assertEqual(server.http(image[:-4] + ".webp", dancer["token"])[0], 404)
+            status, _, report = server.http(image[:-4] + ".json", OPERATOR)
+            self.assertEqual(json.loads(report)["dance_fit"]["beats_from"], "music")
+            for client in (scorer, c, op):
+                await client.close()
+            return sid
+
+        sid = run(body())
+        code, out = server.terminate()
+        self.assertEqual(code, 0, out)
+        # The beats are journaled: replay makes the same choices without the song.
+        os.remove(os.path.join(music, "clicks.wav"))
+        replay = subprocess.run([ODORI, "replay", sid, "--db", self.db], capture_output=True, text=True)
+        self.assertEqual(replay.returncode, 0, replay.stderr)
+
     def test_a_server_killed_while_dancing_routines_dances_them_again_on_restart(self):
         server = Server(self.db, "--render-workers", "0").start()
 
         async def interrupted():
             op = await Client.open(server.ws, OPERATOR, "operator")
-            postures = await op.result({"type": "session.create", "space": self.space, "limbs": self.limbs[:2],
-                                        "population": 3, "generations": 1, "seed": 2})
-            posture_sid = postures["session"]
-            await op.result({"type": "session.control", "session": posture_sid, "action": "start"})
-            judge = await op.result({"type": "invite.create", "session": posture_sid, "name": "j"})
-            scorer = await Client.open(server.ws, judge["token"], "evaluator")
-            await scorer.result({"type": "events.resume", "session": posture_sid, "after_seq": 0})
-            await score_all(scorer, posture_sid, 0, lambda c: (6, 4))
-            await op.event("session.finished", session=posture_sid)
+            scorer = await finished_posture_session(server, op, self.space, self.limbs)
             sid = (await op.result({"type": "session.create", "space": self.space, "population": 2,
                                     "generations": 1, "seed": 8,
                                     "routines": {"length": 3, "step": 0.6, "warmup": 10}}))["session"]

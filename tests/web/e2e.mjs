@@ -15,6 +15,8 @@
 // - the dashboard without a token says what is missing; its Events panel shows only the selected
 //   session's events, evaluators by name; sessions are listed in natural order (s2 before s10).
 // - the agreement table says what good values are and marks a statistic that means nothing.
+// - a routine session on music shows each routine as a <video> with the song as sound, which
+//   loads, has a duration, seeks (the server answers byte ranges) and decodes its audio.
 // Screenshots of both pages are written to ARTEFACT_DIR.
 
 import { spawn, execFileSync } from 'node:child_process';
@@ -30,6 +32,7 @@ const require = createRequire(import.meta.url);
 const { chromium } = require('playwright-core');
 
 const [odori, source, artefacts] = process.argv.slice(2);
+const MUSIC = 'clicks.wav'; // in the server's music folder: routines on its beats, videos with it
 if (!odori || !source || !artefacts) {
   console.error('usage: node e2e.mjs ODORI SOURCE_DIR ARTEFACT_DIR');
   process.exit(2);
@@ -42,8 +45,11 @@ async function startServer() {
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'odori-web-'));
   const db = path.join(dir, 'odori.sqlite');
   execFileSync(odori, ['space', 'demo', '--db', db], { stdio: 'ignore' });
+  const music = path.join(dir, 'music');
+  fs.mkdirSync(music);
+  fs.writeFileSync(path.join(music, MUSIC), clicksWav(120, 10));
   const child = spawn(odori, ['serve', '--db', db, '--port', '0', '--demo', '--operator-token', OPERATOR,
-    '--web', path.join(source, 'clients', 'web')], { stdio: ['ignore', 'pipe', 'inherit'] });
+    '--web', path.join(source, 'clients', 'web'), '--music-dir', music], { stdio: ['ignore', 'pipe', 'inherit'] });
   const lines = readline.createInterface({ input: child.stdout });
   const info = {};
   for await (const line of lines) {
@@ -58,6 +64,24 @@ async function startServer() {
   info.child = child;
   info.dir = dir;
   return info;
+}
+
+// A mono 16-bit WAV of short 1 kHz clicks on every beat: music whose beats are known.
+function clicksWav(bpm, seconds, rate = 22050) {
+  const n = Math.floor(seconds * rate);
+  const wav = Buffer.alloc(44 + 2 * n);
+  wav.write('RIFF', 0); wav.writeUInt32LE(36 + 2 * n, 4); wav.write('WAVE', 8);
+  wav.write('fmt ', 12); wav.writeUInt32LE(16, 16); wav.writeUInt16LE(1, 20); wav.writeUInt16LE(1, 22);
+  wav.writeUInt32LE(rate, 24); wav.writeUInt32LE(2 * rate, 28); wav.writeUInt16LE(2, 32); wav.writeUInt16LE(16, 34);
+  wav.write('data', 36); wav.writeUInt32LE(2 * n, 40);
+  for (let k = 0; k < seconds * bpm / 60; ++k) {
+    const start = Math.floor(k * 60 / bpm * rate);
+    for (let i = 0; i < 0.03 * rate && start + i < n; ++i) {
+      const x = Math.sin(2 * Math.PI * 1000 * i / rate) * Math.exp(-i / (0.005 * rate));
+      wav.writeInt16LE(Math.round(0.8 * 32767 * x), 44 + 2 * (start + i));
+    }
+  }
+  return wav;
 }
 
 async function csvRows(base, session) {
@@ -612,6 +636,72 @@ function call(server, type, fields) {
   return JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
 }
 
+// A posture session the command-line bots score to its end: it leaves scored postures in the
+// space to compose routines from. Returns the space.
+function scoredPostures(call, env) {
+  const space = call('space.list', {}).spaces[0];
+  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
+  const postures = call('session.create', { space: space.space, limbs, population: 3, generations: 1, seed: 2 }).session;
+  call('session.control', { session: postures, action: 'start' });
+  execFileSync(odori, ['bots', '--session', postures, '--count', '1', '--seed', '3'], { env, stdio: 'ignore' });
+  return space;
+}
+
+// An evaluator watches a routine session on music: each routine is a <video> with the song as
+// sound (MP4, H.264 and AAC), which loads, has a duration, and seeks (byte ranges).
+async function evaluatorWatchesRoutinesWithMusic(browser, server) {
+  const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
+  const call = (type, fields) =>
+    JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
+  const space = scoredPostures(call, env);
+  const session = call('session.create', {
+    space: space.space, population: 2, generations: 1, seed: 5, routines: { length: 3, warmup: 10, music: MUSIC },
+  }).session;
+  call('session.control', { session, action: 'start' });
+  const invite = call('invite.create', { session, name: 'music judge' });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const page = await context.newPage();
+  await page.goto(invite.url);
+  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
+  await page.locator('#strip .dot').first().waitFor(WAIT);
+  assert.equal(await page.locator('#candidate').isHidden(), true, 'no picture where there is a video');
+  const video = page.locator('#candidate-video');
+  assert.match(await video.getAttribute('src'), /\.mp4/);
+  assert.match(await video.getAttribute('aria-label'), /dancing the routine.*with its music/);
+  assert.equal(await video.evaluate((v) => v.controls), true, 'the video has its controls');
+  const playable = await page.evaluate(() => document.createElement('video').canPlayType('video/mp4; codecs="avc1.42E01E, mp4a.40.2"'));
+  assert.ok(playable, 'this browser plays H.264 and AAC in MP4');
+  await page.waitForFunction(() => {
+    const v = document.getElementById('candidate-video');
+    return v.readyState >= 1 && v.duration > 0;
+  }, null, WAIT);
+  const duration = await video.evaluate((v) => v.duration);
+  assert.ok(duration > 1, `the video lasts the dance (${duration} s)`);
+  // Seeking works only when the server answers byte ranges.
+  await video.evaluate((v) => { v.muted = true; v.currentTime = v.duration / 2; });
+  await page.waitForFunction(() => {
+    const v = document.getElementById('candidate-video');
+    return !v.seeking && v.currentTime > 0 && v.readyState >= 2;
+  }, null, WAIT);
+  // The sound: Chromium counts the audio bytes it decoded while playing (muted: no autoplay
+  // rule stops it); a browser without that counter is asked through the server's file.
+  await video.evaluate((v) => { v.currentTime = 0; return v.play(); });
+  await page.waitForFunction(() => {
+    const v = document.getElementById('candidate-video');
+    return v.currentTime > 0.5 || v.ended;
+  }, null, WAIT);
+  const audioBytes = await video.evaluate((v) => v.webkitAudioDecodedByteCount);
+  if (typeof audioBytes === 'number') assert.ok(audioBytes > 0, 'the browser decoded its sound');
+  const src = await video.getAttribute('src');
+  const file = Buffer.from(await (await fetch(new URL(src, server.base))).arrayBuffer());
+  assert.ok(file.includes('mp4a') && file.includes('avc1'), 'an AAC and an H.264 track');
+  const part = await fetch(new URL(src, server.base), { headers: { Range: 'bytes=0-99' } });
+  assert.equal(part.status, 206, 'byte ranges for seeking');
+  assert.equal(part.headers.get('content-range'), `bytes 0-99/${file.length}`);
+  await page.screenshot({ path: path.join(artefacts, 'evaluator-routine-music.png') });
+  await context.close();
+}
+
 // An evaluator scores a routine session: each candidate is a routine of scored postures,
 // planned, danced in Bullet and shown as an animated picture. The postures come from a posture
 // session the command-line bots score to its end first.
@@ -619,11 +709,7 @@ async function evaluatorScoresRoutines(browser, server) {
   const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
   const call = (type, fields) =>
     JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
-  const space = call('space.list', {}).spaces[0];
-  const limbs = space.limbs.filter((l) => l.free && l.elements > 1).map((l) => l.limb);
-  const postures = call('session.create', { space: space.space, limbs, population: 3, generations: 1, seed: 2 }).session;
-  call('session.control', { session: postures, action: 'start' });
-  execFileSync(odori, ['bots', '--session', postures, '--count', '1', '--seed', '3'], { env, stdio: 'ignore' });
+  const space = scoredPostures(call, env);
   const session = call('session.create', {
     space: space.space, population: 2, generations: 1, seed: 4, routines: { length: 3, step: 0.6, warmup: 10 },
   }).session;
@@ -674,6 +760,7 @@ for (const [name, test] of [
   ['an evaluator scores a whole generation through two network cuts', evaluatorScoresAGeneration],
   ['an operator creates a session and watches the scores arrive', operatorWatchesLive],
   ['an evaluator scores routines, each the robot dancing in simulation', evaluatorScoresRoutines],
+  ['an evaluator watches routines on music as videos with sound', evaluatorWatchesRoutinesWithMusic],
   ['the dashboard and the evaluator page without a token say what is missing', pagesWithoutAToken],
   ['the same link in two tabs, a pause, the end of the session and a revoked link', sameLinkInTwoTabs],
   ['the agreement table says what good values are and what is not meaningful', agreementSaysWhatItMeans],

@@ -430,7 +430,10 @@ function sheet(s) {
     h('h2', {}, `${GenerationOf(s.generation, s.generations)}: candidates`),
     h('div', { class: 'sheet' }, s.candidates.map((c) =>
       h('figure', {},
-        h('img', { src: withToken(c.image, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
+        // A routine danced to music is a video with its sound; other candidates are pictures.
+        /\.mp4$/.test(c.image)
+          ? h('video', { src: withToken(c.image, token), controls: true, preload: 'metadata', 'aria-label': `candidate ${c.candidate}, with its music`, width: 160, height: 160 })
+          : h('img', { src: withToken(c.image, token), alt: `candidate ${c.candidate}`, loading: 'lazy', width: 160, height: 160 }),
         h('figcaption', {}, c.scored_by === 'machine' ? `${c.candidate} · machine` : c.candidate)))),
     best ? h('div', {},
       h('h3', {}, 'Best so far'),

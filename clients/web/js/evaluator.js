@@ -243,16 +243,22 @@ function renderItem() {
   const c = state.current;
   const views = s.views;
   const view = views[state.view % views.length];
-  const img = $('candidate');
+  // A routine danced to music is a video with its sound (MP4); other candidates are pictures.
+  const video = /\.mp4$/.test(c.image);
+  const img = video ? $('candidate-video') : $('candidate');
+  $('candidate').hidden = video;
+  $('candidate-video').hidden = !video;
   const src = withToken(c.image, token, { view: view === views[0] ? '' : view });
   if (img.dataset.src !== src) {
     img.dataset.src = src;
     img.src = src;
   }
   // A routine session's candidates are the robot dancing in simulation (an animated picture).
-  img.alt = view === 'motion'
-    ? `Candidate ${c.candidate}: the robot dancing the routine, in simulation`
+  const label = view === 'motion'
+    ? `Candidate ${c.candidate}: the robot dancing the routine, in simulation${video ? ', with its music' : ''}`
     : `${c.practice ? 'Practice posture' : `Candidate ${c.candidate}`}, ${view} view`;
+  if (video) img.setAttribute('aria-label', label);
+  else img.alt = label;
   // The base posture beside the candidate, in the same view ("basic feature retention" is judged
   // against it); not beside practice items, which are learned postures themselves.
   const compare = state.compare && !!s.base_image && !c.practice;
@@ -378,18 +384,22 @@ $('compare').addEventListener('click', () => {
 $('comment').addEventListener('input', (e) => {
   if (state.current) draftOf(state.current.candidate).comment = e.target.value;
 });
-// A picture that failed (offline, server busy) is asked for again, a little later each time.
+// A picture or video that failed (offline, server busy) is asked for again, a little later each
+// time.
 let pictureRetries = 0;
-$('candidate').addEventListener('error', (e) => {
-  const img = e.target;
-  $('status').textContent = 'The picture did not load; trying again…';
-  $('status').dataset.tone = 'warn';
-  const wanted = img.dataset.src;
-  const n = ++pictureRetries;
-  setTimeout(() => { if (img.dataset.src === wanted) img.src = `${wanted}&retry=${n}`; },
-    Math.min(500 * n, 5000));
-});
-$('candidate').addEventListener('load', () => { pictureRetries = 0; });
+for (const [id, loaded] of [['candidate', 'load'], ['candidate-video', 'loadeddata']]) {
+  $(id).addEventListener('error', (e) => {
+    const img = e.target;
+    if (!img.dataset.src) return;
+    $('status').textContent = 'The picture did not load; trying again…';
+    $('status').dataset.tone = 'warn';
+    const wanted = img.dataset.src;
+    const n = ++pictureRetries;
+    setTimeout(() => { if (img.dataset.src === wanted) img.src = `${wanted}&retry=${n}`; },
+      Math.min(500 * n, 5000));
+  });
+  $(id).addEventListener(loaded, () => { pictureRetries = 0; });
+}
 
 document.addEventListener('keydown', (e) => {
   if (!state.session || !state.current || $('stage').hidden) return;

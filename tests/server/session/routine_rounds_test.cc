@@ -281,6 +281,45 @@ TEST(RoutineRoundsTest, ARoutineThatFallsIsReplacedNeverShownAndItsMoveLearnedAs
             protocol::ErrorCode::kNotFound);
 }
 
+TEST(RoutineRoundsTest, OnMusicAFallIsLearnedAsTheMoveBetweenTheSameTwoBeats) {
+  // Postures on beats 10, 10.5, 11.5 and 12 s: 0.75 s in is halfway between the second and the
+  // third, which is 1.5 s in on a grid of 1 s steps.
+  const std::vector<double> beats = {10.0, 10.5, 11.5, 12.0, 12.5};
+  EXPECT_DOUBLE_EQ(OnStepGrid(0.0, beats, 4, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(OnStepGrid(0.5, beats, 4, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(OnStepGrid(1.0, beats, 4, 1.0), 1.5);
+  EXPECT_DOUBLE_EQ(OnStepGrid(2.25, beats, 4, 1.0), 3.25) << "after the last posture";
+  // The same fall (1 s into the dance) on music and on the step grid it maps to (1.5 s).
+  const space::DanceSpace s = ScoredSpace(5);
+  SessionConfig on_music = CheckedConfig(s);
+  on_music.routines.music = "song.wav";
+  on_music.routines.beats = beats;
+  auto a = SessionEngine::Create("s1", s, on_music);
+  ASSERT_TRUE(a.ok()) << a.error().ToString();
+  Ok(a->Join("ana"));
+  Ok(a->Start());
+  const Genome routine = a->candidates()[0].second;
+  RoutinesCheckedCommand fall{a->generation(), {}};
+  for (const auto& [cid, r] : a->Unchecked())
+    fall.checks.push_back(
+        {cid, r == routine, r == routine ? 1.0 : 0.0, r == routine ? "tilt" : "", {}, {}});
+  Ok(Apply(*a, fall));
+  // At 1.5 s on the step grid: on the way to posture ceil(1.5) - 1 = 1, from posture 0.
+  EXPECT_DOUBLE_EQ(a->routine_rounds()->table().Q(routine[0], routine[1]), -0.5);
+  // The song's name and beats are journaled: replay needs no file.
+  auto read = ConfigFromJson(ConfigToJson(on_music));
+  ASSERT_TRUE(read.ok()) << read.error().ToString();
+  EXPECT_EQ(read->routines.music, "song.wav");
+  EXPECT_EQ(read->routines.beats, beats);
+  // A song with fewer beats than a routine has postures is refused, naming it.
+  on_music.routines.beats = {1.0, 2.0};
+  auto few = SessionEngine::Create("s1", s, on_music);
+  ASSERT_FALSE(few.ok());
+  EXPECT_EQ(few.error().where, "routines.music");
+  EXPECT_NE(few.error().message.find("song.wav has 2 beats"), std::string::npos)
+      << few.error().message;
+}
+
 TEST(RoutineRoundsTest, APlaceWhoseRoutinesFallThreeTimesIsLeftOutAndAllFallingClosesTheSession) {
   const space::DanceSpace s = ScoredSpace(5);
   auto engine = SessionEngine::Create("s1", s, CheckedConfig(s));
