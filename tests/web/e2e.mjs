@@ -647,23 +647,29 @@ function scoredPostures(call, env) {
   return space;
 }
 
+// A routine session of scored postures (`routines` its settings), started, and an evaluator's
+// page open on it once the server has danced its first routines in physics.
+async function judgeRoutines(browser, call, env, seed, routines) {
+  const space = scoredPostures(call, env);
+  const session = call('session.create', { space: space.space, population: 2, generations: 1, seed, routines }).session;
+  call('session.control', { session, action: 'start' });
+  const invite = call('invite.create', { session, name: 'routine judge' });
+  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
+  const page = await context.newPage();
+  await page.goto(invite.url);
+  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
+  // The server dances each routine in physics before anyone sees it.
+  await page.locator('#strip .dot').first().waitFor(WAIT);
+  return { session, context, page };
+}
+
 // An evaluator watches a routine session on music: each routine is a <video> with the song as
 // sound (MP4, H.264 and AAC), which loads, has a duration, and seeks (byte ranges).
 async function evaluatorWatchesRoutinesWithMusic(browser, server) {
   const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
   const call = (type, fields) =>
     JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
-  const space = scoredPostures(call, env);
-  const session = call('session.create', {
-    space: space.space, population: 2, generations: 1, seed: 5, routines: { length: 3, warmup: 10, music: MUSIC },
-  }).session;
-  call('session.control', { session, action: 'start' });
-  const invite = call('invite.create', { session, name: 'music judge' });
-  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
-  const page = await context.newPage();
-  await page.goto(invite.url);
-  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
-  await page.locator('#strip .dot').first().waitFor(WAIT);
+  const { context, page } = await judgeRoutines(browser, call, env, 5, { length: 3, warmup: 10, music: MUSIC });
   assert.equal(await page.locator('#candidate').isHidden(), true, 'no picture where there is a video');
   const video = page.locator('#candidate-video');
   assert.match(await video.getAttribute('src'), /\.mp4/);
@@ -709,18 +715,7 @@ async function evaluatorScoresRoutines(browser, server) {
   const env = { ...process.env, ODORI_URL: `${server.base.replace('http://', 'ws://')}/ws`, ODORI_OPERATOR_TOKEN: OPERATOR };
   const call = (type, fields) =>
     JSON.parse(execFileSync(odori, ['client', 'call', type, JSON.stringify(fields)], { env }).toString()).result;
-  const space = scoredPostures(call, env);
-  const session = call('session.create', {
-    space: space.space, population: 2, generations: 1, seed: 4, routines: { length: 3, step: 0.6, warmup: 10 },
-  }).session;
-  call('session.control', { session, action: 'start' });
-  const invite = call('invite.create', { session, name: 'routine judge' });
-  const context = await browser.newContext({ viewport: { width: 1280, height: 860 } });
-  const page = await context.newPage();
-  await page.goto(invite.url);
-  await page.locator('#connection[data-state="online"]').waitFor(WAIT);
-  // The server dances each routine in physics before anyone sees it.
-  await page.locator('#strip .dot').first().waitFor(WAIT);
+  const { session, context, page } = await judgeRoutines(browser, call, env, 4, { length: 3, step: 0.6, warmup: 10 });
   const shown = call('session.get', { session }).candidates.length;
   assert.equal(await page.locator('#strip .dot').count(), shown, 'every routine that stood to score');
   assert.ok(shown >= 1, 'a routine to score');
