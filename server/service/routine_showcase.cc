@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "renders/routine_render.h"
@@ -19,6 +20,8 @@ struct RoutineShowcase::ToDraw {
   std::string title, space;
   const robot::RobotModel* model = nullptr;
   std::vector<renders::VideoFrame> frames;
+  bool on_music = false;                    ///< an MP4, not an animated WebP ...
+  std::optional<renders::Soundtrack> sound;  ///< ... with this sound (when the song was read)
   RoutineShowing showing;  ///< what dancing it showed, the video to be added
 };
 
@@ -66,7 +69,8 @@ std::vector<RoutineShowcase::Done> RoutineShowcase::Keep(const std::string& key,
                                                          const Result<RoutineShowing>& result,
                                                          bool drawn) {
   const std::size_t bytes =
-      result.ok() ? result->webp.size() + result->report_json.size() + result->fall_reason.size()
+      result.ok() ? result->webp.size() + result->mp4.size() + result->report_json.size() +
+                        result->fall_reason.size()
                   : result.error().message.size();
   if (auto again = shown_.find(key); again != shown_.end()) {
     stats_.kept_bytes -= again->second.bytes;
@@ -143,15 +147,15 @@ void RoutineShowcase::Draw() {
       drawing_.pop_front();
     }
     const auto started = std::chrono::steady_clock::now();
-    Result<std::string> webp = DrawOne(*draw);
+    Result<std::string> video = DrawOne(*draw);
     Result<RoutineShowing> result = Error{"routine", "not drawn"};
-    if (webp.ok()) {
-      draw->showing.webp = std::move(*webp);
+    if (video.ok()) {
+      (draw->on_music ? draw->showing.mp4 : draw->showing.webp) = std::move(*video);
       draw->showing.render_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       result = std::move(draw->showing);
     } else {
-      result = webp.error();
+      result = video.error();
     }
     std::vector<Done> ready;
     {
@@ -174,15 +178,17 @@ Result<RoutineShowing> RoutineShowcase::DanceOne(const Job& job, ToDraw* draw) c
   const auto started = std::chrono::steady_clock::now();
   playback::PlaybackOptions options;
   options.record_states = renders_ != nullptr;
-  options.record_period = 1.0 / fps_;
+  options.state_period = 1.0 / fps_;
   ODORI_ASSIGN_OR_RETURN(played, playback::PlanAndPlay(*job.model, job.keyposes, {}, options));
-  // How it fits its rhythm: its own keypose times are its beats (a session has no music).
-  std::vector<double> steps;
-  for (const robot::Keypose& k : job.keyposes) steps.push_back(k.time);
+  // How it fits its rhythm: the music's beats, or its own keypose times without music.
+  std::vector<double> beats = job.music_beats;
+  const bool on_music = !beats.empty();
+  if (!on_music)
+    for (const robot::Keypose& k : job.keyposes) beats.push_back(k.time);
   std::vector<std::string> feet;
   for (const balance::Foot& f : played.feet) feet.push_back(f.sole_name);
-  const playback::DanceFit fit =
-      playback::MeasureDanceFit(played.plan, played.report, feet, std::move(steps), "steps");
+  const playback::DanceFit fit = playback::MeasureDanceFit(
+      played.plan, played.report, feet, std::move(beats), on_music ? "music" : "steps");
   RoutineShowing showing;
   showing.report_json = playback::ReportJson({job.title, job.space, job.model->name()}, *job.model,
                                              played.plan, options, played.report, &fit);
@@ -199,6 +205,11 @@ Result<RoutineShowing> RoutineShowcase::DanceOne(const Job& job, ToDraw* draw) c
   draw->title = job.title;
   draw->space = job.space;
   draw->model = job.model;
+  draw->on_music = on_music;
+  if (on_music && job.music) {
+    draw->sound = job.music->sound;
+    draw->sound->start = job.keyposes.empty() ? 0.0 : job.keyposes.front().time;
+  }
   for (const physics::RobotState& s : played.report.states) {
     Eigen::VectorXd q = s.q;
     job.model->ClampToLimits(&q);  // limit constraints are soft: a joint may sit a hair past
@@ -213,15 +224,18 @@ Result<std::string> RoutineShowcase::DrawOne(const ToDraw& draw) const {
   video.settings.height = height_;
   video.fps = fps_;
   video.caption = "simulated " + draw.title;
+  // Danced to music: an MP4 whose sound starts on the first keypose's beat, as `odori play`.
+  const bool mp4 = draw.on_music;
   // The writer wants a file: a private temporary one, read back and removed.
   static std::atomic<int> serial{0};
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() /
-      ("odori-routine-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".webp");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("odori-routine-" + std::to_string(::getpid()) + "-" +
+                                      std::to_string(serial++) + (mp4 ? ".mp4" : ".webp"));
   {
     ODORI_ASSIGN_OR_RETURN(
-        writer, renders::VideoWriter::Open(file, renders::VideoFormat::kAnimatedWebp, width_,
-                                           height_, fps_));
+        writer, renders::VideoWriter::Open(
+                    file, mp4 ? renders::VideoFormat::kMp4 : renders::VideoFormat::kAnimatedWebp,
+                    width_, height_, fps_, draw.sound ? &*draw.sound : nullptr));
     ODORI_TRY(
         renders::RenderVideo(*renders_, draw.space, *draw.model, draw.frames, video, writer.get()));
   }

@@ -119,7 +119,7 @@ void AddParentImage(const LiveSession& s, const std::string& candidate, json* ou
   if (s.engine->routine_rounds()) return;
   const session::Genome* genome = s.engine->GenomeOf(candidate);
   if (genome && LearnedParents(*s.space->space, *genome))
-    (*out)["parent_image"] = ImageUrl(s.id, "parent-" + candidate, false);
+    (*out)["parent_image"] = ImageUrl(s.id, "parent-" + candidate, CandidateMedia::kPicture);
 }
 
 // Evaluators invited (and not revoked) who have not joined yet: the server keeps the list, so
@@ -140,6 +140,7 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   const session::SessionEngine& e = *s.engine;
   const space::DanceSpace& ds = *s.space->space;
   const bool routines = e.routine_rounds() != nullptr;
+  const CandidateMedia media = MediaOf(e.config());
   json criteria = json::array();
   for (const protocol::Criterion& c : e.criteria()) {
     criteria.push_back({{"name", c.name}, {"min", c.min}, {"max", c.max}});
@@ -168,10 +169,10 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   int k = 0;
   for (const space::Posture* p : PracticePostures(ds, e.config()))
     practice.push_back(
-        {{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k), routines)}});
+        {{"item", p->id}, {"image", ImageUrl(s.id, "practice-" + std::to_string(++k), media)}});
   out["practice"] = practice;
   // What "basic feature retention" is judged against, drawn like the candidates.
-  if (!routines) out["base_image"] = ImageUrl(s.id, "base", false);
+  if (!routines) out["base_image"] = ImageUrl(s.id, "base", CandidateMedia::kPicture);
   json candidates = json::array();
   if (who.role == Role::kEvaluator) {
     // Its own candidates, in its own order, and which it has scored: with the score as it
@@ -180,7 +181,7 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
       for (const std::string& c : *order) {
         const session::StoredScore* score = e.ScoreOf(who.evaluator, c);
         candidates.push_back({{"candidate", c},
-                              {"image", ImageUrl(s.id, c, routines)},
+                              {"image", ImageUrl(s.id, c, media)},
                               {"scored", score != nullptr}});
         AddParentImage(s, c, &candidates.back());
         if (!score) continue;
@@ -193,7 +194,7 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
     for (const auto& [c, genome] : e.candidates()) {
       candidates.push_back({{"candidate", c},
                             {e.routine_rounds() ? "postures" : "elements", genome},
-                            {"image", ImageUrl(s.id, c, routines)}});
+                            {"image", ImageUrl(s.id, c, media)}});
       AddParentImage(s, c, &candidates.back());
       if (e.config().machine.enabled)
         candidates.back()["scored_by"] = e.MachineScores(c) ? "machine" : "panel";
@@ -214,8 +215,12 @@ std::string SessionJson(const LiveSession& s, const Principal& who,
   }
   out["candidates"] = candidates;
   // A routine session's settings, as its journal keeps them.
-  if (e.routine_rounds())
+  if (e.routine_rounds()) {
     out["routines"] = json::parse(session::ConfigToJson(e.config()))["routines"];
+    // The song's name and how many beats were tracked in it; the journal keeps their times.
+    if (out["routines"].contains("beats"))
+      out["routines"]["beats"] = out["routines"]["beats"].size();
+  }
   return out.dump();
 }
 

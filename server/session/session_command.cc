@@ -195,6 +195,10 @@ std::string ConfigToJson(const SessionConfig& c) {
                        {"show_as_checked", r.show_as_checked},
                        {"repeat_cost", r.repeat_cost},
                        {"repeat_window", r.repeat_window}};
+    if (!r.music.empty()) {
+      out["routines"]["music"] = r.music;
+      out["routines"]["beats"] = r.beats;
+    }
   }
   return out.dump();
 }
@@ -243,6 +247,8 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.routines.show_as_checked = r.value("show_as_checked", false);  // or shown all at once
       c.routines.repeat_cost = r.value("repeat_cost", 0.0);  // or before repeat costs
       c.routines.repeat_window = r.value("repeat_window", 4);
+      c.routines.music = r.value("music", "");  // or before routines on music
+      c.routines.beats = r.value("beats", std::vector<double>{});
     }
     return c;
   } catch (const json::exception& e) {
