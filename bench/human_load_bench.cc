@@ -118,6 +118,7 @@ struct Run {
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
   std::vector<bool> trusted_in;          ///< by generation
+  std::vector<bool> varied_in;           ///< bred smaller and more varied after an indistinct panel
   std::optional<int> target_generation;  ///< the generation in which the target was reached
   std::vector<double> first_icc;         ///< the panel's ICC(2,1) in generation 0, by criterion
   int total = 0;     ///< human ratings in all the generations it ran
@@ -209,6 +210,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       const bool trusted = data.contains("machine") && data["machine"].value("trusted", false);
       run.trusted += trusted ? 1 : 0;
       run.trusted_in.push_back(trusted);
+      run.varied_in.push_back(data.contains("machine") && data["machine"].value("varied", false));
       run.ratings.push_back(0);
       run.rmse.emplace_back();
       run.agreement.emplace_back();
@@ -260,6 +262,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   run.rmse.resize(completed);
   run.agreement.resize(completed);
   run.trusted_in.resize(completed);
+  run.varied_in.resize(completed);
   run.typical_rater.resize(completed);
   run.total = cumulative;
   if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
@@ -411,6 +414,7 @@ int Bench(const Settings& s) {
     int plain_missed = 0, semi_missed = 0, trusted = 0, semi_generations = 0;
     std::vector<bool> plain_reached, semi_reached;
     int plain_within = 0, semi_within = 0, after_third = 0, trusted_after_third = 0;
+    int varied_after_third = 0, semi_no_worse = 0;
     std::vector<double> first_icc;
     std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation,
         typical_by_generation;
@@ -490,7 +494,9 @@ int Bench(const Settings& s) {
       for (std::size_t g = 3; g < semi->trusted_in.size(); ++g) {
         ++after_third;
         trusted_after_third += semi->trusted_in[g] ? 1 : 0;
+        varied_after_third += semi->varied_in[g] ? 1 : 0;
       }
+      semi_no_worse += semi->final_best >= plain->final_best - 1e-9 ? 1 : 0;
       first_icc.insert(first_icc.end(), plain->first_icc.begin(), plain->first_icc.end());
       trusted += semi->trusted;
       semi_generations += static_cast<int>(semi->best.size());
@@ -597,6 +603,13 @@ int Bench(const Settings& s) {
         "machine trusted in %.0f%% of the semi-interactive generations after the third "
         "(%d of %d)\n",
         trusted_share, trusted_after_third, after_third);
+    std::printf(
+        "bred smaller and more varied after an indistinct panel: %d of those %d generations\n",
+        varied_after_third, after_third);
+    std::printf(
+        "semi no worse than plain (best true score in the first %d generations) on %d of %d "
+        "seeds\n",
+        s.generations, semi_no_worse, s.seeds);
     std::printf("the panel's ICC(2,1) in the sessions' first (varied) generation, median: %.2f\n",
                 Median(first_icc));
     char line[256];

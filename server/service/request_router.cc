@@ -67,6 +67,9 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.machine.ahead = m.machine.ahead;
   config.machine.wait_for_learning = true;  // trained on the learning thread (ServerWork)
   config.machine.trust_like_a_rater = true;
+  config.machine.vary_when_indistinct = true;
+  config.machine.trust_items = 30;
+  config.machine.elite_by_people = true;
   config.routines.enabled = m.routines.enabled;
   config.routines.length = m.routines.length;
   config.routines.tau = m.routines.tau;

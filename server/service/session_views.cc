@@ -71,17 +71,23 @@ json MachineJson(const session::SessionEngine& e) {
                                      {"confidence", m.confidence},
                                      {"pooled", m.pooled},
                                      {"panel_indistinct", m.panel_indistinct}});
+    if (e.config().machine.vary_when_indistinct) generations.back()["varied"] = m.varied;
   }
   std::size_t ratings = 0;
   for (const std::string& evaluator : e.panel()) ratings += e.ScoresBy(evaluator);
-  return {{"trust", e.config().machine.trust_like_a_rater ? "like_a_rater" : "threshold"},
-          {"threshold", e.config().machine.threshold},
-          {"min_share", e.config().machine.min_share},
-          {"pool", e.config().machine.pool},
-          {"ahead", e.config().machine.ahead},
-          {"learning", e.learning()},
-          {"human_ratings", ratings},
-          {"generations", generations}};
+  json out{{"trust", e.config().machine.trust_like_a_rater ? "like_a_rater" : "threshold"},
+           {"threshold", e.config().machine.threshold},
+           {"min_share", e.config().machine.min_share},
+           {"pool", e.config().machine.pool},
+           {"ahead", e.config().machine.ahead},
+           {"learning", e.learning()},
+           {"human_ratings", ratings},
+           {"generations", generations}};
+  if (e.config().machine.vary_when_indistinct)
+    out["indistinct"] = e.config().machine.distinct_floor ? "vary_and_floor" : "vary";
+  if (e.config().machine.trust_items > 0) out["trust_items"] = e.config().machine.trust_items;
+  if (e.config().machine.elite_by_people) out["elite"] = "people";
+  return out;
 }
 
 // Each evaluator of the panel: its name, how far it is in this generation, its scores in all.

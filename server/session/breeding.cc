@@ -52,7 +52,7 @@ std::vector<Genome> ChooseFromOnePool(const space::DanceSpace& space,
 std::vector<Genome> ChooseBredAhead(const space::DanceSpace& space,
                                     const std::vector<Scored>& scored,
                                     const EvolutionSettings& settings,
-                                    const MachineRouting& machine, Random* random) {
+                                    const MachineRouting& machine, bool varied, Random* random) {
   EvolutionSettings wide = settings;
   wide.population = settings.population * machine.config().pool;
   const auto population = static_cast<std::size_t>(settings.population);
@@ -80,6 +80,11 @@ std::vector<Genome> ChooseBredAhead(const space::DanceSpace& space,
   std::set<Genome> taken;
   std::vector<Scored> by_panel = scored;
   std::stable_sort(by_panel.begin(), by_panel.end(), FitterFirst);
+  // With `elite_by_people`, the elite are the best genomes people ever scored, so that the
+  // machine's hopeful estimates of its own choices never push out what people liked best.
+  if (machine.config().elite_by_people)
+    for (Genome& g : machine.BestScoredByPeople(static_cast<std::size_t>(settings.elite)))
+      if (taken.insert(g).second) chosen.push_back(std::move(g));
   for (const Scored& s : by_panel)
     if (chosen.size() < static_cast<std::size_t>(settings.elite) && taken.insert(s.genome).second)
       chosen.push_back(s.genome);
@@ -91,14 +96,35 @@ std::vector<Genome> ChooseBredAhead(const space::DanceSpace& space,
   for (auto* list : {&far, &near})
     std::stable_sort(list->begin(), list->end(),
                      [](const auto& a, const auto& b) { return a.first > b.first; });
+  // A varied generation takes only genomes that differ from every one chosen in at least
+  // `apart` limbs, from half the evolving limbs down to one as the lists run dry, so that a
+  // panel that could not tell the last ones apart sees candidates it can.
+  std::size_t apart = varied ? std::max<std::size_t>(1, (settings.evolving.size() + 1) / 2) : 0;
+  auto far_enough = [&](const Genome& g) {
+    for (const Genome& c : chosen) {
+      std::size_t differ = 0;
+      for (std::size_t l = 0; l < g.size() && l < c.size(); ++l) differ += g[l] != c[l] ? 1 : 0;
+      if (differ < apart) return false;
+    }
+    return true;
+  };
   auto next_of = [&](const auto& list, std::size_t* k) -> const Genome* {
-    while (*k < list.size() && taken.count(*list[*k].second)) ++*k;
-    return *k < list.size() ? list[*k].second : nullptr;
+    for (std::size_t at = *k; at < list.size(); ++at) {
+      const Genome& g = *list[at].second;
+      if (taken.count(g) || !far_enough(g)) continue;
+      if (at == *k) ++*k;  // the lists are passed over in order; skipped ones stay for later
+      return &g;
+    }
+    return nullptr;
   };
   for (std::size_t i = 0, j = 0; chosen.size() < population;) {
     const Genome* g = chosen.size() % 2 == 1 ? next_of(near, &j) : nullptr;
     if (!g) g = next_of(far, &i);
     if (!g) g = next_of(near, &j);
+    if (!g && apart > 0) {
+      --apart;
+      continue;
+    }
     if (!g) break;
     taken.insert(*g);
     chosen.push_back(*g);
@@ -116,11 +142,42 @@ std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
                                         const std::vector<Scored>& scored,
                                         const EvolutionSettings& settings,
                                         const MachineRouting* machine, Random* random) {
+  // A panel that could not tell the last candidates apart is shown half as many, bred with
+  // mutation twice as likely and reaching four times as far.
+  const bool varied = machine && machine->varying();
+  EvolutionSettings bred = settings;
+  if (varied) {
+    bred.population =
+        std::min(settings.population, std::max(settings.elite + 2, settings.population / 2));
+    bred.mutation = std::min(1.0, 2.0 * settings.mutation);
+    bred.neighbours = 4 * settings.neighbours;
+  }
   // The machine has learned once it has two samples (at the end of the generation just scored).
   const int pool = machine ? machine->config().pool : 1;
-  if (pool <= 1 || machine->samples() < 2) return NextGeneration(space, scored, settings, random);
-  return machine->config().ahead > 0 ? ChooseBredAhead(space, scored, settings, *machine, random)
-                                     : ChooseFromOnePool(space, scored, settings, *machine, random);
+  std::vector<Genome> next =
+      pool <= 1 || machine->samples() < 2 ? NextGeneration(space, scored, bred, random)
+      : machine->config().ahead > 0 ? ChooseBredAhead(space, scored, bred, *machine, varied, random)
+                                    : ChooseFromOnePool(space, scored, bred, *machine, random);
+  if (!varied) return next;
+  // Half of what follows the elite gives way to children mutated on every evolving limb among
+  // its 32 times as many nearest elements: contrast the panel can see again, and a way out of
+  // where the machine's model has settled.
+  const auto elite = std::min<std::size_t>(static_cast<std::size_t>(settings.elite), next.size());
+  const std::size_t keep = elite + (next.size() - elite + 1) / 2;
+  EvolutionSettings wild = bred;
+  wild.elite = 0;
+  wild.mutation = 1.0;
+  wild.neighbours = 32 * settings.neighbours;
+  std::set<Genome> taken(next.begin(), next.begin() + static_cast<std::ptrdiff_t>(keep));
+  std::vector<Genome> spare(next.begin() + static_cast<std::ptrdiff_t>(keep), next.end());
+  next.resize(keep);
+  for (Genome& g : NextGeneration(space, scored, wild, random))
+    if (next.size() < static_cast<std::size_t>(bred.population) && taken.insert(g).second)
+      next.push_back(std::move(g));
+  for (Genome& g : spare)  // should the space allow too few far children
+    if (next.size() < static_cast<std::size_t>(bred.population) && taken.insert(g).second)
+      next.push_back(std::move(g));
+  return next;
 }
 
 }  // namespace odori::session

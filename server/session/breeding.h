@@ -15,8 +15,12 @@ namespace odori::session {
 /// scored them and then, in turn, the genomes it rates highest counting its uncertainty in
 /// their favour, bred `ahead` generations on those bounds, and the best one step away; never a
 /// genome people have scored already. Sessions journaled before `ahead` (0) take the highest
-/// bounds of one bred pool. `machine` is null without a machine evaluator. Precondition: as
-/// NextGeneration's.
+/// bounds of one bred pool. When the machine is `varying()` (the panel could not tell the last
+/// candidates apart), the generation is half as large and more varied: wider mutation, bred
+/// genomes kept apart from each other in half the limbs, and half of what follows the elite
+/// mutated on every limb far afield (docs/EVOLUTION.md). With `elite_by_people` the elite of a
+/// generation bred ahead are the genomes people scored highest in the session. `machine` is
+/// null without a machine evaluator. Precondition: as NextGeneration's.
 std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
                                         const std::vector<Scored>& scored,
                                         const EvolutionSettings& settings,

@@ -17,6 +17,7 @@ void MachineRouting::Route(int generation,
   alone_.clear();
   MachineGeneration m;
   m.generation = generation;
+  m.varied = varying_;
   for (const auto& [cid, genome] : candidates)
     if (auto e = scorer_->Estimate(genome)) estimates_[cid] = std::move(*e);
   const std::size_t n = candidates.size();
@@ -123,14 +124,33 @@ void MachineRouting::MeasureAndKeepSamples(const std::vector<CandidateResult>& r
     // Trust is judged on the items of the last few generations pooled: one generation's are
     // too few, and once the machine is trusted, people see only a share of each.
     trust_items_.push_back(std::move(items));
-    while (trust_items_.size() > kTrustGenerations) trust_items_.pop_front();
+    if (config_.trust_items > 0) {
+      // The newest generations that hold `trust_items` together: a trusted machine leaves
+      // people only a few candidates a generation, and six generations of those would be too
+      // few to judge it by, so that it could never lose its trust.
+      auto size = [](const std::vector<std::vector<HeldOutItem>>& g) {
+        return g.empty() ? std::size_t{0} : g.front().size();
+      };
+      std::size_t total = 0;
+      for (const auto& generation : trust_items_) total += size(generation);
+      while (trust_items_.size() > 1 &&
+             total - size(trust_items_.front()) >= static_cast<std::size_t>(config_.trust_items)) {
+        total -= size(trust_items_.front());
+        trust_items_.pop_front();
+      }
+    } else {
+      while (trust_items_.size() > kTrustGenerations) trust_items_.pop_front();
+    }
     std::vector<std::vector<HeldOutItem>> pooled(criteria);
     for (const auto& generation : trust_items_)
       for (std::size_t c = 0; c < criteria && c < generation.size(); ++c)
         pooled[c].insert(pooled[c].end(), generation[c].begin(), generation[c].end());
+    TrustRule rule;
+    rule.distinct_floor = config_.distinct_floor;
     const TrustVerdict verdict = JudgeTrust(
-        pooled, trusted_, TrustRule{}, 0x7472757374ull + static_cast<std::uint64_t>(m.generation));
+        pooled, trusted_, rule, 0x7472757374ull + static_cast<std::uint64_t>(m.generation));
     trusted_ = verdict.trusted;
+    varying_ = config_.vary_when_indistinct && verdict.panel_indistinct;
     m.agreement = verdict.machine;
     m.typical_rater = verdict.typical_rater;
     m.confidence = verdict.confidence;
@@ -180,6 +200,22 @@ void MachineRouting::KeepSamples(const std::vector<CandidateResult>& results) {
       sample_targets_[it->second] = std::move(target);
     }
   }
+}
+
+std::vector<Genome> MachineRouting::BestScoredByPeople(std::size_t count) const {
+  std::vector<std::pair<double, std::size_t>> ranked;
+  for (std::size_t i = 0; i < sample_targets_.size(); ++i) {
+    double sum = 0.0;
+    for (double t : sample_targets_[i]) sum += t;
+    ranked.emplace_back(
+        sample_targets_[i].empty() ? 0.0 : sum / static_cast<double>(sample_targets_[i].size()), i);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<Genome> best;
+  for (std::size_t k = 0; k < ranked.size() && k < count; ++k)
+    best.push_back(sample_genomes_[ranked[k].second]);
+  return best;
 }
 
 std::unique_ptr<MachineScorer::Lesson> MachineRouting::LessonToLearn() {

@@ -58,6 +58,9 @@ class MachineRouting {
   [[nodiscard]] std::size_t samples() const { return sample_genomes_.size(); }
   /// Whether people's score of the genome is among the samples.
   [[nodiscard]] bool HasSample(const Genome& genome) const { return learned_.count(genome) > 0; }
+  /// The `count` genomes people scored highest (their latest panel score, the mean over
+  /// criteria), best first; equal scores keep the one scored first first.
+  [[nodiscard]] std::vector<Genome> BestScoredByPeople(std::size_t count) const;
 
   /// Every sample so far, prepared for the machine to learn (Run it anywhere, then Adopt it).
   [[nodiscard]] std::unique_ptr<MachineScorer::Lesson> LessonToLearn();
@@ -72,6 +75,9 @@ class MachineRouting {
   [[nodiscard]] const std::vector<MachineGeneration>& log() const { return log_; }
   /// Its last measured agreement with the panel (nullopt before it could be measured).
   [[nodiscard]] std::optional<double> agreement() const { return agreement_; }
+  /// Whether the next generation is to be bred smaller and more varied: with
+  /// `vary_when_indistinct`, the panel could not tell the pooled candidates apart.
+  [[nodiscard]] bool varying() const { return varying_; }
 
  private:
   void KeepSamples(const std::vector<CandidateResult>& results);
@@ -90,10 +96,12 @@ class MachineRouting {
   static constexpr std::size_t kAgreementGenerations = 3;
   std::deque<std::vector<std::vector<std::pair<double, double>>>> held_out_;
   /// With trust_like_a_rater: each held-out candidate's items per criterion, for the last
-  /// kTrustGenerations generations, and whether the machine is trusted now.
+  /// kTrustGenerations generations (or, with `trust_items`, the newest that hold as many), and
+  /// whether the machine is trusted now.
   static constexpr std::size_t kTrustGenerations = 6;
   std::deque<std::vector<std::vector<HeldOutItem>>> trust_items_;
   bool trusted_ = false;
+  bool varying_ = false;
 };
 
 }  // namespace odori::session

@@ -73,6 +73,22 @@ struct MachineConfig {
   /// certain and half drawn at random. False (sessions journaled before): once its alpha with
   /// the panel reaches `threshold`, people given its best and its least certain.
   bool trust_like_a_rater = false;
+  /// What a panel that cannot tell the candidates apart (`panel_indistinct`) changes. True
+  /// (`"indistinct": "vary"`): the next generation is smaller and more varied (`varied`)
+  /// until the panel tells them apart again (breeding.h). False (sessions journaled before):
+  /// nothing.
+  bool vary_when_indistinct = false;
+  /// With `vary_when_indistinct`, whether trust also needs the machine's own agreement to
+  /// reach the indistinct level (`"indistinct": "vary_and_floor"`, TrustRule::distinct_floor).
+  bool distinct_floor = false;
+  /// With `trust_like_a_rater`, trust is judged on the held-out candidates of the newest
+  /// generations that hold at least this many together (0, sessions journaled before: of the
+  /// last six generations, however few).
+  int trust_items = 0;
+  /// Whether the elite kept into a generation bred ahead are the genomes people scored highest
+  /// in the whole session (true, `"elite": "people"`) or the best of the generation just scored
+  /// as fitness has it, the machine's scores among them (false: sessions journaled before).
+  bool elite_by_people = false;
   /// A generation's end waits for SessionEngine::MachineLearned, so that the server can train
   /// the machine away from its own thread (sessions journaled before that learned at once).
   bool wait_for_learning = false;
@@ -101,6 +117,9 @@ struct MachineGeneration {
   double confidence = 0.0;
   int pooled = 0;
   bool panel_indistinct = false;
+  /// With `vary_when_indistinct`: bred smaller and more varied, the panel having been
+  /// indistinct at the generation before's end.
+  bool varied = false;
 };
 
 }  // namespace odori::session

@@ -79,7 +79,12 @@ TrustVerdict JudgeTrust(const std::vector<std::vector<HeldOutItem>>& by_criterio
       const CriterionAgreement a = AgreementOn(items, rule.min_rater_items);
       machine_defined = machine_defined && a.machine.has_value();
       typical_defined = typical_defined && a.typical_rater.has_value();
-      at_least = at_least && a.machine && a.typical_rater && *a.machine >= *a.typical_rater;
+      // With the floor, the machine must match the better of a typical member and the level
+      // at which a panel can tell candidates apart at all.
+      const double bar = a.typical_rater && rule.distinct_floor
+                             ? std::max(*a.typical_rater, rule.indistinct_below)
+                             : a.typical_rater.value_or(0.0);
+      at_least = at_least && a.machine && a.typical_rater && *a.machine >= bar;
       if (a.machine) out->machine = out->machine ? std::min(*out->machine, *a.machine) : *a.machine;
       if (a.typical_rater)
         out->typical_rater =

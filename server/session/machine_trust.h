@@ -33,6 +33,9 @@ struct TrustRule {
   /// Below this, the typical member's agreement says the panel cannot tell the candidates
   /// apart: asking people to rate them buys little.
   double indistinct_below = 0.2;
+  /// Whether the machine must also agree at least `indistinct_below` itself: beating members
+  /// who cannot tell the candidates apart is no evidence (false: sessions journaled before).
+  bool distinct_floor = false;
 };
 
 /// What the rule found on the pooled items.

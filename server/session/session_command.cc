@@ -178,6 +178,10 @@ std::string ConfigToJson(const SessionConfig& c) {
                            {"ahead", c.machine.ahead},
                            {"wait_for_learning", c.machine.wait_for_learning},
                            {"trust", c.machine.trust_like_a_rater ? "like_a_rater" : "threshold"}}}};
+  if (c.machine.vary_when_indistinct)
+    out["machine"]["indistinct"] = c.machine.distinct_floor ? "vary_and_floor" : "vary";
+  if (c.machine.trust_items > 0) out["machine"]["trust_items"] = c.machine.trust_items;
+  if (c.machine.elite_by_people) out["machine"]["elite"] = "people";
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
     out["routines"] = {{"length", r.length},
@@ -223,6 +227,11 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.ahead = m.value("ahead", 0);  // or before it bred ahead
       c.machine.wait_for_learning = m.value("wait_for_learning", false);  // or learned at once
       c.machine.trust_like_a_rater = m.value("trust", "threshold") == "like_a_rater";
+      const std::string indistinct = m.value("indistinct", "");  // absent: journaled before
+      c.machine.vary_when_indistinct = indistinct == "vary" || indistinct == "vary_and_floor";
+      c.machine.distinct_floor = indistinct == "vary_and_floor";
+      c.machine.trust_items = m.value("trust_items", 0);             // or pooled six generations
+      c.machine.elite_by_people = m.value("elite", "") == "people";  // or the fittest scored
     }
     if (j.contains("routines")) {  // or before routine sessions
       const json& r = j.at("routines");

@@ -299,6 +299,7 @@ void SessionEngine::ShowGeneration(std::vector<SessionEvent>* events) {
                        {"human", m.human},
                        {"machine", m.machine},
                        {"agreement", agreement ? json(*agreement) : json(nullptr)}};
+    if (config_.machine.vary_when_indistinct) data["machine"]["varied"] = m.varied;
   }
   *rejected_ = 0;
   events->push_back(Emit("generation.started", data.dump()));

@@ -397,31 +397,50 @@ function machine(s) {
     return h('p', { class: 'hint' }, 'Machine evaluator: not used in this session; every candidate is scored by people.');
   const fixed = (x, n = 2) => (x === null || x === undefined ? '—' : x.toFixed(n));
   const rater = s.machine.trust === 'like_a_rater';
+  const vary = s.machine.indistinct === 'vary' || s.machine.indistinct === 'vary_and_floor';
+  const floor = s.machine.indistinct === 'vary_and_floor';
   const rule = rater
     ? ` · scores alone once it agrees with the panel as well as a typical member does; people then check ${Math.round(100 * s.machine.min_share)}%`
     : ` · scores alone once α ≥ ${fixed(s.machine.threshold)}`;
   const last = s.machine.generations[s.machine.generations.length - 1];
-  return h('div', { class: 'machine' },
-    h('h3', {}, 'Machine evaluator', h('span', { class: 'hint' },
-      ` ${s.machine.human_ratings} human ratings` + rule +
-      (s.machine.pool > 1 ? ` · picks each generation from ${s.machine.pool}× as many` : '') +
-      (s.machine.pool > 1 && s.machine.ahead > 0 ? `, bred ${s.machine.ahead} generations ahead on its estimates` : ''))),
-    rater && last && last.panel_indistinct
-      ? h('p', { class: 'warning', id: 'panel-indistinct', role: 'status' },
-        'The panel cannot tell these candidates apart: its members agree with each other below α 0.2. Rating near-identical postures buys little.')
-      : null,
-    h('table', {},
-      h('thead', {}, h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
-        h('th', {}, 'Agreement (α)'), rater ? h('th', {}, 'Typical member (α)') : null,
-        rater ? h('th', {}, 'Confidence') : null, h('th', {}, 'Error (RMSE)'))),
-      h('tbody', {}, s.machine.generations.map((m) => h('tr', { 'data-generation': m.generation },
-        h('td', {}, m.generation),
-        h('td', {}, m.trusted ? `${m.human} / ${m.machine}` : `${m.human} / — (learning)`),
-        h('td', {}, fixed(m.agreement)),
-        rater ? h('td', {}, fixed(m.typical_rater)) : null,
-        rater ? h('td', {}, m.pooled ? `${Math.round(100 * m.confidence)}% (${m.pooled} candidates)` : '—') : null,
-        h('td', {}, fixed(m.rmse)))))),
-    h('p', { class: 'hint' }, 'Agreement and error are measured at the end of each generation on the candidates people scored that the machine had not learned from.'));
+  return h(
+      'div', {class: 'machine'},
+      h('h3', {}, 'Machine evaluator',
+        h('span', {class: 'hint'},
+          ` ${s.machine.human_ratings} human ratings` + rule +
+              (s.machine.pool > 1 ? ` · picks each generation from ${s.machine.pool}× as many` :
+                                    '') +
+              (s.machine.pool > 1 && s.machine.ahead > 0 ?
+                   `, bred ${s.machine.ahead} generations ahead on its estimates` :
+                   ''))),
+      rater && last && last.panel_indistinct ?
+          h('p', {class: 'warning', id: 'panel-indistinct', role: 'status'},
+            'The panel cannot tell these candidates apart: its members agree with each other below α 0.2. Rating near-identical postures buys little.' +
+                (vary ? ' The next generation is smaller and more varied.' : '') +
+                (floor ? ' The machine must agree at α 0.2 itself to be trusted.' : '')) :
+          null,
+      h('table', {},
+        h('thead', {},
+          h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
+            h('th', {}, 'Agreement (α)'), rater ? h('th', {}, 'Typical member (α)') : null,
+            rater ? h('th', {}, 'Confidence') : null, h('th', {}, 'Error (RMSE)'))),
+        h('tbody', {},
+          s.machine.generations.map(
+              (m) =>
+                  h('tr', {'data-generation': m.generation},
+                    h('td', {}, m.varied ? `${m.generation} (varied)` : m.generation),
+                    h('td', {},
+                      m.trusted ? `${m.human} / ${m.machine}` : `${m.human} / — (learning)`),
+                    h('td', {}, fixed(m.agreement)),
+                    rater ? h('td', {}, fixed(m.typical_rater)) : null,
+                    rater ?
+                        h('td', {},
+                          m.pooled ? `${Math.round(100 * m.confidence)}% (${m.pooled} candidates)` :
+                                     '—') :
+                        null,
+                    h('td', {}, fixed(m.rmse)))))),
+      h('p', {class: 'hint'},
+        'Agreement and error are measured at the end of each generation on the candidates people scored that the machine had not learned from.'));
 }
 
 function sheet(s) {

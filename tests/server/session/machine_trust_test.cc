@@ -124,6 +124,38 @@ TEST(MachineTrustTest, APanelThatCannotTellCandidatesApartIsSaidSo) {
   EXPECT_TRUE(v.panel_indistinct);
 }
 
+TEST(MachineTrustTest, BeatingAnIndistinctPanelIsNoEvidenceWithTheFloor) {
+  // Near-identical candidates and a machine that knows their truth: it beats members who are
+  // mostly noise, but cannot itself agree with a final score that is mostly noise.
+  TrustRule floor;
+  floor.distinct_floor = true;
+  for (std::uint64_t seed = 20; seed < 60; ++seed) {
+    const auto items = Items(40, 1.5, 0.05, seed, /*spread=*/0.3);
+    const TrustVerdict plain = JudgeTrust({items}, false, TrustRule{}, 3);
+    if (!plain.trusted || !plain.panel_indistinct) continue;
+    const TrustVerdict floored = JudgeTrust({items}, false, floor, 3);
+    ASSERT_TRUE(floored.machine);
+    EXPECT_LT(*floored.machine, floor.indistinct_below);
+    EXPECT_FALSE(floored.trusted);
+    EXPECT_LT(floored.confidence, plain.confidence);
+    EXPECT_TRUE(floored.panel_indistinct);
+    return;
+  }
+  ADD_FAILURE() << "no seed had the plain rule trust a machine against an indistinct panel";
+}
+
+TEST(MachineTrustTest, TheFloorChangesNothingOnADistinctPanel) {
+  TrustRule floor;
+  floor.distinct_floor = true;
+  const auto items = Items(40, 1.5, 0.2, 14);
+  const TrustVerdict plain = JudgeTrust({items}, false, TrustRule{}, 2);
+  const TrustVerdict floored = JudgeTrust({items}, false, floor, 2);
+  ASSERT_TRUE(plain.typical_rater);
+  EXPECT_GE(*plain.typical_rater, 0.2);
+  EXPECT_TRUE(plain.trusted);
+  EXPECT_EQ(floored.trusted, plain.trusted);
+}
+
 TEST(MachineTrustTest, MembersWithTooFewSharedItemsDoNotCount) {
   auto items = Items(30, 1.0, 1.0, 17);
   for (std::size_t i = 5; i < items.size(); ++i) items[i].raters[2].reset();  // 5 shared

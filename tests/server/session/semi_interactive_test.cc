@@ -3,9 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "server/session/session_command.h"
 #include "server/session/session_engine.h"
@@ -594,6 +595,148 @@ TEST(SemiInteractiveTest, BreedingAheadIsJournaledAndOldSessionsChoseFromOnePool
   auto before = ConfigFromJson(old.dump());
   ASSERT_TRUE(before.ok());
   EXPECT_EQ(before->machine.ahead, 0);
+}
+
+// Each member rates as a hash of their own name and the genome: members who agree with nobody,
+// a panel that cannot tell any candidates apart.
+int NoiseRating(const char* member, const Genome& g, std::size_t criterion) {
+  std::uint64_t h = 0x84222325cbf29ce4ull + criterion;
+  for (const char* c = member; *c; ++c) h = (h ^ static_cast<std::uint64_t>(*c)) * 0x100000001b3ull;
+  for (space::ElementId e : g) h = (h ^ static_cast<std::uint64_t>(e)) * 0x100000001b3ull;
+  return 1 + static_cast<int>((h >> 29) % 10);
+}
+
+SessionConfig VaryingWhenIndistinct(std::uint64_t seed) {
+  SessionConfig c = TrustedLikeARater(seed);
+  c.machine.vary_when_indistinct = true;
+  c.machine.pool = 4;
+  c.machine.ahead = 2;
+  return c;
+}
+
+TEST(SemiInteractiveTest, AnIndistinctPanelIsShownFewerAndMoreVariedCandidates) {
+  SessionConfig c = VaryingWhenIndistinct(5);
+  c.machine.distinct_floor = true;
+  auto engine =
+      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(engine.ok()) << engine.error().ToString();
+  Play(&*engine, NoiseRating);
+  const std::vector<MachineGeneration>& log = engine->machine_log();
+  ASSERT_EQ(log.size(), 9u);
+  const auto& history = engine->history();
+  bool seen_varied = false;
+  int apart = 0, pairs = 0;
+  for (std::size_t g = 1; g < log.size(); ++g) {
+    EXPECT_EQ(log[g].varied, log[g - 1].panel_indistinct) << "generation " << g;
+    EXPECT_EQ(history[g].size(), log[g].varied ? 5u : 10u) << "generation " << g;
+    EXPECT_FALSE(log[g].trusted) << "with the floor, beating members who agree with nobody "
+                                    "earns nothing";
+    if (!log[g].varied) continue;
+    seen_varied = true;
+    // Candidates that differ from each other in every evolving limb (both, here), mostly.
+    for (std::size_t a = 0; a < history[g].size(); ++a)
+      for (std::size_t b = a + 1; b < history[g].size(); ++b) {
+        const Genome& x = history[g][a].genome;
+        const Genome& y = history[g][b].genome;
+        apart += x[0] != y[0] && x[1] != y[1] ? 1 : 0;
+        ++pairs;
+      }
+  }
+  EXPECT_GE(2 * apart, pairs);
+  EXPECT_TRUE(seen_varied);
+}
+
+TEST(SemiInteractiveTest, VaryingWhenIndistinctIsJournaledAndReplaysTheSame) {
+  auto a = SessionEngine::Create("s1", Space(), VaryingWhenIndistinct(9), {},
+                                 std::make_shared<ScriptedScorer>(false, false));
+  auto b = SessionEngine::Create("s1", Space(), VaryingWhenIndistinct(9), {},
+                                 std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(Play(&*b, NoiseRating), Play(&*a, NoiseRating));
+  const json config = json::parse(ConfigToJson(VaryingWhenIndistinct(9)));
+  EXPECT_EQ(config["machine"]["indistinct"], "vary");
+  auto read = ConfigFromJson(config.dump());
+  ASSERT_TRUE(read.ok());
+  EXPECT_TRUE(read->machine.vary_when_indistinct);
+  EXPECT_FALSE(read->machine.distinct_floor);
+  SessionConfig floored = VaryingWhenIndistinct(9);
+  floored.machine.distinct_floor = true;
+  floored.machine.trust_items = 30;
+  floored.machine.elite_by_people = true;
+  const json written = json::parse(ConfigToJson(floored));
+  EXPECT_EQ(written["machine"]["indistinct"], "vary_and_floor");
+  EXPECT_EQ(written["machine"]["trust_items"], 30);
+  EXPECT_EQ(written["machine"]["elite"], "people");
+  auto again = ConfigFromJson(written.dump());
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->machine.vary_when_indistinct && again->machine.distinct_floor &&
+              again->machine.elite_by_people);
+  EXPECT_EQ(again->machine.trust_items, 30);
+  // Sessions journaled before have no such field and breed as they did.
+  EXPECT_FALSE(json::parse(ConfigToJson(TrustedLikeARater(9)))["machine"].contains("indistinct"));
+  json old = config;
+  old["machine"].erase("indistinct");
+  auto legacy = ConfigFromJson(old.dump());
+  ASSERT_TRUE(legacy.ok());
+  EXPECT_FALSE(legacy->machine.vary_when_indistinct);
+  auto before = SessionEngine::Create("s1", Space(), *legacy, {},
+                                      std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(before.ok());
+  Play(&*before, NoiseRating);
+  for (const auto& generation : before->history()) EXPECT_EQ(generation.size(), 10u);
+}
+
+TEST(SemiInteractiveTest, TrustPooledByCandidatesIsJudgedOnEnoughOfThem) {
+  SessionConfig c = TrustedLikeARater(5);
+  c.generations = 14;
+  c.machine.trust_items = 30;
+  auto engine =
+      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(engine.ok());
+  Play(&*engine, MemberRating);
+  const std::vector<MachineGeneration>& log = engine->machine_log();
+  int all = 0;
+  bool trusted = false;
+  for (std::size_t g = 1; g < log.size(); ++g) {
+    all += log[g].held_out;
+    trusted = trusted || log[g].trusted;
+    // The newest generations holding 30 together, however few each one gives.
+    if (all >= 30) {
+      EXPECT_GE(log[g].pooled, 30) << "generation " << g;
+    } else {
+      EXPECT_EQ(log[g].pooled, all) << "generation " << g;
+    }
+  }
+  EXPECT_TRUE(trusted);
+  EXPECT_TRUE(log.back().trusted) << "judged on enough candidates, and still as good";
+}
+
+TEST(SemiInteractiveTest, TheEliteArePeoplesBestWhenSoSet) {
+  SessionConfig c = VaryingWhenIndistinct(7);
+  c.machine.vary_when_indistinct = false;
+  c.machine.elite_by_people = true;
+  auto engine =
+      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(engine.ok());
+  Play(&*engine, MemberRating);
+  // Every generation bred ahead shows the genome people scored highest so far (its latest
+  // score; the first scored of equals).
+  const auto& history = engine->history();
+  std::map<Genome, double> latest;
+  std::vector<Genome> first_scored;
+  for (std::size_t g = 1; g < history.size(); ++g) {
+    for (const CandidateResult& r : history[g - 1]) {
+      if (r.machine) continue;
+      if (latest.emplace(r.genome, r.fitness).second) first_scored.push_back(r.genome);
+      latest[r.genome] = r.fitness;
+    }
+    const Genome* best = &first_scored.front();
+    for (const Genome& x : first_scored)
+      if (latest[x] > latest[*best]) best = &x;
+    bool shown = false;
+    for (const CandidateResult& r : history[g]) shown = shown || r.genome == *best;
+    EXPECT_TRUE(shown) << "generation " << g;
+  }
 }
 
 }  // namespace
