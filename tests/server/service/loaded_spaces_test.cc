@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "renders/render_service.h"
 #include "server/space/sqlite_store.h"
 #include "server/store/sqlite_database.h"
 #include "tests/sim/robot/mesh_files.h"
@@ -64,6 +65,34 @@ TEST_F(LoadedSpacesTest, ASpacesRobotFindsItsMeshesWhereTheServerWasToldTheyAre)
   ASSERT_TRUE(missing.ok()) << missing.error().ToString();
   EXPECT_EQ((*missing)->robot->meshes.not_found, 1);
   EXPECT_EQ((*missing)->robot->meshes.links_as_skeleton, 1) << "drawn all the same";
+}
+
+// What the server draws of a space's robot, through its render workers (each in a process of
+// its own, the shapes sent over): the mesh where the server was told where it is, as this
+// process draws it, and the skeleton it stands in for otherwise.
+TEST_F(LoadedSpacesTest, TheServersPicturesOfAMeshRobotAreItsMeshes) {
+  auto workers = renders::RenderService::Start({.workers = 1});
+  ASSERT_TRUE(workers.ok()) << workers.error().ToString();
+  auto here = renders::RenderService::Start({.workers = 1, .worker_processes = false});
+  ASSERT_TRUE(here.ok()) << here.error().ToString();
+  auto picture = [](LoadedSpaces& spaces, renders::RenderService& service, const std::string& key) {
+    auto space = spaces.Named("meshbot");
+    EXPECT_TRUE(space.ok());
+    renders::RenderJob job;
+    job.robot_key = key;
+    job.model = &(*space)->robot->model;
+    job.q = Eigen::VectorXd::Zero(job.model->num_positions());
+    auto image = service.Submit(std::move(job)).get();
+    EXPECT_TRUE(image.ok()) << image.error().ToString();
+    return image.ok() ? *image->bytes : std::vector<std::uint8_t>{};
+  };
+  auto told = Spaces({dir_.path() / "pkgs"});
+  auto untold = Spaces({});
+  const std::vector<std::uint8_t> mesh = picture(*told, **workers, "meshbot with its mesh");
+  ASSERT_FALSE(mesh.empty());
+  EXPECT_EQ(mesh, picture(*told, **here, "meshbot with its mesh"));
+  EXPECT_NE(mesh, picture(*untold, **workers, "meshbot as a skeleton"));
+  EXPECT_GE((*workers)->metrics().worker_processes, 1) << "drawn in a worker process";
 }
 
 }  // namespace
