@@ -137,6 +137,16 @@ struct PhysicsWorld::Impl {
   std::vector<int> model_link_of_bullet_link;  // index b + 1 (b = -1 is the base)
   std::vector<int> bullet_link_of_q;           // -2 when the joint is not simulated
   std::vector<btMultiBodyJointMotor*> motor_of_q;
+  // A limit's two solver rows cost as much as a motor's even while the joint is far from it,
+  // and they push only on a joint that would cross the limit within the step. So a limit is in
+  // the world only while its joint is within reach of it (see ReachOfLimits).
+  struct Limit {
+    btMultiBodyJointLimitConstraint* constraint = nullptr;
+    int link = 0;  // Bullet link
+    double lower = 0.0, upper = 0.0;
+    bool in_world = false;
+  };
+  std::vector<Limit> limits;
   std::vector<Eigen::Isometry3d> X_LI_of_model_link;
   std::vector<double> mass_of_bullet_link;  // index b + 1
 
@@ -150,7 +160,7 @@ struct PhysicsWorld::Impl {
   Impl(const RobotModel& m, const PhysicsSettings& s) : model(m), settings(s) {}
   ~Impl() {
     if (world) {
-      for (auto& c : constraints) world->removeMultiBodyConstraint(c.get());
+      for (auto& c : constraints) world->removeMultiBodyConstraint(c.get());  // absent: no-op
       if (body) world->removeMultiBody(body.get());
       for (auto& c : colliders) world->removeCollisionObject(c.get());
       if (ground) world->removeRigidBody(ground.get());
@@ -159,6 +169,7 @@ struct PhysicsWorld::Impl {
 
   void GatherContacts();
   bool StateIsFinite() const;
+  void ReachOfLimits();
 };
 
 PhysicsWorld::PhysicsWorld(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -351,7 +362,7 @@ Result<std::unique_ptr<PhysicsWorld>> PhysicsWorld::Create(const RobotModel& mod
         joint.lower < joint.upper) {
       auto limit = std::make_unique<btMultiBodyJointLimitConstraint>(w.body.get(), b, joint.lower,
                                                                      joint.upper);
-      w.world->addMultiBodyConstraint(limit.get());
+      w.limits.push_back({limit.get(), b, joint.lower, joint.upper, false});
       w.constraints.push_back(std::move(limit));
     }
   }
@@ -380,6 +391,7 @@ void PhysicsWorld::SetJointTargets(const Eigen::VectorXd& q, const Eigen::Vector
 bool PhysicsWorld::Step() {
   Impl& w = *impl_;
   if (!w.finite) return false;
+  w.ReachOfLimits();
   w.world->stepSimulation(w.settings.time_step, 0, w.settings.time_step);
   w.time += w.settings.time_step;
   w.finite = w.StateIsFinite();
@@ -393,6 +405,25 @@ bool PhysicsWorld::Step() {
   }
   w.GatherContacts();
   return true;
+}
+
+void PhysicsWorld::Impl::ReachOfLimits() {
+  // Within reach: closer than four steps at the joint's speed, and never closer than 0.02 rad
+  // (a joint 20 rad/s faster after the step than before it). Farther, the limit's rows would
+  // apply no impulse, so leaving them out changes nothing but the solver's work.
+  constexpr double kAlwaysWithin = 0.02;  // rad
+  const double dt = settings.time_step;
+  for (Limit& l : limits) {
+    const double q = body->getJointPos(l.link);
+    const double reach = kAlwaysWithin + 4.0 * std::abs(body->getJointVel(l.link)) * dt;
+    const bool near = q - l.lower < reach || l.upper - q < reach;
+    if (near == l.in_world) continue;
+    if (near)
+      world->addMultiBodyConstraint(l.constraint);
+    else
+      world->removeMultiBodyConstraint(l.constraint);
+    l.in_world = near;
+  }
 }
 
 bool PhysicsWorld::Impl::StateIsFinite() const {
