@@ -238,36 +238,54 @@ BENCHMARK(BM_BareLoop640x480PngWorkerProcesses)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// A routine to MP4 at 640x480: frames drawn by the service (2 workers), encoded in order.
-void BM_RoutineVideo640x480Mp4(benchmark::State& state) {
+// A routine to video: frames drawn by the service (2 workers), encoded in order. 640x480 MP4 at
+// 25 fps; and what a routine session hands its evaluators: 7 s at 12 fps, 360x360, as animated
+// WebP (no music) or MP4.
+void BM_RoutineVideo(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
+  const auto format = static_cast<renders::VideoFormat>(state.range(2));
+  const double fps = static_cast<double>(state.range(3));
+  const double seconds = static_cast<double>(state.range(4));
   auto service = renders::RenderService::Start({2, 16u << 20});
   if (!service.ok()) {
     state.SkipWithError(service.error().ToString().c_str());
     return;
   }
-  // Two seconds of motion: 51 frames blending through five postures.
+  // Blending through five postures.
+  const int last = static_cast<int>(std::lround(seconds * fps));
   std::vector<renders::VideoFrame> frames_in;
-  for (int f = 0; f <= 50; ++f) {
-    const int k = std::min(f / 13, 3);
-    const double u = (f - 13.0 * k) / 13.0;
+  for (int f = 0; f <= last; ++f) {
+    const double x = 4.0 * f / last;
+    const int k = std::min(static_cast<int>(x), 3);
+    const double u = x - k;
     frames_in.push_back({(1 - u) * Posture(1000 + k) + u * Posture(1001 + k), {}});
   }
   renders::RoutineVideo video;
-  video.fps = 25;
-  const auto path =
-      std::filesystem::temp_directory_path() / ("odori-bench-" + std::to_string(getpid()) + ".mp4");
+  video.fps = fps;
+  video.settings.width = width;
+  video.settings.height = height;
+  const bool mp4 = format == renders::VideoFormat::kMp4;
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("odori-bench-" + std::to_string(getpid()) + (mp4 ? ".mp4" : ".webp"));
   int frames = 0;
   for (auto _ : state) {
-    auto writer = renders::VideoWriter::Open(path, renders::VideoFormat::kMp4, 640, 480, video.fps);
+    auto writer = renders::VideoWriter::Open(path, format, width, height, video.fps);
     auto n = renders::RenderVideo(**service, "nao", Nao(), frames_in, video, writer->get());
     if (!n.ok()) state.SkipWithError(n.error().ToString().c_str());
     frames += n.ok() ? *n : 0;
   }
   std::filesystem::remove(path);
   state.SetItemsProcessed(frames);
-  state.SetLabel("video frames per second (items/s), 2 workers");
+  state.SetLabel(std::string("video frames per second (items/s), 2 workers, ") +
+                 (mp4 ? "MP4" : "animated WebP"));
 }
-BENCHMARK(BM_RoutineVideo640x480Mp4)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RoutineVideo)
+    ->ArgNames({"w", "h", "format", "fps", "s"})
+    ->Args({640, 480, static_cast<int>(renders::VideoFormat::kMp4), 25, 2})
+    ->Args({360, 360, static_cast<int>(renders::VideoFormat::kAnimatedWebp), 12, 7})
+    ->Args({360, 360, static_cast<int>(renders::VideoFormat::kMp4), 12, 7})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Context creation, shader compilation and the first 640x480 picture, on a fresh thread.
 void BM_FirstImage(benchmark::State& state) {

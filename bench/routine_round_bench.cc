@@ -1,11 +1,11 @@
 // Readiness of a routine round: how long after an operator starts a routine session the first
 // and the last of its routines are in front of an evaluator, against the real `odori serve`
 // over the protocol (each routine danced in Bullet before anyone is given it, its video drawn
-// while the next is danced), and where the time goes (the server's own /metrics: planning and
-// dancing, drawing the videos). Two moments per routine: given to the evaluator
-// (candidates.assigned) and its video in hand (the evaluator's GET of it answered, which waits
-// for the drawing). Targets: the first routine within 2 s of the round's start, all of them
-// within 5 s.
+// while the next are danced), and where the time goes (the server's own /metrics: planning and
+// dancing, drawing the videos; the CPU time the server and its render workers used). Two moments
+// per routine: given to the evaluator (candidates.assigned) and its video in hand (the evaluator's
+// GET of it answered, which waits for the drawing). Targets: the first routine within 2 s of the
+// round's start, all of them within 5 s.
 //
 //   routine_round_bench [--routines N] [--length N] [--rounds N]
 #include <netinet/in.h>
@@ -16,9 +16,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -31,6 +34,7 @@ namespace {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
 
 constexpr const char* kOperatorToken = "bench-operator-token-0123456789abcdef";
 
@@ -62,6 +66,34 @@ double Metric(const std::string& page, const std::string& name) {
   return at == std::string::npos ? 0.0 : std::atof(page.c_str() + at + line.size());
 }
 
+// CPU seconds (user + system) a process and its descendants (the render workers) have used so
+// far, from /proc: 0 for what cannot be read.
+double TreeCpuSeconds(pid_t pid) {
+  double seconds = 0.0;
+  {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto name_end = stat.rfind(')');  // the command's name may hold spaces
+    if (name_end == std::string::npos) return 0.0;
+    std::istringstream fields(stat.substr(name_end + 2));
+    std::string field;
+    unsigned long long utime = 0, stime = 0;
+    // After the name: state is field 3; utime and stime are fields 14 and 15.
+    for (int f = 3; f <= 15 && fields >> field; ++f) {
+      if (f == 14) utime = std::stoull(field);
+      if (f == 15) stime = std::stoull(field);
+    }
+    seconds = static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+  std::error_code ignored;
+  for (const auto& task :
+       fs::directory_iterator("/proc/" + std::to_string(pid) + "/task", ignored)) {
+    std::ifstream children(task.path() / "children");
+    for (pid_t child; children >> child;) seconds += TreeCpuSeconds(child);
+  }
+  return seconds;
+}
+
 struct Round {
   double first = 0.0, last = 0.0;    ///< s from the start to the first and last routine assigned
   double first_video = 0.0, last_video = 0.0;  ///< ... and to the first and last video in hand
@@ -69,10 +101,12 @@ struct Round {
   int shown = 0;                     ///< routines in front of the evaluator
   double dance = 0.0, render = 0.0;  ///< the server's wall time over the round's routines
   int danced = 0;
+  double cpu = 0.0;  ///< CPU s the server and its render workers used from start to last video
 };
 
-std::optional<Round> RunRound(const std::string& url, int port, const std::string& space,
-                              int routines, int length, std::uint64_t seed) {
+std::optional<Round> RunRound(const std::string& url, int port, pid_t server,
+                              const std::string& space, int routines, int length,
+                              std::uint64_t seed) {
   odori::client::ProtocolClient::Options o;
   o.url = url;
   o.token = kOperatorToken;
@@ -97,6 +131,7 @@ std::optional<Round> RunRound(const std::string& url, int port, const std::strin
   auto evaluator = odori::client::ProtocolClient::Connect(e);
   if (!evaluator.ok() || !(*evaluator)->Follow(session, 0).ok()) return std::nullopt;
   const std::string before = HttpGet(port, "/metrics");
+  const double cpu_before = TreeCpuSeconds(server);
   const auto start = Clock::now();
   if (!(*op)->Request("session.control", {{"session", session}, {"action", "start"}}).ok())
     return std::nullopt;
@@ -135,6 +170,7 @@ std::optional<Round> RunRound(const std::string& url, int port, const std::strin
     round.shown = static_cast<int>(std::max<std::size_t>(order, round.shown));
   }
   for (std::thread& t : fetchers.threads) t.join();
+  round.cpu = TreeCpuSeconds(server) - cpu_before;
   round.first = assigned.front();
   round.last = assigned.back();
   std::sort(fetched.begin(), fetched.end());
@@ -180,7 +216,6 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  namespace fs = std::filesystem;
   const fs::path dir =
       fs::temp_directory_path() / ("odori-routine-round-" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -236,35 +271,39 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "routine rounds: %d routines of %d steps, each danced in Bullet before an evaluator is "
-      "given it and drawn as a video while the next is danced; %d rounds, 2 cores, one "
+      "given it and drawn as a video while the next are danced; %d rounds, %u cores, one "
       "evaluator over the protocol\n",
-      routines, length, rounds);
-  std::vector<double> first, last, first_video, last_video, dance, render;
+      routines, length, rounds, std::thread::hardware_concurrency());
+  std::vector<double> first, last, first_video, last_video, dance, render, cpu;
   for (int r = 0; r < rounds; ++r) {
-    const auto round = RunRound(url, server.port, space, routines, length, 100 + r);
+    const auto round = RunRound(url, server.port, server.pid, space, routines, length, 100 + r);
     if (!round) {
       odori::bench::Stop(server);
       return 1;
     }
     std::printf(
         "  round %d: first routine given at %.2f s, all %d at %.2f s; first video in hand at "
-        "%.2f s, all %d at %.2f s; the server danced %d routines in %.2f s (one thread) and "
-        "drew their videos in %.2f s (another, beside it, the frames on the render workers)\n",
+        "%.2f s, all %d at %.2f s; the server danced %d routines in %.2f s (summed over its "
+        "dancers) and drew their videos in %.2f s (the frames on the render workers), using "
+        "%.1f CPU s with its render workers\n",
         r + 1, round->first, round->shown, round->last, round->first_video, round->videos,
-        round->last_video, round->danced, round->dance, round->render);
+        round->last_video, round->danced, round->dance, round->render, round->cpu);
     first.push_back(round->first);
     last.push_back(round->last);
     first_video.push_back(round->first_video);
     last_video.push_back(round->last_video);
     dance.push_back(round->danced > 0 ? round->dance / round->danced : 0.0);
     render.push_back(round->danced > 0 ? round->render / round->danced : 0.0);
+    cpu.push_back(round->cpu);
   }
   odori::bench::Stop(server);
   fs::remove_all(dir);
   std::printf(
       "per routine (median over rounds): %.2f s planning and dancing, %.2f s drawing its "
-      "video\n",
-      Median(dance), Median(render));
+      "video (wall time, sharing the cores); a round used %.1f CPU s (median), so on %u cores "
+      "no order of the work brings the last video in before %.1f s\n",
+      Median(dance), Median(render), Median(cpu), std::thread::hardware_concurrency(),
+      Median(cpu) / std::max(1u, std::thread::hardware_concurrency()));
   std::printf("BM_RoutineRoundFirstShown  %.2f s (median of %d rounds)   target < 2 s\n",
               Median(first), rounds);
   std::printf("BM_RoutineRoundFirstVideo  %.2f s (median of %d rounds)   target < 2 s\n",

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -25,15 +26,29 @@ struct RoutineShowcase::ToDraw {
   RoutineShowing showing;  ///< what dancing it showed, the video to be added
 };
 
+struct RoutineShowcase::Queued {
+  std::uint64_t place = 0;  ///< in submission order
+  Job job;
+};
+
+struct RoutineShowcase::Danced {
+  std::string key;
+  Result<RoutineShowing> result;
+  std::unique_ptr<ToDraw> draw;
+};
+
 RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int height, double fps,
-                                 std::size_t keep_bytes)
+                                 std::size_t keep_bytes, int dancers)
     : renders_(renders),
       width_(width),
       height_(height),
       fps_(fps),
       keep_bytes_(keep_bytes),
-      dancer_([this] { Dance(); }),
-      drawer_([this] { Draw(); }) {}
+      drawer_([this] { Draw(); }) {
+  if (dancers <= 0)
+    dancers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 4);
+  for (int i = 0; i < dancers; ++i) dancers_.emplace_back([this] { Dance(); });
+}
 
 RoutineShowcase::~RoutineShowcase() {
   {
@@ -41,7 +56,7 @@ RoutineShowcase::~RoutineShowcase() {
     stopping_ = true;
   }
   wake_.notify_all();
-  dancer_.join();
+  for (std::thread& dancer : dancers_) dancer.join();
   drawer_.join();
   // Whoever still waits hears that the server stopped.
   const Result<RoutineShowing> stopped = Error{"routine", kStopping};
@@ -61,7 +76,7 @@ void RoutineShowcase::Submit(Job job, Done done, Wanted wanted) {
   waiting_[job.key].emplace_back(wanted, std::move(done));
   // Danced or drawn already: it comes to those waiting when it is done.
   if (!underway_.insert(job.key).second) return;
-  queue_.push_back(std::move(job));
+  queue_.push_back({next_submitted_++, std::move(job)});
   wake_.notify_all();
 }
 
@@ -108,31 +123,55 @@ std::vector<RoutineShowcase::Done> RoutineShowcase::Keep(const std::string& key,
 
 void RoutineShowcase::Dance() {
   for (;;) {
-    Job job;
+    Queued queued;
     {
       std::unique_lock lock(mutex_);
       wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
       if (stopping_) return;
-      job = std::move(queue_.front());
+      queued = std::move(queue_.front());
       queue_.pop_front();
     }
     auto draw = std::make_unique<ToDraw>();
-    const Result<RoutineShowing> result = DanceOne(job, draw.get());
-    const bool drawn = !result.ok() || !renders_;
-    std::vector<Done> ready;
+    Result<RoutineShowing> result = DanceOne(queued.job, draw.get());
+    std::vector<std::pair<Result<RoutineShowing>, std::vector<Done>>> out;
+    std::lock_guard release(release_mutex_);
     {
       std::lock_guard lock(mutex_);
       ++stats_.danced;
       if (result.ok()) stats_.dance_seconds += result->dance_seconds;
-      ready = Keep(job.key, result, drawn);
-      if (!drawn) {
-        draw->key = job.key;
-        draw->showing = *result;
-        drawing_.push_back(std::move(draw));
-        wake_.notify_all();
-      }
+      danced_.emplace(queued.place,
+                      Danced{std::move(queued.job.key), std::move(result), std::move(draw)});
+      Release(&out);
     }
-    for (const Done& done : ready) done(result);
+    for (const auto& [shown, ready] : out)
+      for (const Done& done : ready) done(shown);
+  }
+}
+
+void RoutineShowcase::Release(
+    std::vector<std::pair<Result<RoutineShowing>, std::vector<Done>>>* out) {
+  for (auto next = danced_.find(next_released_); next != danced_.end();
+       next = danced_.find(++next_released_)) {
+    Danced d = std::move(next->second);
+    danced_.erase(next);
+    bool draw = d.result.ok() && renders_;
+    if (draw && d.result->fell) {
+      // Nobody is shown a routine that fell: it is drawn only for who waits for its video.
+      auto waiting = waiting_.find(d.key);
+      draw = waiting != waiting_.end() &&
+             std::any_of(waiting->second.begin(), waiting->second.end(),
+                         [](const auto& w) { return w.first == Wanted::kVideo; });
+    }
+    std::vector<Done> ready = Keep(d.key, d.result, !draw);
+    if (draw) {
+      d.draw->key = d.key;
+      d.draw->showing = *d.result;
+      drawing_.push_back(std::move(d.draw));
+      wake_.notify_all();
+    } else if (d.result.ok() && renders_) {
+      shown_.at(d.key).drawn = false;  // kept undrawn: asking for its video dances it again
+    }
+    out->emplace_back(std::move(d.result), std::move(ready));
   }
 }
 

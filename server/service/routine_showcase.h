@@ -41,10 +41,12 @@ struct RoutineShowing {
 };
 
 /// Routines planned, played in Bullet (with balance compensation) and rendered, away from the
-/// server's thread so it never waits for physics: one thread dances routine after routine and
-/// hands each to a second that draws and encodes its video, so the next routine is danced
-/// while the last is drawn. Each routine is shown once and then kept. Without a render
-/// service routines are only danced (their reports, no video).
+/// server's thread so it never waits for physics: dancer threads (one per core) dance routines
+/// side by side and hand them out, and to a drawer thread that draws and encodes their videos,
+/// in the order they were submitted, so what a session is given does not depend on which
+/// dance finished first. The next routines are danced while the last is drawn. A routine that
+/// fell is drawn only when someone waits for its video. Each routine is shown once and then
+/// kept. Without a render service routines are only danced (their reports, no video).
 class RoutineShowcase {
  public:
   struct Job {
@@ -75,9 +77,10 @@ class RoutineShowcase {
   };
 
   /// Keeps what it showed up to `keep_bytes` (videos and reports), forgetting the least
-  /// recently asked for first; a forgotten routine is danced again when asked for.
+  /// recently asked for first; a forgotten routine is danced again when asked for. `dancers`
+  /// threads dance (0: one per core, at most 4).
   RoutineShowcase(renders::RenderService* renders, int width, int height, double fps,
-                  std::size_t keep_bytes = std::size_t{256} << 20);
+                  std::size_t keep_bytes = std::size_t{256} << 20, int dancers = 0);
   ~RoutineShowcase();
   RoutineShowcase(const RoutineShowcase&) = delete;
   RoutineShowcase& operator=(const RoutineShowcase&) = delete;
@@ -91,7 +94,11 @@ class RoutineShowcase {
  private:
   /// A danced routine on its way to be drawn: the robot's recorded states as video frames.
   struct ToDraw;
+  struct Queued;
+  struct Danced;
   void Dance();
+  /// Hands out the danced routines that are next in submission order. Under the lock.
+  void Release(std::vector<std::pair<Result<RoutineShowing>, std::vector<Done>>>* out);
   void Draw();
   /// Plans and dances a job; fills `frames` when there is a video to draw.
   Result<RoutineShowing> DanceOne(const Job& job, ToDraw* frames) const;
@@ -106,7 +113,12 @@ class RoutineShowcase {
   std::size_t keep_bytes_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<Job> queue_;                        ///< to dance
+  std::deque<Queued> queue_;                ///< to dance, in submission order
+  std::uint64_t next_submitted_ = 0;        ///< the next job's place in that order ...
+  std::uint64_t next_released_ = 0;         ///< ... and the next to be handed out
+  std::map<std::uint64_t, Danced> danced_;  ///< danced, waiting for those before it
+  /// Held while handing out, so that those waiting hear in submission order too.
+  std::mutex release_mutex_;
   std::deque<std::unique_ptr<ToDraw>> drawing_;  ///< danced, to draw
   std::set<std::string> underway_;               ///< keys being danced or drawn
   /// By key, while it is being shown: who waits, for what.
@@ -121,7 +133,8 @@ class RoutineShowcase {
   std::list<std::string> recent_;  ///< keys of shown_, the most recently asked for first
   Stats stats_;
   bool stopping_ = false;
-  std::thread dancer_, drawer_;
+  std::vector<std::thread> dancers_;
+  std::thread drawer_;
 };
 
 }  // namespace odori::service

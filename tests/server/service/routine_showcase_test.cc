@@ -1,10 +1,12 @@
-// The routine showcase dances routines in Bullet on a thread of its own and keeps what it saw
-// within a budget, forgetting the least recently asked for first.
+// The routine showcase dances routines in Bullet on threads of its own, hands them out in the
+// order they were asked for, and keeps what it saw within a budget, forgetting the least
+// recently asked for first.
 #include "server/service/routine_showcase.h"
 
 #include <gtest/gtest.h>
 
 #include <future>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "renders/render_service.h"
@@ -33,6 +35,13 @@ class RoutineShowcaseTest : public ::testing::Test {
         {key, key, "space", model_, keyposes_},
         [&](const Result<RoutineShowing>& r) { seen.set_value(r); }, wanted);
     return seen.get_future().get();
+  }
+
+  // From the first posture to one with `joint` at `value` in `seconds`, held for 2 s.
+  std::vector<robot::Keypose> Move(const std::string& joint, double value, double seconds) const {
+    Eigen::VectorXd q = keyposes_.front().q;
+    q[*model_->FindPosition(joint)] = value;
+    return {{0.0, keyposes_.front().q}, {seconds, q}, {seconds + 2.0, q}};
   }
 
   const robot::RobotModel* model_ = &space::testing::BundledCase().robot.model;
@@ -102,6 +111,66 @@ TEST_F(RoutineShowcaseTest, ItAnswersTheDanceBeforeDrawingAndDrawingChangesNothi
   // Asked for again, both are kept.
   EXPECT_FALSE(Show(&drawing, "a", RoutineShowcase::Wanted::kDance)->webp.empty());
   EXPECT_EQ(drawing.stats().danced, 1u);
+}
+
+TEST_F(RoutineShowcaseTest, DancersHandRoutinesOutInTheOrderTheyWereSubmitted) {
+  // A long routine first, then short ones: three dancers finish the short ones first, and
+  // those waiting still hear in submission order (what a session is given does not depend
+  // on which dance ended first).
+  RoutineShowcase showcase(nullptr, 64, 64, 12.0, std::size_t{256} << 20, 3);
+  std::vector<robot::Keypose> slow = keyposes_;
+  for (robot::Keypose& k : slow) k.time *= 12.0;
+  std::mutex mutex;
+  std::vector<std::string> heard;
+  std::promise<void> all;
+  const std::vector<std::string> keys{"long", "short-1", "short-2", "short-3"};
+  for (const std::string& key : keys)
+    showcase.Submit(
+        {key, key, "space", model_, key == "long" ? slow : keyposes_},
+        [&, key](const Result<RoutineShowing>& r) {
+          ASSERT_TRUE(r.ok()) << r.error().ToString();
+          std::lock_guard lock(mutex);
+          heard.push_back(key);
+          if (heard.size() == keys.size()) all.set_value();
+        },
+        RoutineShowcase::Wanted::kDance);
+  all.get_future().get();
+  EXPECT_EQ(heard, keys);
+  EXPECT_EQ(showcase.stats().danced, 4u);
+}
+
+TEST_F(RoutineShowcaseTest, ARoutineThatFellIsDrawnOnlyForWhoWaitsForItsVideo) {
+  renders::RenderService::Options one;
+  one.workers = 1;
+  one.worker_processes = false;
+  auto renders = renders::RenderService::Start(one);
+  ASSERT_TRUE(renders.ok()) << renders.error().ToString();
+  RoutineShowcase showcase(renders->get(), 64, 64, 12.0);
+  // Tipping forward on its ankles in 0.3 s: the robot falls.
+  const std::vector<robot::Keypose> falling = Move("LAnklePitch", 0.9, 0.3);
+  const auto check = [&](RoutineShowcase::Wanted wanted) {
+    std::promise<Result<RoutineShowing>> seen;
+    showcase.Submit(
+        {"tips", "tips", "space", model_, falling},
+        [&](const Result<RoutineShowing>& r) { seen.set_value(r); }, wanted);
+    return seen.get_future().get();
+  };
+  const auto danced = check(RoutineShowcase::Wanted::kDance);
+  ASSERT_TRUE(danced.ok()) << danced.error().ToString();
+  ASSERT_TRUE(danced->fell);
+  // Asked only whether it stands, it is not drawn: a routine that fell is shown to nobody.
+  const auto again = check(RoutineShowcase::Wanted::kDance);
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->webp.empty());
+  EXPECT_EQ(showcase.stats().danced, 1u);
+  EXPECT_EQ(showcase.stats().render_seconds, 0.0);
+  // Asked for its video, it is danced again and drawn, the same dance.
+  const auto video = check(RoutineShowcase::Wanted::kVideo);
+  ASSERT_TRUE(video.ok()) << video.error().ToString();
+  EXPECT_FALSE(video->webp.empty());
+  EXPECT_EQ(video->fall_time, danced->fall_time);
+  EXPECT_EQ(showcase.stats().danced, 2u);
+  EXPECT_FALSE(check(RoutineShowcase::Wanted::kDance)->webp.empty()) << "kept, drawn";
 }
 
 }  // namespace
