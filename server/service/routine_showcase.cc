@@ -1,12 +1,9 @@
 #include "server/service/routine_showcase.h"
 
-#include <sys/resource.h>
-#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -18,11 +15,6 @@
 #include "sim/playback/playback_json.h"
 
 namespace odori::service {
-namespace {
-
-constexpr int kDancerNiceness = 5;  // a third of a normal thread's share of a busy core
-
-}  // namespace
 
 struct RoutineShowcase::ToDraw {
   std::string key;
@@ -130,12 +122,6 @@ std::vector<RoutineShowcase::Done> RoutineShowcase::Keep(const std::string& key,
 }
 
 void RoutineShowcase::Dance() {
-  // Dancing yields to drawing a danced routine's video (a routine is only watchable with it)
-  // and to the server's own threads; it has the cores whenever they have nothing to do.
-  const auto thread = static_cast<id_t>(::syscall(SYS_gettid));
-  errno = 0;
-  if (const int nice = ::getpriority(PRIO_PROCESS, thread); errno == 0)
-    (void)::setpriority(PRIO_PROCESS, thread, std::min(nice + kDancerNiceness, 19));
   for (;;) {
     Queued queued;
     {

@@ -41,9 +41,8 @@ struct RoutineShowing {
 };
 
 /// Routines planned, played in Bullet (with balance compensation) and rendered, away from the
-/// server's thread so it never waits for physics: dancer threads (one per core, yielding to
-/// drawing and to the server's threads) dance routines side by side and hand them out, and to
-/// a drawer thread that draws and encodes their videos,
+/// server's thread so it never waits for physics: dancer threads (one per core) dance routines
+/// side by side and hand them out, and to a drawer thread that draws and encodes their videos,
 /// in the order they were submitted, so what a session is given does not depend on which
 /// dance finished first. The next routines are danced while the last is drawn. A routine that
 /// fell is drawn only when someone waits for its video. Each routine is shown once and then
