@@ -45,8 +45,10 @@ RoutineShowcase::RoutineShowcase(renders::RenderService* renders, int width, int
       fps_(fps),
       keep_bytes_(keep_bytes),
       drawer_([this] { Draw(); }) {
+  // One core is left to drawing (a routine is watchable only once its video is drawn) and to
+  // the server's own threads: on two cores, one dancer and the drawer side by side.
   if (dancers <= 0)
-    dancers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 4);
+    dancers = std::clamp(static_cast<int>(std::thread::hardware_concurrency()) - 1, 1, 8);
   for (int i = 0; i < dancers; ++i) dancers_.emplace_back([this] { Dance(); });
 }
 

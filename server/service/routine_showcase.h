@@ -41,10 +41,10 @@ struct RoutineShowing {
 };
 
 /// Routines planned, played in Bullet (with balance compensation) and rendered, away from the
-/// server's thread so it never waits for physics: dancer threads (one per core) dance routines
-/// side by side and hand them out, and to a drawer thread that draws and encodes their videos,
-/// in the order they were submitted, so what a session is given does not depend on which
-/// dance finished first. The next routines are danced while the last is drawn. A routine that
+/// server's thread so it never waits for physics: dancer threads (one per core but one) dance
+/// routines side by side and hand them out, and to a drawer thread that draws and encodes
+/// their videos, in the order they were submitted, so what a session is given does not depend
+/// on which dance finished first. The next routines are danced while the last is drawn. A routine that
 /// fell is drawn only when someone waits for its video. Each routine is shown once and then
 /// kept. Without a render service routines are only danced (their reports, no video).
 class RoutineShowcase {
@@ -78,7 +78,7 @@ class RoutineShowcase {
 
   /// Keeps what it showed up to `keep_bytes` (videos and reports), forgetting the least
   /// recently asked for first; a forgotten routine is danced again when asked for. `dancers`
-  /// threads dance (0: one per core, at most 4).
+  /// threads dance (0: one per core but one, at least one, at most 8).
   RoutineShowcase(renders::RenderService* renders, int width, int height, double fps,
                   std::size_t keep_bytes = std::size_t{256} << 20, int dancers = 0);
   ~RoutineShowcase();
