@@ -37,6 +37,14 @@ class RoutineShowcaseTest : public ::testing::Test {
     return seen.get_future().get();
   }
 
+  // One renderer in this process: enough for 64x64 videos.
+  static Result<std::unique_ptr<renders::RenderService>> OneRenderer() {
+    renders::RenderService::Options one;
+    one.workers = 1;
+    one.worker_processes = false;
+    return renders::RenderService::Start(one);
+  }
+
   // From the first posture to one with `joint` at `value` in `seconds`, held for 2 s.
   std::vector<robot::Keypose> Move(const std::string& joint, double value, double seconds) const {
     Eigen::VectorXd q = keyposes_.front().q;
@@ -83,10 +91,7 @@ TEST_F(RoutineShowcaseTest, ItKeepsWhatItSawWithinItsBudgetAndDancesAForgottenRo
 }
 
 TEST_F(RoutineShowcaseTest, ItAnswersTheDanceBeforeDrawingAndDrawingChangesNothingDanced) {
-  renders::RenderService::Options one;
-  one.workers = 1;
-  one.worker_processes = false;
-  auto renders = renders::RenderService::Start(one);
+  auto renders = OneRenderer();
   ASSERT_TRUE(renders.ok()) << renders.error().ToString();
   RoutineShowcase drawing(renders->get(), 64, 64, 12.0);
   const auto danced = Show(&drawing, "a", RoutineShowcase::Wanted::kDance);
@@ -140,10 +145,7 @@ TEST_F(RoutineShowcaseTest, DancersHandRoutinesOutInTheOrderTheyWereSubmitted) {
 }
 
 TEST_F(RoutineShowcaseTest, ARoutineThatFellIsDrawnOnlyForWhoWaitsForItsVideo) {
-  renders::RenderService::Options one;
-  one.workers = 1;
-  one.worker_processes = false;
-  auto renders = renders::RenderService::Start(one);
+  auto renders = OneRenderer();
   ASSERT_TRUE(renders.ok()) << renders.error().ToString();
   RoutineShowcase showcase(renders->get(), 64, 64, 12.0);
   // Tipping forward on its ankles in 0.3 s: the robot falls.
