@@ -94,6 +94,36 @@ double TreeCpuSeconds(pid_t pid) {
   return seconds;
 }
 
+// How long an animated WebP plays: the sum of its frames' durations (ANMF chunks), 0 if it
+// is not one.
+double WebpSeconds(const std::string& webp) {
+  if (webp.size() < 12 || webp.compare(0, 4, "RIFF") != 0 || webp.compare(8, 4, "WEBP") != 0)
+    return 0.0;
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(webp[i]); };
+  const auto u24 = [&](std::size_t i) { return byte(i) | byte(i + 1) << 8 | byte(i + 2) << 16; };
+  double ms = 0.0;
+  for (std::size_t at = 12; at + 8 <= webp.size();) {
+    const std::size_t size = u24(at + 4) | static_cast<std::size_t>(byte(at + 7)) << 24;
+    // ANMF payload: x, y, width - 1, height - 1, duration (3 bytes each), flags.
+    if (webp.compare(at, 4, "ANMF") == 0 && at + 8 + 15 <= webp.size()) ms += u24(at + 8 + 12);
+    at += 8 + size + (size & 1);
+  }
+  return ms / 1000.0;
+}
+
+// An evaluator who watches each routine's video once through as soon as it is in hand, one
+// after the other, and scores in no time: how long it waits for videos after the first.
+// `videos`: (in hand at, plays for), in the order given.
+double WaitAfterTheFirst(const std::vector<std::pair<double, double>>& videos) {
+  double waited = 0.0, free_at = 0.0;
+  for (std::size_t k = 0; k < videos.size(); ++k) {
+    const auto [ready, plays] = videos[k];
+    if (k > 0 && ready > free_at) waited += ready - free_at;
+    free_at = std::max(free_at, ready) + plays;
+  }
+  return waited;
+}
+
 struct Round {
   double first = 0.0, last = 0.0;    ///< s from the start to the first and last routine assigned
   double first_video = 0.0, last_video = 0.0;  ///< ... and to the first and last video in hand
@@ -102,6 +132,8 @@ struct Round {
   double dance = 0.0, render = 0.0;  ///< the server's wall time over the round's routines
   int danced = 0;
   double cpu = 0.0;  ///< CPU s the server and its render workers used from start to last video
+  double plays = 0.0;   ///< s the round's videos play, together
+  double waited = 0.0;  ///< see WaitAfterTheFirst
 };
 
 std::optional<Round> RunRound(const std::string& url, int port, pid_t server,
@@ -140,6 +172,7 @@ std::optional<Round> RunRound(const std::string& url, int port, pid_t server,
   // Each routine's video fetched as the evaluator's page does, as soon as it is given.
   std::mutex fetched_mutex;
   std::vector<double> fetched;
+  std::vector<std::pair<double, double>> in_hand;  // by place given: (at, plays for)
   struct Fetchers {  // joined on every way out, before what they write goes
     std::vector<std::thread> threads;
     ~Fetchers() {
@@ -159,12 +192,18 @@ std::optional<Round> RunRound(const std::string& url, int port, pid_t server,
     const auto order = data["order"].size();
     for (std::size_t k = static_cast<std::size_t>(round.shown); k < order; ++k) {
       assigned.push_back(at);
+      {
+        std::lock_guard lock(fetched_mutex);  // the fetchers write into it
+        in_hand.emplace_back(0.0, 0.0);
+      }
       const std::string video = data["images"][k].get<std::string>() + "?token=" + e.token;
-      fetchers.threads.emplace_back([&, video] {
+      fetchers.threads.emplace_back([&, video, k] {
         const std::string body = HttpGet(port, video);
         const double done = std::chrono::duration<double>(Clock::now() - start).count();
+        const double plays = WebpSeconds(body);
         std::lock_guard lock(fetched_mutex);
-        if (body.rfind("RIFF", 0) == 0) fetched.push_back(done);  // an animated WebP
+        if (plays > 0) fetched.push_back(done);  // an animated WebP
+        in_hand[k] = {done, plays};
       });
     }
     round.shown = static_cast<int>(std::max<std::size_t>(order, round.shown));
@@ -173,6 +212,8 @@ std::optional<Round> RunRound(const std::string& url, int port, pid_t server,
   round.cpu = TreeCpuSeconds(server) - cpu_before;
   round.first = assigned.front();
   round.last = assigned.back();
+  for (const auto& [at, plays] : in_hand) round.plays += plays;
+  round.waited = WaitAfterTheFirst(in_hand);
   std::sort(fetched.begin(), fetched.end());
   round.videos = static_cast<int>(fetched.size());
   if (!fetched.empty()) {
@@ -274,7 +315,7 @@ int main(int argc, char** argv) {
       "given it and drawn as a video while the next are danced; %d rounds, %u cores, one "
       "evaluator over the protocol\n",
       routines, length, rounds, std::thread::hardware_concurrency());
-  std::vector<double> first, last, first_video, last_video, dance, render, cpu;
+  std::vector<double> first, last, first_video, last_video, dance, render, cpu, waited;
   for (int r = 0; r < rounds; ++r) {
     const auto round = RunRound(url, server.port, server.pid, space, routines, length, 100 + r);
     if (!round) {
@@ -285,9 +326,11 @@ int main(int argc, char** argv) {
         "  round %d: first routine given at %.2f s, all %d at %.2f s; first video in hand at "
         "%.2f s, all %d at %.2f s; the server danced %d routines in %.2f s (summed over its "
         "dancers) and drew their videos in %.2f s (the frames on the render workers), using "
-        "%.1f CPU s with its render workers\n",
+        "%.1f CPU s with its render workers; the videos play %.1f s together, and an evaluator "
+        "watching each once through as it comes waits %.2f s after the first\n",
         r + 1, round->first, round->shown, round->last, round->first_video, round->videos,
-        round->last_video, round->danced, round->dance, round->render, round->cpu);
+        round->last_video, round->danced, round->dance, round->render, round->cpu, round->plays,
+        round->waited);
     first.push_back(round->first);
     last.push_back(round->last);
     first_video.push_back(round->first_video);
@@ -295,6 +338,7 @@ int main(int argc, char** argv) {
     dance.push_back(round->danced > 0 ? round->dance / round->danced : 0.0);
     render.push_back(round->danced > 0 ? round->render / round->danced : 0.0);
     cpu.push_back(round->cpu);
+    waited.push_back(round->waited);
   }
   odori::bench::Stop(server);
   fs::remove_all(dir);
@@ -312,5 +356,9 @@ int main(int argc, char** argv) {
               Median(last), rounds);
   std::printf("BM_RoutineRoundAllVideos   %.2f s (median of %d rounds)   target < 5 s\n",
               Median(last_video), rounds);
+  std::printf(
+      "BM_RoutineRoundWatcherWaits %.2f s (median of %d rounds)   waiting for videos after the "
+      "first, watching each once through\n",
+      Median(waited), rounds);
   return 0;
 }
