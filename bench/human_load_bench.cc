@@ -20,7 +20,10 @@
 //
 //   human_load_bench [--seeds N] [--population N] [--generations N] [--longest N] [--panel N]
 //                    [--min-share X] [--pool N] [--ahead N] [--progress X]
-//                    [--reliability low|medium|high|all] [--ablations on|off]
+//                    [--reliability low|medium|high|all] [--ablations on|off|2,4]
+//                    [--first-seed N]
+//                    [--indistinct vary|vary_and_floor|none] [--trust-items N]
+//                    [--elite people|fittest] [--screen N]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,8 +71,16 @@ struct Settings {
   double progress = 0.5;
   /// The simulated panel's reliability: low, medium, high or all (each in turn).
   std::string reliability = "medium";
-  /// Also run the semi-interactive mode with each of its parts switched off in turn.
-  bool ablations = false;
+  /// Also run the semi-interactive mode with each of its parts switched off in turn (by number
+  /// in kAblations, from 1; empty: none).
+  std::vector<int> ablations;
+  int first_seed = 1;  ///< the seeds run are first_seed .. first_seed + seeds - 1
+  /// The machine's settings for a panel that cannot tell candidates apart, as session.create
+  /// takes them (the server's defaults unless given).
+  std::string indistinct = "vary";
+  int trust_items = 30;
+  std::string elite = "people";
+  int screen = 16;
 };
 
 // The semi-interactive mode with one part switched off: where its gain comes from.
@@ -81,7 +92,40 @@ const Ablation kAblations[] = {
     {"without breeding ahead", [](Settings* s) { s->ahead = 0; }},
     {"without choosing from a larger pool", [](Settings* s) { s->pool = 1; }},
     {"without machine scoring (people score all)", [](Settings* s) { s->min_share = 1.0; }},
+    {"without varied generations after an indistinct panel (nor screening)",
+     [](Settings* s) { s->indistinct = "none"; }},
+    {"without screening far children by the machine", [](Settings* s) { s->screen = 0; }},
+    {"without judging trust on 30 candidates (six generations)",
+     [](Settings* s) { s->trust_items = 0; }},
+    {"without people's elite (the fittest scored)", [](Settings* s) { s->elite = "fittest"; }},
 };
+
+bool Ablated(const Settings& s, std::size_t a) {
+  return std::find(s.ablations.begin(), s.ablations.end(), static_cast<int>(a) + 1) !=
+         s.ablations.end();
+}
+
+// --ablations: on (all), off (none) or the numbers of some, as 2,4.
+bool AblationsOf(const std::string& text, std::vector<int>* out) {
+  out->clear();
+  if (text == "off") return true;
+  const int count = static_cast<int>(std::size(kAblations));
+  if (text == "on") {
+    for (int a = 1; a <= count; ++a) out->push_back(a);
+    return true;
+  }
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', at), text.size());
+    const std::string number = text.substr(at, comma - at);
+    if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos) return false;
+    const int a = std::atoi(number.c_str());
+    if (a < 1 || a > count) return false;
+    out->push_back(a);
+    at = comma + 1;
+  }
+  return true;
+}
 
 // A level of panel reliability: the ICC(2,1) the panel is calibrated to on varied postures,
 // and how far its members depart from the panel's taste to give it: `departure` scales
@@ -161,8 +205,14 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   const int longest = std::max(s.generations, s.longest);  // the session ends itself there
   json create{{"space", space},         {"limbs", limbs}, {"population", s.population},
               {"generations", longest}, {"seed", seed}, {"panel", s.panel}};
-  if (machine) create["machine"] = {{"min_share", s.min_share},
-                                    {"pool", s.pool}, {"ahead", s.ahead}};
+  if (machine)
+    create["machine"] = {{"min_share", s.min_share},
+                         {"pool", s.pool},
+                         {"ahead", s.ahead},
+                         {"indistinct", s.indistinct},
+                         {"trust_items", s.trust_items},
+                         {"elite", s.elite},
+                         {"screen", s.screen}};
   auto created = (*op)->Request("session.create", create);
   if (!created.ok()) {
     std::fprintf(stderr, "human_load_bench: %s\n", created.error().ToString().c_str());
@@ -420,7 +470,7 @@ int Bench(const Settings& s) {
         typical_by_generation;
     std::map<std::string, std::vector<double>> panel_alpha;  // plain sessions: humans score all
     const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 1; k <= s.seeds; ++k) {
+    for (int k = s.first_seed; k < s.first_seed + s.seeds; ++k) {
       const auto seed = static_cast<std::uint64_t>(k);
       const Taste taste = odori::bots::PanelTaste(seed, coordinates);
       const double from = TrueScore(taste, base->elements);
@@ -438,7 +488,8 @@ int Bench(const Settings& s) {
         odori::bench::Stop(server);
         return 1;
       }
-      for (std::size_t a = 0; s.ablations && a < std::size(kAblations); ++a) {
+      for (std::size_t a = 0; a < std::size(kAblations); ++a) {
+        if (!Ablated(s, a)) continue;
         Settings without = s;
         kAblations[a].apply(&without);
         const auto run = RunSession(url, ds.name(), limbs, without, seed, true, taste, target,
@@ -620,7 +671,8 @@ int Bench(const Settings& s) {
         level.name.c_str(), s.seeds, interval.geometric_mean, interval.low, interval.high,
         trusted_share);
     summary.push_back(line);
-    for (std::size_t a = 0; s.ablations && a < std::size(kAblations); ++a) {
+    for (std::size_t a = 0; a < std::size(kAblations); ++a) {
+      if (!Ablated(s, a)) continue;
       const auto without = odori::bench::GeometricMeanRatio(ablation_ratios[a]);
       std::printf("  %s: %.1fx fewer ratings than plain (95%% CI %.1f-%.1f)\n", kAblations[a].name,
                   without.geometric_mean, without.low, without.high);
@@ -653,11 +705,27 @@ int main(int argc, char** argv) {
     else if (flag == "--pool") s.pool = std::atoi(v);
     else if (flag == "--ahead") s.ahead = std::atoi(v);
     else if (flag == "--progress") s.progress = std::atof(v);
+    else if (flag == "--first-seed")
+      s.first_seed = std::atoi(v);
+    else if (flag == "--indistinct")
+      s.indistinct = v;
+    else if (flag == "--trust-items")
+      s.trust_items = std::atoi(v);
+    else if (flag == "--elite")
+      s.elite = v;
+    else if (flag == "--screen")
+      s.screen = std::atoi(v);
     else if (flag == "--reliability")
       s.reliability = v;
-    else if (flag == "--ablations")
-      s.ablations = std::string(v) == "on";
-    else {
+    else if (flag == "--ablations") {
+      if (!AblationsOf(v, &s.ablations)) {
+        std::fprintf(stderr,
+                     "human_load_bench: --ablations is on, off or a list of numbers from 1 to "
+                     "%zu, as 2,4\n",
+                     std::size(kAblations));
+        return 2;
+      }
+    } else {
       std::fprintf(stderr, "human_load_bench: unknown option %s\n", flag.c_str());
       return 2;
     }

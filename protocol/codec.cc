@@ -235,6 +235,16 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     m.machine.min_share = g.Number("min_share", 0.0, 1.0, m.machine.min_share);
     m.machine.pool = static_cast<int>(g.Integer("pool", 1, 50, true, m.machine.pool));
     m.machine.ahead = static_cast<int>(g.Integer("ahead", 0, 50, true, m.machine.ahead));
+    if (g.Has("indistinct")) m.machine.indistinct = g.String("indistinct", 1, 32);
+    if (m.machine.indistinct != "vary" && m.machine.indistinct != "vary_and_floor" &&
+        m.machine.indistinct != "none")
+      Fail(g.Path("indistinct"), "must be vary, vary_and_floor or none");
+    m.machine.trust_items =
+        static_cast<int>(g.Integer("trust_items", 0, 1000, true, m.machine.trust_items));
+    if (g.Has("elite")) m.machine.elite = g.String("elite", 1, 32);
+    if (m.machine.elite != "people" && m.machine.elite != "fittest")
+      Fail(g.Path("elite"), "must be people or fittest");
+    m.machine.screen = static_cast<int>(g.Integer("screen", 0, 50, true, m.machine.screen));
     g.NoOthers();
   }
   if (routines) {
@@ -523,8 +533,14 @@ std::string Serialize(const ClientMessage& message) {
       if (m.reference) j["reference"] = true;
       if (m.repeats) j["repeats"] = m.repeats;
       if (m.machine.enabled)
-        j["machine"] = {{"threshold", m.machine.threshold}, {"min_share", m.machine.min_share},
-                        {"pool", m.machine.pool}, {"ahead", m.machine.ahead}};
+        j["machine"] = {{"threshold", m.machine.threshold},
+                        {"min_share", m.machine.min_share},
+                        {"pool", m.machine.pool},
+                        {"ahead", m.machine.ahead},
+                        {"indistinct", m.machine.indistinct},
+                        {"trust_items", m.machine.trust_items},
+                        {"elite", m.machine.elite},
+                        {"screen", m.machine.screen}};
       if (m.routines.enabled)
         j["routines"] = {{"length", m.routines.length},
                          {"tau", m.routines.tau},

@@ -83,6 +83,19 @@ struct SessionCreate {
     int pool = 4;
     /// Generations bred on the machine's estimates alone before each one people see.
     int ahead = 8;
+    /// After a panel that could not tell the candidates apart: "vary" (the next generation
+    /// smaller and more varied), "vary_and_floor" (and trust needs the indistinct level too)
+    /// or "none".
+    std::string indistinct = "vary";
+    /// Trust is judged on the newest generations' held-out candidates holding this many
+    /// together (0: the last six generations).
+    int trust_items = 30;
+    /// The elite of a generation bred ahead: "people" (people's best in the session) or
+    /// "fittest" (the fittest of the generation just scored).
+    std::string elite = "people";
+    /// A varied generation's far children: the machine's highest bounds of this many times as
+    /// many (0: as bred).
+    int screen = 16;
   };
   Machine machine{};
   /// A routine session: candidates are routines of the space's scored postures from `base`,

@@ -69,9 +69,11 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.machine.ahead = m.machine.ahead;
   config.machine.wait_for_learning = true;  // trained on the learning thread (ServerWork)
   config.machine.trust_like_a_rater = true;
-  config.machine.vary_when_indistinct = true;
-  config.machine.trust_items = 30;
-  config.machine.elite_by_people = true;
+  config.machine.vary_when_indistinct = m.machine.indistinct != "none";
+  config.machine.distinct_floor = m.machine.indistinct == "vary_and_floor";
+  config.machine.trust_items = m.machine.trust_items;
+  config.machine.elite_by_people = m.machine.elite == "people";
+  config.machine.screen = config.machine.vary_when_indistinct ? m.machine.screen : 0;
   config.routines.enabled = m.routines.enabled;
   config.routines.length = m.routines.length;
   config.routines.tau = m.routines.tau;

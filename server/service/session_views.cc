@@ -87,6 +87,7 @@ json MachineJson(const session::SessionEngine& e) {
     out["indistinct"] = e.config().machine.distinct_floor ? "vary_and_floor" : "vary";
   if (e.config().machine.trust_items > 0) out["trust_items"] = e.config().machine.trust_items;
   if (e.config().machine.elite_by_people) out["elite"] = "people";
+  if (e.config().machine.screen > 0) out["screen"] = e.config().machine.screen;
   return out;
 }
 

@@ -22,6 +22,37 @@ double UpperBound(const MachineRouting& machine, const Genome& genome) {
   return sum / static_cast<double>(e->mean.size());
 }
 
+// How many limbs a varied generation's candidates differ in from each other: half the evolving
+// limbs (at least one).
+std::size_t ApartLimbs(const EvolutionSettings& settings) {
+  return std::max<std::size_t>(1, (settings.evolving.size() + 1) / 2);
+}
+
+// Whether `g` differs from every genome of `chosen` in at least `apart` limbs.
+bool FarFromAll(const Genome& g, const std::vector<Genome>& chosen, std::size_t apart) {
+  for (const Genome& c : chosen) {
+    std::size_t differ = 0;
+    for (std::size_t l = 0; l < g.size() && l < c.size(); ++l) differ += g[l] != c[l] ? 1 : 0;
+    if (differ < apart) return false;
+  }
+  return true;
+}
+
+// Appends to `chosen`, up to `size`, the genomes of `order` (best first) not `taken`, each
+// differing from every one chosen in at least `apart` limbs, and fewer, down to one, only as
+// they run out.
+void TakeApart(const std::vector<const Genome*>& order, std::size_t apart, std::size_t size,
+               std::vector<Genome>* chosen, std::set<Genome>* taken) {
+  for (;; --apart) {
+    for (const Genome* g : order)
+      if (chosen->size() < size && !taken->count(*g) && FarFromAll(*g, *chosen, apart)) {
+        taken->insert(*g);
+        chosen->push_back(*g);
+      }
+    if (chosen->size() >= size || apart <= 1) return;
+  }
+}
+
 // Sessions journaled before `ahead`: the elite, then the highest bounds of one bred pool.
 std::vector<Genome> ChooseFromOnePool(const space::DanceSpace& space,
                                       const std::vector<Scored>& scored,
@@ -99,15 +130,8 @@ std::vector<Genome> ChooseBredAhead(const space::DanceSpace& space,
   // A varied generation takes only genomes that differ from every one chosen in at least
   // `apart` limbs, from half the evolving limbs down to one as the lists run dry, so that a
   // panel that could not tell the last ones apart sees candidates it can.
-  std::size_t apart = varied ? std::max<std::size_t>(1, (settings.evolving.size() + 1) / 2) : 0;
-  auto far_enough = [&](const Genome& g) {
-    for (const Genome& c : chosen) {
-      std::size_t differ = 0;
-      for (std::size_t l = 0; l < g.size() && l < c.size(); ++l) differ += g[l] != c[l] ? 1 : 0;
-      if (differ < apart) return false;
-    }
-    return true;
-  };
+  std::size_t apart = varied ? ApartLimbs(settings) : 0;
+  auto far_enough = [&](const Genome& g) { return FarFromAll(g, chosen, apart); };
   auto next_of = [&](const auto& list, std::size_t* k) -> const Genome* {
     for (std::size_t at = *k; at < list.size(); ++at) {
       const Genome& g = *list[at].second;
@@ -171,6 +195,25 @@ std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
   std::set<Genome> taken(next.begin(), next.begin() + static_cast<std::ptrdiff_t>(keep));
   std::vector<Genome> spare(next.begin() + static_cast<std::ptrdiff_t>(keep), next.end());
   next.resize(keep);
+  const int screen = machine->config().screen;
+  if (screen > 0) {
+    // Far children are cheap for the machine and dear for people: `screen` times as many are
+    // bred, each with an element from anywhere in its limb, and those the machine rates
+    // highest at their most hopeful are shown, apart from each other.
+    wild.population = bred.population * screen;
+    wild.anywhere = true;
+    std::vector<Genome> far = NextGeneration(space, scored, wild, random);
+    std::vector<std::pair<double, std::size_t>> ranked;
+    for (std::size_t i = 0; i < far.size(); ++i)
+      if (!taken.count(far[i]) && !machine->HasSample(far[i]))
+        ranked.emplace_back(-UpperBound(*machine, far[i]), i);
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<const Genome*> order;
+    for (const auto& [bound, i] : ranked) order.push_back(&far[i]);
+    TakeApart(order, ApartLimbs(settings), static_cast<std::size_t>(bred.population), &next,
+              &taken);
+  }
   for (Genome& g : NextGeneration(space, scored, wild, random))
     if (next.size() < static_cast<std::size_t>(bred.population) && taken.insert(g).second)
       next.push_back(std::move(g));

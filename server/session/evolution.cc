@@ -1,6 +1,7 @@
 #include "server/session/evolution.h"
 
 #include <algorithm>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <set>
@@ -148,6 +149,9 @@ std::vector<Genome> NextGeneration(const space::DanceSpace& space,
     if (!seen.insert(scored[rank[e]].genome).second) continue;
     out.push_back(scored[rank[e]].genome);
   }
+  std::map<int, std::vector<std::size_t>> anywhere;  // with `anywhere`: each limb's rows
+  for (int l : s.evolving)
+    if (s.anywhere) anywhere[l] = EligibleRows(space, l, s.below_id);
   auto tournament = [&]() -> const Genome& {
     std::size_t best = random->Below(scored.size());
     for (int t = 1; t < s.tournament; ++t) {
@@ -168,6 +172,11 @@ std::vector<Genome> NextGeneration(const space::DanceSpace& space,
       // population keeps exploring.
       if (random->Unit() < s.mutation || seen.count(child)) {
         const int l = s.evolving[random->Below(s.evolving.size())];
+        if (s.anywhere) {
+          const std::vector<std::size_t>& rows = anywhere[l];
+          if (!rows.empty()) child[l] = space.elements(l).id(rows[random->Below(rows.size())]);
+          return child;
+        }
         const auto near = s.neighbours_known
                               ? s.neighbours_known->Of(space, l, child[l], s.neighbours, s.below_id)
                               : NearestElements(space, l, child[l], s.neighbours, s.below_id);

@@ -50,6 +50,8 @@ struct EvolutionSettings {
   double crossover = 0.8;  ///< chance that a child takes each evolving limb from either parent
   double mutation = 0.3;   ///< chance that a child's evolving limb is replaced by a neighbour
   int neighbours = 8;      ///< a mutation picks among this many nearest elements of the limb
+  /// A mutation picks any of the limb's elements instead, however far (`neighbours` unused).
+  bool anywhere = false;
   /// Only elements with ids below this take part (0: all): the space as it was when a session
   /// began, so that elements added later do not change what its seed gives.
   std::int64_t below_id = 0;

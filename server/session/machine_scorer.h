@@ -89,6 +89,10 @@ struct MachineConfig {
   /// in the whole session (true, `"elite": "people"`) or the best of the generation just scored
   /// as fitness has it, the machine's scores among them (false: sessions journaled before).
   bool elite_by_people = false;
+  /// With `vary_when_indistinct`, the far children of a varied generation each take an element
+  /// from anywhere in one limb and are the highest upper bounds, kept apart from each other, of
+  /// this many times as many bred (0, sessions journaled before: as bred, among the nearest).
+  int screen = 0;
   /// A generation's end waits for SessionEngine::MachineLearned, so that the server can train
   /// the machine away from its own thread (sessions journaled before that learned at once).
   bool wait_for_learning = false;

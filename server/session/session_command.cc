@@ -185,6 +185,7 @@ std::string ConfigToJson(const SessionConfig& c) {
     out["machine"]["indistinct"] = c.machine.distinct_floor ? "vary_and_floor" : "vary";
   if (c.machine.trust_items > 0) out["machine"]["trust_items"] = c.machine.trust_items;
   if (c.machine.elite_by_people) out["machine"]["elite"] = "people";
+  if (c.machine.screen > 0) out["machine"]["screen"] = c.machine.screen;
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
     out["routines"] = {{"length", r.length},
@@ -240,6 +241,7 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.distinct_floor = indistinct == "vary_and_floor";
       c.machine.trust_items = m.value("trust_items", 0);             // or pooled six generations
       c.machine.elite_by_people = m.value("elite", "") == "people";  // or the fittest scored
+      c.machine.screen = m.value("screen", 0);  // or far children shown as bred
     }
     if (j.contains("routines")) {  // or before routine sessions
       const json& r = j.at("routines");

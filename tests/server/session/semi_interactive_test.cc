@@ -739,5 +739,64 @@ TEST(SemiInteractiveTest, TheEliteArePeoplesBestWhenSoSet) {
   }
 }
 
+// The machine's most hopeful estimate of a genome, as breeding ranks it (the mean over the
+// criteria of the scripted prediction plus spread).
+double ScriptedUpperBound(const Genome& g) {
+  return 0.5 * (Truth(g, 0) + Truth(g, 1)) + 0.1 * static_cast<double>(g.front() % 7);
+}
+
+TEST(SemiInteractiveTest, ScreeningShowsTheFarChildrenTheMachineRatesHighest) {
+  // The same session with and without screening: its varied generations' far children are then
+  // the machine's highest bounds of many, so its candidates rate higher; unvaried ones alike.
+  double mean[2] = {0.0, 0.0};
+  for (int screen : {0, 16}) {
+    SessionConfig c = VaryingWhenIndistinct(5);
+    c.machine.screen = screen;
+    auto engine =
+        SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+    ASSERT_TRUE(engine.ok());
+    Play(&*engine, NoiseRating);
+    const auto& log = engine->machine_log();
+    const auto& history = engine->history();
+    int n = 0;
+    for (std::size_t g = 1; g < log.size(); ++g) {
+      if (!log[g].varied) continue;
+      EXPECT_EQ(history[g].size(), 5u) << "as many as without screening";
+      std::set<Genome> distinct;
+      for (const CandidateResult& r : history[g]) {
+        mean[screen > 0] += ScriptedUpperBound(r.genome);
+        ++n;
+        EXPECT_TRUE(distinct.insert(r.genome).second) << "never the same genome twice";
+      }
+    }
+    ASSERT_GT(n, 0) << "some generations were varied";
+    mean[screen > 0] /= n;
+  }
+  EXPECT_GT(mean[1], mean[0] + 0.5);
+}
+
+TEST(SemiInteractiveTest, ScreeningIsJournaledAndReplaysTheSame) {
+  SessionConfig c = VaryingWhenIndistinct(9);
+  c.machine.screen = 16;
+  auto a =
+      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+  auto b =
+      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(Play(&*b, NoiseRating), Play(&*a, NoiseRating));
+  const json written = json::parse(ConfigToJson(c));
+  EXPECT_EQ(written["machine"]["screen"], 16);
+  auto read = ConfigFromJson(written.dump());
+  ASSERT_TRUE(read.ok());
+  EXPECT_EQ(read->machine.screen, 16);
+  // Sessions journaled before screening have no such field and show far children as bred.
+  EXPECT_FALSE(json::parse(ConfigToJson(VaryingWhenIndistinct(9)))["machine"].contains("screen"));
+  json old = written;
+  old["machine"].erase("screen");
+  auto legacy = ConfigFromJson(old.dump());
+  ASSERT_TRUE(legacy.ok());
+  EXPECT_EQ(legacy->machine.screen, 0);
+}
+
 }  // namespace
 }  // namespace odori::session

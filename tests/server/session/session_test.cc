@@ -189,6 +189,38 @@ TEST(EvolutionTest, AMutantDiffersFromItsParentInOneLimbByANearNeighbour) {
   }
 }
 
+TEST(EvolutionTest, AMutantFromAnywhereReachesBeyondTheNearNeighbours) {
+  EvolutionSettings s = AllLimbs();
+  s.elite = 0;
+  s.crossover = 0.0;
+  s.mutation = 1.0;
+  s.anywhere = true;
+  s.population = 40;
+  Random random(13);
+  const auto parents = InitialPopulation(Space(), Base(), s, &random);
+  std::vector<Scored> scored;
+  for (const Genome& g : parents) scored.push_back({g, 1.0});
+  int far = 0;
+  for (const Genome& child : NextGeneration(Space(), scored, s, &random)) {
+    bool near_some_parent = false;
+    for (const Genome& parent : parents) {
+      int differing = -1, count = 0;
+      for (int l = 0; l < static_cast<int>(child.size()); ++l)
+        if (child[l] != parent[l]) differing = l, ++count;
+      if (count > 1) continue;
+      if (count == 0) {
+        near_some_parent = true;
+        continue;
+      }
+      const auto near = NearestElements(Space(), differing, parent[differing], 8);
+      near_some_parent =
+          near_some_parent || std::count(near.begin(), near.end(), child[differing]) > 0;
+    }
+    far += near_some_parent ? 0 : 1;
+  }
+  EXPECT_GT(far, 0) << "some mutants take an element none of the eight nearest";
+}
+
 TEST(EvolutionTest, MutationsPickNearNeighbours) {
   const int limb = 1;
   const space::ElementId element = Space().elements(limb).id(0);
