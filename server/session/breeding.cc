@@ -183,7 +183,7 @@ std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
       : machine->config().ahead > 0 ? ChooseBredAhead(space, scored, bred, *machine, varied, random)
                                     : ChooseFromOnePool(space, scored, bred, *machine, random);
   if (!varied) return next;
-  // Half of what follows the elite gives way to children mutated on every evolving limb among
+  // Half of what follows the elite gives way to children certain to be mutated, on a limb among
   // its 32 times as many nearest elements: contrast the panel can see again, and a way out of
   // where the machine's model has settled.
   const auto elite = std::min<std::size_t>(static_cast<std::size_t>(settings.elite), next.size());

@@ -18,7 +18,8 @@ namespace odori::session {
 /// bounds of one bred pool. When the machine is `varying()` (the panel could not tell the last
 /// candidates apart), the generation is half as large and more varied: wider mutation, bred
 /// genomes kept apart from each other in half the limbs, and half of what follows the elite
-/// mutated on every limb far afield (docs/EVOLUTION.md). With `elite_by_people` the elite of a
+/// certain to be mutated far afield; with `screen`, those are the machine's highest bounds of
+/// many mutated anywhere in a limb (docs/EVOLUTION.md). With `elite_by_people` the elite of a
 /// generation bred ahead are the genomes people scored highest in the session. `machine` is
 /// null without a machine evaluator. Precondition: as NextGeneration's.
 std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
