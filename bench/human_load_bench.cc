@@ -448,9 +448,11 @@ int Bench(const Settings& s) {
         "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
         "the machine trusted once it agrees with the panel as a typical member does, "
         "people then auditing %.0f%%, each generation chosen from %dx as many, bred %d "
-        "generations ahead\n",
+        "generations ahead; indistinct %s, trust judged on %d candidates, elite %s, far "
+        "children screened %dx\n",
         s.seeds, s.population, s.generations, std::max(s.generations, s.longest), s.panel,
-        100 * s.min_share, s.pool, s.ahead);
+        100 * s.min_share, s.pool, s.ahead, s.indistinct.c_str(), s.trust_items, s.elite.c_str(),
+        s.screen);
     std::printf(
         "(the \"end\" columns: the best true score found in the first %d generations; "
         "\"semi @budget\": within the ratings plain used in them)\n",
