@@ -5,8 +5,9 @@
 //   with the mouse and the keyboard, and the server holds exactly one score per candidate, even
 //   though the network is cut twice on the way (once with an acknowledgement lost after the
 //   server committed the score);
-// - an operator creates a session in the dashboard, invites an evaluator, starts it, and sees
-//   the scores arrive live, then the chart, the replay and the exports;
+// - an operator creates a session in the dashboard (a routine session on a song the server does
+//   not have is refused, naming it), invites an evaluator, starts it, and sees the scores arrive
+//   live, then the chart, the replay and the exports;
 // - both pages pass basic accessibility checks (names, contrast, focus) on a laptop and a tablet,
 //   and the 1-10 buttons stay on one row on a phone 360 px wide;
 // - the same link in two tabs: a score refused as a duplicate is said so and dropped, not kept
@@ -405,6 +406,14 @@ async function operatorWatchesLive(browser, server) {
   await dashboard.locator('#connection[data-state="online"]').waitFor(WAIT);
   assert.ok(!dashboard.url().includes(OPERATOR), 'the token leaves the address bar');
   await checkAccessibility(dashboard, 'dashboard');
+
+  // A routine session on a song the server does not have: the form says which.
+  await dashboard.locator('#c-routines').check();
+  await dashboard.locator('#c-music').fill('no-such-song.wav');
+  await dashboard.locator('#create button[type="submit"]').click();
+  await dashboard.locator('#create-status.error', { hasText: 'no-such-song.wav' }).waitFor(WAIT);
+  await dashboard.locator('#c-music').fill('');
+  await dashboard.locator('#c-routines').uncheck();
 
   // Create a session in the form.
   await dashboard.locator('#c-population').fill('4');

@@ -189,6 +189,9 @@ async function createSession(e) {
   if ($('c-routines').checked) {
     delete fields.limbs;
     fields.routines = { length: number('c-length') };
+    // A file name in the server's own music folder; the server says what is wrong with it.
+    const music = $('c-music').value.trim();
+    if (music) fields.routines.music = music;
   }
   if (number('c-panel')) fields.panel = number('c-panel');
   if (number('c-practice')) fields.practice = number('c-practice');
