@@ -150,8 +150,8 @@ std::vector<Genome> NextGeneration(const space::DanceSpace& space,
     out.push_back(scored[rank[e]].genome);
   }
   std::map<int, std::vector<std::size_t>> anywhere;  // with `anywhere`: each limb's rows
-  for (int l : s.evolving)
-    if (s.anywhere) anywhere[l] = EligibleRows(space, l, s.below_id);
+  if (s.anywhere)
+    for (int l : s.evolving) anywhere[l] = EligibleRows(space, l, s.below_id);
   auto tournament = [&]() -> const Genome& {
     std::size_t best = random->Below(scored.size());
     for (int t = 1; t < s.tournament; ++t) {

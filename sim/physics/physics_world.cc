@@ -409,8 +409,8 @@ bool PhysicsWorld::Step() {
 
 void PhysicsWorld::Impl::ReachOfLimits() {
   // Within reach: closer than four steps at the joint's speed, and never closer than 0.02 rad
-  // (a joint 20 rad/s faster after the step than before it). Farther, the limit's rows would
-  // apply no impulse, so leaving them out changes nothing but the solver's work.
+  // (at 1 kHz, a joint 20 rad/s faster after the step than before it). Farther, the limit's rows
+  // would apply no impulse, so leaving them out changes nothing but the solver's work.
   constexpr double kAlwaysWithin = 0.02;  // rad
   const double dt = settings.time_step;
   for (Limit& l : limits) {

@@ -133,7 +133,8 @@ TEST_F(RoutineShowcaseTest, DancersHandRoutinesOutInTheOrderTheyWereSubmitted) {
     showcase.Submit(
         {key, key, "space", model_, key == "long" ? slow : keyposes_},
         [&, key](const Result<RoutineShowing>& r) {
-          ASSERT_TRUE(r.ok()) << r.error().ToString();
+          // Not ASSERT: on the showcase's thread it would skip the count the test waits for.
+          EXPECT_TRUE(r.ok()) << r.error().ToString();
           std::lock_guard lock(mutex);
           heard.push_back(key);
           if (heard.size() == keys.size()) all.set_value();
