@@ -245,6 +245,11 @@ ClientMessage ParseSessionCreate(Fields& f, std::string id) {
     if (m.machine.elite != "people" && m.machine.elite != "fittest")
       Fail(g.Path("elite"), "must be people or fittest");
     m.machine.screen = static_cast<int>(g.Integer("screen", 0, 50, true, m.machine.screen));
+    if (g.Has("trust_on")) m.machine.trust_on = g.String("trust_on", 1, 32);
+    if (m.machine.trust_on != "fitness" && m.machine.trust_on != "criteria")
+      Fail(g.Path("trust_on"), "must be fitness or criteria");
+    m.machine.vary_first = g.Boolean("vary_first", m.machine.vary_first);
+    m.machine.full_when_trusted = g.Boolean("full_when_trusted", m.machine.full_when_trusted);
     g.NoOthers();
   }
   if (routines) {
@@ -540,7 +545,10 @@ std::string Serialize(const ClientMessage& message) {
                         {"indistinct", m.machine.indistinct},
                         {"trust_items", m.machine.trust_items},
                         {"elite", m.machine.elite},
-                        {"screen", m.machine.screen}};
+                        {"screen", m.machine.screen},
+                        {"trust_on", m.machine.trust_on},
+                        {"vary_first", m.machine.vary_first},
+                        {"full_when_trusted", m.machine.full_when_trusted}};
       if (m.routines.enabled)
         j["routines"] = {{"length", m.routines.length},
                          {"tau", m.routines.tau},

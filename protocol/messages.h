@@ -96,6 +96,14 @@ struct SessionCreate {
     /// A varied generation's far children: the machine's highest bounds of this many times as
     /// many (0: as bred).
     int screen = 16;
+    /// What trust is judged on: "fitness" (the mean over criteria evolution selects by) or
+    /// "criteria" (every criterion alone).
+    std::string trust_on = "fitness";
+    /// With indistinct vary or vary_and_floor: the first bred generation is varied as well.
+    bool vary_first = true;
+    /// With indistinct vary or vary_and_floor: a varied generation the machine is trusted
+    /// with is as large as any (people audit the same few of it).
+    bool full_when_trusted = true;
   };
   Machine machine{};
   /// A routine session: candidates are routines of the space's scored postures from `base`,

@@ -73,6 +73,9 @@ session::SessionConfig ConfigOf(const protocol::SessionCreate& m, std::vector<in
   config.machine.distinct_floor = m.machine.indistinct == "vary_and_floor";
   config.machine.trust_items = m.machine.trust_items;
   config.machine.elite_by_people = m.machine.elite == "people";
+  config.machine.trust_on_fitness = m.machine.trust_on == "fitness";
+  config.machine.vary_first = m.machine.vary_first;
+  config.machine.full_when_trusted = m.machine.full_when_trusted;
   config.machine.screen = config.machine.vary_when_indistinct ? m.machine.screen : 0;
   config.routines.enabled = m.routines.enabled;
   config.routines.length = m.routines.length;

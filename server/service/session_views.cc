@@ -67,10 +67,7 @@ json MachineJson(const session::SessionEngine& e) {
                            {"rmse", Maybe(m.rmse)},
                            {"held_out", m.held_out}});
     if (e.config().machine.trust_like_a_rater)
-      generations.back().update(json{{"typical_rater", Maybe(m.typical_rater)},
-                                     {"confidence", m.confidence},
-                                     {"pooled", m.pooled},
-                                     {"panel_indistinct", m.panel_indistinct}});
+      generations.back().update(session::TrustMeasuresJson(m, e.config().machine));
     if (e.config().machine.vary_when_indistinct) generations.back()["varied"] = m.varied;
   }
   std::size_t ratings = 0;
@@ -88,6 +85,9 @@ json MachineJson(const session::SessionEngine& e) {
   if (e.config().machine.trust_items > 0) out["trust_items"] = e.config().machine.trust_items;
   if (e.config().machine.elite_by_people) out["elite"] = "people";
   if (e.config().machine.screen > 0) out["screen"] = e.config().machine.screen;
+  if (e.config().machine.trust_on_fitness) out["trust_on"] = "fitness";
+  if (e.config().machine.vary_first) out["vary_first"] = true;
+  if (e.config().machine.full_when_trusted) out["full_when_trusted"] = true;
   return out;
 }
 

@@ -166,13 +166,18 @@ std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,
                                         const std::vector<Scored>& scored,
                                         const EvolutionSettings& settings,
                                         const MachineRouting* machine, Random* random) {
-  // A panel that could not tell the last candidates apart is shown half as many, bred with
-  // mutation twice as likely and reaching four times as far.
+  // A panel that could not tell the last candidates apart is shown half as many (unless the
+  // machine scores most of them), bred with mutation twice as likely and reaching four times
+  // as far.
   const bool varied = machine && machine->varying();
   EvolutionSettings bred = settings;
   if (varied) {
     bred.population =
         std::min(settings.population, std::max(settings.elite + 2, settings.population / 2));
+    // People audit the same few candidates of a trusted machine's generation however many it
+    // has, so with `full_when_trusted` only an untrusted one is made smaller.
+    if (machine->config().full_when_trusted && machine->trusted_next())
+      bred.population = settings.population;
     bred.mutation = std::min(1.0, 2.0 * settings.mutation);
     bred.neighbours = 4 * settings.neighbours;
   }

@@ -147,15 +147,22 @@ void MachineRouting::MeasureAndKeepSamples(const std::vector<CandidateResult>& r
         pooled[c].insert(pooled[c].end(), generation[c].begin(), generation[c].end());
     TrustRule rule;
     rule.distinct_floor = config_.distinct_floor;
+    rule.on_fitness = config_.trust_on_fitness;
     const TrustVerdict verdict = JudgeTrust(
         pooled, trusted_, rule, 0x7472757374ull + static_cast<std::uint64_t>(m.generation));
     trusted_ = verdict.trusted;
-    varying_ = config_.vary_when_indistinct && verdict.panel_indistinct;
+    // The first generation people score is drawn at random: that the panel told those apart
+    // says nothing of bred ones, so with `vary_first` generations are varied until the panel
+    // has been measured on bred candidates (a typical member's agreement on them is defined).
+    varying_ = config_.vary_when_indistinct &&
+               (verdict.panel_indistinct || (config_.vary_first && !verdict.typical_rater));
     m.agreement = verdict.machine;
     m.typical_rater = verdict.typical_rater;
     m.confidence = verdict.confidence;
     m.pooled = static_cast<int>(verdict.items);
     m.panel_indistinct = verdict.panel_indistinct;
+    m.fitness_agreement = verdict.fitness_machine;
+    m.fitness_typical_rater = verdict.fitness_typical_rater;
     if (verdict.machine) agreement_ = verdict.machine;
     KeepSamples(results);
     return;

@@ -78,6 +78,8 @@ class MachineRouting {
   /// Whether the next generation is to be bred smaller and more varied: with
   /// `vary_when_indistinct`, the panel could not tell the pooled candidates apart.
   [[nodiscard]] bool varying() const { return varying_; }
+  /// Whether the next generation will be trusted to the machine (with `trust_like_a_rater`).
+  [[nodiscard]] bool trusted_next() const { return config_.trust_like_a_rater && trusted_; }
 
  private:
   void KeepSamples(const std::vector<CandidateResult>& results);

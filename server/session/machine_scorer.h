@@ -89,6 +89,19 @@ struct MachineConfig {
   /// in the whole session (true, `"elite": "people"`) or the best of the generation just scored
   /// as fitness has it, the machine's scores among them (false: sessions journaled before).
   bool elite_by_people = false;
+  /// With `trust_like_a_rater`, whether the machine is judged on fitness (true, `"trust_on":
+  /// "fitness"`) or on every criterion alone (false: sessions journaled before); see
+  /// TrustRule::on_fitness.
+  bool trust_on_fitness = false;
+  /// With `vary_when_indistinct`, whether the first bred generation is varied as well (true,
+  /// `"vary_first": true`): the panel has yet to show it can tell bred candidates apart, and
+  /// the machine, having learned from one generation, has the most to learn from contrast
+  /// (false: sessions journaled before).
+  bool vary_first = false;
+  /// With `vary_when_indistinct`, whether a varied generation the machine is trusted with is
+  /// bred as large as any (true, `"full_when_trusted": true`): people audit the same few of
+  /// it however many it has (false: sessions journaled before, half as large).
+  bool full_when_trusted = false;
   /// With `vary_when_indistinct`, the far children of a varied generation each take an element
   /// from anywhere in one limb and are the highest upper bounds, kept apart from each other, of
   /// this many times as many bred (0, sessions journaled before: as bred, among the nearest).
@@ -121,6 +134,10 @@ struct MachineGeneration {
   double confidence = 0.0;
   int pooled = 0;
   bool panel_indistinct = false;
+  /// With `trust_on_fitness`, the machine's agreement and the typical member's on fitness,
+  /// which trust is judged by (`agreement` and `typical_rater` stay the lowest over criteria).
+  std::optional<double> fitness_agreement;
+  std::optional<double> fitness_typical_rater;
   /// With `vary_when_indistinct`: bred smaller and more varied, the panel having been
   /// indistinct at the generation before's end.
   bool varied = false;

@@ -65,6 +65,34 @@ CriterionAgreement AgreementOn(const std::vector<HeldOutItem>& items, std::size_
   return out;
 }
 
+std::vector<HeldOutItem> FitnessItems(const std::vector<std::vector<HeldOutItem>>& by_criterion) {
+  std::vector<HeldOutItem> out;
+  if (by_criterion.empty()) return out;
+  const auto criteria = static_cast<double>(by_criterion.size());
+  for (std::size_t i = 0; i < by_criterion.front().size(); ++i) {
+    HeldOutItem f;
+    std::size_t raters = 0;
+    for (const auto& items : by_criterion) raters = std::max(raters, items[i].raters.size());
+    std::vector<double> sums(raters, 0.0);
+    std::vector<bool> complete(raters, true);
+    for (const auto& items : by_criterion) {
+      const HeldOutItem& item = items[i];
+      f.panel += item.panel / criteria;
+      f.machine += item.machine / criteria;
+      for (std::size_t r = 0; r < raters; ++r) {
+        const bool rated = r < item.raters.size() && item.raters[r];
+        complete[r] = complete[r] && rated;
+        if (rated) sums[r] += *item.raters[r];
+      }
+    }
+    f.raters.resize(raters);
+    for (std::size_t r = 0; r < raters; ++r)
+      if (complete[r]) f.raters[r] = sums[r] / criteria;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
 TrustVerdict JudgeTrust(const std::vector<std::vector<HeldOutItem>>& by_criterion, bool trusted_now,
                         const TrustRule& rule, std::uint64_t seed) {
   TrustVerdict v;
@@ -95,17 +123,27 @@ TrustVerdict JudgeTrust(const std::vector<std::vector<HeldOutItem>>& by_criterio
     return at_least;
   };
   judge(by_criterion, &v);
+  // Whether people can tell the candidates apart is a matter of each criterion they rate.
   v.panel_indistinct = v.typical_rater && *v.typical_rater < rule.indistinct_below;
+  std::vector<std::vector<HeldOutItem>> fitness;
+  if (rule.on_fitness) {
+    fitness.push_back(FitnessItems(by_criterion));
+    TrustVerdict on_fitness;
+    judge(fitness, &on_fitness);
+    v.fitness_machine = on_fitness.machine;
+    v.fitness_typical_rater = on_fitness.typical_rater;
+  }
   if (v.items < rule.min_items) return v;  // too few to decide: the machine stays as it is
+  const std::vector<std::vector<HeldOutItem>>& judged = rule.on_fitness ? fitness : by_criterion;
   Random random(seed);
   int wins = 0;
-  std::vector<std::vector<HeldOutItem>> resampled(by_criterion.size());
+  std::vector<std::vector<HeldOutItem>> resampled(judged.size());
   std::vector<std::size_t> picks(v.items);
   for (int b = 0; b < rule.resamples; ++b) {
     for (std::size_t& p : picks) p = random.Below(v.items);
-    for (std::size_t c = 0; c < by_criterion.size(); ++c) {
+    for (std::size_t c = 0; c < judged.size(); ++c) {
       resampled[c].clear();
-      for (std::size_t p : picks) resampled[c].push_back(by_criterion[c][p]);
+      for (std::size_t p : picks) resampled[c].push_back(judged[c][p]);
     }
     TrustVerdict ignored;
     if (judge(resampled, &ignored)) ++wins;

@@ -36,6 +36,11 @@ struct TrustRule {
   /// Whether the machine must also agree at least `indistinct_below` itself: beating members
   /// who cannot tell the candidates apart is no evidence (false: sessions journaled before).
   bool distinct_floor = false;
+  /// Whether the machine is judged on the fitness evolution selects by (each item's mean over
+  /// the criteria, for the machine, the panel and each member) rather than on every criterion
+  /// alone (false: sessions journaled before). Its scores count only through fitness, and a
+  /// member's error on one criterion is partly made good on the other, as the machine's is.
+  bool on_fitness = false;
 };
 
 /// What the rule found on the pooled items.
@@ -45,10 +50,18 @@ struct TrustVerdict {
   /// while undefined (too few items, no variance, or no member with enough items).
   std::optional<double> machine;
   std::optional<double> typical_rater;
+  /// With TrustRule::on_fitness, the machine's agreement and the typical member's on fitness.
+  std::optional<double> fitness_machine;
+  std::optional<double> fitness_typical_rater;
   double confidence = 0.0;  ///< as TrustRule says; 0 when nothing could be compared
   bool trusted = false;
   bool panel_indistinct = false;  ///< the typical member agrees below `indistinct_below`
 };
+
+/// Each candidate's item on fitness: the mean over criteria of the panel's final scores, of the
+/// machine's predictions and of each member's ratings (a member who did not rate it on every
+/// criterion has none). `by_criterion` holds each criterion's items in the same candidate order.
+std::vector<HeldOutItem> FitnessItems(const std::vector<std::vector<HeldOutItem>>& by_criterion);
 
 /// Judges the machine on `by_criterion` (each criterion's items, in the same candidate order),
 /// given whether it is trusted now (hysteresis). Deterministic for a `seed`.

@@ -186,6 +186,9 @@ std::string ConfigToJson(const SessionConfig& c) {
   if (c.machine.trust_items > 0) out["machine"]["trust_items"] = c.machine.trust_items;
   if (c.machine.elite_by_people) out["machine"]["elite"] = "people";
   if (c.machine.screen > 0) out["machine"]["screen"] = c.machine.screen;
+  if (c.machine.trust_on_fitness) out["machine"]["trust_on"] = "fitness";
+  if (c.machine.vary_first) out["machine"]["vary_first"] = true;
+  if (c.machine.full_when_trusted) out["machine"]["full_when_trusted"] = true;
   if (c.routines.enabled) {
     const RoutineRoundsConfig& r = c.routines;
     out["routines"] = {{"length", r.length},
@@ -242,6 +245,9 @@ Result<SessionConfig> ConfigFromJson(const std::string& text) {
       c.machine.trust_items = m.value("trust_items", 0);             // or pooled six generations
       c.machine.elite_by_people = m.value("elite", "") == "people";  // or the fittest scored
       c.machine.screen = m.value("screen", 0);  // or far children shown as bred
+      c.machine.trust_on_fitness = m.value("trust_on", "") == "fitness";  // or on each criterion
+      c.machine.vary_first = m.value("vary_first", false);  // or the first bred shown in full
+      c.machine.full_when_trusted = m.value("full_when_trusted", false);  // or always half
     }
     if (j.contains("routines")) {  // or before routine sessions
       const json& r = j.at("routines");

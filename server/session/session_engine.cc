@@ -34,6 +34,18 @@ std::vector<protocol::Criterion> PaperCriteria() {
 
 }  // namespace
 
+json TrustMeasuresJson(const MachineGeneration& m, const MachineConfig& config) {
+  auto maybe = [](const std::optional<double>& x) { return x ? json(*x) : json(nullptr); };
+  json out{{"typical_rater", maybe(m.typical_rater)},
+           {"confidence", m.confidence},
+           {"pooled", m.pooled},
+           {"panel_indistinct", m.panel_indistinct}};
+  if (config.trust_on_fitness)
+    out["fitness"] = {{"agreement", maybe(m.fitness_agreement)},
+                      {"typical_rater", maybe(m.fitness_typical_rater)}};
+  return out;
+}
+
 std::string_view PhaseName(Phase phase) {
   switch (phase) {
     case Phase::kCreated:
@@ -710,10 +722,7 @@ void SessionEngine::FinishGenerationIfComplete(std::vector<SessionEvent>* events
                             {"held_out", m.held_out},
                             {"samples", machine_->samples()}};
     if (config_.machine.trust_like_a_rater)
-      completed["machine"].update(json{{"typical_rater", maybe(m.typical_rater)},
-                                       {"confidence", m.confidence},
-                                       {"pooled", m.pooled},
-                                       {"panel_indistinct", m.panel_indistinct}});
+      completed["machine"].update(TrustMeasuresJson(m, config_.machine));
   }
   history_.push_back(results);
   events->push_back(Emit("generation.completed", completed.dump()));

@@ -59,6 +59,10 @@ struct SessionConfig {
   RoutineRoundsConfig routines;
 };
 
+/// A generation's trust measures, as `generation.completed` and `session.get` show them (sessions
+/// with `trust_like_a_rater`): the rule's measures, and on fitness when it judges by fitness.
+nlohmann::json TrustMeasuresJson(const MachineGeneration& m, const MachineConfig& config);
+
 enum class Phase { kCreated, kRunning, kPaused, kClosed, kFinished };
 std::string_view PhaseName(Phase phase);
 

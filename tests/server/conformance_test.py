@@ -1430,7 +1430,8 @@ class WholeSession(unittest.TestCase):
             op = await Client.open(server.ws, OPERATOR, "operator")
             sid = (await op.result({"type": "session.create", "space": self.space, "limbs": self.limbs[:2],
                                     "population": 6, "generations": 2, "seed": 5, "panel": 1,
-                                    "machine": {"threshold": 0.6, "min_share": 0.2, "pool": 2}}))["session"]
+                                    "machine": {"threshold": 0.6, "min_share": 0.2, "pool": 2,
+                                                "vary_first": False}}))["session"]
             token = (await op.result({"type": "invite.create", "session": sid, "name": "j"}))["token"]
             judge = await Client.open(server.ws, token, "evaluator")
             await judge.result({"type": "events.resume", "session": sid, "after_seq": 0})

@@ -450,8 +450,9 @@ async function operatorWatchesLive(browser, server) {
   await evaluator.goto(link);
   await evaluator.locator('#connection[data-state="online"]').waitFor(WAIT);
   await dashboard.locator('tr[data-evaluator] td', { hasText: 'Ms. Tanaka' }).waitFor(WAIT);
+  // The first bred generation is varied: fewer candidates (3 of 4), some bred far.
   for (let generation = 0; generation < 2; ++generation) {
-    for (let i = 1; i <= 4; ++i) {
+    for (let i = 1; i <= (generation === 0 ? 4 : 3); ++i) {
       await evaluator.locator('#stage:not([hidden]) #submit').waitFor(WAIT);
       await evaluator.keyboard.press(String(2 + i));
       await evaluator.keyboard.press(String(9 - i - generation));
@@ -482,18 +483,19 @@ async function operatorWatchesLive(browser, server) {
   // The machine evaluator learned from the first generation and was measured on the second.
   await dashboard.locator('.machine tr[data-generation="1"]').waitFor(WAIT);
   assert.match(await dashboard.locator('.machine tr[data-generation="0"]').innerText(), /4 \/ — \(learning\)/);
-  assert.match(await dashboard.locator('.machine tr[data-generation="1"]').innerText(), /\d\.\d\d/,
-    'its error on the second generation is shown');
+  const second = await dashboard.locator('.machine tr[data-generation="1"]').innerText();
+  assert.match(second, /\d\.\d\d/, 'its error on the second generation is shown');
+  assert.match(second, /1 \(varied\)/, 'the first bred generation is said to be varied');
   // Trust is earned as a panel member earns it: the table says against whom it is measured.
   assert.match(await dashboard.locator('.machine h3').innerText(), /as well as a typical member does/);
-  assert.match(await dashboard.locator('.machine thead').innerText(), /Typical member \(α\)\s+Confidence/);
+  assert.match(await dashboard.locator('.machine thead').innerText(), /Agreement, fitness \(α\)\s+Typical member, fitness \(α\)\s+Confidence/);
 
   // Replay the finished session generation by generation.
   await dashboard.locator('button', { hasText: 'Replay generations' }).click();
   await dashboard.locator('#replay h2', { hasText: 'generation 0 of 0–1' }).waitFor(WAIT);
   await dashboard.locator('#replay button', { hasText: 'Next' }).click();
   await dashboard.locator('#replay h2', { hasText: 'generation 1 of 0–1' }).waitFor(WAIT);
-  assert.equal(await dashboard.locator('#replay figure').count(), 4);
+  assert.equal(await dashboard.locator('#replay figure').count(), 3);
   await dashboard.screenshot({ path: path.join(artefacts, 'dashboard-replay.png'), fullPage: true });
 
   // A routine danced in physics: its video and balance report.
@@ -511,7 +513,7 @@ async function operatorWatchesLive(browser, server) {
     dashboard.locator('button', { hasText: 'Export CSV' }).click(),
   ]);
   const csv = parseCsv(fs.readFileSync(await download.path(), 'utf8'));
-  assert.equal(csv.length, 1 + 8, 'the CSV export holds the 8 scores');
+  assert.equal(csv.length, 1 + 7, 'the CSV export holds the 7 scores');
 
   // Close asks first: dismissed, the session runs on; accepted, it closes.
   await dashboard.locator('#sessions button', { hasText: 's1 ·' }).click();

@@ -415,9 +415,15 @@ function machine(s) {
   const rater = s.machine.trust === 'like_a_rater';
   const vary = s.machine.indistinct === 'vary' || s.machine.indistinct === 'vary_and_floor';
   const floor = s.machine.indistinct === 'vary_and_floor';
-  const rule = rater
-    ? ` · scores alone once it agrees with the panel as well as a typical member does; people then check ${Math.round(100 * s.machine.min_share)}%`
-    : ` · scores alone once α ≥ ${fixed(s.machine.threshold)}`;
+  // Judged on fitness (the mean over the criteria, which selection uses), the columns show
+  // what trust was judged on.
+  const onFitness = rater && s.machine.trust_on === 'fitness';
+  const judged = (m, key) => (onFitness && m.fitness ? m.fitness[key] : m[key]);
+  const rule = rater ?
+      ` · scores alone once it agrees with the panel${
+          onFitness ? ' on fitness' : ''} as well as a typical member does; people then check ${
+          Math.round(100 * s.machine.min_share)}%` :
+      ` · scores alone once α ≥ ${fixed(s.machine.threshold)}`;
   const last = s.machine.generations[s.machine.generations.length - 1];
   return h(
       'div', {class: 'machine'},
@@ -432,13 +438,17 @@ function machine(s) {
       rater && last && last.panel_indistinct ?
           h('p', {class: 'warning', id: 'panel-indistinct', role: 'status'},
             'The panel cannot tell these candidates apart: its members agree with each other below α 0.2. Rating near-identical postures buys little.' +
-                (vary ? ' The next generation is smaller and more varied.' : '') +
+                (vary ? (s.machine.full_when_trusted ?
+                             ' The next generation is more varied, and smaller unless the machine scores most of it.' :
+                             ' The next generation is smaller and more varied.') : '') +
                 (floor ? ' The machine must agree at α 0.2 itself to be trusted.' : '')) :
           null,
       h('table', {},
         h('thead', {},
           h('tr', {}, h('th', {}, 'Generation'), h('th', {}, 'People / machine'),
-            h('th', {}, 'Agreement (α)'), rater ? h('th', {}, 'Typical member (α)') : null,
+            h('th', {}, onFitness ? 'Agreement, fitness (α)' : 'Agreement (α)'),
+            rater ? h('th', {}, onFitness ? 'Typical member, fitness (α)' : 'Typical member (α)') :
+                    null,
             rater ? h('th', {}, 'Confidence') : null, h('th', {}, 'Error (RMSE)'))),
         h('tbody', {},
           s.machine.generations.map(
@@ -447,8 +457,8 @@ function machine(s) {
                     h('td', {}, m.varied ? `${m.generation} (varied)` : m.generation),
                     h('td', {},
                       m.trusted ? `${m.human} / ${m.machine}` : `${m.human} / — (learning)`),
-                    h('td', {}, fixed(m.agreement)),
-                    rater ? h('td', {}, fixed(m.typical_rater)) : null,
+                    h('td', {}, fixed(judged(m, 'agreement'))),
+                    rater ? h('td', {}, fixed(judged(m, 'typical_rater'))) : null,
                     rater ?
                         h('td', {},
                           m.pooled ? `${Math.round(100 * m.confidence)}% (${m.pooled} candidates)` :
@@ -456,7 +466,10 @@ function machine(s) {
                         null,
                     h('td', {}, fixed(m.rmse)))))),
       h('p', {class: 'hint'},
-        'Agreement and error are measured at the end of each generation on the candidates people scored that the machine had not learned from.'));
+        'Agreement and error are measured at the end of each generation on the candidates people scored that the machine had not learned from' +
+            (onFitness ?
+                 '; agreement on fitness, the mean over the criteria that selection goes by.' :
+                 '.')));
 }
 
 function sheet(s) {

@@ -93,6 +93,50 @@ TEST(MachineTrustTest, EveryCriterionMustBeMet) {
   EXPECT_FALSE(JudgeTrust({good, bad}, false, TrustRule{}, 1).trusted);
 }
 
+TEST(MachineTrustTest, FitnessItemsAreMeansOverTheCriteria) {
+  const std::vector<HeldOutItem> retention{{6.0, 5.0, {6.0, 7.0, std::nullopt}}};
+  const std::vector<HeldOutItem> innovation{{8.0, 4.0, {8.0, 4.0, 9.0}}};
+  const std::vector<HeldOutItem> fitness = FitnessItems({retention, innovation});
+  ASSERT_EQ(fitness.size(), 1u);
+  EXPECT_DOUBLE_EQ(fitness[0].panel, 7.0);
+  EXPECT_DOUBLE_EQ(fitness[0].machine, 4.5);
+  ASSERT_EQ(fitness[0].raters.size(), 3u);
+  EXPECT_EQ(fitness[0].raters[0], 7.0);
+  EXPECT_EQ(fitness[0].raters[1], 5.5);
+  // Who did not rate it on every criterion has no fitness of their own.
+  EXPECT_FALSE(fitness[0].raters[2].has_value());
+}
+
+TEST(MachineTrustTest, OnFitnessErrorsThatCancelOverTheCriteriaDoNotCount) {
+  // The machine knows each candidate's worth but misplaces it between the criteria: far off on
+  // each, right on their mean, which is all that evolution selects by.
+  Random random(17);
+  std::vector<HeldOutItem> retention = Items(40, 1.5, 0.0, 17), innovation = retention;
+  for (std::size_t i = 0; i < retention.size(); ++i) {
+    const double error = 3.0 * Normal(random);
+    retention[i].machine += error;
+    innovation[i].machine -= error;
+  }
+  TrustRule each;
+  EXPECT_FALSE(JudgeTrust({retention, innovation}, false, each, 1).trusted);
+  TrustRule on_fitness;
+  on_fitness.on_fitness = true;
+  const TrustVerdict v = JudgeTrust({retention, innovation}, false, on_fitness, 1);
+  EXPECT_TRUE(v.trusted);
+  ASSERT_TRUE(v.fitness_machine && v.fitness_typical_rater && v.machine);
+  EXPECT_GT(*v.fitness_machine, *v.fitness_typical_rater);
+  // The measures of each criterion are still reported, the lowest over them.
+  EXPECT_LT(*v.machine, *v.fitness_machine);
+}
+
+TEST(MachineTrustTest, OnFitnessAMachineWorseThanATypicalMemberIsNot) {
+  const auto items = Items(40, 0.7, 3.0, 12);
+  TrustRule on_fitness;
+  on_fitness.on_fitness = true;
+  EXPECT_FALSE(JudgeTrust({items, items}, false, on_fitness, 1).trusted);
+  EXPECT_FALSE(JudgeTrust({items, items}, true, on_fitness, 1).trusted);
+}
+
 TEST(MachineTrustTest, ConfidenceBetweenTheThresholdsKeepsWhatIs) {
   // A machine about as good as a typical member: somewhere between the two thresholds.
   TrustRule rule;

@@ -118,6 +118,30 @@ std::vector<std::uint64_t> Play(SessionEngine* engine, Rating rate = TruthRating
   return digests;
 }
 
+// A session of these settings with the scripted machine, played to its end with `rate`; the
+// digests of what each generation showed and scored in `digests`.
+Result<SessionEngine> Played(const SessionConfig& c, Rating rate,
+                             std::vector<std::uint64_t>* digests = nullptr) {
+  auto engine =
+      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+  if (engine.ok()) {
+    auto played = Play(&*engine, rate);
+    if (digests) *digests = std::move(played);
+  }
+  return engine;
+}
+
+// Two sessions of the same settings, played with the same ratings: what every generation
+// showed and scored must be the same (replay). Returns the first, for its records.
+Result<SessionEngine> PlayedTwiceAlike(const SessionConfig& c, Rating rate) {
+  std::vector<std::uint64_t> first, second;
+  auto a = Played(c, rate, &first);
+  auto b = Played(c, rate, &second);
+  if (!a.ok() || !b.ok()) return a.ok() ? b : a;
+  EXPECT_EQ(second, first);
+  return a;
+}
+
 TEST(SemiInteractiveTest, AMachineThatAgreesScoresMostCandidatesAlone) {
   auto scorer = std::make_shared<ScriptedScorer>(false);
   auto engine = SessionEngine::Create("s1", Space(), MachineConfigured(5), {}, scorer);
@@ -282,12 +306,7 @@ TEST(SemiInteractiveTest, AMachineWorseThanATypicalMemberIsNeverTrustedLikeARate
 }
 
 TEST(SemiInteractiveTest, TrustLikeARaterIsJournaledAndReplaysTheSame) {
-  auto a = SessionEngine::Create("s1", Space(), TrustedLikeARater(9), {},
-                                 std::make_shared<ScriptedScorer>(false, false));
-  auto b = SessionEngine::Create("s1", Space(), TrustedLikeARater(9), {},
-                                 std::make_shared<ScriptedScorer>(false, false));
-  ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(Play(&*b, MemberRating), Play(&*a, MemberRating));
+  ASSERT_TRUE(PlayedTwiceAlike(TrustedLikeARater(9), MemberRating).ok());
   const json config = json::parse(ConfigToJson(TrustedLikeARater(9)));
   EXPECT_EQ(config["machine"]["trust"], "like_a_rater");
   auto read = ConfigFromJson(config.dump());
@@ -647,12 +666,7 @@ TEST(SemiInteractiveTest, AnIndistinctPanelIsShownFewerAndMoreVariedCandidates) 
 }
 
 TEST(SemiInteractiveTest, VaryingWhenIndistinctIsJournaledAndReplaysTheSame) {
-  auto a = SessionEngine::Create("s1", Space(), VaryingWhenIndistinct(9), {},
-                                 std::make_shared<ScriptedScorer>(false, false));
-  auto b = SessionEngine::Create("s1", Space(), VaryingWhenIndistinct(9), {},
-                                 std::make_shared<ScriptedScorer>(false, false));
-  ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(Play(&*b, NoiseRating), Play(&*a, NoiseRating));
+  ASSERT_TRUE(PlayedTwiceAlike(VaryingWhenIndistinct(9), NoiseRating).ok());
   const json config = json::parse(ConfigToJson(VaryingWhenIndistinct(9)));
   EXPECT_EQ(config["machine"]["indistinct"], "vary");
   auto read = ConfigFromJson(config.dump());
@@ -752,10 +766,8 @@ TEST(SemiInteractiveTest, ScreeningShowsTheFarChildrenTheMachineRatesHighest) {
   for (int screen : {0, 16}) {
     SessionConfig c = VaryingWhenIndistinct(5);
     c.machine.screen = screen;
-    auto engine =
-        SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
+    auto engine = Played(c, NoiseRating);
     ASSERT_TRUE(engine.ok());
-    Play(&*engine, NoiseRating);
     const auto& log = engine->machine_log();
     const auto& history = engine->history();
     int n = 0;
@@ -778,12 +790,7 @@ TEST(SemiInteractiveTest, ScreeningShowsTheFarChildrenTheMachineRatesHighest) {
 TEST(SemiInteractiveTest, ScreeningIsJournaledAndReplaysTheSame) {
   SessionConfig c = VaryingWhenIndistinct(9);
   c.machine.screen = 16;
-  auto a =
-      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
-  auto b =
-      SessionEngine::Create("s1", Space(), c, {}, std::make_shared<ScriptedScorer>(false, false));
-  ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(Play(&*b, NoiseRating), Play(&*a, NoiseRating));
+  ASSERT_TRUE(PlayedTwiceAlike(c, NoiseRating).ok());
   const json written = json::parse(ConfigToJson(c));
   EXPECT_EQ(written["machine"]["screen"], 16);
   auto read = ConfigFromJson(written.dump());
@@ -799,4 +806,103 @@ TEST(SemiInteractiveTest, ScreeningIsJournaledAndReplaysTheSame) {
 }
 
 }  // namespace
+TEST(SemiInteractiveTest, TrustOnFitnessIsJournaledMeasuredAndReplaysTheSame) {
+  SessionConfig c = TrustedLikeARater(5);
+  c.generations = 10;
+  c.machine.trust_items = 30;
+  c.machine.trust_on_fitness = true;
+  auto a = PlayedTwiceAlike(c, MemberRating);
+  ASSERT_TRUE(a.ok());
+  bool measured = false;
+  for (const MachineGeneration& m : a->machine_log())
+    if (m.pooled >= 20) {
+      measured = true;
+      EXPECT_TRUE(m.fitness_agreement && m.fitness_typical_rater) << "generation " << m.generation;
+      const json record = TrustMeasuresJson(m, c.machine);
+      EXPECT_TRUE(record["fitness"]["agreement"].is_number());
+      EXPECT_TRUE(record["fitness"]["typical_rater"].is_number());
+    }
+  EXPECT_TRUE(measured);
+  const json written = json::parse(ConfigToJson(c));
+  EXPECT_EQ(written["machine"]["trust_on"], "fitness");
+  auto read = ConfigFromJson(written.dump());
+  ASSERT_TRUE(read.ok());
+  EXPECT_TRUE(read->machine.trust_on_fitness);
+  // Sessions journaled before have no such field, are judged on every criterion and say
+  // nothing of fitness.
+  json old = written;
+  old["machine"].erase("trust_on");
+  auto legacy = ConfigFromJson(old.dump());
+  ASSERT_TRUE(legacy.ok());
+  EXPECT_FALSE(legacy->machine.trust_on_fitness);
+  EXPECT_FALSE(TrustMeasuresJson(MachineGeneration{}, legacy->machine).contains("fitness"));
+}
+
+TEST(SemiInteractiveTest, TheFirstBredGenerationIsVariedWhenSoSet) {
+  // A panel that tells candidates apart: only `vary_first` makes generation 1 varied.
+  for (bool vary_first : {false, true}) {
+    SessionConfig c = VaryingWhenIndistinct(5);
+    c.machine.vary_first = vary_first;
+    auto engine = Played(c, MemberRating);
+    ASSERT_TRUE(engine.ok());
+    const auto& log = engine->machine_log();
+    const auto& history = engine->history();
+    ASSERT_GT(log.size(), 2u);
+    EXPECT_FALSE(log[0].varied);
+    EXPECT_EQ(log[1].varied, vary_first);
+    EXPECT_EQ(history[1].size() < history[0].size(), vary_first);
+  }
+  SessionConfig c = VaryingWhenIndistinct(5);
+  c.machine.vary_first = true;
+  const json written = json::parse(ConfigToJson(c));
+  EXPECT_EQ(written["machine"]["vary_first"], true);
+  auto read = ConfigFromJson(written.dump());
+  ASSERT_TRUE(read.ok());
+  EXPECT_TRUE(read->machine.vary_first);
+  // Sessions journaled before have no such field and show the first bred generation in full.
+  EXPECT_FALSE(
+      json::parse(ConfigToJson(VaryingWhenIndistinct(5)))["machine"].contains("vary_first"));
+}
+
+// Members who see the panel's truth through much noise of their own: they barely agree with
+// each other, the machine that knows the truth agrees with their trimmed mean better.
+int FaintMemberRating(const char* member, const Genome& g, std::size_t criterion) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ull + criterion;
+  for (const char* c = member; *c; ++c) h = (h ^ static_cast<std::uint64_t>(*c)) * 0x100000001b3ull;
+  for (space::ElementId e : g) h = (h ^ static_cast<std::uint64_t>(e)) * 0x100000001b3ull;
+  const int off = static_cast<int>((h >> 23) % 15) - 7;
+  return std::clamp(Truth(g, criterion) + off, 1, 10);
+}
+
+TEST(SemiInteractiveTest, AVariedGenerationTheMachineIsTrustedWithIsInFullWhenSoSet) {
+  for (bool full : {false, true}) {
+    SessionConfig c = VaryingWhenIndistinct(5);
+    c.generations = 14;
+    c.machine.trust_items = 30;
+    c.machine.trust_on_fitness = true;
+    c.machine.full_when_trusted = full;
+    auto engine = Played(c, FaintMemberRating);
+    ASSERT_TRUE(engine.ok());
+    const auto& log = engine->machine_log();
+    const auto& history = engine->history();
+    int trusted_and_varied = 0;
+    for (std::size_t g = 1; g < log.size(); ++g) {
+      if (!log[g].varied) continue;
+      const bool in_full = history[g].size() == static_cast<std::size_t>(c.population);
+      EXPECT_EQ(in_full, full && log[g].trusted) << "generation " << g;
+      trusted_and_varied += log[g].trusted ? 1 : 0;
+    }
+    EXPECT_GT(trusted_and_varied, 0) << "some varied generations were the machine's";
+  }
+  SessionConfig c = VaryingWhenIndistinct(5);
+  c.machine.full_when_trusted = true;
+  const json written = json::parse(ConfigToJson(c));
+  EXPECT_EQ(written["machine"]["full_when_trusted"], true);
+  auto read = ConfigFromJson(written.dump());
+  ASSERT_TRUE(read.ok());
+  EXPECT_TRUE(read->machine.full_when_trusted);
+  EXPECT_FALSE(
+      json::parse(ConfigToJson(VaryingWhenIndistinct(5)))["machine"].contains("full_when_trusted"));
+}
+
 }  // namespace odori::session
