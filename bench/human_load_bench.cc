@@ -23,8 +23,10 @@
 //                    [--reliability low|medium|high|all] [--ablations on|off|2,4]
 //                    [--first-seed N]
 //                    [--indistinct vary|vary_and_floor|none] [--trust-items N]
-//                    [--elite people|fittest] [--screen N]
+//                    [--elite people|fittest] [--screen N] [--trust-on fitness|criteria]
+//                    [--vary-first on|off] [--full-when-trusted on|off] [--jobs N]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -81,6 +83,11 @@ struct Settings {
   int trust_items = 30;
   std::string elite = "people";
   int screen = 16;
+  std::string trust_on = "fitness";
+  bool vary_first = true;
+  bool full_when_trusted = true;
+  /// Seeds run at once against the one server (their figures do not depend on it).
+  int jobs = 4;
 };
 
 // The semi-interactive mode with one part switched off: where its gain comes from.
@@ -98,6 +105,11 @@ const Ablation kAblations[] = {
     {"without judging trust on 30 candidates (six generations)",
      [](Settings* s) { s->trust_items = 0; }},
     {"without people's elite (the fittest scored)", [](Settings* s) { s->elite = "fittest"; }},
+    {"without judging trust on fitness (on every criterion alone)",
+     [](Settings* s) { s->trust_on = "criteria"; }},
+    {"without varying the first bred generations", [](Settings* s) { s->vary_first = false; }},
+    {"without full-size varied generations when trusted",
+     [](Settings* s) { s->full_when_trusted = false; }},
 };
 
 bool Ablated(const Settings& s, std::size_t a) {
@@ -152,6 +164,12 @@ double TrueScore(const Taste& taste, const std::vector<std::int64_t>& elements) 
   return 0.5 * (taste.True(0, elements) + taste.True(1, elements));
 }
 
+std::string Fixed(double x, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*f", digits, x);
+  return text;
+}
+
 // What one session showed.
 struct Run {
   std::vector<int> ratings;  ///< human ratings in each generation
@@ -159,6 +177,7 @@ struct Run {
   std::vector<std::optional<double>> rmse;  ///< the machine's, on held-out candidates
   std::vector<std::optional<double>> agreement;  ///< the machine's with the panel, pooled
   std::vector<std::optional<double>> typical_rater;  ///< a typical member's with the rest
+  std::vector<double> confidence;           ///< the trust rule's, by generation (0 while undecided)
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
   std::vector<bool> trusted_in;          ///< by generation
@@ -212,7 +231,10 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
                          {"indistinct", s.indistinct},
                          {"trust_items", s.trust_items},
                          {"elite", s.elite},
-                         {"screen", s.screen}};
+                         {"screen", s.screen},
+                         {"trust_on", s.trust_on},
+                         {"vary_first", s.vary_first},
+                         {"full_when_trusted", s.full_when_trusted}};
   auto created = (*op)->Request("session.create", create);
   if (!created.ok()) {
     std::fprintf(stderr, "human_load_bench: %s\n", created.error().ToString().c_str());
@@ -265,6 +287,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
       run.rmse.emplace_back();
       run.agreement.emplace_back();
       run.typical_rater.emplace_back();
+      run.confidence.push_back(0.0);
     } else if (name == "score.accepted") {
       ++run.ratings.back();
     } else if (name == "generation.completed") {
@@ -288,6 +311,8 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
         run.agreement.back() = data["machine"]["agreement"].get<double>();
       if (data.contains("machine") && data["machine"].value("typical_rater", json()).is_number())
         run.typical_rater.back() = data["machine"]["typical_rater"].get<double>();
+      if (data.contains("machine") && data["machine"].value("confidence", json()).is_number())
+        run.confidence.back() = data["machine"]["confidence"].get<double>();
     } else if (name == "session.finished" || name == "session.closed") {
       break;
     }
@@ -314,6 +339,7 @@ std::optional<Run> RunSession(const std::string& url, const std::string& space,
   run.trusted_in.resize(completed);
   run.varied_in.resize(completed);
   run.typical_rater.resize(completed);
+  run.confidence.resize(completed);
   run.total = cumulative;
   if (auto got = (*op)->Request("session.get", {{"session", session}}); got.ok())
     for (const json& g : (*got)["agreement"]) {
@@ -448,11 +474,13 @@ int Bench(const Settings& s) {
         "target is reached), %d simulated evaluators over the protocol; semi-interactive: "
         "the machine trusted once it agrees with the panel as a typical member does, "
         "people then auditing %.0f%%, each generation chosen from %dx as many, bred %d "
-        "generations ahead; indistinct %s, trust judged on %d candidates, elite %s, far "
-        "children screened %dx\n",
+        "generations ahead; indistinct %s%s%s, trust judged on %d candidates and on %s, elite "
+        "%s, far children screened %dx\n",
         s.seeds, s.population, s.generations, std::max(s.generations, s.longest), s.panel,
-        100 * s.min_share, s.pool, s.ahead, s.indistinct.c_str(), s.trust_items, s.elite.c_str(),
-        s.screen);
+        100 * s.min_share, s.pool, s.ahead, s.indistinct.c_str(),
+        s.vary_first ? ", varied too until the panel is measured on bred candidates" : "",
+        s.full_when_trusted ? ", varied in full when trusted" : "", s.trust_items,
+        s.trust_on.c_str(), s.elite.c_str(), s.screen);
     std::printf(
         "(the \"end\" columns: the best true score found in the first %d generations; "
         "\"semi @budget\": within the ratings plain used in them)\n",
@@ -467,42 +495,67 @@ int Bench(const Settings& s) {
     std::vector<bool> plain_reached, semi_reached;
     int plain_within = 0, semi_within = 0, after_third = 0, trusted_after_third = 0;
     int varied_after_third = 0, semi_no_worse = 0;
+    std::string semi_worse;  // the seeds where semi ended below plain, with both scores
+    std::vector<int> ablation_no_worse(std::size(kAblations), 0);
     std::vector<double> first_icc;
     std::map<int, std::vector<double>> rmse_by_generation, agreement_by_generation,
         typical_by_generation;
     std::map<std::string, std::vector<double>> panel_alpha;  // plain sessions: humans score all
     const auto t0 = std::chrono::steady_clock::now();
-    for (int k = s.first_seed; k < s.first_seed + s.seeds; ++k) {
-      const auto seed = static_cast<std::uint64_t>(k);
-      const Taste taste = odori::bots::PanelTaste(seed, coordinates);
-      const double from = TrueScore(taste, base->elements);
-      const double possible = BestPossible(taste, base->elements, evolving, *coordinates);
-      const double target = from + s.progress * (possible - from);
-      const auto plain = RunSession(url, ds.name(), limbs, s, seed, false, taste, target,
+    // The seeds' sessions, `jobs` seeds at a time (each session waits on its panel and on the
+    // server far more than it computes); reported below in seed order.
+    struct SeedRuns {
+      double from = 0.0, possible = 0.0, target = 0.0;
+      std::optional<Run> plain, semi;
+      std::vector<std::optional<Run>> ablated =
+          std::vector<std::optional<Run>>(std::size(kAblations));
+      bool failed = false;
+    };
+    std::vector<SeedRuns> seeds(static_cast<std::size_t>(s.seeds));
+    std::atomic<int> next_seed{0};
+    auto run_seeds = [&] {
+      for (int i; (i = next_seed++) < s.seeds;) {
+        SeedRuns& r = seeds[static_cast<std::size_t>(i)];
+        const auto seed = static_cast<std::uint64_t>(s.first_seed + i);
+        const Taste taste = odori::bots::PanelTaste(seed, coordinates);
+        r.from = TrueScore(taste, base->elements);
+        r.possible = BestPossible(taste, base->elements, evolving, *coordinates);
+        r.target = r.from + s.progress * (r.possible - r.from);
+        r.plain = RunSession(url, ds.name(), limbs, s, seed, false, taste, r.target, coordinates,
+                             level.departure);
+        r.semi = RunSession(url, ds.name(), limbs, s, seed, true, taste, r.target, coordinates,
+                            level.departure);
+        r.failed = !r.plain || !r.semi;
+        for (std::size_t a = 0; a < std::size(kAblations) && !r.failed; ++a) {
+          if (!Ablated(s, a)) continue;
+          Settings without = s;
+          kAblations[a].apply(&without);
+          r.ablated[a] = RunSession(url, ds.name(), limbs, without, seed, true, taste, r.target,
                                     coordinates, level.departure);
-      if (!plain) {
+          r.failed = !r.ablated[a];
+        }
+      }
+    };
+    std::vector<std::thread> workers;
+    for (int j = 0; j < std::clamp(s.jobs, 1, s.seeds); ++j) workers.emplace_back(run_seeds);
+    for (std::thread& w : workers) w.join();
+    for (const SeedRuns& r : seeds)
+      if (r.failed) {
         odori::bench::Stop(server);
         return 1;
       }
-      const auto semi = RunSession(url, ds.name(), limbs, s, seed, true, taste, target, coordinates,
-                                   level.departure);
-      if (!semi) {
-        odori::bench::Stop(server);
-        return 1;
-      }
+    for (int k = s.first_seed; k < s.first_seed + s.seeds; ++k) {
+      const SeedRuns& ran = seeds[static_cast<std::size_t>(k - s.first_seed)];
+      const double from = ran.from, possible = ran.possible, target = ran.target;
+      const std::optional<Run>& plain = ran.plain;
+      const std::optional<Run>& semi = ran.semi;
       for (std::size_t a = 0; a < std::size(kAblations); ++a) {
         if (!Ablated(s, a)) continue;
-        Settings without = s;
-        kAblations[a].apply(&without);
-        const auto run = RunSession(url, ds.name(), limbs, without, seed, true, taste, target,
-                                    coordinates, level.departure);
-        if (!run) {
-          odori::bench::Stop(server);
-          return 1;
-        }
+        const std::optional<Run>& run = ran.ablated[a];
         const double plain_count = plain->to_target ? *plain->to_target : plain->total;
         const double count = run->to_target ? *run->to_target : run->total;
         ablation_ratios[a].push_back(plain_count / std::max(count, 1.0));
+        ablation_no_worse[a] += run->final_best >= plain->final_best - 1e-9 ? 1 : 0;
       }
       auto cell = [](const Run& r) {
         return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
@@ -532,8 +585,12 @@ int Bench(const Settings& s) {
           std::fprintf(stderr, "\n");
         }
         for (std::size_t g = 0; g < semi->best.size(); ++g)
-          std::fprintf(stderr, "  semi g%zu: %d ratings, best %.3f\n", g, semi->ratings[g],
-                       semi->best[g]);
+          std::fprintf(stderr,
+                       "  semi g%zu: %d ratings, best %.3f%s%s, machine %+.2f, typical %+.2f, "
+                       "confidence %.2f\n",
+                       g, semi->ratings[g], semi->best[g], semi->trusted_in[g] ? ", trusted" : "",
+                       semi->varied_in[g] ? ", varied" : "", semi->agreement[g].value_or(NAN),
+                       semi->typical_rater[g].value_or(NAN), semi->confidence[g]);
       }
       // A seed that does not reach the target counts with every rating it used (a lower bound).
       plain_needed.push_back(plain->to_target ? *plain->to_target : plain->total);
@@ -549,7 +606,11 @@ int Bench(const Settings& s) {
         trusted_after_third += semi->trusted_in[g] ? 1 : 0;
         varied_after_third += semi->varied_in[g] ? 1 : 0;
       }
-      semi_no_worse += semi->final_best >= plain->final_best - 1e-9 ? 1 : 0;
+      if (semi->final_best >= plain->final_best - 1e-9)
+        ++semi_no_worse;
+      else
+        semi_worse += (semi_worse.empty() ? "" : ", ") + std::to_string(k) + " (" +
+                      Fixed(semi->final_best, 4) + " against " + Fixed(plain->final_best, 4) + ")";
       first_icc.insert(first_icc.end(), plain->first_icc.begin(), plain->first_icc.end());
       trusted += semi->trusted;
       semi_generations += static_cast<int>(semi->best.size());
@@ -661,8 +722,9 @@ int Bench(const Settings& s) {
         varied_after_third, after_third);
     std::printf(
         "semi no worse than plain (best true score in the first %d generations) on %d of %d "
-        "seeds\n",
-        s.generations, semi_no_worse, s.seeds);
+        "seeds%s%s\n",
+        s.generations, semi_no_worse, s.seeds, semi_worse.empty() ? "" : "; worse on ",
+        semi_worse.c_str());
     std::printf("the panel's ICC(2,1) in the sessions' first (varied) generation, median: %.2f\n",
                 Median(first_icc));
     char line[256];
@@ -676,8 +738,11 @@ int Bench(const Settings& s) {
     for (std::size_t a = 0; a < std::size(kAblations); ++a) {
       if (!Ablated(s, a)) continue;
       const auto without = odori::bench::GeometricMeanRatio(ablation_ratios[a]);
-      std::printf("  %s: %.1fx fewer ratings than plain (95%% CI %.1f-%.1f)\n", kAblations[a].name,
-                  without.geometric_mean, without.low, without.high);
+      std::printf(
+          "  %s: %.1fx fewer ratings than plain (95%% CI %.1f-%.1f), no worse than plain on %d of "
+          "%d seeds\n",
+          kAblations[a].name, without.geometric_mean, without.low, without.high,
+          ablation_no_worse[a], s.seeds);
     }
   }
   odori::bench::Stop(server);
@@ -717,6 +782,14 @@ int main(int argc, char** argv) {
       s.elite = v;
     else if (flag == "--screen")
       s.screen = std::atoi(v);
+    else if (flag == "--trust-on")
+      s.trust_on = v;
+    else if (flag == "--jobs")
+      s.jobs = std::atoi(v);
+    else if (flag == "--vary-first")
+      s.vary_first = std::string(v) == "on";
+    else if (flag == "--full-when-trusted")
+      s.full_when_trusted = std::string(v) == "on";
     else if (flag == "--reliability")
       s.reliability = v;
     else if (flag == "--ablations") {
