@@ -181,7 +181,7 @@ struct Run {
   std::optional<int> to_target;             ///< human ratings until the target was reached
   int trusted = 0;  ///< generations in which the machine scored candidates alone
   std::vector<bool> trusted_in;          ///< by generation
-  std::vector<bool> varied_in;           ///< bred smaller and more varied after an indistinct panel
+  std::vector<bool> varied_in;           ///< bred more varied (see docs/EVOLUTION.md)
   std::optional<int> target_generation;  ///< the generation in which the target was reached
   std::vector<double> first_icc;         ///< the panel's ICC(2,1) in generation 0, by criterion
   int total = 0;     ///< human ratings in all the generations it ran
@@ -718,7 +718,8 @@ int Bench(const Settings& s) {
         "(%d of %d)\n",
         trusted_share, trusted_after_third, after_third);
     std::printf(
-        "bred smaller and more varied after an indistinct panel: %d of those %d generations\n",
+        "varied (after an indistinct panel, or before the panel was measured on bred "
+        "candidates): %d of those %d generations\n",
         varied_after_third, after_third);
     std::printf(
         "semi no worse than plain (best true score in the first %d generations) on %d of %d "
