@@ -161,6 +161,12 @@ class Cli(unittest.TestCase):
         # Measured on the second generation, which it had not learned from.
         self.assertGreater(machine["generations"][1]["held_out"], 0)
         self.assertIsNotNone(machine["generations"][1]["rmse"])
+        # Sessions created now: trust judged on fitness, the first bred generation varied
+        # (the panel not yet measured on bred candidates), and its records say so.
+        self.assertEqual((machine["trust_on"], machine["vary_first"], machine["full_when_trusted"]),
+                         ("fitness", True, True))
+        self.assertTrue(machine["generations"][1]["varied"])
+        self.assertTrue(all("fitness" in m for m in machine["generations"]))
         self.assertEqual(machine["human_ratings"], sum(e["scores"] for e in got["evaluators"]))
         self.assertTrue(all(c["scored_by"] in ("panel", "machine") for c in got["candidates"]))
         # Replay learns again from the journal and routes every generation the same way.
