@@ -16,10 +16,11 @@ namespace odori::session {
 /// their favour, bred `ahead` generations on those bounds, and the best one step away; never a
 /// genome people have scored already. Sessions journaled before `ahead` (0) take the highest
 /// bounds of one bred pool. When the machine is `varying()` (the panel could not tell the last
-/// candidates apart), the generation is half as large and more varied: wider mutation, bred
-/// genomes kept apart from each other in half the limbs, and half of what follows the elite
-/// certain to be mutated far afield; with `screen`, those are the machine's highest bounds of
-/// many mutated anywhere in a limb (docs/EVOLUTION.md). With `elite_by_people` the elite of a
+/// candidates apart, or has yet to be measured on bred ones), the generation is half as large
+/// (unless, with `full_when_trusted`, the machine is trusted with it) and more varied: wider
+/// mutation, bred genomes kept apart from each other in half the limbs, and half of what
+/// follows the elite certain to be mutated far afield; with `screen`, those are the machine's
+/// highest bounds of many mutated anywhere in a limb (docs/EVOLUTION.md). With `elite_by_people` the elite of a
 /// generation bred ahead are the genomes people scored highest in the session. `machine` is
 /// null without a machine evaluator. Precondition: as NextGeneration's.
 std::vector<Genome> BreedNextGeneration(const space::DanceSpace& space,

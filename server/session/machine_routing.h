@@ -75,8 +75,9 @@ class MachineRouting {
   [[nodiscard]] const std::vector<MachineGeneration>& log() const { return log_; }
   /// Its last measured agreement with the panel (nullopt before it could be measured).
   [[nodiscard]] std::optional<double> agreement() const { return agreement_; }
-  /// Whether the next generation is to be bred smaller and more varied: with
-  /// `vary_when_indistinct`, the panel could not tell the pooled candidates apart.
+  /// Whether the next generation is to be bred more varied (and smaller, breeding.h says when):
+  /// with `vary_when_indistinct`, the panel could not tell the pooled candidates apart, or,
+  /// with `vary_first`, has yet to be measured on bred ones.
   [[nodiscard]] bool varying() const { return varying_; }
   /// Whether the next generation will be trusted to the machine (with `trust_like_a_rater`).
   [[nodiscard]] bool trusted_next() const { return config_.trust_like_a_rater && trusted_; }
