@@ -190,6 +190,9 @@ struct Run {
   std::map<std::string, std::vector<double>> panel_alpha;
 };
 
+// Whether a session's best true score in the first generations is at least the plain one's.
+bool NoWorse(const Run& run, const Run& plain) { return run.final_best >= plain.final_best - 1e-9; }
+
 // The best true score any candidate can have: on each evolving limb the element the two
 // criteria like best together, the other limbs as the base posture has them.
 double BestPossible(const Taste& taste, std::vector<std::int64_t> elements,
@@ -513,8 +516,9 @@ int Bench(const Settings& s) {
     };
     std::vector<SeedRuns> seeds(static_cast<std::size_t>(s.seeds));
     std::atomic<int> next_seed{0};
+    std::atomic<bool> any_failed{false};  // then no worker takes another seed
     auto run_seeds = [&] {
-      for (int i; (i = next_seed++) < s.seeds;) {
+      for (int i; !any_failed && (i = next_seed++) < s.seeds;) {
         SeedRuns& r = seeds[static_cast<std::size_t>(i)];
         const auto seed = static_cast<std::uint64_t>(s.first_seed + i);
         const Taste taste = odori::bots::PanelTaste(seed, coordinates);
@@ -534,6 +538,7 @@ int Bench(const Settings& s) {
                                     coordinates, level.departure);
           r.failed = !r.ablated[a];
         }
+        if (r.failed) any_failed = true;
       }
     };
     std::vector<std::thread> workers;
@@ -555,7 +560,7 @@ int Bench(const Settings& s) {
         const double plain_count = plain->to_target ? *plain->to_target : plain->total;
         const double count = run->to_target ? *run->to_target : run->total;
         ablation_ratios[a].push_back(plain_count / std::max(count, 1.0));
-        ablation_no_worse[a] += run->final_best >= plain->final_best - 1e-9 ? 1 : 0;
+        ablation_no_worse[a] += NoWorse(*run, *plain) ? 1 : 0;
       }
       auto cell = [](const Run& r) {
         return r.to_target ? std::to_string(*r.to_target) : "> " + std::to_string(r.total);
@@ -606,7 +611,7 @@ int Bench(const Settings& s) {
         trusted_after_third += semi->trusted_in[g] ? 1 : 0;
         varied_after_third += semi->varied_in[g] ? 1 : 0;
       }
-      if (semi->final_best >= plain->final_best - 1e-9)
+      if (NoWorse(*semi, *plain))
         ++semi_no_worse;
       else
         semi_worse += (semi_worse.empty() ? "" : ", ") + std::to_string(k) + " (" +
